@@ -18,17 +18,23 @@ pub const LAYERS: &[(&str, &[&str], &[&str])] = &[
     ("asero-statespace", &["asero-model", "asero-rfa"], &["asero-aero"]),
     ("asero-reduce", &["asero-model", "asero-rfa", "asero-statespace"], &["asero-aero", "asero-flutter"]),
     ("asero-flutter", &["asero-model", "asero-rfa", "asero-statespace"], &["asero-aero"]),
-    (
-        "asero-io",
-        &["asero-model", "asero-rfa", "asero-statespace", "asero-flutter", "asero-reduce"],
-        &["asero-aero"],
-    ),
+    ("asero-io", &["asero-model", "asero-rfa", "asero-statespace", "asero-flutter", "asero-reduce"], &["asero-aero"]),
     ("asero-plot", &[], &[]),
     ("asero-beam", &[], &["asero-aero"]),
     ("asero-wing", &["asero-model", "asero-beam", "asero-dlm"], &["asero-aero"]),
     (
         "asero-cli",
-        &["asero-model", "asero-aero", "asero-rfa", "asero-statespace", "asero-reduce", "asero-flutter", "asero-io", "asero-plot", "asero-wing"],
+        &[
+            "asero-model",
+            "asero-aero",
+            "asero-rfa",
+            "asero-statespace",
+            "asero-reduce",
+            "asero-flutter",
+            "asero-io",
+            "asero-plot",
+            "asero-wing",
+        ],
         &[],
     ),
     (
@@ -110,7 +116,10 @@ mod tests {
     fn a_forbidden_edge_is_caught() {
         // The checker itself must fail on the edges ARCHITECTURE.md forbids.
         let bad = [e("asero-rfa", "asero-flutter", false)];
-        assert_eq!(violations(&bad, LAYERS), vec!["asero-rfa has a dependency on asero-flutter, which the layers forbid"]);
+        assert_eq!(
+            violations(&bad, LAYERS),
+            vec!["asero-rfa has a dependency on asero-flutter, which the layers forbid"]
+        );
         let upward = [e("asero-model", "asero-aero", true)];
         assert_eq!(violations(&upward, LAYERS).len(), 1);
         let dev_sideways_to_samples = [e("asero-rfa", "asero-aero", true)];

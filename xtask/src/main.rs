@@ -25,7 +25,9 @@ fn main() -> Result<()> {
         }
         _ => {
             eprintln!("usage: cargo xtask <ci|layers|validate [--bless]>");
-            eprintln!("  validate  run the study on the fixtures and compare with fixtures/expected/ (--bless rewrites)");
+            eprintln!(
+                "  validate  run the study on the fixtures and compare with fixtures/expected/ (--bless rewrites)"
+            );
             eprintln!("  ci      run the workspace tests and the layering check (what CI runs)");
             eprintln!("  layers  check the crate dependency direction of ARCHITECTURE.md");
             bail!("unknown or missing task")

@@ -24,20 +24,51 @@ pub const TOLERANCE: f64 = 1e-7;
 /// rate-damper gain of asero-flutter's closed-loop test; the fighter wing (the study's
 /// default model) with its default flight condition and gains (`asero_wing::Samples`).
 const CASES: &[(&str, &str, &[&str])] = &[
-    ("ha145b", "fixtures/ha145b.ron", &["--density", "1.1468e-7", "--v-min", "1000", "--v-max", "20000", "--eliminate-up-to", "5"]),
-    ("goland", "fixtures/goland.ron", &["--density", "0.002378", "--v-min", "100", "--v-max", "700", "--eliminate-up-to", "4"]),
-    ("typical-section-3dof", "fixtures/typical-section-3dof.ron", &["--density", "1.225", "--v-min", "30", "--v-max", "600", "--eliminate-up-to", "1"]),
-    ("typical-section-2dof", "fixtures/typical-section-2dof.ron", &["--density", "1.0", "--v-min", "0.5", "--v-max", "4", "--eliminate-up-to", "1"]),
+    (
+        "ha145b",
+        "fixtures/ha145b.ron",
+        &["--density", "1.1468e-7", "--v-min", "1000", "--v-max", "20000", "--eliminate-up-to", "5"],
+    ),
+    (
+        "goland",
+        "fixtures/goland.ron",
+        &["--density", "0.002378", "--v-min", "100", "--v-max", "700", "--eliminate-up-to", "4"],
+    ),
+    (
+        "typical-section-3dof",
+        "fixtures/typical-section-3dof.ron",
+        &["--density", "1.225", "--v-min", "30", "--v-max", "600", "--eliminate-up-to", "1"],
+    ),
+    (
+        "typical-section-2dof",
+        "fixtures/typical-section-2dof.ron",
+        &["--density", "1.0", "--v-min", "0.5", "--v-max", "4", "--eliminate-up-to", "1"],
+    ),
     (
         "typical-section-ase",
         "fixtures/typical-section-ase.ron",
         &["--density", "1.225", "--v-min", "20", "--v-max", "600", "--eliminate-up-to", "1", "--gains", "-0.002,0"],
     ),
-    ("two-mode-example", "fixtures/two-mode-example.ron", &["--density", "1.0", "--v-min", "0.1", "--v-max", "10", "--eliminate-up-to", "1"]),
+    (
+        "two-mode-example",
+        "fixtures/two-mode-example.ron",
+        &["--density", "1.0", "--v-min", "0.1", "--v-max", "10", "--eliminate-up-to", "1"],
+    ),
     (
         "fighter-wing",
         "fixtures/fighter-wing.ron",
-        &["--density", "1.225", "--v-min", "22.5", "--v-max", "450", "--eliminate-up-to", "5", "--gains", "0,-0.005,0.005,0.0025"],
+        &[
+            "--density",
+            "1.225",
+            "--v-min",
+            "22.5",
+            "--v-max",
+            "450",
+            "--eliminate-up-to",
+            "5",
+            "--gains",
+            "0,-0.005,0.005,0.0025",
+        ],
     ),
 ];
 
@@ -68,7 +99,9 @@ pub fn fixture_models_are_covered() -> Result<Vec<String>> {
             }
             continue;
         }
-        problems.push(format!("{rel}: a model file in fixtures/ that no validation case runs (xtask/src/validate.rs CASES)"));
+        problems.push(format!(
+            "{rel}: a model file in fixtures/ that no validation case runs (xtask/src/validate.rs CASES)"
+        ));
     }
     Ok(problems)
 }
@@ -89,7 +122,9 @@ pub fn figures(v: &Value) -> Vec<(String, f64)> {
                     }
                     let p = format!("{path}.{k}");
                     match x {
-                        Value::Number(n) if k == "q" || k == "omega" || k == "velocity" => out.push((p, n.as_f64().unwrap())),
+                        Value::Number(n) if k == "q" || k == "omega" || k == "velocity" => {
+                            out.push((p, n.as_f64().unwrap()))
+                        }
                         _ => walk(x, &p, out),
                     }
                 }
@@ -132,7 +167,21 @@ fn study(model: &str, extra: &[&str]) -> Result<Value> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let out = Command::new(cargo)
         .current_dir(root())
-        .args(["run", "--quiet", "--locked", "-p", "asero-cli", "--", "study", model, "--json", "--constraints", "special", "--repetitions", "1"])
+        .args([
+            "run",
+            "--quiet",
+            "--locked",
+            "-p",
+            "asero-cli",
+            "--",
+            "study",
+            model,
+            "--json",
+            "--constraints",
+            "special",
+            "--repetitions",
+            "1",
+        ])
         .args(extra)
         .output()
         .context("running asero study")?;
@@ -154,14 +203,24 @@ pub fn run(bless: bool) -> Result<()> {
         if bless {
             let changed = std::fs::read_to_string(&path).ok().map(|old| old != text).unwrap_or(true);
             std::fs::write(&path, &text).with_context(|| format!("{}", path.display()))?;
-            println!("{case:<24} {:>8} {:>10}  {}", figures(&result).len(), "-", if changed { "blessed (changed)" } else { "blessed (unchanged)" });
+            println!(
+                "{case:<24} {:>8} {:>10}  {}",
+                figures(&result).len(),
+                "-",
+                if changed { "blessed (changed)" } else { "blessed (unchanged)" }
+            );
             continue;
         }
-        let golden: Value = serde_json::from_str(&std::fs::read_to_string(&path).with_context(|| format!("{}: no golden file; run `cargo xtask validate --bless`", path.display()))?)?;
+        let golden: Value = serde_json::from_str(
+            &std::fs::read_to_string(&path)
+                .with_context(|| format!("{}: no golden file; run `cargo xtask validate --bless`", path.display()))?,
+        )?;
         let problems = compare(&result, &golden);
         let worst = figures(&result)
             .iter()
-            .filter_map(|(p, y)| figures(&golden).iter().find(|(q, _)| q == p).map(|(_, x)| (y - x).abs() / x.abs().max(1e-300)))
+            .filter_map(|(p, y)| {
+                figures(&golden).iter().find(|(q, _)| q == p).map(|(_, x)| (y - x).abs() / x.abs().max(1e-300))
+            })
             .fold(0.0, f64::max);
         if problems.is_empty() {
             println!("{case:<24} {:>8} {worst:>10.1e}  pass", figures(&result).len());

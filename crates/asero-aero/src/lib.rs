@@ -58,7 +58,7 @@ pub use error::AeroError;
 pub use functions::{sears, theodorsen};
 pub use samples::Samples;
 pub use section::{
-    gust_hinge_coefficient, section_q, Flap, GustColumn, SectionSensor, TFunctions, TypicalSection,
-    DEFAULT_REDUCED_FREQUENCIES,
+    DEFAULT_REDUCED_FREQUENCIES, Flap, GustColumn, SectionSensor, TFunctions, TypicalSection, gust_hinge_coefficient,
+    section_q,
 };
-pub use strip::{StripWing, MAX_RITZ_FUNCTIONS, QUADRATURE_POINTS};
+pub use strip::{MAX_RITZ_FUNCTIONS, QUADRATURE_POINTS, StripWing};

@@ -1,6 +1,6 @@
 //! Sample models shared by tests, examples, benches, other crates and `asero sample`.
 
-use crate::section::{Flap, GustColumn, SectionSensor, TypicalSection, DEFAULT_REDUCED_FREQUENCIES};
+use crate::section::{DEFAULT_REDUCED_FREQUENCIES, Flap, GustColumn, SectionSensor, TypicalSection};
 use crate::strip::StripWing;
 use asero_model::{Actuator, GustFilter, Model};
 

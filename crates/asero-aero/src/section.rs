@@ -19,7 +19,7 @@
 //! his `P` is the force in `+h`, his `M_α` and `M_β` the moments above. They are checked
 //! against an independent vortex-lattice solution (`fixtures/reference/flap_vlm.py`).
 
-use crate::error::{check_finite, check_non_negative, check_positive, check_reduced_frequencies, AeroError};
+use crate::error::{AeroError, check_finite, check_non_negative, check_positive, check_reduced_frequencies};
 use crate::functions::{sears, theodorsen};
 use asero_model::{Actuator, Aero, AeroTable, Control, Gust, GustFilter, Model, Rows, Sensor, SensorKind};
 use num_complex::Complex64;
@@ -84,7 +84,8 @@ impl TFunctions {
         let s = (1.0 - c * c).sqrt();
         let p = c.acos();
         let t1 = -s * (2.0 + c * c) / 3.0 + c * p;
-        let t3 = -(0.125 + c * c) * p * p + 0.25 * c * s * p * (7.0 + 2.0 * c * c) - 0.125 * (1.0 - c * c) * (5.0 * c * c + 4.0);
+        let t3 = -(0.125 + c * c) * p * p + 0.25 * c * s * p * (7.0 + 2.0 * c * c)
+            - 0.125 * (1.0 - c * c) * (5.0 * c * c + 4.0);
         let t4 = -p + c * s;
         let t5 = -(1.0 - c * c) - p * p + 2.0 * c * s * p;
         let t7 = -(0.125 + c * c) * p + 0.125 * c * s * (7.0 + 2.0 * c * c);
@@ -163,8 +164,8 @@ pub fn section_q(k: f64, a: f64, b: f64, c: f64) -> [[Complex64; 4]; 3] {
 
     q[2][0] = 2.0 * b * (-t.t1 * k2 - ik * t.t12 * cc);
     q[2][1] = 2.0 * b * b * (-ik * (-2.0 * t.t9 - t.t1 + t.t4 * (a - 0.5)) + 2.0 * t.t13 * k2 - t.t12 * cc * w_alpha);
-    q[2][2] = (2.0 * b * b / PI)
-        * (-(t.t5 - t.t4 * t.t10) + 0.5 * ik * t.t4 * t.t11 - t.t3 * k2 - 0.5 * t.t12 * cc * w_beta);
+    q[2][2] =
+        (2.0 * b * b / PI) * (-(t.t5 - t.t4 * t.t10) + 0.5 * ik * t.t4 * t.t11 - t.t3 * k2 - 0.5 * t.t12 * cc * w_beta);
 
     let s = sears(k);
     q[0][3] = -4.0 * PI * b * s;
@@ -223,9 +224,7 @@ pub fn gust_hinge_coefficient(k: f64, c: f64) -> Complex64 {
             _ => Complex64::new(0.0, 1.0),
         }
     };
-    let w = |n: usize| -> Complex64 {
-        if n == 0 { Complex64::new(-j[0], 0.0) } else { -2.0 * minus_i_pow(n) * j[n] }
-    };
+    let w = |n: usize| -> Complex64 { if n == 0 { Complex64::new(-j[0], 0.0) } else { -2.0 * minus_i_pow(n) * j[n] } };
     // γ_nc(cos φ) = (2 / sin φ) Σ_{m≥1} g_m cos mφ, from
     // ⨍ √(1−ξ²) T_n(ξ)/(x−ξ) dξ = π T_1 (n = 0), π T_2 / 2 (n = 1), π (T_{n+1} − T_{n−1})/2.
     let mut g = vec![Complex64::new(0.0, 0.0); n_terms + 2];
@@ -261,11 +260,7 @@ fn bessel_j_sequence(x: f64, n: usize) -> Vec<f64> {
     j.push(libm::j0(x));
     j.push(libm::j1(x));
     for m in 2..n {
-        let v = if (m as f64) < x {
-            2.0 * (m - 1) as f64 / x * j[m - 1] - j[m - 2]
-        } else {
-            libm::jn(m as i32, x)
-        };
+        let v = if (m as f64) < x { 2.0 * (m - 1) as f64 / x * j[m - 1] - j[m - 2] } else { libm::jn(m as i32, x) };
         j.push(v);
     }
     j

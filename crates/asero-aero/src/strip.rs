@@ -1,8 +1,8 @@
 //! A straight, uniform cantilever wing by strip theory: Ritz structure, Theodorsen strips.
 
-use crate::error::{check_finite, check_positive, check_reduced_frequencies, AeroError};
+use crate::error::{AeroError, check_finite, check_positive, check_reduced_frequencies};
 use crate::quadrature::gauss_legendre;
-use crate::section::{section_q, GustColumn};
+use crate::section::{GustColumn, section_q};
 use asero_model::{Aero, AeroTable, Gust, Model, Rows};
 use faer::Mat;
 
@@ -185,7 +185,8 @@ impl StripWing {
                 der[nb + j][q] = mu * (mu * x).cos();
             }
         }
-        let integral = |f: &dyn Fn(usize) -> f64| -> f64 { wq.iter().enumerate().map(|(q, w)| w * f(q)).sum::<f64>() * l };
+        let integral =
+            |f: &dyn Fn(usize) -> f64| -> f64 { wq.iter().enumerate().map(|(q, w)| w * f(q)).sum::<f64>() * l };
         let is_bending = |i: usize| i < nb;
         // Shape products ∫ u_i u_j dy and ∫ u_i dy.
         let mut prod = vec![vec![0.0; n]; n];

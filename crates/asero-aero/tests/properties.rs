@@ -1,7 +1,7 @@
 //! Property tests: identities of `section_q` and validity of assembled models over random
 //! settings.
 
-use asero_aero::{section_q, Flap, GustColumn, SectionSensor, TypicalSection};
+use asero_aero::{Flap, GustColumn, SectionSensor, TypicalSection, section_q};
 use proptest::prelude::*;
 
 proptest! {

@@ -1,6 +1,6 @@
 //! The sample models: they build, validate and carry what their documentation promises.
 
-use asero_aero::{section_q, Samples};
+use asero_aero::{Samples, section_q};
 use asero_model::{Actuator, GustFilter, SensorKind};
 use num_complex::Complex64;
 

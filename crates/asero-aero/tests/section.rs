@@ -3,8 +3,8 @@
 //! validation of the settings.
 
 use asero_aero::{
-    gust_hinge_coefficient, section_q, theodorsen, AeroError, Flap, GustColumn, SectionSensor, TFunctions,
-    TypicalSection,
+    AeroError, Flap, GustColumn, SectionSensor, TFunctions, TypicalSection, gust_hinge_coefficient, section_q,
+    theodorsen,
 };
 use asero_model::{Actuator, GustFilter, ModelError, SensorKind};
 use num_complex::Complex64;
@@ -65,12 +65,16 @@ fn two_dof_block_matches_the_classical_dimensional_form() {
                     + 2.0 * PI * rho * speed * b * c * (iw * h + speed * al + b * (0.5 - a) * iw * al)
             };
             let moment = |h: Complex64, al: Complex64| {
-                PI * rho * b * b * (b * a * iw * iw * h - speed * b * (0.5 - a) * iw * al - b * b * (0.125 + a * a) * iw * iw * al)
+                PI * rho
+                    * b
+                    * b
+                    * (b * a * iw * iw * h - speed * b * (0.5 - a) * iw * al - b * b * (0.125 + a * a) * iw * iw * al)
                     + 2.0 * PI * rho * speed * b * b * (a + 0.5) * c * (iw * h + speed * al + b * (0.5 - a) * iw * al)
             };
             let one = Complex64::new(1.0, 0.0);
             let zero = Complex64::new(0.0, 0.0);
-            let expected = [[-lift(one, zero) / q, -lift(zero, one) / q], [moment(one, zero) / q, moment(zero, one) / q]];
+            let expected =
+                [[-lift(one, zero) / q, -lift(zero, one) / q], [moment(one, zero) / q, moment(zero, one) / q]];
             let got = section_q(k, a, b, 1.0);
             let scale = max_abs(&got);
             for i in 0..2 {
@@ -147,7 +151,10 @@ fn small_k_approaches_the_steady_table() {
     let mut previous = f64::INFINITY;
     for k in [1e-3, 1e-5, 1e-7] {
         let q = section_q(k, a, b, c);
-        let diff = (0..3).flat_map(|i| (0..4).map(move |j| (i, j))).map(|(i, j)| (q[i][j] - q0[i][j]).norm()).fold(0.0, f64::max);
+        let diff = (0..3)
+            .flat_map(|i| (0..4).map(move |j| (i, j)))
+            .map(|(i, j)| (q[i][j] - q0[i][j]).norm())
+            .fold(0.0, f64::max);
         // C(k) − 1 = O(k ln k) (see the theodorsen tests) and every coefficient of C in Q is
         // below 4π(1 + T10) < 60 here, so |Q(ik) − Q(0)| ≤ 60·2k(1 + |ln k|).
         assert!(diff <= 120.0 * k * (1.0 + k.ln().abs()), "k {k}: {diff}");
@@ -301,11 +308,17 @@ fn bad_settings_name_the_field() {
         (TypicalSection { reduced_frequencies: vec![0.0, 0.1, -0.2], ..base.clone() }, "reduced_frequencies[2]"),
         (TypicalSection { reduced_frequencies: vec![0.0, f64::NAN, 0.2], ..base.clone() }, "reduced_frequencies[1]"),
         (
-            TypicalSection { flap: Flap::Structural { c: 1.5, x_beta: 0.0, r_beta2: 0.01, omega_beta: 1.0 }, ..base.clone() },
+            TypicalSection {
+                flap: Flap::Structural { c: 1.5, x_beta: 0.0, r_beta2: 0.01, omega_beta: 1.0 },
+                ..base.clone()
+            },
             "flap.structural.c",
         ),
         (
-            TypicalSection { flap: Flap::Structural { c: 0.5, x_beta: 0.0, r_beta2: 0.0, omega_beta: 1.0 }, ..base.clone() },
+            TypicalSection {
+                flap: Flap::Structural { c: 0.5, x_beta: 0.0, r_beta2: 0.0, omega_beta: 1.0 },
+                ..base.clone()
+            },
             "flap.structural.r_beta2",
         ),
         (
@@ -328,7 +341,12 @@ fn bad_settings_name_the_field() {
     let no_steady = TypicalSection { reduced_frequencies: vec![0.1, 0.2, 0.3], ..base.clone() };
     assert!(matches!(no_steady.model(), Err(AeroError::Model(ModelError::NoSteadyTable { .. }))));
     let unstable = TypicalSection {
-        flap: Flap::Control { c: 0.6, x_beta: 0.0, r_beta2: 0.01, actuator: Actuator::ThirdOrder { a0: 10.0, a1: 1.0, a2: 1.0 } },
+        flap: Flap::Control {
+            c: 0.6,
+            x_beta: 0.0,
+            r_beta2: 0.01,
+            actuator: Actuator::ThirdOrder { a0: 10.0, a1: 1.0, a2: 1.0 },
+        },
         ..base
     };
     assert!(matches!(unstable.model(), Err(AeroError::Model(ModelError::OutOfRange { .. }))));

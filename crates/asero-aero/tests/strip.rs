@@ -2,7 +2,7 @@
 //! the modal projection against hand-integrable cases, the Goland wing's flutter point,
 //! and the validation of the settings.
 
-use asero_aero::{section_q, AeroError, GustColumn, StripWing};
+use asero_aero::{AeroError, GustColumn, StripWing, section_q};
 use num_complex::Complex64;
 use std::f64::consts::PI;
 
@@ -126,7 +126,10 @@ fn bad_settings_name_the_field() {
     assert_eq!(field(StripWing { pitch_inertia: 0.2, ..base.clone() }), "pitch_inertia");
     assert_eq!(field(StripWing { bending_modes: 21, ..base.clone() }), "bending_modes");
     assert_eq!(field(StripWing { bending_modes: 0, torsion_modes: 0, ..base.clone() }), "torsion_modes");
-    assert_eq!(field(StripWing { reduced_frequencies: vec![0.0, -0.1, 0.2], ..base.clone() }), "reduced_frequencies[1]");
+    assert_eq!(
+        field(StripWing { reduced_frequencies: vec![0.0, -0.1, 0.2], ..base.clone() }),
+        "reduced_frequencies[1]"
+    );
     assert!(matches!(
         StripWing { reduced_frequencies: vec![0.1, 0.2, 0.3], ..base }.model(),
         Err(AeroError::Model(asero_model::ModelError::NoSteadyTable { .. }))

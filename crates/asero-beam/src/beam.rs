@@ -212,7 +212,11 @@ impl Beam {
             let minimum = p.mass * p.x_offset * p.x_offset;
             // Relative slack for a pure point mass written as I = m x² in decimal digits.
             if p.inertia < minimum * (1.0 - 1e-12) {
-                return Err(BeamError::InertiaTooSmall { field: format!("point_masses[{i}].inertia"), inertia: p.inertia, minimum });
+                return Err(BeamError::InertiaTooSmall {
+                    field: format!("point_masses[{i}].inertia"),
+                    inertia: p.inertia,
+                    minimum,
+                });
             }
         }
         if let Root::FreeInRoll { roll_inertia } = self.root {
@@ -329,7 +333,8 @@ impl Beam {
         if count == 0 || count > available {
             return Err(BeamError::ModeCount { requested: count, available });
         }
-        let sub = |a: &Mat<f64>| Mat::<f64>::from_fn(interior.len(), interior.len(), |i, j| a[(interior[i], interior[j])]);
+        let sub =
+            |a: &Mat<f64>| Mat::<f64>::from_fn(interior.len(), interior.len(), |i, j| a[(interior[i], interior[j])]);
         let kc = sub(&k);
         let mut shapes = Mat::<f64>::zeros(n_full, count);
         let mut omega = Vec::with_capacity(count);
@@ -351,7 +356,9 @@ impl Beam {
                 let scale = 1.0 / rho.sqrt();
                 // Eᵀ M r̂.
                 let emr: Vec<f64> = interior.iter().map(|&d| mr[d] * scale).collect();
-                let mc = Mat::<f64>::from_fn(interior.len(), interior.len(), |i, j| m[(interior[i], interior[j])] - emr[i] * emr[j]);
+                let mc = Mat::<f64>::from_fn(interior.len(), interior.len(), |i, j| {
+                    m[(interior[i], interior[j])] - emr[i] * emr[j]
+                });
                 omega.push(0.0);
                 for d in 0..n_full {
                     shapes[(d, 0)] = r[d] * scale;

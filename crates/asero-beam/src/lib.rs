@@ -41,5 +41,5 @@
 mod beam;
 mod error;
 
-pub use beam::{Beam, BeamMatrices, Modes, PointMass, Root, Section, Shape, DOFS_PER_NODE};
+pub use beam::{Beam, BeamMatrices, DOFS_PER_NODE, Modes, PointMass, Root, Section, Shape};
 pub use error::BeamError;

@@ -2,7 +2,7 @@
 //! identities of mass-normalized modes, and an independent Ritz solution (asero-aero's
 //! `StripWing`) for coupled bending–torsion.
 
-use asero_beam::{Beam, BeamError, PointMass, Root, Section, DOFS_PER_NODE};
+use asero_beam::{Beam, BeamError, DOFS_PER_NODE, PointMass, Root, Section};
 use faer::Mat;
 
 /// Blevins, *Formulas for Natural Frequency and Mode Shape* (1979), table 8-1: `λ = βL`,
@@ -18,7 +18,13 @@ const GJ: f64 = 5.0;
 const I_THETA: f64 = 0.02;
 
 fn section() -> Section {
-    Section { bending_stiffness: EI, torsional_stiffness: GJ, mass_per_length: M, torsional_inertia: I_THETA, cg_offset: 0.0 }
+    Section {
+        bending_stiffness: EI,
+        torsional_stiffness: GJ,
+        mass_per_length: M,
+        torsional_inertia: I_THETA,
+        cg_offset: 0.0,
+    }
 }
 
 /// Bending modes: no twist anywhere (uncoupled beam, `x_cg = 0`).
@@ -32,12 +38,20 @@ fn is_bending(modes: &asero_beam::Modes, p: usize) -> bool {
 
 fn bending_frequencies(beam: &Beam, count: usize) -> Vec<f64> {
     let modes = beam.modes(beam.nodes.len() * DOFS_PER_NODE - 3).unwrap();
-    (0..modes.n_modes()).filter(|&p| p >= modes.rigid_modes && is_bending(&modes, p)).map(|p| modes.omega[p]).take(count).collect()
+    (0..modes.n_modes())
+        .filter(|&p| p >= modes.rigid_modes && is_bending(&modes, p))
+        .map(|p| modes.omega[p])
+        .take(count)
+        .collect()
 }
 
 fn torsion_frequencies(beam: &Beam, count: usize) -> Vec<f64> {
     let modes = beam.modes(beam.nodes.len() * DOFS_PER_NODE - 3).unwrap();
-    (0..modes.n_modes()).filter(|&p| p >= modes.rigid_modes && !is_bending(&modes, p)).map(|p| modes.omega[p]).take(count).collect()
+    (0..modes.n_modes())
+        .filter(|&p| p >= modes.rigid_modes && !is_bending(&modes, p))
+        .map(|p| modes.omega[p])
+        .take(count)
+        .collect()
 }
 
 fn euler_bernoulli(lambda: f64) -> f64 {
@@ -102,7 +116,8 @@ fn free_in_roll_has_one_rigid_mode_and_pinned_free_bending() {
     // The rigid mode is strain free: ‖K φ₀‖ is round-off of ‖K‖ ‖φ₀‖.
     let k = beam.matrices().unwrap().stiffness;
     let phi0: Vec<f64> = (0..k.nrows()).map(|i| modes.shapes[(i, 0)]).collect();
-    let kphi: f64 = (0..k.nrows()).map(|i| (0..k.nrows()).map(|j| k[(i, j)] * phi0[j]).sum::<f64>().powi(2)).sum::<f64>().sqrt();
+    let kphi: f64 =
+        (0..k.nrows()).map(|i| (0..k.nrows()).map(|j| k[(i, j)] * phi0[j]).sum::<f64>().powi(2)).sum::<f64>().sqrt();
     let knorm = k.norm_l2();
     let pnorm: f64 = phi0.iter().map(|x| x * x).sum::<f64>().sqrt();
     assert!(kphi < 1e-12 * knorm * pnorm, "‖K φ₀‖ = {kphi}");
@@ -183,7 +198,9 @@ fn the_interpolated_shape_is_the_element_field() {
         for i in 0..modes.nodes.len() {
             let s = modes.shape(p, modes.nodes[i]).unwrap();
             let n = modes.nodal(p, i);
-            assert!((s.w - n.w).abs() < 1e-14 && (s.slope - n.slope).abs() < 1e-12 && (s.twist - n.twist).abs() < 1e-14);
+            assert!(
+                (s.w - n.w).abs() < 1e-14 && (s.slope - n.slope).abs() < 1e-12 && (s.twist - n.twist).abs() < 1e-14
+            );
         }
         // Between nodes dw/dy is the derivative of w: a central difference of step δ has
         // error ≈ δ² w'''/6 (w''' bounded by the mode's curvature scale, ~1e3 here);
@@ -230,7 +247,13 @@ fn coupled_bending_torsion_matches_the_ritz_goland_wing() {
         // plus a round-off floor.
         let estimate = (coarser[p] - reference[p]).abs() + (medium[p] - fine[p]).abs();
         let tol = 3.0 * estimate + 1e-9 * reference[p];
-        assert!((fine[p] - reference[p]).abs() < tol, "mode {}: FE {} vs Ritz {} (tol {tol})", p + 1, fine[p], reference[p]);
+        assert!(
+            (fine[p] - reference[p]).abs() < tol,
+            "mode {}: FE {} vs Ritz {} (tol {tol})",
+            p + 1,
+            fine[p],
+            reference[p]
+        );
         // And the estimate itself is small: both are converged to 0.1 % (the linear torsion
         // elements dominate: O(h²)).
         assert!(estimate < 1e-3 * reference[p], "mode {}: estimate {estimate}", p + 1);
@@ -250,7 +273,9 @@ fn bad_input_is_a_typed_error_naming_the_field() {
     }
     let mut b = Beam::uniform(0.0, 1.0, 4, section(), Root::Clamped);
     b.sections[1].torsional_stiffness = -1.0;
-    assert!(matches!(b.check(), Err(BeamError::NotPositive { field, .. }) if field == "sections[1].torsional_stiffness"));
+    assert!(
+        matches!(b.check(), Err(BeamError::NotPositive { field, .. }) if field == "sections[1].torsional_stiffness")
+    );
     let mut b = Beam::uniform(0.0, 1.0, 4, section(), Root::Clamped);
     b.sections[0].mass_per_length = f64::NAN;
     assert!(matches!(b.check(), Err(BeamError::NonFinite { field, .. }) if field == "sections[0].mass_per_length"));

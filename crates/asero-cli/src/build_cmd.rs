@@ -60,7 +60,15 @@ fn summary(wing: &Wing, seconds: f64, out: &std::path::Path) -> String {
     .unwrap();
     writeln!(s, "modes      {:>3} {:>12} {:>16} {:>12}", "#", "name", "rad/s", "Hz").unwrap();
     for (i, w) in wing.modes.omega.iter().enumerate() {
-        writeln!(s, "           {:>3} {:>12} {:>16.6} {:>12.6}", i + 1, wing.mode_names[i], w, w / (2.0 * std::f64::consts::PI)).unwrap();
+        writeln!(
+            s,
+            "           {:>3} {:>12} {:>16.6} {:>12.6}",
+            i + 1,
+            wing.mode_names[i],
+            w,
+            w / (2.0 * std::f64::consts::PI)
+        )
+        .unwrap();
     }
     writeln!(s, "built in   {seconds:.3} s").unwrap();
     writeln!(s, "wrote      {}", out.display()).unwrap();

@@ -8,8 +8,8 @@
 use anyhow::{Context, Result, bail};
 use asero_model::{Format, Model};
 use asero_rfa::{
-    AeroData, ConstraintSet, ErrorReport, Fit, FitSettings, FitStatus, Method, NelderMead, RationalApproximation, RootOptimization, Roots,
-    Weighting,
+    AeroData, ConstraintSet, ErrorReport, Fit, FitSettings, FitStatus, Method, NelderMead, RationalApproximation,
+    RootOptimization, Roots, Weighting,
 };
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -102,10 +102,11 @@ pub fn run(args: &FitArgs) -> Result<()> {
     let model = crate::files::read_model(&args.model)?;
     // .ron/.json: the fit file later commands load; .mat/.npz/.csv: exports (docs/export.md).
     let export = match &args.out {
-        Some(p) if Format::from_path(p).is_err() => Some(
-            asero_io::export::ExportFormat::from_path(p)
-                .map_err(|_| anyhow::anyhow!("{}: expected .ron or .json (a fit file) or .mat, .npz, .csv (an export)", p.display()))?,
-        ),
+        Some(p) if Format::from_path(p).is_err() => {
+            Some(asero_io::export::ExportFormat::from_path(p).map_err(|_| {
+                anyhow::anyhow!("{}: expected .ron or .json (a fit file) or .mat, .npz, .csv (an export)", p.display())
+            })?)
+        }
         _ => None,
     };
     let terms = match &args.plot_terms {
@@ -148,7 +149,9 @@ pub fn run(args: &FitArgs) -> Result<()> {
 /// Runs the fit, with a progress report of the root search when it is on.
 pub fn fit_reporting(data: &AeroData, settings: &FitSettings, label: &str) -> Result<Fit, asero_rfa::FitError> {
     let reporter = match &settings.root_optimization {
-        RootOptimization::NelderMead(nm) => Some(crate::progress::Reporter::new(format!("{label}: root search"), nm.max_evaluations as u64)),
+        RootOptimization::NelderMead(nm) => {
+            Some(crate::progress::Reporter::new(format!("{label}: root search"), nm.max_evaluations as u64))
+        }
         RootOptimization::Off => None,
     };
     let fit = asero_rfa::fit_with_progress(data, settings, &mut |p| {
@@ -158,7 +161,10 @@ pub fn fit_reporting(data: &AeroData, settings: &FitSettings, label: &str) -> Re
     });
     if let Some(r) = reporter {
         r.finish(&match &fit {
-            Ok(f) => format!("{} evaluations, normalized error {:.4e}", f.report.evaluations, f.report.errors.normalized_error),
+            Ok(f) => format!(
+                "{} evaluations, normalized error {:.4e}",
+                f.report.evaluations, f.report.errors.normalized_error
+            ),
             Err(_) => "failed".into(),
         });
     }
@@ -183,8 +189,11 @@ pub fn fit_settings_from(options: &FitOptions, method: Option<MethodArg>, model:
         None => ConstraintSet::Regular,
         Some(text) => parse_constraints(text, model)?,
     };
-    let root_optimization =
-        if options.optimize_roots { RootOptimization::NelderMead(NelderMead::default()) } else { RootOptimization::Off };
+    let root_optimization = if options.optimize_roots {
+        RootOptimization::NelderMead(NelderMead::default())
+    } else {
+        RootOptimization::Off
+    };
     Ok(FitSettings { method, roots, constraints, root_optimization, ..FitSettings::default() })
 }
 
@@ -215,7 +224,10 @@ pub fn parse_constraints(text: &str, model: &Model) -> Result<ConstraintSet> {
                 })?,
             };
             if index >= model.n_modes() {
-                bail!("--constraints {text}: mode index {index} is out of range: the model has {} modes", model.n_modes());
+                bail!(
+                    "--constraints {text}: mode index {index} is out of range: the model has {} modes",
+                    model.n_modes()
+                );
             }
             eliminated.push(index);
         }
@@ -240,10 +252,10 @@ fn fit_model(options: &FitOptions, method: Option<MethodArg>, model: &Model, mod
 pub fn load_fit(path: &Path, model: &Model) -> Result<RationalApproximation> {
     let format = Format::from_path(path).with_context(|| format!("{}", path.display()))?;
     let text = std::fs::read_to_string(path).with_context(|| format!("{}: cannot read", path.display()))?;
-    let a: RationalApproximation = asero_model::parse::from_str(&text, format).with_context(|| format!("{}", path.display()))?;
+    let a: RationalApproximation =
+        asero_model::parse::from_str(&text, format).with_context(|| format!("{}", path.display()))?;
     let data = AeroData::from_model(model).with_context(|| format!("model '{}'", model.name))?;
-    a.check_against(&data)
-        .with_context(|| format!("{}: does not match the model '{}'", path.display(), model.name))?;
+    a.check_against(&data).with_context(|| format!("{}: does not match the model '{}'", path.display(), model.name))?;
     Ok(a)
 }
 
@@ -376,7 +388,8 @@ pub fn report_text(model: &Model, fit: &Fit) -> String {
     writeln!(s, "normalized error  {:.4e}", e.normalized_error).unwrap();
     let worst = e.worst_terms(WORST_TERMS);
     if let Some(w) = worst.first() {
-        writeln!(s, "max term error    {:.4e}  (row {}, column {})", w.error, model.modes[w.row], cols[w.column]).unwrap();
+        writeln!(s, "max term error    {:.4e}  (row {}, column {})", w.error, model.modes[w.row], cols[w.column])
+            .unwrap();
     }
     writeln!(s, "\nerror per k (normalized over all terms):").unwrap();
     writeln!(s, "  {:>10} {:>12}", "k", "error").unwrap();
@@ -413,7 +426,11 @@ fn constraints_summary(c: &ConstraintSet, model: &Model) -> String {
         ConstraintSet::Regular => "regular (data match at k_max for every term)".into(),
         ConstraintSet::Special { eliminated } => format!(
             "special, eliminated modes: {}",
-            eliminated.iter().map(|&i| model.modes.get(i).cloned().unwrap_or_else(|| i.to_string())).collect::<Vec<_>>().join(", ")
+            eliminated
+                .iter()
+                .map(|&i| model.modes.get(i).cloned().unwrap_or_else(|| i.to_string()))
+                .collect::<Vec<_>>()
+                .join(", ")
         ),
         ConstraintSet::Custom { overrides, .. } => format!("custom ({} overrides)", overrides.len()),
     }

@@ -37,8 +37,12 @@ impl SweepArgs {
     pub fn sweep(&self) -> Result<Sweep> {
         Ok(match (self.velocity, self.q_max, self.density, self.v_max) {
             (Some(velocity), Some(q_max), None, None) => Sweep::DynamicPressure { velocity, q_min: self.q_min, q_max },
-            (None, None, Some(density), Some(v_max)) => Sweep::Velocity { density, v_min: self.v_min.unwrap_or(v_max / 20.0), v_max },
-            _ => bail!("give either --velocity V --q-max Q (a q sweep at fixed speed) or --density RHO --v-max V (a speed sweep at fixed density)"),
+            (None, None, Some(density), Some(v_max)) => {
+                Sweep::Velocity { density, v_min: self.v_min.unwrap_or(v_max / 20.0), v_max }
+            }
+            _ => bail!(
+                "give either --velocity V --q-max Q (a q sweep at fixed speed) or --density RHO --v-max V (a speed sweep at fixed density)"
+            ),
         })
     }
 }
@@ -92,7 +96,9 @@ pub enum MethodArg {
 pub fn search(asm: &Assembler, sweep: Sweep, gains: Option<&[f64]>, settings: &LocusSettings) -> Result<FlutterSearch> {
     // Progress in per-mille of the sweep range (stderr, terminal only; see `progress`).
     let reporter = crate::progress::Reporter::new("flutter sweep", 1000);
-    let mut report = |p: SweepProgress| reporter.tick((p.fraction * 1000.0).round() as u64, &format!("{} points, at {:.6e}", p.points, p.parameter));
+    let mut report = |p: SweepProgress| {
+        reporter.tick((p.fraction * 1000.0).round() as u64, &format!("{} points, at {:.6e}", p.points, p.parameter))
+    };
     let result: Result<FlutterSearch, SearchError> = match gains {
         Some(g) => {
             let f = match sweep {
@@ -126,7 +132,12 @@ pub fn table(r: &FlutterSearch) -> String {
     if r.flutter.is_empty() {
         writeln!(s, "no flutter in range").unwrap();
     } else {
-        writeln!(s, "{:<24} {:>15} {:>13} {:>13} {:>12} {:>9}  direction", "branch", "q", "omega rad/s", "V", "density", "k").unwrap();
+        writeln!(
+            s,
+            "{:<24} {:>15} {:>13} {:>13} {:>12} {:>9}  direction",
+            "branch", "q", "omega rad/s", "V", "density", "k"
+        )
+        .unwrap();
         for f in &r.flutter {
             let dir = match f.direction {
                 asero_flutter::Direction::Destabilizing => match f.restabilizes_at_q {
@@ -135,19 +146,34 @@ pub fn table(r: &FlutterSearch) -> String {
                 },
                 asero_flutter::Direction::Stabilizing => "end".into(),
             };
-            writeln!(s, "{:<24} {:>15.8e} {:>13.6} {:>13.6} {:>12.5e} {:>9.5}  {dir}", f.branch, f.q, f.omega, f.velocity, f.density, f.k).unwrap();
+            writeln!(
+                s,
+                "{:<24} {:>15.8e} {:>13.6} {:>13.6} {:>12.5e} {:>9.5}  {dir}",
+                f.branch, f.q, f.omega, f.velocity, f.density, f.k
+            )
+            .unwrap();
         }
     }
     for d in &r.divergence {
-        writeln!(s, "divergence: branch {} at q = {:.8e} (V = {:.6}), {:?}", d.branch, d.q, d.velocity, d.direction).unwrap();
+        writeln!(s, "divergence: branch {} at q = {:.8e} (V = {:.6}), {:?}", d.branch, d.q, d.velocity, d.direction)
+            .unwrap();
     }
     for f in &r.beyond_range {
         writeln!(s, "beyond the tabulated k (not flutter: the fit extrapolates): branch {} crosses at q = {:.6e}, omega = {:.4} rad/s, k = {:.4}", f.branch, f.q, f.omega, f.k).unwrap();
     }
     let st = &r.status;
-    writeln!(s, "({} eigenvalue solves, {} points, {} forced steps{})", st.eigen_solves, r.locus.points.len(), st.forced_steps, if st.truncated { ", TRUNCATED at max_points" } else { "" }).unwrap();
+    writeln!(
+        s,
+        "({} eigenvalue solves, {} points, {} forced steps{})",
+        st.eigen_solves,
+        r.locus.points.len(),
+        st.forced_steps,
+        if st.truncated { ", TRUNCATED at max_points" } else { "" }
+    )
+    .unwrap();
     if st.unconverged_refinements > 0 {
-        writeln!(s, "warning: {} crossing(s) did not converge to the refinement tolerance", st.unconverged_refinements).unwrap();
+        writeln!(s, "warning: {} crossing(s) did not converge to the refinement tolerance", st.unconverged_refinements)
+            .unwrap();
     }
     s
 }
@@ -157,8 +183,24 @@ pub fn loci_csv(r: &FlutterSearch) -> String {
     let mut s = String::from("q,velocity,density,branch,re,im,damping_ratio,frequency_rad_s\n");
     for b in &r.locus.branches {
         for (p, l) in r.locus.points.iter().zip(&b.roots) {
-            let label = if b.label.contains(',') || b.label.contains('"') { format!("\"{}\"", b.label.replace('"', "\"\"")) } else { b.label.clone() };
-            writeln!(s, "{:e},{:e},{:e},{},{:e},{:e},{:e},{:e}", p.q, p.velocity, p.density, label, l.re, l.im, damping_ratio(*l), l.im.abs()).unwrap();
+            let label = if b.label.contains(',') || b.label.contains('"') {
+                format!("\"{}\"", b.label.replace('"', "\"\""))
+            } else {
+                b.label.clone()
+            };
+            writeln!(
+                s,
+                "{:e},{:e},{:e},{},{:e},{:e},{:e},{:e}",
+                p.q,
+                p.velocity,
+                p.density,
+                label,
+                l.re,
+                l.im,
+                damping_ratio(*l),
+                l.im.abs()
+            )
+            .unwrap();
         }
     }
     s
@@ -181,20 +223,42 @@ fn frequency_domain(args: &FlutterArgs) -> Result<()> {
             let branches: Vec<FrequencyBranch> = r
                 .branches
                 .iter()
-                .map(|b| FrequencyBranch { label: b.label.clone(), points: b.points.iter().map(|p| (p.q, p.velocity, p.damping_g, p.omega)).collect() })
+                .map(|b| FrequencyBranch {
+                    label: b.label.clone(),
+                    points: b.points.iter().map(|p| (p.q, p.velocity, p.damping_g, p.omega)).collect(),
+                })
                 .collect();
             let d = serde_json::to_value(r.diagnostics)?;
-            ("pk", r.flutter, r.divergence, serde_json::to_value(&r.excluded)?, serde_json::to_value(format!("{:?}", r.status))?, d, branches)
+            (
+                "pk",
+                r.flutter,
+                r.divergence,
+                serde_json::to_value(&r.excluded)?,
+                serde_json::to_value(format!("{:?}", r.status))?,
+                d,
+                branches,
+            )
         }
         MethodArg::K => {
             let r = asero_flutter::kmethod::k_method(&model, sweep, &asero_flutter::kmethod::KSettings::default())?;
             let branches: Vec<FrequencyBranch> = r
                 .branches
                 .iter()
-                .map(|b| FrequencyBranch { label: b.label.clone(), points: b.points.iter().map(|p| (p.q, p.velocity, p.damping_g, p.omega)).collect() })
+                .map(|b| FrequencyBranch {
+                    label: b.label.clone(),
+                    points: b.points.iter().map(|p| (p.q, p.velocity, p.damping_g, p.omega)).collect(),
+                })
                 .collect();
             let d = serde_json::to_value(r.diagnostics)?;
-            ("k", r.flutter, Vec::new(), serde_json::to_value(&r.excluded)?, serde_json::to_value(format!("{:?}", r.status))?, d, branches)
+            (
+                "k",
+                r.flutter,
+                Vec::new(),
+                serde_json::to_value(&r.excluded)?,
+                serde_json::to_value(format!("{:?}", r.status))?,
+                d,
+                branches,
+            )
         }
         MethodArg::Statespace => unreachable!("handled by run"),
     };
@@ -213,7 +277,12 @@ fn frequency_domain(args: &FlutterArgs) -> Result<()> {
         flutter,
         divergence,
         beyond_range: Vec::new(),
-        status: asero_flutter::SearchStatus { eigen_solves: 0, forced_steps: 0, unconverged_refinements: 0, truncated: false },
+        status: asero_flutter::SearchStatus {
+            eigen_solves: 0,
+            forced_steps: 0,
+            unconverged_refinements: 0,
+            truncated: false,
+        },
     };
     let text = table(&search);
     // The last line is the state-space work summary; the frequency-domain status replaces it.
@@ -224,7 +293,8 @@ fn frequency_domain(args: &FlutterArgs) -> Result<()> {
         println!("{l}");
     }
     // The counters behind the status (a `Flagged` status says which points to look at).
-    let counts: Vec<String> = diagnostics.as_object().map(|m| m.iter().map(|(k, v)| format!("{k} {v}")).collect()).unwrap_or_default();
+    let counts: Vec<String> =
+        diagnostics.as_object().map(|m| m.iter().map(|(k, v)| format!("{k} {v}")).collect()).unwrap_or_default();
     println!("status: {} ({})", status.as_str().unwrap_or(""), counts.join(", "));
     if !plotted.is_empty() {
         println!("{}", crate::plots::written(&plotted));

@@ -85,23 +85,41 @@ pub fn flutter_statespace(model: &str, r: &FlutterSearch) -> Result<Vec<(&'stati
     // structural modes only (the lag, actuator and gust branches are drawn unlabelled).
     let structural_only = drawn.len() > LEGEND_MAX;
     for b in drawn {
-        let label = if structural_only && !matches!(b.origin, asero_flutter::Origin::Mode(_)) { "" } else { b.label.as_str() };
+        let label =
+            if structural_only && !matches!(b.origin, asero_flutter::Origin::Mode(_)) { "" } else { b.label.as_str() };
         locus.push(Series::new(label, b.roots.iter().map(|l| (l.re, l.im)).collect(), Style::Line));
-        damping.push(Series::new(label, xs.iter().zip(&b.roots).map(|(&x, l)| (x, crate::system_cmd::damping_ratio(*l))).collect(), Style::Line));
-        frequency.push(Series::new(label, xs.iter().zip(&b.roots).map(|(&x, l)| (x, l.im.abs())).collect(), Style::Line));
+        damping.push(Series::new(
+            label,
+            xs.iter().zip(&b.roots).map(|(&x, l)| (x, crate::system_cmd::damping_ratio(*l))).collect(),
+            Style::Line,
+        ));
+        frequency.push(Series::new(
+            label,
+            xs.iter().zip(&b.roots).map(|(&x, l)| (x, l.im.abs())).collect(),
+            Style::Line,
+        ));
     }
     if r.locus.points.is_empty() {
         bail!("--plot: the sweep has no points to plot");
     }
     let locus = Figure::new(
         format!("{model}: root locus"),
-        vec![Panel { legend: Legend::UpperLeft, ..Panel::new(sweep_text(&r.locus.sweep), "Re λ, 1/s", "Im λ, rad/s", Content::Lines(locus)) }],
+        vec![Panel {
+            legend: Legend::UpperLeft,
+            ..Panel::new(sweep_text(&r.locus.sweep), "Re λ, 1/s", "Im λ, rad/s", Content::Lines(locus))
+        }],
     );
     let vg = Figure::new(
         format!("{model}: damping and frequency (state space)"),
         vec![
-            Panel { legend: Legend::LowerRight, ..Panel::new("damping", x_title, "damping ratio ζ = −Re λ / |λ|", Content::Lines(damping)) },
-            Panel { legend: Legend::Hidden, ..Panel::new("frequency", x_title, "frequency |Im λ|, rad/s", Content::Lines(frequency)) },
+            Panel {
+                legend: Legend::LowerRight,
+                ..Panel::new("damping", x_title, "damping ratio ζ = −Re λ / |λ|", Content::Lines(damping))
+            },
+            Panel {
+                legend: Legend::Hidden,
+                ..Panel::new("frequency", x_title, "frequency |Im λ|, rad/s", Content::Lines(frequency))
+            },
         ],
     );
     Ok(vec![("root-locus", locus), ("damping-frequency", vg)])
@@ -125,7 +143,12 @@ pub struct FrequencyBranch {
 /// `damping-frequency` of a p-k or k solution: `g` and `ω` of each branch against q or V.
 /// Points with a non-finite `g` or `ω` (real roots of the k method, `g = ±∞`) are left
 /// out; a branch with no point left is left out.
-pub fn flutter_frequency_domain(model: &str, method: &str, sweep: &Sweep, branches: &[FrequencyBranch]) -> Result<Figure> {
+pub fn flutter_frequency_domain(
+    model: &str,
+    method: &str,
+    sweep: &Sweep,
+    branches: &[FrequencyBranch],
+) -> Result<Figure> {
     let (x_title, x_of) = swept(sweep);
     let mut damping = Vec::new();
     let mut frequency = Vec::new();
@@ -135,7 +158,11 @@ pub fn flutter_frequency_domain(model: &str, method: &str, sweep: &Sweep, branch
             continue;
         }
         damping.push(Series::new(&b.label, pts.iter().map(|p| (x_of(p.0, p.1), p.2)).collect(), Style::LineAndMarkers));
-        frequency.push(Series::new(&b.label, pts.iter().map(|p| (x_of(p.0, p.1), p.3)).collect(), Style::LineAndMarkers));
+        frequency.push(Series::new(
+            &b.label,
+            pts.iter().map(|p| (x_of(p.0, p.1), p.3)).collect(),
+            Style::LineAndMarkers,
+        ));
     }
     if damping.is_empty() {
         bail!("--plot: the {method} solution has no finite points to plot");
@@ -143,8 +170,14 @@ pub fn flutter_frequency_domain(model: &str, method: &str, sweep: &Sweep, branch
     Ok(Figure::new(
         format!("{model}: damping and frequency ({method} method)"),
         vec![
-            Panel { legend: Legend::LowerRight, ..Panel::new("damping", x_title, "damping g", Content::Lines(damping)) },
-            Panel { legend: Legend::Hidden, ..Panel::new("frequency", x_title, "frequency ω, rad/s", Content::Lines(frequency)) },
+            Panel {
+                legend: Legend::LowerRight,
+                ..Panel::new("damping", x_title, "damping g", Content::Lines(damping))
+            },
+            Panel {
+                legend: Legend::Hidden,
+                ..Panel::new("frequency", x_title, "frequency ω, rad/s", Content::Lines(frequency))
+            },
         ],
     ))
 }
@@ -158,7 +191,9 @@ pub fn parse_terms(text: &str, model: &Model) -> Result<Vec<(usize, usize)>> {
         if let Some(i) = names.iter().position(|x| x == tok) {
             return Ok(i);
         }
-        let i: usize = tok.parse().map_err(|_| anyhow::anyhow!("--plot-terms {text}: '{tok}' is neither a {what} name nor a 0-based index"))?;
+        let i: usize = tok.parse().map_err(|_| {
+            anyhow::anyhow!("--plot-terms {text}: '{tok}' is neither a {what} name nor a 0-based index")
+        })?;
         if i >= n {
             bail!("--plot-terms {text}: {what} index {i} is out of range: there are {n}");
         }
@@ -169,7 +204,10 @@ pub fn parse_terms(text: &str, model: &Model) -> Result<Vec<(usize, usize)>> {
         let Some((r, c)) = pair.split_once(',') else {
             bail!("--plot-terms {text}: term {n} ('{pair}') is not 'row,column'");
         };
-        out.push((index(r, &model.modes, "row (mode)", model.n_modes())?, index(c, &columns, "column", columns.len())?));
+        out.push((
+            index(r, &model.modes, "row (mode)", model.n_modes())?,
+            index(c, &columns, "column", columns.len())?,
+        ));
     }
     Ok(out)
 }
@@ -190,14 +228,19 @@ pub fn fit_terms(model: &Model, a: &RationalApproximation, terms: &[(usize, usiz
         let tab = |f: fn(num_complex::Complex64) -> f64| -> Vec<(f64, f64)> {
             data.k().iter().enumerate().map(|(l, &k)| (k, f(data.value(l, i, j)))).collect()
         };
-        let fit = |f: fn(num_complex::Complex64) -> f64| -> Vec<(f64, f64)> { fine.iter().zip(&curves).map(|(&k, q)| (k, f(q[i][j]))).collect() };
+        let fit = |f: fn(num_complex::Complex64) -> f64| -> Vec<(f64, f64)> {
+            fine.iter().zip(&curves).map(|(&k, q)| (k, f(q[i][j]))).collect()
+        };
         let part = |name: &str, f: fn(num_complex::Complex64) -> f64| {
             Panel::new(
                 format!("{name} Q[{}, {}]", model.modes[i], columns[j]),
                 "reduced frequency k",
                 name,
                 // The curve first, so the tabulated markers are drawn on top of it.
-                Content::Lines(vec![Series::new("rational fit", fit(f), Style::Line), Series::new("tabulated", tab(f), Style::Markers)]),
+                Content::Lines(vec![
+                    Series::new("rational fit", fit(f), Style::Line),
+                    Series::new("tabulated", tab(f), Style::Markers),
+                ]),
             )
         };
         let figure = Figure::new(
@@ -221,7 +264,9 @@ pub fn study(model: &str, loop_name: &str, errors: &StudyErrors) -> Option<Figur
     let names = ["truncation", "static residualization", "dynamic residualization"];
     let bars = |pick: fn((f64, f64)) -> f64| Bars {
         categories: categories.clone(),
-        series: (0..3).map(|m| BarSeries { label: names[m].into(), values: errors.iter().map(|row| row[m].map(pick)).collect() }).collect(),
+        series: (0..3)
+            .map(|m| BarSeries { label: names[m].into(), values: errors.iter().map(|row| row[m].map(pick)).collect() })
+            .collect(),
     };
     if errors.iter().all(|row| row.iter().all(Option::is_none)) {
         return None;
@@ -229,8 +274,18 @@ pub fn study(model: &str, loop_name: &str, errors: &StudyErrors) -> Option<Figur
     Some(Figure::new(
         format!("{model}: flutter errors of the reduced models, {loop_name}"),
         vec![
-            Panel::new("flutter dynamic pressure", "eliminated modes", "q_f error, % of the full model", Content::Bars(bars(|e| e.0))),
-            Panel::new("flutter frequency", "eliminated modes", "ω_f error, % of the full model", Content::Bars(bars(|e| e.1))),
+            Panel::new(
+                "flutter dynamic pressure",
+                "eliminated modes",
+                "q_f error, % of the full model",
+                Content::Bars(bars(|e| e.0)),
+            ),
+            Panel::new(
+                "flutter frequency",
+                "eliminated modes",
+                "ω_f error, % of the full model",
+                Content::Bars(bars(|e| e.1)),
+            ),
         ],
     ))
 }

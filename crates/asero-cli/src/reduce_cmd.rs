@@ -44,7 +44,13 @@ pub struct ReduceArgs {
     #[command(flatten)]
     pub flight: FlightArgs,
     /// Modes to eliminate, comma-separated: mode names or 0-based mode indices.
-    #[arg(long, value_delimiter = ',', value_name = "MODES", required_unless_present = "eliminate_highest", conflicts_with = "eliminate_highest")]
+    #[arg(
+        long,
+        value_delimiter = ',',
+        value_name = "MODES",
+        required_unless_present = "eliminate_highest",
+        conflicts_with = "eliminate_highest"
+    )]
     pub eliminate: Option<Vec<String>>,
     /// Eliminate the N modes of highest natural frequency (ranked by K_ii / M_ii at q = 0).
     #[arg(long, value_name = "N")]
@@ -80,7 +86,10 @@ pub fn selection(eliminate: Option<&[String]>, highest: Option<usize>, model: &M
         let i = match model.mode_index(tok) {
             Some(i) => i,
             None => tok.parse::<usize>().map_err(|_| {
-                anyhow::anyhow!("--eliminate: unknown mode '{tok}': neither a mode name nor a 0-based index (modes: {})", model.modes.join(", "))
+                anyhow::anyhow!(
+                    "--eliminate: unknown mode '{tok}': neither a mode name nor a 0-based index (modes: {})",
+                    model.modes.join(", ")
+                )
             })?,
         };
         if i >= model.n_modes() {

@@ -35,7 +35,9 @@ const DEFAULT_LABEL: &str = "fighter wing (embedded default: fixtures/planform/f
 /// fits twice (regular, and special:<the N eliminated modes>) and compares the full
 /// model's flutter with each (Table 2); the reductions use the regular fit.
 #[derive(clap::Args, Clone, Debug)]
-#[command(after_help = "Without MODEL the default model is studied: the fighter-like wing on a roll sting built from fixtures/planform/fighter-wing.ron (docs/planform-format.md; the same as fixtures/fighter-wing.ron), with its default gains unless --gains is given; without a range its sweep is --density 1.225 with V from 22.5 to 450 (m/s). HA145B: asero study fixtures/ha145b.ron --density 1.1468e-7 --v-min 1000 --v-max 20000. Each model's first destabilizing flutter point in the range is compared with the full model's. --constraints special fits twice (regular, and special:<the N eliminated modes>) and compares the full model's flutter with each. Output: docs/study-format.md.")]
+#[command(
+    after_help = "Without MODEL the default model is studied: the fighter-like wing on a roll sting built from fixtures/planform/fighter-wing.ron (docs/planform-format.md; the same as fixtures/fighter-wing.ron), with its default gains unless --gains is given; without a range its sweep is --density 1.225 with V from 22.5 to 450 (m/s). HA145B: asero study fixtures/ha145b.ron --density 1.1468e-7 --v-min 1000 --v-max 20000. Each model's first destabilizing flutter point in the range is compared with the full model's. --constraints special fits twice (regular, and special:<the N eliminated modes>) and compares the full model's flutter with each. Output: docs/study-format.md."
+)]
 pub struct StudyArgs {
     /// The model file (default: the fighter wing of asero-wing, with its gains).
     pub model: Option<PathBuf>,
@@ -107,11 +109,21 @@ fn first_onset<F: SystemFamily>(f: F, sweep: Sweep, gains: Option<&Mat<f64>>) ->
         Some(g) => flutter_search(&ClosedLoop { open: f, gains: g.clone() }, sweep, &settings)?,
         None => flutter_search(&f, sweep, &settings)?,
     };
-    Ok(r.flutter.iter().find(|p| p.direction == Direction::Destabilizing).map(|p: &FlutterPoint| Point { q: p.q, omega: p.omega, velocity: p.velocity }))
+    Ok(r.flutter.iter().find(|p| p.direction == Direction::Destabilizing).map(|p: &FlutterPoint| Point {
+        q: p.q,
+        omega: p.omega,
+        velocity: p.velocity,
+    }))
 }
 
 fn pair<F: SystemFamily + Copy>(f: F, sweep: Sweep, gains: Option<&Mat<f64>>) -> Result<Pair> {
-    Ok(Pair { open: first_onset(f, sweep, None)?, closed: match gains { Some(g) => first_onset(f, sweep, Some(g))?, None => None } })
+    Ok(Pair {
+        open: first_onset(f, sweep, None)?,
+        closed: match gains {
+            Some(g) => first_onset(f, sweep, Some(g))?,
+            None => None,
+        },
+    })
 }
 
 fn pct(x: f64, reference: f64) -> f64 {
@@ -214,7 +226,10 @@ pub fn run(args: &StudyArgs) -> Result<()> {
         bail!("--eliminate-up-to 0: nothing to eliminate");
     }
     if n_max >= n_modes {
-        bail!("--eliminate-up-to {n_max}: the model has {n_modes} modes and at least one must be retained (N <= {})", n_modes - 1);
+        bail!(
+            "--eliminate-up-to {n_max}: the model has {n_modes} modes and at least one must be retained (N <= {})",
+            n_modes - 1
+        );
     }
     let special = args.fit.options.constraints.as_deref().map(str::trim) == Some("special");
     let mut regular_fit = args.fit.clone();
@@ -284,8 +299,11 @@ pub fn run(args: &StudyArgs) -> Result<()> {
     // Plots: the errors of Table 1 as bars against the number eliminated.
     let mut plotted = Vec::new();
     if let Some(dir) = &args.plots.plot {
-        let loops: Vec<(&str, &str, bool)> =
-            if gains.is_some() { vec![("study-open-loop", "open loop", false), ("study-closed-loop", "closed loop", true)] } else { vec![("study-open-loop", "open loop", false)] };
+        let loops: Vec<(&str, &str, bool)> = if gains.is_some() {
+            vec![("study-open-loop", "open loop", false), ("study-closed-loop", "closed loop", true)]
+        } else {
+            vec![("study-open-loop", "open loop", false)]
+        };
         for (stem, title, cl) in loops {
             let reference = if cl { full.closed } else { full.open };
             let errors: crate::plots::StudyErrors = rows
@@ -302,7 +320,9 @@ pub fn run(args: &StudyArgs) -> Result<()> {
                 .collect();
             match crate::plots::study(&model.name, title, &errors) {
                 Some(figure) => plotted.extend(crate::plots::write(dir, args.plots.plot_format, stem, &figure)?),
-                None => eprintln!("note: no {title} flutter errors to plot (no flutter point of the full model or of any reduced model in the range); {stem} not written"),
+                None => eprintln!(
+                    "note: no {title} flutter errors to plot (no flutter point of the full model or of any reduced model in the range); {stem} not written"
+                ),
             }
         }
     }
@@ -407,11 +427,17 @@ pub fn run(args: &StudyArgs) -> Result<()> {
         (None, _) => format!("{:>11}", "none"),
         _ => format!("{:>11}", "-"),
     };
-    let loops: Vec<(&str, bool)> = if gains.is_some() { vec![("open loop", false), ("closed loop", true)] } else { vec![("open loop", false)] };
+    let loops: Vec<(&str, bool)> =
+        if gains.is_some() { vec![("open loop", false), ("closed loop", true)] } else { vec![("open loop", false)] };
     for (title, cl) in loops {
         let reference = if cl { full.closed } else { full.open };
         writeln!(s, "\nTable 1 ({title}): flutter errors, % of the full model").unwrap();
-        writeln!(s, "{:>4}  {:>11} {:>11} {:>11}  {:>11} {:>11} {:>11}  eliminated", "N", "q trunc", "q static", "q dynamic", "w trunc", "w static", "w dynamic").unwrap();
+        writeln!(
+            s,
+            "{:>4}  {:>11} {:>11} {:>11}  {:>11} {:>11} {:>11}  eliminated",
+            "N", "q trunc", "q static", "q dynamic", "w trunc", "w static", "w dynamic"
+        )
+        .unwrap();
         for row in &rows {
             let get = |j: usize| if cl { row.results[j].closed } else { row.results[j].open };
             writeln!(
@@ -431,10 +457,13 @@ pub fn run(args: &StudyArgs) -> Result<()> {
     }
     if let Some((names, p, special_quality)) = &constraints {
         let shift = |x: Option<Point>, r: Option<Point>| match (x, r) {
-            (Some(x), Some(r)) => format!("  (q_f {:+.4} %, omega_f {:+.4} % of regular)", pct(x.q, r.q), pct(x.omega, r.omega)),
+            (Some(x), Some(r)) => {
+                format!("  (q_f {:+.4} %, omega_f {:+.4} % of regular)", pct(x.q, r.q), pct(x.omega, r.omega))
+            }
             _ => String::new(),
         };
-        writeln!(s, "\nTable 2: full model with regular and special constraints (special: {})", names.join(", ")).unwrap();
+        writeln!(s, "\nTable 2: full model with regular and special constraints (special: {})", names.join(", "))
+            .unwrap();
         writeln!(s, "  regular, open loop:   {}", fmt_pt(full.open)).unwrap();
         writeln!(s, "  special, open loop:   {}{}", fmt_pt(p.open), shift(p.open, full.open)).unwrap();
         if gains.is_some() {
@@ -445,16 +474,31 @@ pub fn run(args: &StudyArgs) -> Result<()> {
         writeln!(s, "    {:<10} {:>17} {:>15}  status", "fit", "normalized error", "max term error").unwrap();
         for (name, q) in [("regular", &regular_quality), ("special", special_quality)] {
             let status = q.status.map_or("(fit file)", |st| st.as_str());
-            writeln!(s, "    {:<10} {:>17.4e} {:>15.4e}  {status}", name, q.normalized_error, q.max_term_error).unwrap();
+            writeln!(s, "    {:<10} {:>17.4e} {:>15.4e}  {status}", name, q.normalized_error, q.max_term_error)
+                .unwrap();
         }
     }
-    writeln!(s, "\nTable 3: size and time per root extraction ({} eliminated; {} repetitions at q = {:.6e}, V = {:.4})", n_max, args.repetitions.max(1), at.q, at.velocity).unwrap();
+    writeln!(
+        s,
+        "\nTable 3: size and time per root extraction ({} eliminated; {} repetitions at q = {:.6e}, V = {:.4})",
+        n_max,
+        args.repetitions.max(1),
+        at.q,
+        at.velocity
+    )
+    .unwrap();
     writeln!(s, "{:<12} {:>6} {:>16}", "model", "n", "ms per extraction").unwrap();
     for (m, n, t) in &timing {
         writeln!(s, "{:<12} {:>6} {:>16.5}", m, n, t * 1e3).unwrap();
     }
     let f = |x: Option<f64>| x.map(|x| format!("{:.1}%", 100.0 * x)).unwrap_or_else(|| "-".into());
-    writeln!(s, "\nopen-loop q_f error relative to truncation's (mean over N): static {}, dynamic {}", f(mean(1)), f(mean(2))).unwrap();
+    writeln!(
+        s,
+        "\nopen-loop q_f error relative to truncation's (mean over N): static {}, dynamic {}",
+        f(mean(1)),
+        f(mean(2))
+    )
+    .unwrap();
     if !plotted.is_empty() {
         writeln!(s, "{}", crate::plots::written(&plotted)).unwrap();
     }

@@ -121,7 +121,11 @@ pub fn output_format(out: Option<&std::path::Path>) -> Result<asero_io::export::
 }
 
 /// Writes a system (`asero ss`, `asero reduce`) in `format` to `out` (atomically) or stdout.
-pub fn write_system(file: &SystemFile, format: asero_io::export::ExportFormat, out: Option<&std::path::Path>) -> Result<()> {
+pub fn write_system(
+    file: &SystemFile,
+    format: asero_io::export::ExportFormat,
+    out: Option<&std::path::Path>,
+) -> Result<()> {
     use asero_io::export::{ExportFormat, system_to_csv, system_to_mat, system_to_npz};
     let bytes = match format {
         ExportFormat::Json => {

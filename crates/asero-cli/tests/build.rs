@@ -45,7 +45,10 @@ fn a_bad_planform_names_the_file_and_the_field() {
     let out = dir.join("out.ron");
     let (ok, _, err) = asero(&["build", bad.to_str().unwrap(), "--out", out.to_str().unwrap()]);
     assert!(!ok);
-    assert!(err.starts_with("error: ") && err.contains("bad.ron") && err.contains("controls[2].hinge (te_inboard)"), "{err}");
+    assert!(
+        err.starts_with("error: ") && err.contains("bad.ron") && err.contains("controls[2].hinge (te_inboard)"),
+        "{err}"
+    );
     assert!(err.contains("outside the surface"), "{err}");
     assert!(!out.exists(), "no output is written on an error");
     let (ok, _, err) = asero(&["build", "no/such/planform.ron", "--out", out.to_str().unwrap()]);

@@ -27,13 +27,25 @@ fn fit_json_and_fit_file_round_trip_into_ss() {
     let (ok, out, err) = asero(&["fit", &model, "--lags", "4", "--out", fit.to_str().unwrap(), "--json"]);
     assert!(ok, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
-    for key in ["method", "lags", "roots", "aero_states", "status", "iterations", "max_term_error", "normalized_error"] {
+    for key in ["method", "lags", "roots", "aero_states", "status", "iterations", "max_term_error", "normalized_error"]
+    {
         assert!(v.get(key).is_some(), "fit --json lacks {key}: {out}");
     }
     assert_eq!(v["aero_states"], 4);
     // The system from the saved fit equals the system from a fresh fit with the same options.
     let sys_file = dir.join("sys.json");
-    let (ok, _, err) = asero(&["ss", &model, "--fit", fit.to_str().unwrap(), "--q", "2000", "--velocity", "150", "--out", sys_file.to_str().unwrap()]);
+    let (ok, _, err) = asero(&[
+        "ss",
+        &model,
+        "--fit",
+        fit.to_str().unwrap(),
+        "--q",
+        "2000",
+        "--velocity",
+        "150",
+        "--out",
+        sys_file.to_str().unwrap(),
+    ]);
     assert!(ok, "{err}");
     let (ok, fresh, err) = asero(&["ss", &model, "--lags", "4", "--q", "2000", "--velocity", "150"]);
     assert!(ok, "{err}");
@@ -55,7 +67,19 @@ fn fit_json_and_fit_file_round_trip_into_ss() {
 fn flutter_json_finds_the_reference_point_and_writes_loci() {
     let dir = temp_dir("flutter");
     let loci = dir.join("loci.csv");
-    let (ok, out, err) = asero(&["flutter", &fixture("typical-section-2dof.ron"), "--lags", "6", "--density", "1", "--v-max", "4", "--json", "--loci", loci.to_str().unwrap()]);
+    let (ok, out, err) = asero(&[
+        "flutter",
+        &fixture("typical-section-2dof.ron"),
+        "--lags",
+        "6",
+        "--density",
+        "1",
+        "--v-max",
+        "4",
+        "--json",
+        "--loci",
+        loci.to_str().unwrap(),
+    ]);
     assert!(ok, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     let f = &v["flutter"][0];
@@ -75,21 +99,41 @@ fn flutter_json_finds_the_reference_point_and_writes_loci() {
     // find the same point on the tabulated data (the Hodges–Pierce reference above; the
     // sample's 2-DOF tables are dense enough for 2e-3).
     for method in ["pk", "k"] {
-        let (ok, out, err) = asero(&["flutter", &fixture("typical-section-2dof.ron"), "--method", method, "--density", "1", "--v-max", "4", "--json"]);
+        let (ok, out, err) = asero(&[
+            "flutter",
+            &fixture("typical-section-2dof.ron"),
+            "--method",
+            method,
+            "--density",
+            "1",
+            "--v-max",
+            "4",
+            "--json",
+        ]);
         assert!(ok, "{err}");
         let v: serde_json::Value = serde_json::from_str(&out).unwrap();
         assert!(v["diagnostics"]["eigen_solves"].as_u64().unwrap() > 0, "{method}: {v}");
         assert!(v["diagnostics"]["ambiguous_steps"].is_u64(), "{method}");
         let vf = v["flutter"][0]["velocity"].as_f64().unwrap();
         assert!((vf / 2.183_914_959 - 1.0).abs() < 2e-3, "{method}: {vf}");
-        let (ok, text, _) = asero(&["flutter", &fixture("typical-section-2dof.ron"), "--method", method, "--density", "1", "--v-max", "4"]);
+        let (ok, text, _) = asero(&[
+            "flutter",
+            &fixture("typical-section-2dof.ron"),
+            "--method",
+            method,
+            "--density",
+            "1",
+            "--v-max",
+            "4",
+        ]);
         assert!(ok && text.lines().last().unwrap().contains("eigen_solves"), "{method}: {text}");
     }
 }
 
 #[test]
 fn roots_are_labelled() {
-    let (ok, out, err) = asero(&["roots", &fixture("typical-section-2dof.ron"), "--lags", "4", "--q", "1", "--velocity", "2"]);
+    let (ok, out, err) =
+        asero(&["roots", &fixture("typical-section-2dof.ron"), "--lags", "4", "--q", "1", "--velocity", "2"]);
     assert!(ok, "{err}");
     for label in ["h", "alpha", "lag 1", "lag 4"] {
         assert!(out.lines().any(|l| l.starts_with(&format!("{label} "))), "no root labelled {label}:\n{out}");
@@ -128,7 +172,9 @@ fn bad_input_is_a_clear_error() {
 fn systems_and_fits_export_to_matlab_numpy_and_csv() {
     let dir = temp_dir("export");
     let model = fixture("typical-section-ase.ron");
-    for (ext, magic) in [("mat", &b"MATLAB 5.0 MAT-file"[..]), ("npz", &b"PK\x03\x04"[..]), ("csv", &b"matrix,row,col,value"[..])] {
+    for (ext, magic) in
+        [("mat", &b"MATLAB 5.0 MAT-file"[..]), ("npz", &b"PK\x03\x04"[..]), ("csv", &b"matrix,row,col,value"[..])]
+    {
         let sys = dir.join(format!("sys.{ext}"));
         let (ok, _, err) = asero(&["ss", &model, "--q", "100", "--velocity", "50", "--out", sys.to_str().unwrap()]);
         assert!(ok, "{err}");

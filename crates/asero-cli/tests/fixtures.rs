@@ -57,7 +57,8 @@ fn every_invalid_fixture_fails_with_its_own_message() {
     let dir = fixtures().join("invalid");
     let mut listed: Vec<&str> = INVALID.iter().map(|(f, _)| *f).collect();
     listed.sort();
-    let mut present: Vec<String> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into()).collect();
+    let mut present: Vec<String> =
+        std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into()).collect();
     present.sort();
     assert_eq!(listed, present, "fixtures/invalid/ and the table above must list the same files");
     let mut messages = std::collections::HashSet::new();
@@ -91,10 +92,16 @@ fn sample_fixtures_are_up_to_date() {
         let sample = asero_aero::Samples::by_name(name).unwrap();
         let text = std::fs::read_to_string(fixtures().join(format!("{name}.ron"))).unwrap();
         let fixture = asero_model::Model::from_ron_str(&text).unwrap();
-        assert_eq!(fixture, sample, "fixtures/{name}.ron is stale: regenerate it with `asero sample {name} --out fixtures/{name}.ron`");
+        assert_eq!(
+            fixture, sample,
+            "fixtures/{name}.ron is stale: regenerate it with `asero sample {name} --out fixtures/{name}.ron`"
+        );
     }
     let text = std::fs::read_to_string(fixtures().join("typical-section-ase.json")).unwrap();
-    assert_eq!(asero_model::Model::from_json_str(&text).unwrap(), asero_aero::Samples::by_name("typical-section-ase").unwrap());
+    assert_eq!(
+        asero_model::Model::from_json_str(&text).unwrap(),
+        asero_aero::Samples::by_name("typical-section-ase").unwrap()
+    );
 }
 
 #[test]

@@ -36,7 +36,18 @@ fn palette() -> Vec<String> {
 /// The palette asero-plot documents (Matplotlib's tab10), restated here so that the test
 /// does not take it from the code under test.
 fn asero_plot_palette() -> [(u8, u8, u8); 10] {
-    [(31, 119, 180), (255, 127, 14), (44, 160, 44), (214, 39, 40), (148, 103, 189), (140, 86, 75), (227, 119, 194), (127, 127, 127), (188, 189, 34), (23, 190, 207)]
+    [
+        (31, 119, 180),
+        (255, 127, 14),
+        (44, 160, 44),
+        (214, 39, 40),
+        (148, 103, 189),
+        (140, 86, 75),
+        (227, 119, 194),
+        (127, 127, 127),
+        (188, 189, 34),
+        (23, 190, 207),
+    ]
 }
 
 /// Series lines, markers and bar rects (by colour index) of an SVG file.
@@ -60,8 +71,17 @@ fn read_svg(path: &Path) -> Svg {
         .filter(|n| n.has_tag_name("polyline") && n.attribute("stroke").is_some_and(|c| pal.contains(&c.to_string())))
         .count();
     let circles = doc.descendants().filter(|n| n.has_tag_name("circle")).count();
-    let rects_of = pal.iter().map(|c| doc.descendants().filter(|n| n.has_tag_name("rect") && n.attribute("fill") == Some(c)).count()).collect();
-    Svg { lines, circles, rects_of, width: root.attribute("width").unwrap().parse().unwrap(), height: root.attribute("height").unwrap().parse().unwrap() }
+    let rects_of = pal
+        .iter()
+        .map(|c| doc.descendants().filter(|n| n.has_tag_name("rect") && n.attribute("fill") == Some(c)).count())
+        .collect();
+    Svg {
+        lines,
+        circles,
+        rects_of,
+        width: root.attribute("width").unwrap().parse().unwrap(),
+        height: root.attribute("height").unwrap().parse().unwrap(),
+    }
 }
 
 fn png_size(path: &Path) -> (u32, u32) {
@@ -84,7 +104,20 @@ fn flutter_statespace_plots_one_line_per_branch() {
     let model = fixture("typical-section-2dof.ron");
     // The CSV of --loci lists every branch: the independent count of series.
     let loci = dir.with_extension("csv");
-    let args = ["flutter", &model, "--lags", "6", "--density", "1", "--v-max", "4", "--plot", d, "--loci", loci.to_str().unwrap()];
+    let args = [
+        "flutter",
+        &model,
+        "--lags",
+        "6",
+        "--density",
+        "1",
+        "--v-max",
+        "4",
+        "--plot",
+        d,
+        "--loci",
+        loci.to_str().unwrap(),
+    ];
     let out = asero(&args, &[]);
     assert!(String::from_utf8_lossy(&out.stdout).contains("plots written"));
     let csv = std::fs::read_to_string(&loci).unwrap();
@@ -110,7 +143,23 @@ fn flutter_pk_and_k_plot_damping_and_frequency() {
     let model = fixture("typical-section-2dof.ron");
     for method in ["pk", "k"] {
         let dir = temp_dir(method);
-        let out = asero(&["flutter", &model, "--method", method, "--density", "1", "--v-max", "4", "--plot", dir.to_str().unwrap(), "--plot-format", "svg"], &[]);
+        let out = asero(
+            &[
+                "flutter",
+                &model,
+                "--method",
+                method,
+                "--density",
+                "1",
+                "--v-max",
+                "4",
+                "--plot",
+                dir.to_str().unwrap(),
+                "--plot-format",
+                "svg",
+            ],
+            &[],
+        );
         assert!(out.status.success());
         let svg = read_svg(&dir.join("damping-frequency.svg"));
         // One branch per structural mode (2), in each of the two panels, drawn as line
@@ -132,7 +181,8 @@ fn fit_plots_the_chosen_terms_with_points_and_curve() {
     let v = json(&out);
     assert_eq!(v["format"], "asero-fit-report", "--json stdout stays JSON");
     let n_k = v["error_per_k"].as_array().unwrap().len();
-    let mut files: Vec<String> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into()).collect();
+    let mut files: Vec<String> =
+        std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into()).collect();
     files.sort();
     assert_eq!(files, ["fit-0-0.png", "fit-0-0.svg", "fit-1-1.png", "fit-1-1.svg"]);
     for f in ["fit-0-0.svg", "fit-1-1.svg"] {
@@ -145,7 +195,8 @@ fn fit_plots_the_chosen_terms_with_points_and_curve() {
     // --plot-terms by index and by name (the control column 'flap').
     let out = asero(&["fit", &model, "--plot", d, "--plot-terms", "0,1;alpha,flap", "--plot-format", "png"], &[]);
     assert!(String::from_utf8_lossy(&out.stdout).contains("plots written"));
-    let mut files: Vec<String> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into()).collect();
+    let mut files: Vec<String> =
+        std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into()).collect();
     files.sort();
     assert_eq!(files, ["fit-0-1.png", "fit-1-2.png"]);
     std::fs::remove_dir_all(&dir).unwrap();
@@ -168,7 +219,25 @@ fn fit_plot_terms_errors_name_the_term() {
 fn study_plots_bars_per_method_and_reports_fit_errors() {
     let model = fixture("typical-section-3dof.ron");
     let dir = temp_dir("study");
-    let args = ["study", &model, "--density", "1.225", "--v-min", "30", "--v-max", "600", "--eliminate-up-to", "2", "--constraints", "special", "--repetitions", "1", "--json", "--plot", dir.to_str().unwrap()];
+    let args = [
+        "study",
+        &model,
+        "--density",
+        "1.225",
+        "--v-min",
+        "30",
+        "--v-max",
+        "600",
+        "--eliminate-up-to",
+        "2",
+        "--constraints",
+        "special",
+        "--repetitions",
+        "1",
+        "--json",
+        "--plot",
+        dir.to_str().unwrap(),
+    ];
     let v = json(&asero(&args, &[]));
     let svg = read_svg(&dir.join("study-open-loop.svg"));
     assert_eq!(svg.lines, 0, "bars only");
@@ -176,7 +245,8 @@ fn study_plots_bars_per_method_and_reports_fit_errors() {
     // the two panels (q_f and omega_f), plus one legend sample per panel.
     let reductions = v["reductions"].as_array().unwrap();
     for (j, method) in ["truncation", "static", "dynamic"].iter().enumerate() {
-        let with_error = reductions.iter().filter(|r| r["method"] == *method && r["open_loop"].get("q_error_pct").is_some()).count();
+        let with_error =
+            reductions.iter().filter(|r| r["method"] == *method && r["open_loop"].get("q_error_pct").is_some()).count();
         assert_eq!(svg.rects_of[j], 2 * with_error + 2, "{method}");
     }
     assert_eq!(png_size(&dir.join("study-open-loop.png")), (svg.width, svg.height));
@@ -184,7 +254,10 @@ fn study_plots_bars_per_method_and_reports_fit_errors() {
     // The fit errors of Table 2: both fits' measures, the special one fixing more
     // coefficients (Eqs. 26-28) and so fitting no better than the regular one.
     let c = &v["constraints"];
-    let (reg, sp) = (c["regular"]["fit"]["normalized_error"].as_f64().unwrap(), c["special"]["fit"]["normalized_error"].as_f64().unwrap());
+    let (reg, sp) = (
+        c["regular"]["fit"]["normalized_error"].as_f64().unwrap(),
+        c["special"]["fit"]["normalized_error"].as_f64().unwrap(),
+    );
     assert!(reg > 0.0 && sp >= reg, "regular {reg}, special {sp}");
     assert_eq!(v["fit"]["normalized_error"].as_f64().unwrap(), reg, "the reductions use the regular fit");
     for f in [&c["regular"]["fit"], &c["special"]["fit"]] {
@@ -197,13 +270,31 @@ fn study_plots_bars_per_method_and_reports_fit_errors() {
 #[test]
 fn study_text_prints_the_fit_errors_next_to_table_2() {
     let model = fixture("typical-section-3dof.ron");
-    let args = ["study", &model, "--density", "1.225", "--v-min", "30", "--v-max", "600", "--eliminate-up-to", "1", "--constraints", "special", "--repetitions", "1"];
+    let args = [
+        "study",
+        &model,
+        "--density",
+        "1.225",
+        "--v-min",
+        "30",
+        "--v-max",
+        "600",
+        "--eliminate-up-to",
+        "1",
+        "--constraints",
+        "special",
+        "--repetitions",
+        "1",
+    ];
     let text = String::from_utf8_lossy(&asero(&args, &[]).stdout).to_string();
     let json_v = json(&asero(&[&args[..], &["--json"]].concat(), &[]));
     let table2 = text.split("Table 2").nth(1).expect("Table 2 printed");
     for name in ["regular", "special"] {
         let e = json_v["constraints"][name]["fit"]["normalized_error"].as_f64().unwrap();
-        let line = table2.lines().find(|l| l.trim_start().starts_with(name) && l.contains("e-")).unwrap_or_else(|| panic!("no {name} fit line in {table2}"));
+        let line = table2
+            .lines()
+            .find(|l| l.trim_start().starts_with(name) && l.contains("e-"))
+            .unwrap_or_else(|| panic!("no {name} fit line in {table2}"));
         // The printed value (4 decimals in exponent form) is the JSON one rounded.
         let printed: f64 = line.split_whitespace().nth(1).unwrap().parse().unwrap();
         assert!((printed - e).abs() <= 5e-5 * e, "{name}: {printed} vs {e}");
@@ -227,7 +318,21 @@ fn progress_only_where_asked() {
     assert!(!String::from_utf8_lossy(&quiet.stderr).contains("progress"), "{}", String::from_utf8_lossy(&quiet.stderr));
     assert_eq!(quiet.stdout, out.stdout);
     // The study reports per case: full, 3 reductions per eliminated count.
-    let study = ["study", &fixture("typical-section-3dof.ron"), "--density", "1.225", "--v-min", "30", "--v-max", "600", "--eliminate-up-to", "1", "--repetitions", "1", "--json"];
+    let study = [
+        "study",
+        &fixture("typical-section-3dof.ron"),
+        "--density",
+        "1.225",
+        "--v-min",
+        "30",
+        "--v-max",
+        "600",
+        "--eliminate-up-to",
+        "1",
+        "--repetitions",
+        "1",
+        "--json",
+    ];
     let out = asero(&study, &[("ASERO_PROGRESS", "plain")]);
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("progress: study: 4/4"), "{err}");

@@ -25,8 +25,13 @@ fn n_states(v: &serde_json::Value) -> usize {
 fn reduce_writes_fewer_states_and_names_the_eliminated_modes() {
     let flight = ["--q", "5", "--velocity", "10000"];
     let full = json(&asero(&[&["ss", "fixtures/ha145b.ron"][..], &flight].concat()));
-    for (sel, method) in [(["--eliminate", "mode 9,mode 10"], "dynamic"), (["--eliminate", "8,9"], "truncation"), (["--eliminate-highest", "2"], "static")] {
-        let red = json(&asero(&[&["reduce", "fixtures/ha145b.ron"][..], &flight, &sel, &["--method", method]].concat()));
+    for (sel, method) in [
+        (["--eliminate", "mode 9,mode 10"], "dynamic"),
+        (["--eliminate", "8,9"], "truncation"),
+        (["--eliminate-highest", "2"], "static"),
+    ] {
+        let red =
+            json(&asero(&[&["reduce", "fixtures/ha145b.ron"][..], &flight, &sel, &["--method", method]].concat()));
         assert_eq!(n_states(&red), n_states(&full) - 4, "{sel:?} {method}");
         let names: Vec<&str> = red["eliminated"].as_array().unwrap().iter().map(|n| n.as_str().unwrap()).collect();
         assert_eq!(names, ["mode 9", "mode 10"], "{sel:?} {method}");
@@ -35,7 +40,14 @@ fn reduce_writes_fewer_states_and_names_the_eliminated_modes() {
     let dir = std::env::temp_dir().join(format!("asero-reduce-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("red.json");
-    let out = asero(&[&["reduce", "fixtures/ha145b.ron"][..], &flight, &["--eliminate-highest", "3", "--method", "dynamic", "--out", path.to_str().unwrap()]].concat());
+    let out = asero(
+        &[
+            &["reduce", "fixtures/ha145b.ron"][..],
+            &flight,
+            &["--eliminate-highest", "3", "--method", "dynamic", "--out", path.to_str().unwrap()],
+        ]
+        .concat(),
+    );
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let red: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
     assert_eq!(n_states(&red), n_states(&full) - 6);

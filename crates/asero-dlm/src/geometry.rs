@@ -37,12 +37,8 @@ impl Division {
                 })
                 .collect()),
             Division::Fractions(f) => {
-                let bad = |reason| DlmError::BadFractions {
-                    panel: panel.to_string(),
-                    field,
-                    fractions: f.clone(),
-                    reason,
-                };
+                let bad =
+                    |reason| DlmError::BadFractions { panel: panel.to_string(), field, fractions: f.clone(), reason };
                 if f.len() < 2 {
                     return Err(if f.is_empty() { empty() } else { bad("need at least two fractions (0 and 1)") });
                 }
@@ -177,7 +173,8 @@ impl Lattice {
                             chord,
                         });
                     }
-                    let quarter = |a: [f64; 2], b: [f64; 2], f: f64| [a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1])];
+                    let quarter =
+                        |a: [f64; 2], b: [f64; 2], f: f64| [a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1])];
                     let line_in = quarter(corners[0], corners[3], 0.25);
                     let line_out = quarter(corners[1], corners[2], 0.25);
                     let mid = |a: [f64; 2], b: [f64; 2]| [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])];

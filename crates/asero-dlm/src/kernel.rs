@@ -11,8 +11,8 @@ use faer::c64;
 pub(crate) const LASCHKA_C: f64 = 0.372;
 /// The eleven Laschka coefficients `a_1 … a_11` (same source); they sum to 1 within 2e-5.
 pub(crate) const LASCHKA_A: [f64; 11] = [
-    0.24186198, -2.7918027, 24.991079, -111.59196, 271.43549, -305.75288, -41.183630, 545.98537, -644.78155,
-    328.72755, -64.279511,
+    0.24186198, -2.7918027, 24.991079, -111.59196, 271.43549, -305.75288, -41.183630, 545.98537, -644.78155, 328.72755,
+    -64.279511,
 ];
 
 /// `(n c)²` for `n = 1…11`.
@@ -81,7 +81,17 @@ impl Sample {
                 pw[n] = LASCHKA_A[n] * en;
             }
         }
-        Some(Sample { x0, r1, u_negative: num < 0.0, phase_per_kb: mach * rm / beta2, g, pw, has_pw, t2: mach * r1 * s / r, k10 })
+        Some(Sample {
+            x0,
+            r1,
+            u_negative: num < 0.0,
+            phase_per_kb: mach * rm / beta2,
+            g,
+            pw,
+            has_pw,
+            t2: mach * r1 * s / r,
+            k10,
+        })
     }
 
     /// The incremental kernel numerator `P1 = K1 e^{−iω x0/U} − K10` at `kb = ω/U`
@@ -216,7 +226,8 @@ mod tests {
         assert!((s - 1.0).abs() < 5e-5, "{s}");
         for u in [0.1, 0.5, 1.0, 2.0, 5.0] {
             let exact = 1.0 - u / (1.0f64 + u * u).sqrt();
-            let fit: f64 = LASCHKA_A.iter().enumerate().map(|(n, a)| a * (-((n + 1) as f64) * LASCHKA_C * u).exp()).sum();
+            let fit: f64 =
+                LASCHKA_A.iter().enumerate().map(|(n, a)| a * (-((n + 1) as f64) * LASCHKA_C * u).exp()).sum();
             // The approximation's documented accuracy is of order 1e-3 absolute.
             assert!((fit - exact).abs() < 2e-3, "u = {u}: {fit} vs {exact}");
         }
@@ -279,7 +290,9 @@ mod tests {
         // K1 = −I1 − M r1 e^{−i k1 u1} / (R √(1+u1²)), I1 = ∫_{u1}^∞ e^{−i k1 u} (1+u²)^{−3/2} du,
         // by brute-force quadrature, against the Laschka form. The exponential fit is good to
         // ~1e-3 in 1 − u/√(1+u²); the kernel inherits an error of that order times k1.
-        for &(x0, r1, m, kb) in &[(0.8, 0.5, 0.0, 1.0), (-0.6, 0.9, 0.5, 0.8), (2.0, 0.7, 0.7, 1.5), (0.3, 2.0, 0.3, 0.5)] {
+        for &(x0, r1, m, kb) in
+            &[(0.8, 0.5, 0.0, 1.0), (-0.6, 0.9, 0.5, 0.8), (2.0, 0.7, 0.7, 1.5), (0.3, 2.0, 0.3, 0.5)]
+        {
             let beta2: f64 = 1.0 - m * m;
             let r = (x0 * x0 + beta2 * r1 * r1).sqrt();
             let u1 = (m * r - x0) / (beta2 * r1);

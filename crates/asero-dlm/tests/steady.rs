@@ -82,9 +82,10 @@ fn compressibility_follows_the_prandtl_glauert_rule() {
     let beta = (1.0 - m * m).sqrt();
     for tan_le in [0.0, 1.0] {
         let at_m = lift_slope(&[half_wing(2.0, 1.0, 0.6, tan_le, Division::Uniform(12), Division::Uniform(6))], m);
-        let stretched =
-            lift_slope(&[half_wing(2.0, 1.0 / beta, 0.6 / beta, tan_le / beta, Division::Uniform(12), Division::Uniform(6))], 0.0)
-                / beta;
+        let stretched = lift_slope(
+            &[half_wing(2.0, 1.0 / beta, 0.6 / beta, tan_le / beta, Division::Uniform(12), Division::Uniform(6))],
+            0.0,
+        ) / beta;
         assert!((at_m - stretched).abs() < 1e-12 * at_m, "{at_m} vs {stretched}");
     }
     // Rectangular AR 8 at M = 0.6: the extrapolated slope vs Tuck's value for the

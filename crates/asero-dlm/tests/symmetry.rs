@@ -8,7 +8,8 @@ use common::{half_wing, mirror};
 #[test]
 fn whole_wing_equals_half_wing_with_image() {
     // A swept, tapered half with non-uniform spanwise boxes, and its mirror image.
-    let right = half_wing(3.0, 1.2, 0.5, 0.6, Division::Fractions(vec![0.0, 0.15, 0.35, 0.6, 0.8, 1.0]), Division::Cosine(4));
+    let right =
+        half_wing(3.0, 1.2, 0.5, 0.6, Division::Fractions(vec![0.0, 0.15, 0.35, 0.6, 0.8, 1.0]), Division::Cosine(4));
     let left = mirror(&right);
     let half = Lattice::new(std::slice::from_ref(&right)).unwrap();
     let whole = Lattice::new(&[left, right]).unwrap();

@@ -15,9 +15,11 @@ use common::synthetic;
 /// The Goland wing by strip theory with `modes` Ritz modes and `lags` MS lags: a real
 /// aeroelastic system of `2 · modes + lags` states.
 fn goland(bending: usize, torsion: usize, lags: usize) -> Assembler {
-    let wing = StripWing { bending_modes: bending, torsion_modes: torsion, gust: GustColumn::None, ..StripWing::goland() };
+    let wing =
+        StripWing { bending_modes: bending, torsion_modes: torsion, gust: GustColumn::None, ..StripWing::goland() };
     let model = wing.model().expect("Goland settings are valid");
-    let fit = fit_model(&model, &FitSettings { roots: Roots::Default { lags }, ..FitSettings::default() }).expect("fit");
+    let fit =
+        fit_model(&model, &FitSettings { roots: Roots::Default { lags }, ..FitSettings::default() }).expect("fit");
     Assembler::new(&model, &fit.approximation).expect("assembly")
 }
 
@@ -36,8 +38,12 @@ fn roots_vs_n(c: &mut Criterion) {
         systems.push((n, z, a));
     }
     for (n, z, a) in &systems {
-        group.bench_with_input(BenchmarkId::new("values", n), &(z, a), |bench, (z, a)| bench.iter(|| system_roots(black_box(z), black_box(a), Vectors::None)));
-        group.bench_with_input(BenchmarkId::new("values+right", n), &(z, a), |bench, (z, a)| bench.iter(|| system_roots(black_box(z), black_box(a), Vectors::Right)));
+        group.bench_with_input(BenchmarkId::new("values", n), &(z, a), |bench, (z, a)| {
+            bench.iter(|| system_roots(black_box(z), black_box(a), Vectors::None))
+        });
+        group.bench_with_input(BenchmarkId::new("values+right", n), &(z, a), |bench, (z, a)| {
+            bench.iter(|| system_roots(black_box(z), black_box(a), Vectors::Right))
+        });
     }
     group.finish();
 }
@@ -47,8 +53,15 @@ fn flutter_26(c: &mut Criterion) {
     let sweep = Sweep::Velocity { density: 0.002378, v_min: 100.0, v_max: 700.0 };
     let settings = LocusSettings::default();
     let r = flutter_search(&asm, sweep, &settings).unwrap();
-    eprintln!("26-state Goland: {} flutter point(s), first {:?}; {:?}", r.flutter.len(), r.flutter.first().map(|f| (f.velocity, f.omega)), r.status);
-    c.bench_function("flutter_search/goland_26_states", |bench| bench.iter(|| flutter_search(black_box(&asm), sweep, &settings).unwrap()));
+    eprintln!(
+        "26-state Goland: {} flutter point(s), first {:?}; {:?}",
+        r.flutter.len(),
+        r.flutter.first().map(|f| (f.velocity, f.omega)),
+        r.status
+    );
+    c.bench_function("flutter_search/goland_26_states", |bench| {
+        bench.iter(|| flutter_search(black_box(&asm), sweep, &settings).unwrap())
+    });
 }
 
 criterion_group!(benches, roots_vs_n, flutter_26);

@@ -14,10 +14,16 @@ fn compare(c: &mut Criterion) {
     for n in [16, 26, 38, 60, 100] {
         let (_, a) = common::synthetic(n);
         let (b, _) = balance(&a);
-        g.bench_with_input(BenchmarkId::new("faer_values", n), &b, |bench, b| bench.iter(|| black_box(b).eigenvalues().unwrap()));
+        g.bench_with_input(BenchmarkId::new("faer_values", n), &b, |bench, b| {
+            bench.iter(|| black_box(b).eigenvalues().unwrap())
+        });
         // `eigen(.., Vectors::None)`: balancing plus nalgebra's Schur form (the choice made).
-        g.bench_with_input(BenchmarkId::new("eigen_values_nalgebra_schur", n), &a, |bench, a| bench.iter(|| eigen(black_box(a), Vectors::None)));
-        g.bench_with_input(BenchmarkId::new("faer_values_and_right_vectors", n), &a, |bench, a| bench.iter(|| eigen(black_box(a), Vectors::Right)));
+        g.bench_with_input(BenchmarkId::new("eigen_values_nalgebra_schur", n), &a, |bench, a| {
+            bench.iter(|| eigen(black_box(a), Vectors::None))
+        });
+        g.bench_with_input(BenchmarkId::new("faer_values_and_right_vectors", n), &a, |bench, a| {
+            bench.iter(|| eigen(black_box(a), Vectors::Right))
+        });
     }
     g.finish();
 }

@@ -156,7 +156,10 @@ pub fn eigen(a: &Mat<f64>, vectors: Vectors) -> Roots {
     let av = &ac * &v;
     let anorm = a.norm_l2();
     let residual = (0..n)
-        .map(|j| (0..n).map(|i| (av[(i, j)] - values[j] * v[(i, j)]).norm_sqr()).sum::<f64>().sqrt() / anorm.max(f64::MIN_POSITIVE))
+        .map(|j| {
+            (0..n).map(|i| (av[(i, j)] - values[j] * v[(i, j)]).norm_sqr()).sum::<f64>().sqrt()
+                / anorm.max(f64::MIN_POSITIVE)
+        })
         .fold(0.0, f64::max);
     let left = (vectors == Vectors::Both).then(|| {
         // Rows of V⁻¹ are the left eigenvectors with wᵢᴴ vᵢ = 1 (non-defective case).
@@ -235,12 +238,24 @@ mod tests {
     /// discriminant rounds to a tiny negative number (where nalgebra's own routine gave NaN).
     #[test]
     fn block_eigenvalues_keep_trace_and_determinant() {
-        for (a, b, c, d) in [(1.0, 2.0, -3.0, 4.0), (-0.4257182924766, 1e-9, -1e-9, -0.4257182924766), (5.0, 1.0, 1.0, -5.0), (0.0, 1.0, -1.0, 0.0), (-1e-3, 0.5, 2e-16, -1e-3 + 1e-15)] {
+        for (a, b, c, d) in [
+            (1.0, 2.0, -3.0, 4.0),
+            (-0.4257182924766, 1e-9, -1e-9, -0.4257182924766),
+            (5.0, 1.0, 1.0, -5.0),
+            (0.0, 1.0, -1.0, 0.0),
+            (-1e-3, 0.5, 2e-16, -1e-3 + 1e-15),
+        ] {
             let [l1, l2] = block_eigenvalues(a, b, c, d);
             assert!(l1.re.is_finite() && l1.im.is_finite() && l2.re.is_finite() && l2.im.is_finite());
             let scale = a.abs().max(d.abs()).max((b * c).abs().sqrt()).max(1e-300);
-            assert!(((l1 + l2) - c64::new(a + d, 0.0)).norm() <= 4.0 * f64::EPSILON * scale, "trace of {a} {b} {c} {d}");
-            assert!(((l1 * l2) - c64::new(a * d - b * c, 0.0)).norm() <= 8.0 * f64::EPSILON * scale * scale, "determinant of {a} {b} {c} {d}");
+            assert!(
+                ((l1 + l2) - c64::new(a + d, 0.0)).norm() <= 4.0 * f64::EPSILON * scale,
+                "trace of {a} {b} {c} {d}"
+            );
+            assert!(
+                ((l1 * l2) - c64::new(a * d - b * c, 0.0)).norm() <= 8.0 * f64::EPSILON * scale * scale,
+                "determinant of {a} {b} {c} {d}"
+            );
         }
     }
 }

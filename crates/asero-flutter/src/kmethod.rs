@@ -61,8 +61,9 @@
 use crate::interp::TabulatedQ;
 use crate::pk::tracking::{self, Candidate, Step};
 use crate::pk::{
-    Exclusion, ExcludedCrossing, FlutterError, Interpolation, Pred, Root, Tracking, TrackingSettings, brent, check_count,
-    check_positive, check_sweep, continuation, interpolate, label_modes, linspace, mark_restabilization, mat,
+    ExcludedCrossing, Exclusion, FlutterError, Interpolation, Pred, Root, Tracking, TrackingSettings, brent,
+    check_count, check_positive, check_sweep, continuation, interpolate, label_modes, linspace, mark_restabilization,
+    mat,
 };
 use crate::types::{Direction, FlutterPoint, Sweep};
 use asero_model::Model;
@@ -285,7 +286,8 @@ impl<'m> KSystem<'m> {
             if (0..self.n).all(|i| (0..self.n).all(|j| x[(i, j)].re.is_finite() && x[(i, j)].im.is_finite())) {
                 let mut c = self.eig(&x, solves);
                 for ci in &mut c {
-                    ci.value = if ci.value == Complex64::new(0.0, 0.0) { Complex64::new(1e300, 0.0) } else { 1.0 / ci.value };
+                    ci.value =
+                        if ci.value == Complex64::new(0.0, 0.0) { Complex64::new(1e300, 0.0) } else { 1.0 / ci.value };
                 }
                 return c;
             }
@@ -420,7 +422,11 @@ impl KSettings {
                 let mut out = vec![t[0]];
                 for w in t.windows(2) {
                     for j in 1..=*subdivisions {
-                        out.push(if j == *subdivisions { w[1] } else { w[0] + (w[1] - w[0]) * j as f64 / *subdivisions as f64 });
+                        out.push(if j == *subdivisions {
+                            w[1]
+                        } else {
+                            w[0] + (w[1] - w[0]) * j as f64 / *subdivisions as f64
+                        });
                     }
                 }
                 out
@@ -502,9 +508,11 @@ pub fn k_method(model: &Model, sweep: Sweep, settings: &KSettings) -> Result<KRe
             }
             let k0 = grid[0];
             let lead_grid = linspace(0.0, c_of(k0), settings.lead_in_steps);
-            let mut lead = |c: f64, preds: &[Pred], _: Option<usize>| assigned(sys.nu(k0, c, &mut solves), preds, floor, t);
+            let mut lead =
+                |c: f64, preds: &[Pred], _: Option<usize>| assigned(sys.nu(k0, c, &mut solves), preds, floor, t);
             let start = continuation(&lead_grid, first, t, floor, &mut lead).pop().expect("a step").roots;
-            let mut scan = |k: f64, preds: &[Pred], _: Option<usize>| assigned(sys.nu(k, c_of(k), &mut solves), preds, floor, t);
+            let mut scan =
+                |k: f64, preds: &[Pred], _: Option<usize>| assigned(sys.nu(k, c_of(k), &mut solves), preds, floor, t);
             (KFormulation::FixedDensity, continuation(&grid, start, t, floor, &mut scan), floor)
         }
         Sweep::DynamicPressure { velocity, .. } => {
@@ -519,7 +527,8 @@ pub fn k_method(model: &Model, sweep: Sweep, settings: &KSettings) -> Result<KRe
             if floor.is_nan() || floor <= 0.0 {
                 floor = 1e-3;
             }
-            let mut scan = |k: f64, preds: &[Pred], _: Option<usize>| assigned(sys.z(k, velocity, &mut solves), preds, floor, t);
+            let mut scan =
+                |k: f64, preds: &[Pred], _: Option<usize>| assigned(sys.z(k, velocity, &mut solves), preds, floor, t);
             (KFormulation::FixedVelocity, continuation(&grid, first, t, floor, &mut scan), floor)
         }
     };
@@ -588,7 +597,10 @@ pub fn k_method(model: &Model, sweep: Sweep, settings: &KSettings) -> Result<KRe
                 Sweep::Velocity { v_min, v_max, .. } => {
                     // g rising with V is an onset.
                     let rising = (g1 - g0) * (p1.velocity - p0.velocity) > 0.0;
-                    (Some(if rising { Direction::Destabilizing } else { Direction::Stabilizing }), (v_min..=v_max).contains(&p.velocity))
+                    (
+                        Some(if rising { Direction::Destabilizing } else { Direction::Stabilizing }),
+                        (v_min..=v_max).contains(&p.velocity),
+                    )
                 }
                 Sweep::DynamicPressure { velocity, q_min, q_max } => {
                     let inside = (q_min..=q_max).contains(&p.q);
@@ -638,7 +650,15 @@ pub fn k_method(model: &Model, sweep: Sweep, settings: &KSettings) -> Result<KRe
 /// Direction of a fixed-speed neutral point `(k_f, q_f)`: the fixed-density k-method's `g`
 /// of the branch at the `k` where its speed equals `V`, at `ρ_f (1 − δ)` and `ρ_f (1 + δ)`.
 /// `None` when the speed cannot be matched or `g` does not change sign.
-fn side(sys: &KSystem<'_>, s: &KSettings, v: f64, k_f: f64, p: &KPoint, root: &Root<()>, solves: &mut usize) -> Option<Direction> {
+fn side(
+    sys: &KSystem<'_>,
+    s: &KSettings,
+    v: f64,
+    k_f: f64,
+    p: &KPoint,
+    root: &Root<()>,
+    solves: &mut usize,
+) -> Option<Direction> {
     let rho_f = p.density;
     let pred = [Pred { value: Complex64::new(p.omega * p.omega, 0.0), vector: root.vector.clone(), movement: None }];
     let floor = 1e-3 * p.omega * p.omega;
@@ -649,8 +669,12 @@ fn side(sys: &KSystem<'_>, s: &KSettings, v: f64, k_f: f64, p: &KPoint, root: &R
             let best = cands
                 .iter()
                 .min_by(|x, y| {
-                    tracking::cost(&pred[0], x, floor, s.tracking.mac_weight)
-                        .total_cmp(&tracking::cost(&pred[0], y, floor, s.tracking.mac_weight))
+                    tracking::cost(&pred[0], x, floor, s.tracking.mac_weight).total_cmp(&tracking::cost(
+                        &pred[0],
+                        y,
+                        floor,
+                        s.tracking.mac_weight,
+                    ))
                 })
                 .expect("n ≥ 1");
             density_point(best.value, k, rho, sys.b)

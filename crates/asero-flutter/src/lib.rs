@@ -42,5 +42,8 @@ mod locus;
 pub mod pk;
 mod types;
 
-pub use locus::{Branch, ClosedLoop, FlutterSearch, Locus, LocusPoint, LocusSettings, Origin, SearchError, SearchStatus, SweepProgress, SystemFamily, flutter_search, flutter_search_with_progress, label_roots, roots_at};
+pub use locus::{
+    Branch, ClosedLoop, FlutterSearch, Locus, LocusPoint, LocusSettings, Origin, SearchError, SearchStatus,
+    SweepProgress, SystemFamily, flutter_search, flutter_search_with_progress, label_roots, roots_at,
+};
 pub use types::{Direction, DivergencePoint, FlutterPoint, Sweep};

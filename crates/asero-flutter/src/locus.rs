@@ -288,8 +288,12 @@ impl Sweep {
             return Err(SearchError::Range { what: format!("{fixed_name} = {fixed} must be positive") });
         }
         match *self {
-            Sweep::DynamicPressure { .. } if lo < 0.0 => Err(SearchError::Range { what: format!("q_min = {lo} is negative") }),
-            Sweep::Velocity { .. } if lo <= 0.0 => Err(SearchError::Range { what: format!("v_min = {lo} must be positive") }),
+            Sweep::DynamicPressure { .. } if lo < 0.0 => {
+                Err(SearchError::Range { what: format!("q_min = {lo} is negative") })
+            }
+            Sweep::Velocity { .. } if lo <= 0.0 => {
+                Err(SearchError::Range { what: format!("v_min = {lo} must be positive") })
+            }
             _ => Ok(()),
         }
     }
@@ -310,16 +314,21 @@ pub fn label_roots(sys: &StateSpace, roots: &Roots, real_tolerance: f64) -> Vec<
             let mag = |i: usize| v[(i, j)].norm();
             let total: f64 = (0..n).map(|i| mag(i).powi(2)).sum::<f64>().sqrt();
             let tiny = 1e-7 * total;
-            let group_norm = |start: usize, len: usize| (start..start + len).map(|i| mag(i).powi(2)).sum::<f64>().sqrt();
+            let group_norm =
+                |start: usize, len: usize| (start..start + len).map(|i| mag(i).powi(2)).sum::<f64>().sqrt();
             let c = blk(BlockKind::Control);
             let g = blk(BlockKind::Gust);
             let origin = if group_norm(c.start, c.len) > tiny {
                 let per = c.len / sys.inputs.len().max(1);
-                let best = (0..sys.inputs.len()).max_by(|&a, &b| group_norm(c.start + a * per, per).total_cmp(&group_norm(c.start + b * per, per))).unwrap();
+                let best = (0..sys.inputs.len())
+                    .max_by(|&a, &b| group_norm(c.start + a * per, per).total_cmp(&group_norm(c.start + b * per, per)))
+                    .unwrap();
                 Origin::Actuator(sys.inputs[best].clone())
             } else if group_norm(g.start, g.len) > tiny {
                 let per = g.len / sys.gust_inputs.len().max(1);
-                let best = (0..sys.gust_inputs.len()).max_by(|&a, &b| group_norm(g.start + a * per, per).total_cmp(&group_norm(g.start + b * per, per))).unwrap();
+                let best = (0..sys.gust_inputs.len())
+                    .max_by(|&a, &b| group_norm(g.start + a * per, per).total_cmp(&group_norm(g.start + b * per, per)))
+                    .unwrap();
                 Origin::Gust(sys.gust_inputs[best].clone())
             } else {
                 let modes = &part.modes;
@@ -327,12 +336,15 @@ pub fn label_roots(sys: &StateSpace, roots: &Roots, real_tolerance: f64) -> Vec<
                 // structural root has one — for a rigid-body mode at λ = 0 only in the
                 // displacement. Which mode: displacements weighted by |λ| (so that they
                 // compare with velocities, v = λ d), unweighted where that leaves nothing.
-                let present = modes.iter().map(|m| mag(m.displacement).powi(2) + mag(m.velocity).powi(2)).sum::<f64>().sqrt();
-                let weighted = |m: &asero_statespace::ModeStates| (mag(m.displacement) * lambda.norm()).hypot(mag(m.velocity));
+                let present =
+                    modes.iter().map(|m| mag(m.displacement).powi(2) + mag(m.velocity).powi(2)).sum::<f64>().sqrt();
+                let weighted =
+                    |m: &asero_statespace::ModeStates| (mag(m.displacement) * lambda.norm()).hypot(mag(m.velocity));
                 let unweighted = |m: &asero_statespace::ModeStates| mag(m.displacement).hypot(mag(m.velocity));
                 if present > tiny && !modes.is_empty() {
                     let by_weight = modes.iter().map(weighted).fold(0.0, f64::max) > 0.0;
-                    let measure = |m: &asero_statespace::ModeStates| if by_weight { weighted(m) } else { unweighted(m) };
+                    let measure =
+                        |m: &asero_statespace::ModeStates| if by_weight { weighted(m) } else { unweighted(m) };
                     let best = modes.iter().max_by(|a, b| measure(a).total_cmp(&measure(b))).unwrap();
                     Origin::Mode(best.name.clone())
                 } else {
@@ -469,10 +481,18 @@ impl<F: SystemFamily + ?Sized> Tracker<'_, F> {
     /// (less than twice as far), judged by eigenvalue distance: eigenvectors of nearly repeated
     /// roots, such as Roger's repeated lags, rotate freely and would make every step look
     /// ambiguous. Roots numerically equal to `new[j]` are not competitors.
-    fn competitors<'s>(&self, predicted: c64, new: &'s [c64], j: usize, scale: f64) -> impl Iterator<Item = usize> + 's {
+    fn competitors<'s>(
+        &self,
+        predicted: c64,
+        new: &'s [c64],
+        j: usize,
+        scale: f64,
+    ) -> impl Iterator<Item = usize> + 's {
         let d1 = (predicted - new[j]).norm();
         let any = d1 > 1e-6 * scale;
-        (0..new.len()).filter(move |&k| any && k != j && (new[k] - new[j]).norm() > 1e-7 * scale && (predicted - new[k]).norm() < 2.0 * d1)
+        (0..new.len()).filter(move |&k| {
+            any && k != j && (new[k] - new[j]).norm() > 1e-7 * scale && (predicted - new[k]).norm() < 2.0 * d1
+        })
     }
 
     /// Right eigenvectors of `state.matrix` in the branch order of `state.values`.
@@ -481,7 +501,10 @@ impl<F: SystemFamily + ?Sized> Tracker<'_, F> {
         let roots = eigen(&state.matrix, Vectors::Right);
         let n = state.values.len();
         // Same matrix, another solver: each branch's value is matched to within round-off.
-        let cost: Vec<f64> = (0..n).flat_map(|i| (0..n).map(move |j| (i, j))).map(|(i, j)| (state.values[i] - roots.values[j]).norm()).collect();
+        let cost: Vec<f64> = (0..n)
+            .flat_map(|i| (0..n).map(move |j| (i, j)))
+            .map(|(i, j)| (state.values[i] - roots.values[j]).norm())
+            .collect();
         let (_, cols) = lsap::solve(n, n, &cost, false).expect("a square finite cost matrix has an assignment");
         let v = roots.right.expect("requested");
         Mat::from_fn(n, n, |r, c| v[(r, cols[c])])
@@ -492,7 +515,12 @@ impl<F: SystemFamily + ?Sized> Tracker<'_, F> {
     /// competitor by distance, its match correlates strongly (≥ 0.9) with the branch's
     /// previous eigenvector and every competitor weakly (≤ 0.5). Returns the permutation and
     /// the new vectors in branch order, or `None` (halve the step).
-    fn resolve(&mut self, state: &mut State, predicted: &[c64], new_matrix: &Mat<f64>) -> Option<(Vec<usize>, Vec<c64>, Mat<c64>)> {
+    fn resolve(
+        &mut self,
+        state: &mut State,
+        predicted: &[c64],
+        new_matrix: &Mat<f64>,
+    ) -> Option<(Vec<usize>, Vec<c64>, Mat<c64>)> {
         if state.vectors.is_none() {
             state.vectors = Some(self.branch_vectors(state));
         }
@@ -505,7 +533,8 @@ impl<F: SystemFamily + ?Sized> Tracker<'_, F> {
         for i in 0..n {
             let scale = self.scale(state.values[i]);
             for j in 0..n {
-                cost[i * n + j] = (predicted[i] - roots.values[j]).norm() / scale + (1.0 - correlation(prev, i, nv, j).min(1.0));
+                cost[i * n + j] =
+                    (predicted[i] - roots.values[j]).norm() / scale + (1.0 - correlation(prev, i, nv, j).min(1.0));
             }
         }
         let (_, cols) = lsap::solve(n, n, &cost, false).expect("a square finite cost matrix has an assignment");
@@ -517,7 +546,8 @@ impl<F: SystemFamily + ?Sized> Tracker<'_, F> {
             }
             let d1 = (predicted[i] - roots.values[j]).norm();
             let same = |k: usize| (roots.values[k] - roots.values[j]).norm() <= 1e-7 * scale;
-            let competitors = (0..n).filter(|&k| k != j && !same(k) && (predicted[i] - roots.values[k]).norm() < 2.0 * d1);
+            let competitors =
+                (0..n).filter(|&k| k != j && !same(k) && (predicted[i] - roots.values[k]).norm() < 2.0 * d1);
             let mut has = false;
             for k in competitors {
                 has = true;
@@ -560,7 +590,11 @@ pub struct SweepProgress {
 }
 
 /// Tracks every root of `family` over `sweep` and finds flutter and divergence points.
-pub fn flutter_search<F: SystemFamily + ?Sized>(family: &F, sweep: Sweep, settings: &LocusSettings) -> Result<FlutterSearch, SearchError> {
+pub fn flutter_search<F: SystemFamily + ?Sized>(
+    family: &F,
+    sweep: Sweep,
+    settings: &LocusSettings,
+) -> Result<FlutterSearch, SearchError> {
     flutter_search_with_progress(family, sweep, settings, &mut |_| {})
 }
 
@@ -595,7 +629,8 @@ pub fn flutter_search_with_progress<F: SystemFamily + ?Sized>(
         .map(|(v, _)| v.norm())
         .fold(0.0, f64::max);
     tracker.omega_ref = (structural_max / 100.0).max(1e-6);
-    let mut state = State { p: 0.0, flight: f0, values: roots0.values.clone(), matrix: matrix0, vectors: roots0.right.clone() };
+    let mut state =
+        State { p: 0.0, flight: f0, values: roots0.values.clone(), matrix: matrix0, vectors: roots0.right.clone() };
     let mut slope: Option<Vec<c64>> = None;
     let mut sink = |_: &State| {};
     // Gains from zero to their value at q = 0 (closed loops are labelled by their open loop).
@@ -617,7 +652,8 @@ pub fn flutter_search_with_progress<F: SystemFamily + ?Sized>(
     // The sweep proper.
     state.p = lo;
     let n = state.values.len();
-    let mut branches: Vec<Branch> = labels.iter().map(|(l, o)| Branch { label: l.clone(), origin: o.clone(), roots: Vec::new() }).collect();
+    let mut branches: Vec<Branch> =
+        labels.iter().map(|(l, o)| Branch { label: l.clone(), origin: o.clone(), roots: Vec::new() }).collect();
     let mut points = Vec::new();
     let mut history: Vec<(f64, FlightCondition, Vec<c64>)> = Vec::new();
     let mut record = |s: &State| {
@@ -660,7 +696,13 @@ pub fn flutter_search_with_progress<F: SystemFamily + ?Sized>(
                 let (p, _, converged) = refine(&mut tracker, &sweep, &history[s - 1], &history[s], i, settings)?;
                 unconverged += usize::from(!converged);
                 let f = sweep.flight(p)?;
-                divergence.push(DivergencePoint { q: f.q, velocity: f.velocity, density: f.density, branch: branches[i].label.clone(), direction });
+                divergence.push(DivergencePoint {
+                    q: f.q,
+                    velocity: f.velocity,
+                    density: f.density,
+                    branch: branches[i].label.clone(),
+                    direction,
+                });
             } else if a.im > 0.0 && bb.im > 0.0 {
                 let (p, lambda, converged) = refine(&mut tracker, &sweep, &history[s - 1], &history[s], i, settings)?;
                 unconverged += usize::from(!converged);
@@ -686,7 +728,10 @@ pub fn flutter_search_with_progress<F: SystemFamily + ?Sized>(
         list.sort_by(|x, y| x.q.total_cmp(&y.q));
         for idx in 0..list.len() {
             if list[idx].direction == Direction::Destabilizing {
-                let end = list[idx + 1..].iter().find(|p| p.branch == list[idx].branch && p.direction == Direction::Stabilizing).map(|p| p.q);
+                let end = list[idx + 1..]
+                    .iter()
+                    .find(|p| p.branch == list[idx].branch && p.direction == Direction::Stabilizing)
+                    .map(|p| p.q);
                 list[idx].restabilizes_at_q = end;
             }
         }
@@ -917,7 +962,8 @@ fn illinois<F: SystemFamily + ?Sized>(
         let (_, values) = tracker.values(&sys);
         lambda = values[pick(&values, pred)];
         let f = lambda.re;
-        if f.abs() <= 1e-15 * tracker.scale(lambda) || (b - a).abs() <= settings.refine_tolerance * p.abs().max(1e-300) {
+        if f.abs() <= 1e-15 * tracker.scale(lambda) || (b - a).abs() <= settings.refine_tolerance * p.abs().max(1e-300)
+        {
             return Ok((p, lambda, true));
         }
         if (f <= 0.0) != (fb <= 0.0) {
@@ -934,11 +980,23 @@ fn illinois<F: SystemFamily + ?Sized>(
 
 /// The roots of `family` at `flight`, each with the label of its branch, found by tracking
 /// from `q = 0` at the same speed (so labels mean the same as in a root locus).
-pub fn roots_at<F: SystemFamily + ?Sized>(family: &F, flight: FlightCondition, settings: &LocusSettings) -> Result<Vec<(String, c64)>, SearchError> {
+pub fn roots_at<F: SystemFamily + ?Sized>(
+    family: &F,
+    flight: FlightCondition,
+    settings: &LocusSettings,
+) -> Result<Vec<(String, c64)>, SearchError> {
     let q_max = if flight.q > 0.0 { flight.q } else { f64::MIN_POSITIVE };
-    let search = flutter_search(family, Sweep::DynamicPressure { velocity: flight.velocity, q_min: 0.0, q_max }, settings)?;
-    let mut out: Vec<(String, c64)> = search.locus.branches.iter().map(|b| (b.label.clone(), if flight.q > 0.0 { *b.roots.last().unwrap() } else { b.roots[0] })).collect();
-    out.sort_by(|a, b| a.1.im.abs().total_cmp(&b.1.im.abs()).then(b.1.im.total_cmp(&a.1.im)).then(a.1.re.total_cmp(&b.1.re)));
+    let search =
+        flutter_search(family, Sweep::DynamicPressure { velocity: flight.velocity, q_min: 0.0, q_max }, settings)?;
+    let mut out: Vec<(String, c64)> = search
+        .locus
+        .branches
+        .iter()
+        .map(|b| (b.label.clone(), if flight.q > 0.0 { *b.roots.last().unwrap() } else { b.roots[0] }))
+        .collect();
+    out.sort_by(|a, b| {
+        a.1.im.abs().total_cmp(&b.1.im.abs()).then(b.1.im.total_cmp(&a.1.im)).then(a.1.re.total_cmp(&b.1.re))
+    });
     Ok(out)
 }
 
@@ -998,10 +1056,19 @@ mod tests {
         let settings = LocusSettings::default();
         let sweep = Sweep::DynamicPressure { velocity: 1.0, q_min: 0.0, q_max: 0.3 };
         let (left, right) = (root_at(0.02), root_at(0.25));
-        let mut tracker = Tracker { family: &Negative, settings: &settings, omega_ref: 0.01, eigen_solves: 0, forced_steps: 0 };
+        let mut tracker =
+            Tracker { family: &Negative, settings: &settings, omega_ref: 0.01, eigen_solves: 0, forced_steps: 0 };
         let (p, lambda, converged) = refine(&mut tracker, &sweep, &left, &right, 0, &settings).unwrap();
-        assert!(converged && (p - 0.1).abs() < 1e-12 && lambda.re.abs() < 1e-12 && (lambda.im - 1.0).abs() < 1e-12, "Newton: {p} {lambda}");
-        let pick = |values: &[c64], pred: c64| (0..values.len()).filter(|&j| values[j].im > 0.0).min_by(|&x, &y| (values[x] - pred).norm().total_cmp(&(values[y] - pred).norm())).unwrap();
+        assert!(
+            converged && (p - 0.1).abs() < 1e-12 && lambda.re.abs() < 1e-12 && (lambda.im - 1.0).abs() < 1e-12,
+            "Newton: {p} {lambda}"
+        );
+        let pick = |values: &[c64], pred: c64| {
+            (0..values.len())
+                .filter(|&j| values[j].im > 0.0)
+                .min_by(|&x, &y| (values[x] - pred).norm().total_cmp(&(values[y] - pred).norm()))
+                .unwrap()
+        };
         let (p, lambda, converged) = illinois(&mut tracker, &sweep, &left, &right, 0, &settings, &pick).unwrap();
         assert!(converged && (p - 0.1).abs() < 1e-12 && lambda.re.abs() < 1e-12, "Illinois: {p} {lambda}");
     }

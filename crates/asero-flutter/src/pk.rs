@@ -215,7 +215,14 @@ pub struct TrackingSettings {
 
 impl Default for TrackingSettings {
     fn default() -> Self {
-        TrackingSettings { mac_weight: 1.0, ambiguity_ratio: 0.5, max_relative_jump: 0.2, prediction_ratio: 0.5, close_ratio: 1.0, max_halvings: 10 }
+        TrackingSettings {
+            mac_weight: 1.0,
+            ambiguity_ratio: 0.5,
+            max_relative_jump: 0.2,
+            prediction_ratio: 0.5,
+            close_ratio: 1.0,
+            max_halvings: 10,
+        }
     }
 }
 
@@ -431,7 +438,9 @@ pub(crate) struct Condition {
 pub(crate) fn condition(sweep: &Sweep, s: f64) -> Condition {
     match *sweep {
         Sweep::Velocity { density, .. } => Condition { q: 0.5 * density * s * s, velocity: s, density },
-        Sweep::DynamicPressure { velocity, .. } => Condition { q: s, velocity, density: 2.0 * s / (velocity * velocity) },
+        Sweep::DynamicPressure { velocity, .. } => {
+            Condition { q: s, velocity, density: 2.0 * s / (velocity * velocity) }
+        }
     }
 }
 
@@ -441,7 +450,11 @@ fn check_finite(field: &str, x: f64) -> Result<(), FlutterError> {
 
 pub(crate) fn check_positive(field: &str, x: f64) -> Result<(), FlutterError> {
     check_finite(field, x)?;
-    if x > 0.0 { Ok(()) } else { Err(FlutterError::OutOfRange { field: field.into(), value: x, reason: "must be positive" }) }
+    if x > 0.0 {
+        Ok(())
+    } else {
+        Err(FlutterError::OutOfRange { field: field.into(), value: x, reason: "must be positive" })
+    }
 }
 
 fn check_range(field: &str, min: f64, max: f64) -> Result<(), FlutterError> {
@@ -482,7 +495,11 @@ pub(crate) fn check_sweep(sweep: &Sweep) -> Result<(f64, f64), FlutterError> {
 }
 
 pub(crate) fn check_count(field: &str, value: usize) -> Result<(), FlutterError> {
-    if value >= 1 { Ok(()) } else { Err(FlutterError::CountOutOfRange { field: field.into(), value, reason: "must be at least 1" }) }
+    if value >= 1 {
+        Ok(())
+    } else {
+        Err(FlutterError::CountOutOfRange { field: field.into(), value, reason: "must be at least 1" })
+    }
 }
 
 impl TrackingSettings {
@@ -663,7 +680,13 @@ pub(crate) mod tracking {
     /// Which branches of a step from `last` are assigned acceptably: clearly (ambiguity
     /// within the ratio), near their prediction, not on the same root as another branch,
     /// and not passing another branch closer than the step's movement.
-    pub fn acceptable<E>(last: &[Root<E>], roots: &[Root<E>], preds: &[Pred], floor: f64, t: &TrackingSettings) -> Vec<bool> {
+    pub fn acceptable<E>(
+        last: &[Root<E>],
+        roots: &[Root<E>],
+        preds: &[Pred],
+        floor: f64,
+        t: &TrackingSettings,
+    ) -> Vec<bool> {
         let mut ok: Vec<bool> = roots
             .iter()
             .zip(preds)
@@ -853,7 +876,16 @@ impl<'m> PkSystem<'m> {
         let minv = m.partial_piv_lu().solve(Mat::<f64>::identity(n, n));
         let minv_k = &minv * mat(&model.stiffness);
         let minv_b = &minv * mat(&model.damping_or_zero());
-        PkSystem { model, n, b: model.semichord, minv, minv_k, minv_b, q: TabulatedQ::new(model, interpolation), floor: 1.0 }
+        PkSystem {
+            model,
+            n,
+            b: model.semichord,
+            minv,
+            minv_k,
+            minv_b,
+            q: TabulatedQ::new(model, interpolation),
+            floor: 1.0,
+        }
     }
 
     /// `A(k)` at the condition; `qat = None` is the aerodynamics-free matrix (`q = 0`).
@@ -1008,7 +1040,14 @@ impl<'m> PkSystem<'m> {
     }
 
     /// All branches (or branch `only`) at `cond`.
-    fn solve(&self, cond: Condition, preds: &[Pred], only: Option<usize>, s: &PkSettings, solves: &mut usize) -> Vec<Root<PkExtra>> {
+    fn solve(
+        &self,
+        cond: Condition,
+        preds: &[Pred],
+        only: Option<usize>,
+        s: &PkSettings,
+        solves: &mut usize,
+    ) -> Vec<Root<PkExtra>> {
         (0..self.n)
             .map(|b| match only {
                 Some(o) if o != b => Root {
@@ -1103,7 +1142,9 @@ pub fn pk_flutter(model: &Model, sweep: Sweep, settings: &PkSettings) -> Result<
     }
     let grid = linspace(s_min, s_max, settings.steps);
     let steps = {
-        let mut f = |s: f64, preds: &[Pred], only: Option<usize>| sys.solve(condition(&sweep, s), preds, only, settings, &mut solves);
+        let mut f = |s: f64, preds: &[Pred], only: Option<usize>| {
+            sys.solve(condition(&sweep, s), preds, only, settings, &mut solves)
+        };
         continuation(&grid, roots, &settings.tracking, floor, &mut f)
     };
 
@@ -1214,7 +1255,8 @@ pub fn pk_flutter(model: &Model, sweep: Sweep, settings: &PkSettings) -> Result<
     // Along either sweep q grows with the parameter.
     mark_restabilization(&mut flutter, |f| f.q);
     diagnostics.eigen_solves = solves;
-    let status = if diagnostics.not_converged == 0 && diagnostics.beyond_table == 0 && diagnostics.ambiguous_steps == 0 {
+    let status = if diagnostics.not_converged == 0 && diagnostics.beyond_table == 0 && diagnostics.ambiguous_steps == 0
+    {
         PkStatus::Clean
     } else {
         PkStatus::Flagged

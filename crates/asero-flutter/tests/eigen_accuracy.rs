@@ -27,7 +27,8 @@ fn cases() -> Vec<(String, Mat<f64>, Vec<c64>)> {
         let parts: Vec<&str> = h.split_whitespace().collect();
         assert_eq!(parts[0], "matrix");
         let n: usize = parts[2].parse().unwrap();
-        let rows: Vec<Vec<f64>> = (0..n).map(|_| lines.next().unwrap().split_whitespace().map(parse_hex).collect()).collect();
+        let rows: Vec<Vec<f64>> =
+            (0..n).map(|_| lines.next().unwrap().split_whitespace().map(parse_hex).collect()).collect();
         let m = Mat::from_fn(n, n, |i, j| rows[i][j]);
         let e: Vec<&str> = lines.next().unwrap().split_whitespace().collect();
         assert_eq!(e[0], "eigenvalues");
@@ -86,14 +87,19 @@ fn balanced_eigenvalues_match_the_high_precision_reference() {
             let nw = (0..n).map(|k| w[(k, i)].norm_sqr()).sum::<f64>().sqrt();
             let kappa = nv * nw; // wᵢᴴ vᵢ = 1 by normalization
             let lambda = rb.values[i];
-            let reference_i = reference.iter().min_by(|x, y| (*x - lambda).norm().total_cmp(&(*y - lambda).norm())).unwrap();
+            let reference_i =
+                reference.iter().min_by(|x, y| (*x - lambda).norm().total_cmp(&(*y - lambda).norm())).unwrap();
             let bound = kappa * n as f64 * f64::EPSILON * b.norm_l2();
             for set in [&roots.values, &values_only] {
-                let computed = set.iter().min_by(|x, y| (*x - reference_i).norm().total_cmp(&(*y - reference_i).norm())).unwrap();
+                let computed =
+                    set.iter().min_by(|x, y| (*x - reference_i).norm().total_cmp(&(*y - reference_i).norm())).unwrap();
                 worst_ratio = worst_ratio.max((computed - reference_i).norm() / bound);
             }
         }
-        eprintln!("{name}: balanced {err:.2e} relative ({worst_ratio:.3} of the perturbation bound); faer alone {unbalanced:.2e}; residual {:.2e}", roots.residual.unwrap());
+        eprintln!(
+            "{name}: balanced {err:.2e} relative ({worst_ratio:.3} of the perturbation bound); faer alone {unbalanced:.2e}; residual {:.2e}",
+            roots.residual.unwrap()
+        );
         assert!(worst_ratio < 1.0, "{name}: an eigenvalue error exceeds its perturbation bound ({worst_ratio})");
         assert!(err < 1e-9, "{name}: relative eigenvalue error {err:e}");
     }

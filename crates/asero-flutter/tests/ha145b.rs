@@ -22,14 +22,22 @@ fn state_space_and_pk_flutter_of_ha145b_agree_within_the_fit_error() {
         let asm = Assembler::new(&model, &fit.approximation).unwrap();
         let ss = flutter_search(&asm, sweep, &LocusSettings::default()).unwrap();
         let s = &ss.flutter[0];
-        eprintln!("HA145B, {lags} lags (fit error {e:.3e}): state space V_f = {:.1} in/s, omega = {:.3}; p-k V_f = {:.1}, omega = {:.3}", s.velocity, s.omega, p.velocity, p.omega);
+        eprintln!(
+            "HA145B, {lags} lags (fit error {e:.3e}): state space V_f = {:.1} in/s, omega = {:.3}; p-k V_f = {:.1}, omega = {:.3}",
+            s.velocity, s.omega, p.velocity, p.omega
+        );
         assert_eq!(s.branch, p.branch, "the same mode flutters");
         // The flutter speed moves by about the fit's normalized error times the
         // sensitivity of the flutter determinant to Q (order a few here, with seven
         // tabulated k from 1e-6 to 1 and a cubic spline between them on the p-k side):
         // 10 e bounds it.
         let tol = 10.0 * e;
-        assert!((s.velocity / p.velocity - 1.0).abs() < tol, "{lags} lags: V_f {} vs {} (tolerance {tol:.3})", s.velocity, p.velocity);
+        assert!(
+            (s.velocity / p.velocity - 1.0).abs() < tol,
+            "{lags} lags: V_f {} vs {} (tolerance {tol:.3})",
+            s.velocity,
+            p.velocity
+        );
         assert!((s.omega / p.omega - 1.0).abs() < tol, "{lags} lags: omega_f {} vs {}", s.omega, p.omega);
     }
 }

@@ -16,7 +16,14 @@ use asero_model::{Aero, AeroTable, Model, Rows};
 use num_complex::Complex64;
 
 /// A model with `Q(ik) = A0 + i k d(k)` tabulated at 201 `k` from 0 to 2.
-fn model(modes: &[&str], b: f64, stiffness: Rows, damping: Option<Rows>, a0: Rows, im_over_k: impl Fn(f64) -> Rows) -> Model {
+fn model(
+    modes: &[&str],
+    b: f64,
+    stiffness: Rows,
+    damping: Option<Rows>,
+    a0: Rows,
+    im_over_k: impl Fn(f64) -> Rows,
+) -> Model {
     let n = modes.len();
     let tables = (0..=200)
         .map(|i| {
@@ -70,7 +77,9 @@ fn crossing_frequencies_are_tracked_by_their_mode_shapes() {
     // Uncoupled: K − q A0 = diag(1 + q, 2.25 − q), equal damping 0.2 q: the two roots
     // coincide at q = 0.625 and cross. Branch m1 must end as the stiffened (upper) root.
     let a0 = vec![vec![-1.0, 0.0], vec![0.0, 1.0]];
-    let m = model(&["m1", "m2"], 1.0, vec![vec![1.0, 0.0], vec![0.0, 2.25]], None, a0, |_| vec![vec![-0.2, 0.0], vec![0.0, -0.2]]);
+    let m = model(&["m1", "m2"], 1.0, vec![vec![1.0, 0.0], vec![0.0, 2.25]], None, a0, |_| {
+        vec![vec![-0.2, 0.0], vec![0.0, -0.2]]
+    });
     // Fine and coarse grids: with 4 steps the crossing lies inside one step.
     for steps in [100, 4] {
         let settings = PkSettings { steps, ..PkSettings::default() };
@@ -92,7 +101,9 @@ fn veering_frequencies_are_tracked_by_continuity() {
     // mode shapes swap. Branch m1 must stay the lower root everywhere.
     let e = 0.05;
     let a0 = vec![vec![-1.0, e], vec![e, 1.0]];
-    let m = model(&["m1", "m2"], 1.0, vec![vec![1.0, 0.0], vec![0.0, 2.25]], None, a0, |_| vec![vec![-0.2, 0.0], vec![0.0, -0.2]]);
+    let m = model(&["m1", "m2"], 1.0, vec![vec![1.0, 0.0], vec![0.0, 2.25]], None, a0, |_| {
+        vec![vec![-0.2, 0.0], vec![0.0, -0.2]]
+    });
     // With 4 steps one step jumps over the veering, where a linear predictor and the mode
     // shapes both point to the wrong root: only the closest-approach test catches it.
     for steps in [100, 4] {

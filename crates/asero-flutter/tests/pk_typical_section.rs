@@ -55,11 +55,20 @@ fn check_agreement(model: &Model, density: f64, v_range: (f64, f64)) -> FlutterP
     let pkq = pk_flutter(model, sweep_q, &PkSettings::default()).expect("p-k solves");
     let kmq = k_method(model, sweep_q, &KSettings::default()).expect("k-method solves");
     let (pq, kq) = (onset(&pkq.flutter), onset(&kmq.flutter));
-    for (name, a, b) in [("q", pq.q, p.q), ("q", kq.q, p.q), ("omega", pq.omega, p.omega), ("omega", kq.omega, p.omega), ("k", kq.k, p.k)] {
+    for (name, a, b) in [
+        ("q", pq.q, p.q),
+        ("q", kq.q, p.q),
+        ("omega", pq.omega, p.omega),
+        ("omega", kq.omega, p.omega),
+        ("k", kq.k, p.k),
+    ] {
         assert!(rel(a, b) < 1e-8, "{}: fixed speed, {name}: {a} vs {b}", model.name);
     }
     assert!(rel(pq.density, density) < 1e-8 && rel(kq.density, density) < 1e-8);
-    println!("{}: V_f = {:.10}, omega_f = {:.10}, k_f = {:.10}, q_f = {:.10}", model.name, p.velocity, p.omega, p.k, p.q);
+    println!(
+        "{}: V_f = {:.10}, omega_f = {:.10}, k_f = {:.10}, q_f = {:.10}",
+        model.name, p.velocity, p.omega, p.k, p.q
+    );
     p.clone()
 }
 
@@ -69,8 +78,24 @@ fn k_and_pk_agree_on_two_dof_sections() {
     let hp = Samples::typical_section_2dof_settings();
     let cases = [
         TypicalSection { name: "2dof hodges-pierce".into(), ..hp.clone() },
-        TypicalSection { name: "2dof a=-0.3 mu=10".into(), a: -0.3, x_alpha: 0.2, r_alpha2: 0.25, mu: 10.0, omega_h: 0.5, ..hp.clone() },
-        TypicalSection { name: "2dof a=-0.4 mu=50".into(), a: -0.4, x_alpha: 0.25, r_alpha2: 0.36, mu: 50.0, omega_h: 0.3, ..hp },
+        TypicalSection {
+            name: "2dof a=-0.3 mu=10".into(),
+            a: -0.3,
+            x_alpha: 0.2,
+            r_alpha2: 0.25,
+            mu: 10.0,
+            omega_h: 0.5,
+            ..hp.clone()
+        },
+        TypicalSection {
+            name: "2dof a=-0.4 mu=50".into(),
+            a: -0.4,
+            x_alpha: 0.25,
+            r_alpha2: 0.36,
+            mu: 50.0,
+            omega_h: 0.3,
+            ..hp
+        },
     ];
     for case in cases {
         let model = dense(case, 2.0, 200);
@@ -154,7 +179,8 @@ fn dense_tables_reproduce_exact_theodorsen() {
     for s in [hp.clone(), TypicalSection { a: -0.3, x_alpha: 0.2, r_alpha2: 0.25, mu: 10.0, omega_h: 0.5, ..hp }] {
         let (v_exact, k_exact) = exact_k_method(&s);
         let model = dense(s, 2.0, 200);
-        let r = pk_flutter(&model, Sweep::Velocity { density: 1.0, v_min: 0.6, v_max: 4.0 }, &PkSettings::default()).unwrap();
+        let r = pk_flutter(&model, Sweep::Velocity { density: 1.0, v_min: 0.6, v_max: 4.0 }, &PkSettings::default())
+            .unwrap();
         let f = onset(&r.flutter);
         assert!(rel(f.velocity, v_exact) < 1e-6, "V_f {} vs exact {v_exact}", f.velocity);
         assert!(rel(f.k, k_exact) < 1e-6, "k_f {} vs exact {k_exact}", f.k);
@@ -182,7 +208,12 @@ fn the_refined_flutter_point_is_a_neutral_root() {
         let branch = again.branches.iter().find(|b| b.label == f.branch).expect("the flutter branch");
         let p = branch.points.last().unwrap();
         assert_eq!(p.status, PointStatus::Converged);
-        assert!(p.eigenvalue.re.abs() < 1e-10 * p.eigenvalue.norm(), "Re p = {:e}, |p| = {}", p.eigenvalue.re, p.eigenvalue.norm());
+        assert!(
+            p.eigenvalue.re.abs() < 1e-10 * p.eigenvalue.norm(),
+            "Re p = {:e}, |p| = {}",
+            p.eigenvalue.re,
+            p.eigenvalue.norm()
+        );
         assert!(rel(p.omega, f.omega) < 1e-9 && rel(p.k, f.k) < 1e-9);
         // k is consistent: k = ω b / V.
         assert!(rel(p.k, p.omega * model.semichord / p.velocity) < 1e-11);
@@ -196,7 +227,8 @@ fn divergence_of_the_hodges_pierce_section_is_the_closed_form() {
     // U_D / (b ω_α) = √(μ r² / (2 (½ + a))) = √8 for this section. Tolerance 1e-10: the
     // refinement's width (1e-12) plus the spline's value at k = 0, which is the table's.
     let model = dense(Samples::typical_section_2dof_settings(), 2.0, 200);
-    let r = pk_flutter(&model, Sweep::Velocity { density: 1.0, v_min: 0.6, v_max: 3.5 }, &PkSettings::default()).unwrap();
+    let r =
+        pk_flutter(&model, Sweep::Velocity { density: 1.0, v_min: 0.6, v_max: 3.5 }, &PkSettings::default()).unwrap();
     let d = r.divergence.iter().find(|d| d.direction == Direction::Destabilizing).expect("divergence in range");
     let (mu, r2, a) = (20.0_f64, 0.24, -0.2);
     let u_d = (mu * r2 / (2.0 * (0.5 + a))).sqrt();
@@ -219,7 +251,8 @@ fn hodges_pierce_flutter_speed_against_the_published_value() {
     // and records the discrepancy, not the accuracy of the method; tighten it to the
     // printed digits once the value and its aerodynamics are confirmed.
     let model = dense(Samples::typical_section_2dof_settings(), 2.0, 200);
-    let r = pk_flutter(&model, Sweep::Velocity { density: 1.0, v_min: 0.6, v_max: 3.0 }, &PkSettings::default()).unwrap();
+    let r =
+        pk_flutter(&model, Sweep::Velocity { density: 1.0, v_min: 0.6, v_max: 3.0 }, &PkSettings::default()).unwrap();
     let f = onset(&r.flutter);
     assert!(rel(f.velocity, 2.165) < 0.01, "U_F/(b ω_α) = {}", f.velocity);
     // The flutter frequency lies between the uncoupled plunge (0.4) and pitch (1) ones.
@@ -237,7 +270,9 @@ fn no_flutter_below_the_flutter_speed_is_a_result() {
     assert!(k.flutter.is_empty());
     // Every branch, every point: converged, inside the table, labelled by mode.
     assert_eq!(r.branches.iter().map(|b| b.label.as_str()).collect::<Vec<_>>(), ["h", "alpha"]);
-    assert!(r.branches.iter().all(|b| b.points.len() == 101 && b.points.iter().all(|p| p.status == PointStatus::Converged)));
+    assert!(
+        r.branches.iter().all(|b| b.points.len() == 101 && b.points.iter().all(|p| p.status == PointStatus::Converged))
+    );
     // Work counter, pinned so that an algorithm change shows up (update it with the
     // change): 1 in-vacuo solve, the lead-in and 100 steps of 2 branches at a few secant
     // iterations each.
@@ -249,7 +284,8 @@ fn a_branch_beyond_the_table_is_reported_not_hidden() {
     // The default Hodges & Pierce sample tabulates k ≤ 1: at V = 0.5 the pitch branch
     // (ω ≈ 1) asks for k ≈ 2.
     let model = Samples::typical_section_2dof();
-    let r = pk_flutter(&model, Sweep::Velocity { density: 1.0, v_min: 0.5, v_max: 0.9 }, &PkSettings::default()).unwrap();
+    let r =
+        pk_flutter(&model, Sweep::Velocity { density: 1.0, v_min: 0.5, v_max: 0.9 }, &PkSettings::default()).unwrap();
     assert_eq!(r.status, PkStatus::Flagged);
     assert!(r.diagnostics.beyond_table > 0);
     let alpha = &r.branches[1];

@@ -20,7 +20,8 @@ fn section_2dof() -> (asero_model::Model, Assembler, f64) {
 /// from `fixtures/reference/hodges_pierce_flutter.csv` (an independent Python solution).
 fn reference_2dof() -> (f64, f64, f64) {
     let text = include_str!("../../../fixtures/reference/hodges_pierce_flutter.csv");
-    let line = text.lines().find(|l| !l.starts_with('#') && l.chars().next().is_some_and(|c| c.is_ascii_digit())).unwrap();
+    let line =
+        text.lines().find(|l| !l.starts_with('#') && l.chars().next().is_some_and(|c| c.is_ascii_digit())).unwrap();
     let v: Vec<f64> = line.split(',').map(|x| x.trim().parse().unwrap()).collect();
     (v[0], v[1], v[2])
 }
@@ -34,7 +35,10 @@ fn two_dof_section_flutters_where_the_exact_aerodynamics_say() {
     let result = flutter_search(&asm, sweep, &LocusSettings::default()).unwrap();
     assert_eq!(result.flutter.len(), 1, "{:#?}", result.flutter);
     let f = &result.flutter[0];
-    eprintln!("fit error {fit_error:.2e}; flutter V = {} (ref {u_ref}), omega = {} (ref {omega_ref}); {:?}", f.velocity, f.omega, result.status);
+    eprintln!(
+        "fit error {fit_error:.2e}; flutter V = {} (ref {u_ref}), omega = {} (ref {omega_ref}); {:?}",
+        f.velocity, f.omega, result.status
+    );
     // The state-space model differs from the exact one only by the fit: a normalized
     // fit error e moves the flutter speed by about e times the sensitivity of the
     // flutter determinant (order one here), so 10 e bounds it (and 1e-3 at least).
@@ -52,7 +56,9 @@ fn two_dof_section_flutters_where_the_exact_aerodynamics_say() {
 fn refined_flutter_point_is_on_the_imaginary_axis() {
     let (_, asm, _) = section_2dof();
     let v = 2.0;
-    let result = flutter_search(&asm, Sweep::DynamicPressure { velocity: v, q_min: 0.0, q_max: 8.0 }, &LocusSettings::default()).unwrap();
+    let result =
+        flutter_search(&asm, Sweep::DynamicPressure { velocity: v, q_min: 0.0, q_max: 8.0 }, &LocusSettings::default())
+            .unwrap();
     assert_eq!(result.status.unconverged_refinements, 0);
     let f = &result.flutter[0];
     let sys = asm.assemble(FlightCondition::new(f.q, v).unwrap()).unwrap();
@@ -61,7 +67,9 @@ fn refined_flutter_point_is_on_the_imaginary_axis() {
     assert!(root.re.abs() < 1e-10 * root.norm(), "Re = {:e}, |λ| = {}", root.re, root.norm());
     // The same crossing from a velocity sweep at the flutter density agrees to 1e-10.
     let rho = f.density;
-    let by_v = flutter_search(&asm, Sweep::Velocity { density: rho, v_min: 1.0, v_max: 3.0 }, &LocusSettings::default()).unwrap();
+    let by_v =
+        flutter_search(&asm, Sweep::Velocity { density: rho, v_min: 1.0, v_max: 3.0 }, &LocusSettings::default())
+            .unwrap();
     let g = by_v.flutter.iter().find(|p| p.branch == f.branch).unwrap();
     assert!((g.velocity / v - 1.0).abs() < 1e-10, "{} vs {v}", g.velocity);
 }
@@ -69,7 +77,12 @@ fn refined_flutter_point_is_on_the_imaginary_axis() {
 #[test]
 fn branches_are_labelled_by_their_origin() {
     let (model, asm, _) = section_2dof();
-    let result = flutter_search(&asm, Sweep::DynamicPressure { velocity: 2.0, q_min: 0.0, q_max: 1.0 }, &LocusSettings::default()).unwrap();
+    let result = flutter_search(
+        &asm,
+        Sweep::DynamicPressure { velocity: 2.0, q_min: 0.0, q_max: 1.0 },
+        &LocusSettings::default(),
+    )
+    .unwrap();
     let labels: Vec<&str> = result.locus.branches.iter().map(|b| b.label.as_str()).collect();
     for m in &model.modes {
         assert!(labels.contains(&m.as_str()) && labels.contains(&format!("{m} (conjugate)").as_str()), "{labels:?}");
@@ -135,20 +148,34 @@ fn state_space_agrees_with_pk_within_the_fit_error() {
     use asero_flutter::pk::{PkSettings, pk_flutter};
     let sections: Vec<(&str, TypicalSection, f64, f64)> = vec![
         ("Hodges & Pierce 2-DOF", Samples::typical_section_2dof_settings(), 1.0, 4.0),
-        ("2-DOF, a = -0.3, mu = 10", TypicalSection { a: -0.3, mu: 10.0, ..Samples::typical_section_2dof_settings() }, 1.0, 4.0),
+        (
+            "2-DOF, a = -0.3, mu = 10",
+            TypicalSection { a: -0.3, mu: 10.0, ..Samples::typical_section_2dof_settings() },
+            1.0,
+            4.0,
+        ),
         ("Edwards 3-DOF", Samples::typical_section_3dof_settings(), 1.225, 600.0),
     ];
     for (name, section, density, v_max) in sections {
         let coarse = section.model().unwrap();
-        let dense = TypicalSection { reduced_frequencies: (0..=200).map(|i| 2.0 * i as f64 / 200.0).collect(), ..section.clone() }.model().unwrap();
+        let dense = TypicalSection {
+            reduced_frequencies: (0..=200).map(|i| 2.0 * i as f64 / 200.0).collect(),
+            ..section.clone()
+        }
+        .model()
+        .unwrap();
         let sweep = Sweep::Velocity { density, v_min: v_max / 20.0, v_max };
         let pk = pk_flutter(&dense, sweep, &PkSettings::default()).unwrap();
-        let fit = fit_model(&coarse, &FitSettings { roots: Roots::Default { lags: 6 }, ..FitSettings::default() }).unwrap();
+        let fit =
+            fit_model(&coarse, &FitSettings { roots: Roots::Default { lags: 6 }, ..FitSettings::default() }).unwrap();
         let asm = Assembler::new(&coarse, &fit.approximation).unwrap();
         let ss = flutter_search(&asm, sweep, &LocusSettings::default()).unwrap();
         let (p, s) = (&pk.flutter[0], &ss.flutter[0]);
         let e = fit.report.errors.normalized_error;
-        eprintln!("{name}: p-k V_f = {}, omega = {}; state space V_f = {}, omega = {}; fit error {e:.2e}", p.velocity, p.omega, s.velocity, s.omega);
+        eprintln!(
+            "{name}: p-k V_f = {}, omega = {}; state space V_f = {}, omega = {}; fit error {e:.2e}",
+            p.velocity, p.omega, s.velocity, s.omega
+        );
         // Same bound as above: about 10 e, and at least 2e-3 (the coarse table's k
         // spacing limits what a fit can know between tables).
         let tol = (10.0 * e).max(2e-3);
@@ -163,10 +190,13 @@ fn state_space_agrees_with_pk_within_the_fit_error() {
 #[test]
 fn roger_repeated_lag_roots_do_not_stall_the_tracker() {
     let model = Samples::typical_section_3dof();
-    let settings = FitSettings { method: asero_rfa::Method::Roger, roots: Roots::Default { lags: 2 }, ..FitSettings::default() };
+    let settings =
+        FitSettings { method: asero_rfa::Method::Roger, roots: Roots::Default { lags: 2 }, ..FitSettings::default() };
     let fit = fit_model(&model, &settings).unwrap();
     let asm = Assembler::new(&model, &fit.approximation).unwrap();
-    let r = flutter_search(&asm, Sweep::Velocity { density: 1.225, v_min: 30.0, v_max: 600.0 }, &LocusSettings::default()).unwrap();
+    let r =
+        flutter_search(&asm, Sweep::Velocity { density: 1.225, v_min: 30.0, v_max: 600.0 }, &LocusSettings::default())
+            .unwrap();
     assert!(!r.status.truncated && r.status.forced_steps == 0, "{:?}", r.status);
     assert_eq!(r.flutter.len(), 1);
 }
@@ -181,11 +211,19 @@ fn real_lag_roots_meeting_on_the_axis_do_not_stall_the_tracker() {
     let model = asero_aero::Samples::goland_wing();
     let fit = fit_model(&model, &FitSettings::default()).unwrap();
     let asm = Assembler::new(&model, &fit.approximation).unwrap();
-    let r = flutter_search(&asm, Sweep::Velocity { density: 0.002378, v_min: 100.0, v_max: 700.0 }, &LocusSettings::default()).unwrap();
+    let r = flutter_search(
+        &asm,
+        Sweep::Velocity { density: 0.002378, v_min: 100.0, v_max: 700.0 },
+        &LocusSettings::default(),
+    )
+    .unwrap();
     assert_eq!(r.status.forced_steps, 0, "{:?}", r.status);
     let lags: Vec<&Branch> = r.locus.branches.iter().filter(|b| matches!(b.origin, Origin::Lag(_))).collect();
     let paired = (0..r.locus.points.len()).filter(|&s| {
-        lags.iter().any(|a| a.roots[s].im > 0.0 && lags.iter().any(|b| (b.roots[s] - a.roots[s].conj()).norm() <= 1e-9 * a.roots[s].norm()))
+        lags.iter().any(|a| {
+            a.roots[s].im > 0.0
+                && lags.iter().any(|b| (b.roots[s] - a.roots[s].conj()).norm() <= 1e-9 * a.roots[s].norm())
+        })
     });
     assert!(paired.count() > 0, "two lag roots form a complex pair somewhere in the sweep");
     // The flutter point is the one of the CLI's table (p-k on the tables: 449.4 ft/s).

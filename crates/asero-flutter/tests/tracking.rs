@@ -62,7 +62,17 @@ fn crossing_branches_keep_their_labels() {
     // Uncoupled: ω₁ = 1 + q and ω₂ = 3 − q cross at q = 1; eigenvectors tell them apart.
     let fam = Synthetic {
         names: vec!["rising".into(), "falling".into()],
-        stiffness: Box::new(|q| Mat::from_fn(2, 2, |i, j| if i != j { 0.0 } else if i == 0 { (1.0 + q).powi(2) } else { (3.0 - q).powi(2) })),
+        stiffness: Box::new(|q| {
+            Mat::from_fn(2, 2, |i, j| {
+                if i != j {
+                    0.0
+                } else if i == 0 {
+                    (1.0 + q).powi(2)
+                } else {
+                    (3.0 - q).powi(2)
+                }
+            })
+        }),
         damping: Mat::from_fn(2, 2, |i, j| if i == j { 0.01 } else { 0.0 }),
     };
     let r = flutter_search(&fam, sweep(1.8), &LocusSettings::default()).unwrap();
@@ -81,7 +91,17 @@ fn veering_branches_follow_continuity() {
     let eps = 0.2;
     let fam = Synthetic {
         names: vec!["first".into(), "second".into()],
-        stiffness: Box::new(move |q| Mat::from_fn(2, 2, |i, j| if i != j { eps } else if i == 0 { (1.0 + q).powi(2) } else { (3.0 - q).powi(2) })),
+        stiffness: Box::new(move |q| {
+            Mat::from_fn(2, 2, |i, j| {
+                if i != j {
+                    eps
+                } else if i == 0 {
+                    (1.0 + q).powi(2)
+                } else {
+                    (3.0 - q).powi(2)
+                }
+            })
+        }),
         damping: Mat::from_fn(2, 2, |i, j| if i == j { 0.01 } else { 0.0 }),
     };
     let r = flutter_search(&fam, sweep(1.8), &LocusSettings::default()).unwrap();
@@ -99,8 +119,26 @@ fn heavily_damped_root_next_to_a_lightly_damped_one_is_not_lost() {
     // frequency drifts across the heavy one's.
     let fam = Synthetic {
         names: vec!["light".into(), "heavy".into()],
-        stiffness: Box::new(|q| Mat::from_fn(2, 2, |i, j| if i != j { 0.05 } else if i == 0 { (2.0 + 0.5 * q).powi(2) } else { 2.1f64.powi(2) })),
-        damping: Mat::from_fn(2, 2, |i, j| if i != j { 0.0 } else if i == 0 { 2.0 * 0.01 * 2.0 } else { 2.0 * 0.6 * 2.1 }),
+        stiffness: Box::new(|q| {
+            Mat::from_fn(2, 2, |i, j| {
+                if i != j {
+                    0.05
+                } else if i == 0 {
+                    (2.0 + 0.5 * q).powi(2)
+                } else {
+                    2.1f64.powi(2)
+                }
+            })
+        }),
+        damping: Mat::from_fn(2, 2, |i, j| {
+            if i != j {
+                0.0
+            } else if i == 0 {
+                2.0 * 0.01 * 2.0
+            } else {
+                2.0 * 0.6 * 2.1
+            }
+        }),
     };
     let r = flutter_search(&fam, sweep(1.0), &LocusSettings::default()).unwrap();
     for b in ["light", "heavy"] {
@@ -142,7 +180,11 @@ fn a_hump_mode_is_reported_with_its_end() {
         fn system(&self, flight: FlightCondition) -> Result<StateSpace, StateSpaceError> {
             let q = flight.q;
             let c = 0.05 - 0.4 * q * (1.0 - q);
-            let fam = Synthetic { names: vec!["hump".into()], stiffness: Box::new(|_| Mat::from_fn(1, 1, |_, _| 4.0)), damping: Mat::from_fn(1, 1, |_, _| c) };
+            let fam = Synthetic {
+                names: vec!["hump".into()],
+                stiffness: Box::new(|_| Mat::from_fn(1, 1, |_, _| 4.0)),
+                damping: Mat::from_fn(1, 1, |_, _| c),
+            };
             fam.system(flight)
         }
         fn semichord(&self) -> f64 {
@@ -169,7 +211,17 @@ fn a_rigid_body_mode_is_labelled_by_its_name() {
     // (before the fix they fell through to "lag 1", the velocity part being zero).
     let fam = Synthetic {
         names: vec!["roll".into(), "bend".into()],
-        stiffness: Box::new(|q| Mat::from_fn(2, 2, |i, j| if i == 1 && j == 1 { 4.0 } else if i != j { 0.1 * q } else { 0.0 })),
+        stiffness: Box::new(|q| {
+            Mat::from_fn(2, 2, |i, j| {
+                if i == 1 && j == 1 {
+                    4.0
+                } else if i != j {
+                    0.1 * q
+                } else {
+                    0.0
+                }
+            })
+        }),
         damping: Mat::from_fn(2, 2, |i, j| if i == 1 && j == 1 { 0.02 } else { 0.0 }),
     };
     let r = flutter_search(&fam, sweep(1.0), &LocusSettings::default()).unwrap();

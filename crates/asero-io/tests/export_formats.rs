@@ -110,13 +110,18 @@ fn constraint_cases() -> Vec<(RationalApproximation, [f64; 3], [f64; 3])> {
     };
     vec![
         (fit(), [1.0, 1.0, 1.0], [1.0, 1.0, 0.0]),
-        (RationalApproximation { constraints: ConstraintSet::Special { eliminated: vec![0] }, ..fit() }, [0.0, 1.0, 0.0], [0.0, 1.0, 0.0]),
+        (
+            RationalApproximation { constraints: ConstraintSet::Special { eliminated: vec![0] }, ..fit() },
+            [0.0, 1.0, 0.0],
+            [0.0, 1.0, 0.0],
+        ),
         (RationalApproximation { constraints: custom, ..fit() }, [1.0, 0.5, 1.0], [1.0, 0.0, 0.0]),
     ]
 }
 
 fn fit_matrices(f: &RationalApproximation) -> Vec<Named> {
-    let (_, a1, a2) = constraint_cases().into_iter().find(|(g, _, _)| g.constraints == f.constraints).expect("a listed case");
+    let (_, a1, a2) =
+        constraint_cases().into_iter().find(|(g, _, _)| g.constraints == f.constraints).expect("a listed case");
     vec![
         ("n_modes", (1, 1, vec![1.0])),
         ("n_controls", (1, 1, vec![1.0])),
@@ -323,8 +328,13 @@ fn fit_mat_carries_the_constraint_set_as_json() {
 fn constraints_that_do_not_resolve_are_an_error() {
     // A hand-edited fit whose special set names a mode it does not have.
     let f = RationalApproximation { constraints: ConstraintSet::Special { eliminated: vec![3] }, ..fit() };
-    for r in [export::fit_to_mat(&f).map(|_| ()), export::fit_to_npz(&f).map(|_| ()), export::fit_to_csv(&f).map(|_| ())] {
-        assert!(matches!(r, Err(ExportError::Constraints { ref message }) if message.contains("eliminated[0]")), "{r:?}");
+    for r in
+        [export::fit_to_mat(&f).map(|_| ()), export::fit_to_npz(&f).map(|_| ()), export::fit_to_csv(&f).map(|_| ())]
+    {
+        assert!(
+            matches!(r, Err(ExportError::Constraints { ref message }) if message.contains("eliminated[0]")),
+            "{r:?}"
+        );
     }
 }
 
@@ -337,7 +347,9 @@ fn parse_csv(text: &str) -> BTreeMap<String, BTreeMap<(usize, usize), f64>> {
     for line in lines {
         let f: Vec<&str> = line.split(',').collect();
         assert_eq!(f.len(), 4, "{line}");
-        out.entry(f[0].into()).or_default().insert((f[1].parse().unwrap(), f[2].parse().unwrap()), f[3].parse().unwrap());
+        out.entry(f[0].into())
+            .or_default()
+            .insert((f[1].parse().unwrap(), f[2].parse().unwrap()), f[3].parse().unwrap());
     }
     out
 }

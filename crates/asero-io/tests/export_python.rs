@@ -52,10 +52,7 @@ fn fit() -> RationalApproximation {
 }
 
 fn python_available() -> bool {
-    let ok = Command::new("python3")
-        .args(["-c", "import scipy.io, numpy"])
-        .output()
-        .is_ok_and(|o| o.status.success());
+    let ok = Command::new("python3").args(["-c", "import scipy.io, numpy"]).output().is_ok_and(|o| o.status.success());
     if !ok {
         eprintln!("note: python3 with scipy and numpy not found; skipping the SciPy/NumPy read-back test");
     }

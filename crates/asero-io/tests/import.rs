@@ -112,7 +112,8 @@ fn one_matrix_per_k_imports_like_side_by_side() {
 #[test]
 fn damping_is_imported_when_named() {
     let mut ms = ha145b_matrices();
-    let b: Vec<Vec<f64>> = (0..10).map(|i| (0..10).map(|j| if i == j { 0.5 + i as f64 } else { 0.0 }).collect()).collect();
+    let b: Vec<Vec<f64>> =
+        (0..10).map(|i| (0..10).map(|j| if i == j { 0.5 + i as f64 } else { 0.0 }).collect()).collect();
     ms.push(Op4Matrix::from_rows("BHH", &b));
     let names = ImportNames { damping: Some("BHH".into()), ..ImportNames::nastran() };
     let model = import_op4(&ms, &names, &K, SEMICHORD, 0.0).unwrap();

@@ -48,4 +48,4 @@ mod validate;
 pub use model::{Actuator, Aero, AeroTable, Control, Gust, GustFilter, Model, Rows, Sensor, SensorKind};
 pub use parse::Format;
 pub use structure::{natural_frequencies, natural_frequencies_squared};
-pub use validate::{ModelError, K_ZERO_THRESHOLD, MIN_TABLES, SYMMETRY_TOLERANCE};
+pub use validate::{K_ZERO_THRESHOLD, MIN_TABLES, ModelError, SYMMETRY_TOLERANCE};

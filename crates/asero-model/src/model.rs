@@ -196,9 +196,7 @@ impl Model {
 
     /// `B_s`, with the absent matrix read as zero.
     pub fn damping_or_zero(&self) -> Rows {
-        self.damping
-            .clone()
-            .unwrap_or_else(|| vec![vec![0.0; self.n_modes()]; self.n_modes()])
+        self.damping.clone().unwrap_or_else(|| vec![vec![0.0; self.n_modes()]; self.n_modes()])
     }
 
     /// `M_c` (`n_s × n_c`), with absent columns read as zero.

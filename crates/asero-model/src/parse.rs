@@ -64,7 +64,8 @@ pub fn to_string<T: Serialize>(value: &T, format: Format) -> String {
             .to_string_pretty(value, ron::ser::PrettyConfig::default().struct_names(false))
             .expect("serializing to RON cannot fail for asero's plain data types"),
         Format::Json => {
-            let mut s = serde_json::to_string_pretty(value).expect("serializing to JSON cannot fail for asero's plain data types");
+            let mut s = serde_json::to_string_pretty(value)
+                .expect("serializing to JSON cannot fail for asero's plain data types");
             s.push('\n');
             s
         }

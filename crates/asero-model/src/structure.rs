@@ -30,8 +30,5 @@ pub fn natural_frequencies_squared(model: &Model) -> Vec<f64> {
 
 /// Natural frequencies in rad/s: `√(ω²)`, with a negative `ω²` reported as `None`.
 pub fn natural_frequencies(model: &Model) -> Vec<Option<f64>> {
-    natural_frequencies_squared(model)
-        .into_iter()
-        .map(|w2| if w2 >= 0.0 { Some(w2.sqrt()) } else { None })
-        .collect()
+    natural_frequencies_squared(model).into_iter().map(|w2| if w2 >= 0.0 { Some(w2.sqrt()) } else { None }).collect()
 }

@@ -280,7 +280,11 @@ impl Model {
             return Err(ModelError::NonFinite { field: "aero.mach".into(), value: mach });
         }
         if mach < 0.0 {
-            return Err(ModelError::OutOfRange { field: "aero.mach".into(), value: mach, reason: "must not be negative" });
+            return Err(ModelError::OutOfRange {
+                field: "aero.mach".into(),
+                value: mach,
+                reason: "must not be negative",
+            });
         }
         let tables = &self.aero.tables;
         if tables.len() < MIN_TABLES {
@@ -292,7 +296,11 @@ impl Model {
                 return Err(ModelError::NonFinite { field: format!("{f}.k"), value: t.k });
             }
             if t.k < 0.0 {
-                return Err(ModelError::OutOfRange { field: format!("{f}.k"), value: t.k, reason: "reduced frequency must not be negative" });
+                return Err(ModelError::OutOfRange {
+                    field: format!("{f}.k"),
+                    value: t.k,
+                    reason: "reduced frequency must not be negative",
+                });
             }
             if l > 0 && t.k <= tables[l - 1].k {
                 return Err(ModelError::UnsortedK { index: l, k: t.k, previous: tables[l - 1].k });

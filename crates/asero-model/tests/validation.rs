@@ -23,7 +23,10 @@ fn valid() -> Model {
             mass_coupling: Some(vec![0.01, 0.02]),
             actuator: Some(Actuator::ThirdOrder { a0: 1000.0, a1: 300.0, a2: 30.0 }),
         }],
-        gusts: vec![Gust { name: "vertical".into(), filter: Some(GustFilter::Dryden { sigma: 1.0, scale_length: 100.0 }) }],
+        gusts: vec![Gust {
+            name: "vertical".into(),
+            filter: Some(GustFilter::Dryden { sigma: 1.0, scale_length: 100.0 }),
+        }],
         sensors: vec![
             Sensor { name: "rate".into(), kind: SensorKind::AngularVelocity, modal: vec![0.0, 1.0] },
             Sensor { name: "acc".into(), kind: SensorKind::Acceleration, modal: vec![1.0, 0.2] },
@@ -52,7 +55,11 @@ fn the_reference_model_is_valid() {
 fn wrong_row_count() {
     let mut m = valid();
     m.stiffness.pop();
-    check(m, |e| matches!(e, ModelError::RowCount { expected: 2, found: 1, .. }), &["stiffness", "1 rows", "expected 2"]);
+    check(
+        m,
+        |e| matches!(e, ModelError::RowCount { expected: 2, found: 1, .. }),
+        &["stiffness", "1 rows", "expected 2"],
+    );
 }
 
 #[test]

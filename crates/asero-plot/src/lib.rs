@@ -207,8 +207,19 @@ pub struct Panel {
 
 impl Panel {
     /// A panel with the legend in the upper right corner.
-    pub fn new(title: impl Into<String>, x_label: impl Into<String>, y_label: impl Into<String>, content: Content) -> Panel {
-        Panel { title: title.into(), x_label: x_label.into(), y_label: y_label.into(), content, legend: Legend::default() }
+    pub fn new(
+        title: impl Into<String>,
+        x_label: impl Into<String>,
+        y_label: impl Into<String>,
+        content: Content,
+    ) -> Panel {
+        Panel {
+            title: title.into(),
+            x_label: x_label.into(),
+            y_label: y_label.into(),
+            content,
+            legend: Legend::default(),
+        }
     }
 }
 
@@ -274,10 +285,7 @@ fn register_font() {
     static ONCE: Once = Once::new();
     ONCE.call_once(|| {
         // The font is a constant of the crate; a failure here is a build defect.
-        assert!(
-            plotters::style::register_font(FAMILY, FontStyle::Normal, FONT).is_ok(),
-            "the embedded font parses"
-        );
+        assert!(plotters::style::register_font(FAMILY, FontStyle::Normal, FONT).is_ok(), "the embedded font parses");
     });
 }
 
@@ -322,12 +330,23 @@ fn check(figure: &Figure) -> Result<Vec<Range>, PlotError> {
                 let nc = bars.categories.len();
                 for s in &bars.series {
                     if s.values.len() != nc {
-                        return Err(PlotError::BarCount { panel: p, series: s.label.clone(), expected: nc, found: s.values.len() });
+                        return Err(PlotError::BarCount {
+                            panel: p,
+                            series: s.label.clone(),
+                            expected: nc,
+                            found: s.values.len(),
+                        });
                     }
                     for (i, v) in s.values.iter().enumerate() {
                         if let Some(v) = *v {
                             if !v.is_finite() {
-                                return Err(PlotError::NonFinite { panel: p, series: s.label.clone(), point: i, x: i as f64, y: v });
+                                return Err(PlotError::NonFinite {
+                                    panel: p,
+                                    series: s.label.clone(),
+                                    point: i,
+                                    x: i as f64,
+                                    y: v,
+                                });
                             }
                             grow(&mut ys, v);
                         }
@@ -367,7 +386,11 @@ where
 {
     register_font();
     root.fill(&WHITE).map_err(backend)?;
-    let area = if figure.title.is_empty() { root.clone() } else { root.titled(&figure.title, (FAMILY, 24)).map_err(backend)? };
+    let area = if figure.title.is_empty() {
+        root.clone()
+    } else {
+        root.titled(&figure.title, (FAMILY, 24)).map_err(backend)?
+    };
     let areas = area.split_evenly((1, figure.panels.len()));
     for ((panel, area), range) in figure.panels.iter().zip(&areas).zip(ranges) {
         draw_panel(area, panel, *range)?;
@@ -397,7 +420,11 @@ fn legend_sample(c: RGBColor) -> impl Fn((i32, i32)) -> Rectangle<(i32, i32)> {
 
 /// The legend box of a chart at `position` (none when `None`).
 fn draw_legend<'a, DB: DrawingBackend + 'a>(
-    chart: &mut ChartContext<'a, DB, Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>>,
+    chart: &mut ChartContext<
+        'a,
+        DB,
+        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+    >,
     position: Option<SeriesLabelPosition>,
 ) -> Result<(), PlotError>
 where
@@ -451,14 +478,17 @@ where
                 // One legend entry per labelled series (an unlabelled one gets none).
                 let mut needs_entry = !s.label.is_empty();
                 if matches!(s.style, Style::Line | Style::LineAndMarkers) {
-                    let a = chart.draw_series(LineSeries::new(s.points.iter().copied(), c.stroke_width(2))).map_err(backend)?;
+                    let a = chart
+                        .draw_series(LineSeries::new(s.points.iter().copied(), c.stroke_width(2)))
+                        .map_err(backend)?;
                     if needs_entry {
                         a.label(s.label.as_str()).legend(legend_sample(c));
                         needs_entry = false;
                     }
                 }
                 if matches!(s.style, Style::Markers | Style::LineAndMarkers) {
-                    let a = chart.draw_series(s.points.iter().map(|&p| Circle::new(p, 4, c.filled()))).map_err(backend)?;
+                    let a =
+                        chart.draw_series(s.points.iter().map(|&p| Circle::new(p, 4, c.filled()))).map_err(backend)?;
                     if needs_entry {
                         a.label(s.label.as_str()).legend(legend_sample(c));
                     }
@@ -473,7 +503,11 @@ where
             let mut chart = builder.build_cartesian_2d(x0..x1, y0..y1).map_err(backend)?;
             let cat = |v: &f64| {
                 let i = v.round();
-                if (v - i).abs() < 1e-9 && i >= 0.0 && (i as usize) < nc { bars.categories[i as usize].clone() } else { String::new() }
+                if (v - i).abs() < 1e-9 && i >= 0.0 && (i as usize) < nc {
+                    bars.categories[i as usize].clone()
+                } else {
+                    String::new()
+                }
             };
             chart
                 .configure_mesh()

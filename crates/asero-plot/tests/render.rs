@@ -1,13 +1,17 @@
 //! The SVG and PNG of figures: well-formed, one element per series / marker / bar as the
 //! crate documents, PNGs of the requested size; bad data are typed errors.
 
-use asero_plot::{BarSeries, Bars, Content, Figure, Legend, Panel, PlotError, Series, Style, series_color, to_png, to_svg};
+use asero_plot::{
+    BarSeries, Bars, Content, Figure, Legend, Panel, PlotError, Series, Style, series_color, to_png, to_svg,
+};
 
 fn circle(n: usize, r: f64) -> Vec<(f64, f64)> {
-    (0..n).map(|i| {
-        let t = i as f64 / (n - 1) as f64 * std::f64::consts::TAU;
-        (r * t.cos(), r * t.sin())
-    }).collect()
+    (0..n)
+        .map(|i| {
+            let t = i as f64 / (n - 1) as f64 * std::f64::consts::TAU;
+            (r * t.cos(), r * t.sin())
+        })
+        .collect()
 }
 
 /// Counts elements named `tag` in an SVG document (parsed as XML, so a malformed document
@@ -38,7 +42,8 @@ fn hex(i: usize) -> String {
 }
 
 fn lines(n_series: usize) -> Figure {
-    let series = (0..n_series).map(|i| Series::new(format!("branch {i}"), circle(50, 1.0 + i as f64), Style::Line)).collect();
+    let series =
+        (0..n_series).map(|i| Series::new(format!("branch {i}"), circle(50, 1.0 + i as f64), Style::Line)).collect();
     Figure::new("loci", vec![Panel::new("root locus", "Re", "Im", Content::Lines(series))])
 }
 
@@ -69,16 +74,28 @@ fn an_unlabelled_series_is_drawn_without_a_legend_entry() {
 #[test]
 fn markers_are_circles_and_labels_are_text() {
     let pts = vec![(0.0, 1.0), (0.5, 2.0), (1.0, 0.5)];
-    let fig = Figure::new("", vec![Panel::new("Re Q", "k", "Re", Content::Lines(vec![
-        Series::new("tabulated", pts.clone(), Style::Markers),
-        Series::new("fit", pts.clone(), Style::Line),
-        Series::new("both", pts.clone(), Style::LineAndMarkers),
-    ]))]);
+    let fig = Figure::new(
+        "",
+        vec![Panel::new(
+            "Re Q",
+            "k",
+            "Re",
+            Content::Lines(vec![
+                Series::new("tabulated", pts.clone(), Style::Markers),
+                Series::new("fit", pts.clone(), Style::Line),
+                Series::new("both", pts.clone(), Style::LineAndMarkers),
+            ]),
+        )],
+    );
     let svg = to_svg(&fig).unwrap();
     assert_eq!(series_lines(&svg), 2);
     assert_eq!(count(&svg, "circle", None), 2 * pts.len());
     let doc = roxmltree::Document::parse(&svg).unwrap();
-    let texts: Vec<String> = doc.descendants().filter(|n| n.has_tag_name("text")).filter_map(|n| n.text().map(|t| t.trim().to_string())).collect();
+    let texts: Vec<String> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("text"))
+        .filter_map(|n| n.text().map(|t| t.trim().to_string()))
+        .collect();
     for want in ["tabulated", "fit", "both", "Re Q", "k"] {
         assert!(texts.iter().any(|t| t == want), "no text '{want}' in {texts:?}");
     }
@@ -94,7 +111,8 @@ fn one_rect_per_bar_and_missing_bars_are_left_out() {
             BarSeries { label: "dynamic".into(), values: vec![None, None, Some(-0.006)] },
         ],
     };
-    let fig = Figure::new("errors", vec![Panel::new("q_f", "eliminated modes", "error %", Content::Bars(bars.clone()))]);
+    let fig =
+        Figure::new("errors", vec![Panel::new("q_f", "eliminated modes", "error %", Content::Bars(bars.clone()))]);
     let svg = to_svg(&fig).unwrap();
     for (j, s) in bars.series.iter().enumerate() {
         let present = s.values.iter().filter(|v| v.is_some()).count();
@@ -157,15 +175,19 @@ fn bad_data_are_typed_errors() {
     if let Content::Lines(s) = &mut fig.panels[0].content {
         s[1].points[7].1 = f64::NAN;
     }
-    assert!(matches!(to_svg(&fig), Err(PlotError::NonFinite { panel: 0, point: 7, ref series, .. }) if series == "branch 1"));
+    assert!(
+        matches!(to_svg(&fig), Err(PlotError::NonFinite { panel: 0, point: 7, ref series, .. }) if series == "branch 1")
+    );
     let empty = Figure::new("e", vec![Panel::new("", "", "", Content::Lines(vec![]))]);
     assert!(matches!(to_png(&empty), Err(PlotError::Empty { panel: 0, .. })));
     assert!(matches!(to_svg(&Figure::new("none", vec![])), Err(PlotError::NoPanels { .. })));
-    let bars = Bars { categories: vec!["1".into()], series: vec![BarSeries { label: "b".into(), values: vec![Some(1.0), Some(2.0)] }] };
+    let bars = Bars {
+        categories: vec!["1".into()],
+        series: vec![BarSeries { label: "b".into(), values: vec![Some(1.0), Some(2.0)] }],
+    };
     let fig = Figure::new("", vec![Panel::new("", "", "", Content::Bars(bars))]);
     assert!(matches!(to_svg(&fig), Err(PlotError::BarCount { expected: 1, found: 2, .. })));
     let mut small = lines(1);
     small.width = 100;
     assert!(matches!(to_svg(&small), Err(PlotError::TooSmall { .. })));
 }
-

@@ -16,9 +16,7 @@ pub enum ReduceError {
         known: Vec<String>,
     },
     /// A model index that is not a retained mode of the system.
-    #[error(
-        "mode index {index} is not a retained mode of the system (model indices present: {present:?})"
-    )]
+    #[error("mode index {index} is not a retained mode of the system (model indices present: {present:?})")]
     IndexOutOfRange {
         /// The index asked for.
         index: usize,

@@ -34,9 +34,7 @@ impl ReducedFamily {
 
     /// The model indices of the eliminated modes (ascending).
     pub fn eliminated(&self, velocity: f64) -> Result<Vec<usize>, ReduceError> {
-        let at_rest = self
-            .assembler
-            .assemble(FlightCondition::new(0.0, velocity)?)?;
+        let at_rest = self.assembler.assemble(FlightCondition::new(0.0, velocity)?)?;
         self.spec.eliminate.resolve(&at_rest)
     }
 

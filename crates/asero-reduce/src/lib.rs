@@ -56,7 +56,4 @@ mod reduce;
 pub use asero_statespace::{Partition, StateSpace};
 pub use error::ReduceError;
 pub use family::ReducedFamily;
-pub use reduce::{
-    Constraint, Method, ReductionSpec, Selection, Split, constraint, reduce, reduce_modes,
-    reduce_with,
-};
+pub use reduce::{Constraint, Method, ReductionSpec, Selection, Split, constraint, reduce, reduce_modes, reduce_with};

@@ -95,13 +95,10 @@ impl Split {
                 });
             }
         }
-        let eliminated: Vec<usize> = (0..modes.len())
-            .filter(|&p| model_indices.contains(&modes[p].model_index))
-            .collect();
+        let eliminated: Vec<usize> =
+            (0..modes.len()).filter(|&p| model_indices.contains(&modes[p].model_index)).collect();
         if !modes.is_empty() && eliminated.len() == modes.len() {
-            return Err(ReduceError::AllModesEliminated {
-                n_modes: modes.len(),
-            });
+            return Err(ReduceError::AllModesEliminated { n_modes: modes.len() });
         }
         let mut e: Vec<usize> = eliminated.iter().map(|&p| modes[p].displacement).collect();
         e.extend(eliminated.iter().map(|&p| modes[p].velocity));
@@ -125,13 +122,7 @@ fn rows_of(m: &Mat<f64>, rows: &[usize]) -> Mat<f64> {
 
 fn stack(top: &Mat<f64>, bottom: &Mat<f64>) -> Mat<f64> {
     let n = top.nrows();
-    Mat::from_fn(n + bottom.nrows(), top.ncols(), |i, j| {
-        if i < n {
-            top[(i, j)]
-        } else {
-            bottom[(i - n, j)]
-        }
-    })
+    Mat::from_fn(n + bottom.nrows(), top.ncols(), |i, j| if i < n { top[(i, j)] } else { bottom[(i - n, j)] })
 }
 
 fn is_zero(m: &Mat<f64>) -> bool {
@@ -159,21 +150,15 @@ impl Selection {
             Selection::Names(names) => names
                 .iter()
                 .map(|n| {
-                    modes
-                        .iter()
-                        .find(|m| &m.name == n)
-                        .map(|m| m.model_index)
-                        .ok_or_else(|| ReduceError::UnknownMode {
-                            name: n.clone(),
-                            known: modes.iter().map(|m| m.name.clone()).collect(),
-                        })
+                    modes.iter().find(|m| &m.name == n).map(|m| m.model_index).ok_or_else(|| ReduceError::UnknownMode {
+                        name: n.clone(),
+                        known: modes.iter().map(|m| m.name.clone()).collect(),
+                    })
                 })
                 .collect::<Result<_, _>>()?,
             Selection::Highest(n) => {
                 if *n >= modes.len() && !modes.is_empty() {
-                    return Err(ReduceError::AllModesEliminated {
-                        n_modes: modes.len(),
-                    });
+                    return Err(ReduceError::AllModesEliminated { n_modes: modes.len() });
                 }
                 let mut ranked: Vec<(f64, usize)> = modes
                     .iter()
@@ -191,9 +176,7 @@ impl Selection {
         out.sort_unstable();
         out.dedup();
         if !modes.is_empty() && out.len() == modes.len() {
-            return Err(ReduceError::AllModesEliminated {
-                n_modes: modes.len(),
-            });
+            return Err(ReduceError::AllModesEliminated { n_modes: modes.len() });
         }
         Ok(out)
     }
@@ -212,33 +195,19 @@ fn stiffness_inverse(sys: &StateSpace, split: &Split) -> Result<Mat<f64>, Reduce
             .map(|(i, j)| sys.A[(ve[i], j)].abs())
             .fold(0.0, f64::max);
         let mut rigid: Vec<String> = (0..ne)
-            .filter(|&i| {
-                disp.iter()
-                    .all(|&j| sys.A[(ve[i], j)].abs() <= 1e-12 * kmax.max(f64::MIN_POSITIVE))
-            })
+            .filter(|&i| disp.iter().all(|&j| sys.A[(ve[i], j)].abs() <= 1e-12 * kmax.max(f64::MIN_POSITIVE)))
             .map(|i| sys.partition.modes[split.eliminated[i]].name.clone())
             .collect();
         if rigid.is_empty() {
-            rigid = split
-                .eliminated
-                .iter()
-                .map(|&p| sys.partition.modes[p].name.clone())
-                .collect();
+            rigid = split.eliminated.iter().map(|&p| sys.partition.modes[p].name.clone()).collect();
         }
-        ReduceError::RigidBodyModes {
-            modes: rigid,
-            q: sys.flight.q,
-        }
+        ReduceError::RigidBodyModes { modes: rigid, q: sys.flight.q }
     })
 }
 
 /// The constraint matrices of `method` for the split `split` of the full system `sys`
 /// (Eqs. 19–20 and 21–24, read off the assembled matrices as described in the crate docs).
-pub fn constraint(
-    sys: &StateSpace,
-    split: &Split,
-    method: Method,
-) -> Result<Constraint, ReduceError> {
+pub fn constraint(sys: &StateSpace, split: &Split, method: Method) -> Result<Constraint, ReduceError> {
     let ne = split.n_e();
     let (nr, nu, nw) = (split.r.len(), sys.B.ncols(), sys.Bw.ncols());
     let zero = Constraint {
@@ -251,9 +220,7 @@ pub fn constraint(
         return Ok(zero);
     }
     if !sys.partition.eliminated.is_empty() {
-        return Err(ReduceError::AlreadyReduced {
-            eliminated: sys.partition.eliminated.clone(),
-        });
+        return Err(ReduceError::AlreadyReduced { eliminated: sys.partition.eliminated.clone() });
     }
     let kinv = stiffness_inverse(sys, split)?;
     let ve = &split.e[ne..];
@@ -264,13 +231,7 @@ pub fn constraint(
     // Top rows (Eq. 19): K̄_ee ξ_e = F_1 x_r − F̄_w,e w − M̄_er ξ̈_r (− B̄_ee ξ̇_e).
     let F1 = sub(&sys.A, ve, r); // [−K̄_er −B̄_er −D̄_e −F̄_c,e −F̄_g,e]
     let Gw1 = rows_of(&sys.Bw, ve); // −F̄_w,e
-    let H1 = Mat::from_fn(ne, nr, |i, j| {
-        if is_vel_r[j] {
-            -sys.Z[(ve[i], r[j])]
-        } else {
-            0.0
-        }
-    }); // −[0 M̄_er 0 0 0]
+    let H1 = Mat::from_fn(ne, nr, |i, j| if is_vel_r[j] { -sys.Z[(ve[i], r[j])] } else { 0.0 }); // −[0 M̄_er 0 0 0]
     if method == Method::StaticResidualization {
         return Ok(Constraint {
             F: stack(&(&kinv * &F1), &Mat::zeros(ne, nr)),
@@ -282,9 +243,7 @@ pub fn constraint(
     // Dynamic (Eqs. 21–24). o = the non-structural states {x_a, x_c, x_g}; their rows of
     // Eq. (9) are ẋ_o = A_o· x + B_o u + B_w,o w (Z is an identity there).
     let disp: Vec<usize> = sys.partition.modes.iter().map(|m| m.displacement).collect();
-    let o: Vec<usize> = (0..sys.n_states())
-        .filter(|i| !disp.contains(i) && !vel.contains(i))
-        .collect();
+    let o: Vec<usize> = (0..sys.n_states()).filter(|i| !disp.contains(i) && !vel.contains(i)).collect();
     let Aeo = sub(&sys.A, ve, &o); // −[D̄_e F̄_c,e F̄_g,e]
     let X22 = sub(&sys.A, ve, &split.e[..ne]) * Scale(-1.0) - &Aeo * sub(&sys.A, &o, ve); // K̄_ee + D̄_e E_s,e
     let x22inv = inverse(&X22).ok_or(ReduceError::SingularX22 { q: sys.flight.q })?;
@@ -301,13 +260,7 @@ pub fn constraint(
     }
     let G2 = &Aeo * rows_of(&sys.B, &o); // −F̄_c,e B_c
     let Gw2 = &Aeo * rows_of(&sys.Bw, &o); // −F̄_g,e B_g − D̄_e E_g D_g1 / V (kept)
-    let H2 = Mat::from_fn(ne, nr, |i, j| {
-        if is_vel_r[j] {
-            sys.A[(ve[i], r[j])]
-        } else {
-            0.0
-        }
-    }); // −[0 B̄_er 0 0 0]
+    let H2 = Mat::from_fn(ne, nr, |i, j| if is_vel_r[j] { sys.A[(ve[i], r[j])] } else { 0.0 }); // −[0 B̄_er 0 0 0]
     // X⁻¹ in block form: bottom = X22⁻¹ rhs₂, top = K̄_ee⁻¹ (rhs₁ − B̄_ee bottom).
     let Bee = sub(&sys.A, ve, ve) * Scale(-1.0);
     let solve = |top: &Mat<f64>, bottom: &Mat<f64>| {
@@ -315,12 +268,7 @@ pub fn constraint(
         let t = &kinv * (top - &Bee * &b);
         stack(&t, &b)
     };
-    Ok(Constraint {
-        F: solve(&F1, &F2),
-        G: solve(&Mat::zeros(ne, nu), &G2),
-        Gw: solve(&Gw1, &Gw2),
-        H: solve(&H1, &H2),
-    })
+    Ok(Constraint { F: solve(&F1, &F2), G: solve(&Mat::zeros(ne, nu), &G2), Gw: solve(&Gw1, &Gw2), H: solve(&H1, &H2) })
 }
 
 /// The reduction of Eqs. (17)–(18) of `sys` for the split `split` and any constraint
@@ -330,21 +278,12 @@ pub fn constraint(
 /// `C̃ = C_r + C_e (F + H Z̃⁻¹ Ã)`, `D̃ = D + C_e (G + H Z̃⁻¹ B̃)`,
 /// `D̃_w = D_w + C_e (G_w + H Z̃⁻¹ B̃_w)`. The `Z_re ẋ_e` term of the retained rows is
 /// neglected (as in the paper); `B_e = 0` is not needed (any `B_e` is dropped).
-pub fn reduce_with(
-    sys: &StateSpace,
-    split: &Split,
-    c: &Constraint,
-) -> Result<StateSpace, ReduceError> {
+pub fn reduce_with(sys: &StateSpace, split: &Split, c: &Constraint) -> Result<StateSpace, ReduceError> {
     let ne = split.n_e();
     let r = &split.r;
     let e = &split.e;
     let (nr, nu, nw) = (r.len(), sys.B.ncols(), sys.Bw.ncols());
-    for (which, m, cols) in [
-        ("F", &c.F, nr),
-        ("G", &c.G, nu),
-        ("G_w", &c.Gw, nw),
-        ("H", &c.H, nr),
-    ] {
+    for (which, m, cols) in [("F", &c.F, nr), ("G", &c.G, nu), ("G_w", &c.Gw, nw), ("H", &c.H, nr)] {
         if m.nrows() != 2 * ne || m.ncols() != cols {
             return Err(ReduceError::ConstraintShape {
                 which,
@@ -370,49 +309,23 @@ pub fn reduce_with(
     } else {
         let zinv = inverse(&Zt).ok_or(ReduceError::SingularReducedMass { q: sys.flight.q })?;
         let hz = &c.H * &zinv;
-        (
-            &Cr + &Ce * (&c.F + &hz * &At),
-            &sys.D + &Ce * (&c.G + &hz * &Bt),
-            &sys.Dw + &Ce * (&c.Gw + &hz * &Bwt),
-        )
+        (&Cr + &Ce * (&c.F + &hz * &At), &sys.D + &Ce * (&c.G + &hz * &Bt), &sys.Dw + &Ce * (&c.Gw + &hz * &Bwt))
     };
     let partition = reduced_partition(&sys.partition, split);
-    Ok(StateSpace {
-        Z: Zt,
-        A: At,
-        B: Bt,
-        Bw: Bwt,
-        C: Ct,
-        D: Dt,
-        Dw: Dwt,
-        partition,
-        ..sys.clone()
-    })
+    Ok(StateSpace { Z: Zt, A: At, B: Bt, Bw: Bwt, C: Ct, D: Dt, Dw: Dwt, partition, ..sys.clone() })
 }
 
 /// The partition of the reduced system: blocks shortened and renumbered, retained modes
 /// renumbered, eliminated names appended.
 fn reduced_partition(p: &Partition, split: &Split) -> Partition {
-    let new_index = |old: usize| {
-        split
-            .r
-            .iter()
-            .position(|&x| x == old)
-            .expect("retained state")
-    };
+    let new_index = |old: usize| split.r.iter().position(|&x| x == old).expect("retained state");
     let mut start = 0;
     let blocks = p
         .blocks
         .iter()
         .map(|b| {
-            let len = (b.start..b.start + b.len)
-                .filter(|i| !split.e.contains(i))
-                .count();
-            let nb = Block {
-                kind: b.kind,
-                start,
-                len,
-            };
+            let len = (b.start..b.start + b.len).filter(|i| !split.e.contains(i)).count();
+            let nb = Block { kind: b.kind, start, len };
             start += len;
             nb
         })
@@ -431,19 +344,11 @@ fn reduced_partition(p: &Partition, split: &Split) -> Partition {
         .collect();
     let mut eliminated = p.eliminated.clone();
     eliminated.extend(split.eliminated.iter().map(|&k| p.modes[k].name.clone()));
-    Partition {
-        blocks,
-        modes,
-        eliminated,
-    }
+    Partition { blocks, modes, eliminated }
 }
 
 /// Reduces `sys` by eliminating the modes with the given model indices with `method`.
-pub fn reduce_modes(
-    sys: &StateSpace,
-    model_indices: &[usize],
-    method: Method,
-) -> Result<StateSpace, ReduceError> {
+pub fn reduce_modes(sys: &StateSpace, model_indices: &[usize], method: Method) -> Result<StateSpace, ReduceError> {
     let split = Split::new(sys, model_indices)?;
     let c = constraint(sys, &split, method)?;
     reduce_with(sys, &split, &c)

@@ -9,8 +9,7 @@ use faer::Mat;
 
 /// The fit of a model with the default settings (minimum state, four lags).
 pub fn assembler(model: &Model) -> Assembler {
-    let fit =
-        asero_rfa::fit_model(model, &asero_rfa::FitSettings::default()).expect("sample models fit");
+    let fit = asero_rfa::fit_model(model, &asero_rfa::FitSettings::default()).expect("sample models fit");
     Assembler::new(model, &fit.approximation).expect("a model's own fit matches it")
 }
 
@@ -18,15 +17,13 @@ pub fn assembler(model: &Model) -> Assembler {
 /// flight condition well below its flutter pressure (stable, non-singular K̄).
 pub fn ase_system() -> StateSpace {
     let asm = assembler(&asero_aero::Samples::typical_section_ase());
-    asm.assemble(FlightCondition::from_density(1.225, 60.0).unwrap())
-        .unwrap()
+    asm.assemble(FlightCondition::from_density(1.225, 60.0).unwrap()).unwrap()
 }
 
 /// The six-mode Goland wing at a moderate speed.
 pub fn goland_system() -> StateSpace {
     let asm = assembler(&asero_aero::Samples::goland_wing());
-    asm.assemble(FlightCondition::from_density(1.225, 100.0).unwrap())
-        .unwrap()
+    asm.assemble(FlightCondition::from_density(1.225, 100.0).unwrap()).unwrap()
 }
 
 /// HA145B (ten modes, MSC Nastran example), read from the fixture.
@@ -56,11 +53,7 @@ pub fn deleted(sys: &StateSpace, split: &Split) -> StateSpace {
 
 /// `max |a − b| ≤ tol · max(max |b|, 1e-300)`, with a message naming the matrix.
 pub fn assert_close(a: &Mat<f64>, b: &Mat<f64>, tol: f64, what: &str) {
-    assert_eq!(
-        (a.nrows(), a.ncols()),
-        (b.nrows(), b.ncols()),
-        "{what}: shapes"
-    );
+    assert_eq!((a.nrows(), a.ncols()), (b.nrows(), b.ncols()), "{what}: shapes");
     let scale = (0..b.nrows())
         .flat_map(|i| (0..b.ncols()).map(move |j| (i, j)))
         .map(|(i, j)| b[(i, j)].abs())
@@ -154,28 +147,10 @@ pub fn with_decoupled_modes(sys: &StateSpace, extra: &[Extra]) -> StateSpace {
             C[(i, map(j))] = sys.C[(i, j)];
         }
     }
-    let mut names: Vec<(usize, String)> = sys
-        .partition
-        .modes
-        .iter()
-        .map(|m| (m.model_index, m.name.clone()))
-        .collect();
-    names.extend(
-        extra
-            .iter()
-            .enumerate()
-            .map(|(k, e)| (ns + k, e.name.to_string())),
-    );
+    let mut names: Vec<(usize, String)> = sys.partition.modes.iter().map(|m| (m.model_index, m.name.clone())).collect();
+    names.extend(extra.iter().enumerate().map(|(k, e)| (ns + k, e.name.to_string())));
     let len = |kind| sys.partition.block(kind).len;
     use asero_statespace::BlockKind::*;
     let partition = Partition::standard(&names, len(Aero), len(Control), len(Gust));
-    StateSpace {
-        Z,
-        A,
-        B: rows(&sys.B),
-        Bw: rows(&sys.Bw),
-        C,
-        partition,
-        ..sys.clone()
-    }
+    StateSpace { Z, A, B: rows(&sys.B), Bw: rows(&sys.Bw), C, partition, ..sys.clone() }
 }

@@ -31,38 +31,21 @@ impl SystemFamily for Reduced {
 
 fn first_onset(f: &dyn SystemFamily, sweep: Sweep) -> Option<(f64, f64)> {
     let r = flutter_search(f, sweep, &LocusSettings::default()).unwrap();
-    r.flutter
-        .iter()
-        .find(|p| p.direction == asero_flutter::Direction::Destabilizing)
-        .map(|p| (p.velocity, p.omega))
+    r.flutter.iter().find(|p| p.direction == asero_flutter::Direction::Destabilizing).map(|p| (p.velocity, p.omega))
 }
 
 #[test]
 fn ha145b_reduced_flutter_speeds() {
     let asm = common::assembler(&common::ha145b());
-    let sweep = Sweep::Velocity {
-        density: 1.1468e-7,
-        v_min: 1000.0,
-        v_max: 20000.0,
-    };
+    let sweep = Sweep::Velocity { density: 1.1468e-7, v_min: 1000.0, v_max: 20000.0 };
     let (vf, wf) = first_onset(&asm, sweep).expect("HA145B flutters in the range");
     println!("full: V_f = {vf:.3}, omega_f = {wf:.4}");
     let mut errors = Vec::new();
     for n in [2usize, 4, 6] {
         let mut row = Vec::new();
-        for m in [
-            Method::Truncation,
-            Method::StaticResidualization,
-            Method::DynamicResidualization,
-        ] {
-            let fam = ReducedFamily::new(
-                asm.clone(),
-                ReductionSpec {
-                    method: m,
-                    eliminate: Selection::Highest(n),
-                },
-            )
-            .unwrap();
+        for m in [Method::Truncation, Method::StaticResidualization, Method::DynamicResidualization] {
+            let fam =
+                ReducedFamily::new(asm.clone(), ReductionSpec { method: m, eliminate: Selection::Highest(n) }).unwrap();
             let got = first_onset(&Reduced(fam), sweep);
             let err = got.map(|(v, _)| (v - vf).abs() / vf);
             println!("eliminate {n} highest, {m:?}: {got:?}, relative V_f error {err:?}");
@@ -85,12 +68,7 @@ fn ha145b_reduced_flutter_speeds() {
             row[0]
         );
         if *n != 4 {
-            assert!(
-                row[1] < row[0],
-                "eliminating {n}: static {} vs truncation {}",
-                row[1],
-                row[0]
-            );
+            assert!(row[1] < row[0], "eliminating {n}: static {} vs truncation {}", row[1], row[0]);
         }
     }
     // Once six of ten modes are gone, dynamic residualization stays within 0.5 % while

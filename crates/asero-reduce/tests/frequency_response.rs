@@ -20,7 +20,9 @@ fn gust_response_errors_of_residualized_models_are_below_truncation() {
     // Special constraints for the eliminated mode (the seed's Table 2: they zero the
     // partitions dynamic residualization neglects, Eqs. 26–28).
     let constraints = asero_rfa::ConstraintSet::Special { eliminated: vec![2] };
-    let fit = fit_model(&model, &FitSettings { roots: Roots::Default { lags: 4 }, constraints, ..FitSettings::default() }).unwrap();
+    let fit =
+        fit_model(&model, &FitSettings { roots: Roots::Default { lags: 4 }, constraints, ..FitSettings::default() })
+            .unwrap();
     let asm = Assembler::new(&model, &fit.approximation).unwrap();
     let v = 240.0;
     let full = asm.assemble(FlightCondition::from_density(1.225, v).unwrap()).unwrap();
@@ -42,7 +44,10 @@ fn gust_response_errors_of_residualized_models_are_below_truncation() {
         }
         errors.push(worst / scale);
     }
-    eprintln!("relative gust-response errors: truncation {:.3e}, static {:.3e}, dynamic {:.3e}", errors[0], errors[1], errors[2]);
+    eprintln!(
+        "relative gust-response errors: truncation {:.3e}, static {:.3e}, dynamic {:.3e}",
+        errors[0], errors[1], errors[2]
+    );
     // Both residualizations beat truncation. Dynamic does NOT beat static here (measured
     // 1.25e-2 against 1.14e-2 with special constraints, 1.39e-2 against 1.27e-2 with
     // regular ones): on this strongly coupled flap mode the paper's ordering does not
@@ -57,7 +62,8 @@ fn roll_rate_response_errors_order_as_the_paper_says_on_the_fighter_wing() {
     // a roll-rate sensor), at 250 m/s sea level (80 % of its flutter speed), the 5 highest
     // elastic modes eliminated: the response of the roll rate to each surface command over
     // the frequency range of interest (up to k_max V / b).
-    let model = asero_model::Model::from_ron_str(include_str!("../../../fixtures/fighter-wing.ron")).expect("the fixture parses");
+    let model = asero_model::Model::from_ron_str(include_str!("../../../fixtures/fighter-wing.ron"))
+        .expect("the fixture parses");
     let fit = fit_model(&model, &FitSettings::default()).unwrap();
     let asm = Assembler::new(&model, &fit.approximation).unwrap();
     let v = 250.0;
@@ -78,7 +84,10 @@ fn roll_rate_response_errors_order_as_the_paper_says_on_the_fighter_wing() {
         }
         errors.push(worst / scale);
     }
-    eprintln!("relative roll-rate response errors: truncation {:.3e}, static {:.3e}, dynamic {:.3e}", errors[0], errors[1], errors[2]);
+    eprintln!(
+        "relative roll-rate response errors: truncation {:.3e}, static {:.3e}, dynamic {:.3e}",
+        errors[0], errors[1], errors[2]
+    );
     // The paper's ordering holds here: truncation > static > dynamic.
     assert!(errors[2] < errors[1] && errors[1] < errors[0], "{errors:?}");
 }

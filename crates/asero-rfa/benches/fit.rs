@@ -16,8 +16,10 @@ fn problem() -> AeroData {
 fn bench(c: &mut Criterion) {
     let data = problem();
     let plain = FitSettings::default();
-    let optimized =
-        FitSettings { root_optimization: RootOptimization::NelderMead(NelderMead::default()), ..FitSettings::default() };
+    let optimized = FitSettings {
+        root_optimization: RootOptimization::NelderMead(NelderMead::default()),
+        ..FitSettings::default()
+    };
     for (name, s) in [("alternation", &plain), ("with_root_optimization", &optimized)] {
         let f = fit(&data, s).unwrap();
         eprintln!(

@@ -53,11 +53,7 @@ impl AeroData {
                     }
                 }
             }
-            q.push(
-                (0..n_modes)
-                    .map(|i| (0..nq).map(|j| Complex64::new(t.re[i][j], t.im[i][j])).collect())
-                    .collect(),
-            );
+            q.push((0..n_modes).map(|i| (0..nq).map(|j| Complex64::new(t.re[i][j], t.im[i][j])).collect()).collect());
         }
         AeroData::from_complex(n_modes, n_controls, n_gusts, tables.iter().map(|t| t.k).collect(), q)
     }
@@ -94,7 +90,10 @@ impl AeroData {
             if l > 0 && kl <= k[l - 1] {
                 return Err(data(
                     f,
-                    format!("k = {kl} does not exceed the previous k = {}; tables must be sorted by increasing k", k[l - 1]),
+                    format!(
+                        "k = {kl} does not exceed the previous k = {}; tables must be sorted by increasing k",
+                        k[l - 1]
+                    ),
                 ));
             }
         }
@@ -113,7 +112,10 @@ impl AeroData {
             }
             for (i, row) in m.iter().enumerate() {
                 if row.len() != nq {
-                    return Err(data(format!("aero.tables[{l}][{i}]"), format!("has {} entries, expected {nq}", row.len())));
+                    return Err(data(
+                        format!("aero.tables[{l}][{i}]"),
+                        format!("has {} entries, expected {nq}", row.len()),
+                    ));
                 }
                 for (j, v) in row.iter().enumerate() {
                     if !(v.re.is_finite() && v.im.is_finite()) {

@@ -38,7 +38,9 @@ pub enum FitError {
     },
     /// Two lag coefficients are equal (to a relative `1e-8`): the roots of Eq. (2) must be
     /// distinct.
-    #[error("roots[{first}] and roots[{second}]: lag coefficient gamma = {value} is repeated; the roots must be distinct")]
+    #[error(
+        "roots[{first}] and roots[{second}]: lag coefficient gamma = {value} is repeated; the roots must be distinct"
+    )]
     RepeatedRoot {
         /// The first index.
         first: usize,

@@ -456,7 +456,13 @@ impl<'a> Problem<'a> {
     /// the plain `E` step from `D_n` is done. `β` doubles on success (at most
     /// [`MAX_EXTRAPOLATION`]) and restarts at 1 on failure. So every accepted step is an
     /// exact minimization from a point no worse than the last: the cost never increases.
-    pub(crate) fn minimum_state(&self, proj: &Projected, start: Option<Rows>, max_iterations: usize, tolerance: f64) -> Alternation {
+    pub(crate) fn minimum_state(
+        &self,
+        proj: &Projected,
+        start: Option<Rows>,
+        max_iterations: usize,
+        tolerance: f64,
+    ) -> Alternation {
         let (ns, nq, nl) = (self.ns(), self.nq(), proj.nl);
         let (mut D, mut E, mut prev) = match start {
             Some(d) => (d, vec![vec![0.0; nq]; nl], f64::INFINITY),
@@ -585,7 +591,13 @@ impl<'a> Problem<'a> {
 
     /// `A0`, `A1`, `A2` from the lag coefficients by the constraints (module docs), with
     /// empty `D`, `E`, `R` for the caller to fill.
-    fn approximation(&self, method: Method, gamma: &[f64], c: &[f64], constraints: &crate::ConstraintSet) -> RationalApproximation {
+    fn approximation(
+        &self,
+        method: Method,
+        gamma: &[f64],
+        c: &[f64],
+        constraints: &crate::ConstraintSet,
+    ) -> RationalApproximation {
         let (ns, nq) = (self.ns(), self.nq());
         let nl = gamma.len();
         let mut A0 = vec![vec![0.0; nq]; ns];
@@ -626,7 +638,12 @@ impl<'a> Problem<'a> {
 
     /// Roger's result in the `D`, `E`, `R` form: `R` repeats each `−γ_m` `n_q` times,
     /// `E` stacks `n_L` identities, `D = [C_1 … C_nL]`.
-    fn roger_approximation(&self, gamma: &[f64], c: &[f64], constraints: &crate::ConstraintSet) -> RationalApproximation {
+    fn roger_approximation(
+        &self,
+        gamma: &[f64],
+        c: &[f64],
+        constraints: &crate::ConstraintSet,
+    ) -> RationalApproximation {
         let (ns, nq, nl) = (self.ns(), self.nq(), gamma.len());
         let mut a = self.approximation(Method::Roger, gamma, c, constraints);
         a.R = gamma.iter().flat_map(|&g| std::iter::repeat_n(-g, nq)).collect();
@@ -712,8 +729,10 @@ fn search_roots(
         steps += 1;
         simplex.sort_by(|a, b| a.1.total_cmp(&b.1));
         let (fb, fw) = (simplex[0].1, simplex[n].1);
-        let diameter =
-            simplex.iter().flat_map(|(x, _)| x.iter().zip(&simplex[0].0).map(|(a, b)| (a - b).abs())).fold(0.0, f64::max);
+        let diameter = simplex
+            .iter()
+            .flat_map(|(x, _)| x.iter().zip(&simplex[0].0).map(|(a, b)| (a - b).abs()))
+            .fold(0.0, f64::max);
         if fw.is_finite() && (fw - fb <= nm.tolerance * fb + floor) && diameter <= x_tolerance {
             converged = true;
             break;
@@ -726,7 +745,8 @@ fn search_roots(
             break;
         }
         let centroid: Vec<f64> = (0..n).map(|d| simplex[..n].iter().map(|(x, _)| x[d]).sum::<f64>() / nf).collect();
-        let along = |t: f64| -> Vec<f64> { (0..n).map(|d| centroid[d] + t * (simplex[n].0[d] - centroid[d])).collect() };
+        let along =
+            |t: f64| -> Vec<f64> { (0..n).map(|d| centroid[d] + t * (simplex[n].0[d] - centroid[d])).collect() };
         let xr = along(-alpha);
         let fr = evaluate(&xr, true, counters);
         if fr < simplex[0].1 {

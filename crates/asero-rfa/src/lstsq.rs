@@ -9,9 +9,9 @@
 //! allocating factorization took 6.5 µs, the workspace takes a fraction of a microsecond,
 //! and the alternation does tens of thousands of them inside a root search.
 
+use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::householder;
 use faer::{Conj, Mat, MatRef, Par};
-use faer::dyn_stack::{MemBuffer, MemStack};
 
 /// A least-squares solution.
 #[derive(Clone, Debug)]
@@ -31,11 +31,12 @@ fn rank_tolerance(m: usize, n: usize) -> f64 {
 
 /// `Qᵀ b` for a factorization with Householder basis and coefficients.
 pub(crate) fn apply_qt(basis: MatRef<'_, f64>, coeff: MatRef<'_, f64>, rhs: &mut Mat<f64>) {
-    let mut buf = MemBuffer::new(householder::apply_block_householder_sequence_transpose_on_the_left_in_place_scratch::<f64>(
-        basis.nrows(),
-        coeff.nrows(),
-        rhs.ncols(),
-    ));
+    let mut buf =
+        MemBuffer::new(householder::apply_block_householder_sequence_transpose_on_the_left_in_place_scratch::<f64>(
+            basis.nrows(),
+            coeff.nrows(),
+            rhs.ncols(),
+        ));
     householder::apply_block_householder_sequence_transpose_on_the_left_in_place_with_conj(
         basis,
         coeff,
@@ -98,14 +99,24 @@ pub(crate) struct Workspace {
 impl Workspace {
     /// Buffers for systems up to `m × n`.
     pub fn new(m: usize, n: usize) -> Workspace {
-        Workspace { a: vec![0.0; m * n], b: vec![0.0; m], x: vec![0.0; n], perm: vec![0; n], rdiag: vec![0.0; n], y: vec![0.0; n] }
+        Workspace {
+            a: vec![0.0; m * n],
+            b: vec![0.0; m],
+            x: vec![0.0; n],
+            perm: vec![0; n],
+            rdiag: vec![0.0; n],
+            y: vec![0.0; n],
+        }
     }
 
     /// Solves `min ‖A x − b‖²` for the `m × n` system in the buffers (destroying them),
     /// `m ≥ n`; the solution is in [`Workspace::x`], the return value is `‖A x − b‖²`.
     /// Rank-deficient systems get the basic solution (as [`solve`]).
     pub fn solve(&mut self, m: usize, n: usize) -> f64 {
-        assert!(m >= n && self.a.len() >= m * n && self.b.len() >= m && self.x.len() >= n, "workspace too small for {m} x {n}");
+        assert!(
+            m >= n && self.a.len() >= m * n && self.b.len() >= m && self.x.len() >= n,
+            "workspace too small for {m} x {n}"
+        );
         let a = &mut self.a[..m * n];
         let b = &mut self.b[..m];
         let tol2 = rank_tolerance(m, n).powi(2);
@@ -202,7 +213,12 @@ mod tests {
         let b: Vec<f64> = (0..44).map(|i| (i as f64 * 0.3).cos()).collect();
         for a in [&full, &deficient, &zero_col] {
             let (r, w) = (solve(a.as_ref(), &b), solve_ws(a, &b));
-            assert!((r.residual_sq - w.residual_sq).abs() < 1e-12 * (1.0 + r.residual_sq), "{} vs {}", r.residual_sq, w.residual_sq);
+            assert!(
+                (r.residual_sq - w.residual_sq).abs() < 1e-12 * (1.0 + r.residual_sq),
+                "{} vs {}",
+                r.residual_sq,
+                w.residual_sq
+            );
             // The fitted values agree (the basic solutions may differ where A is deficient).
             let fit = |x: &[f64]| (0..44).map(|i| (0..4).map(|j| a[(i, j)] * x[j]).sum::<f64>()).collect::<Vec<_>>();
             let (fr, fw) = (fit(&r.x), fit(&w.x));

@@ -207,7 +207,10 @@ impl RationalApproximation {
             for b in 0..na {
                 for a in 0..b {
                     if self.R[a] == self.R[b] {
-                        return Err(mismatch(format!("R[{b}]"), format!("repeats R[{a}] = {}; minimum-state roots are distinct", self.R[a])));
+                        return Err(mismatch(
+                            format!("R[{b}]"),
+                            format!("repeats R[{a}] = {}; minimum-state roots are distinct", self.R[a]),
+                        ));
                     }
                 }
             }
@@ -215,13 +218,19 @@ impl RationalApproximation {
         for i in 0..ns {
             for j in ns + self.n_controls..nq {
                 if self.A2[i][j] != 0.0 {
-                    return Err(mismatch(format!("A2[{i}][{j}]"), "must be 0 in a gust column (no gust-acceleration term)"));
+                    return Err(mismatch(
+                        format!("A2[{i}][{j}]"),
+                        "must be 0 in a gust column (no gust-acceleration term)",
+                    ));
                 }
             }
         }
         for (l, &k) in self.k.iter().enumerate() {
             if !(k.is_finite() && k >= 0.0) || (l > 0 && k <= self.k[l - 1]) {
-                return Err(mismatch(format!("k[{l}]"), format!("value {k}: the k list must be finite, non-negative and increasing")));
+                return Err(mismatch(
+                    format!("k[{l}]"),
+                    format!("value {k}: the k list must be finite, non-negative and increasing"),
+                ));
             }
         }
         Ok(())

@@ -109,10 +109,16 @@ impl Weighting {
             }
         };
         if terms.iter().all(|&w| w == 0.0) {
-            return Err(FitError::Weights { field: "weighting.terms".into(), message: "every term weight is 0: nothing to fit".into() });
+            return Err(FitError::Weights {
+                field: "weighting.terms".into(),
+                message: "every term weight is 0: nothing to fit".into(),
+            });
         }
         if per_k.iter().all(|&w| w == 0.0) {
-            return Err(FitError::Weights { field: "weighting.per_k".into(), message: "every weight is 0: nothing to fit".into() });
+            return Err(FitError::Weights {
+                field: "weighting.per_k".into(),
+                message: "every weight is 0: nothing to fit".into(),
+            });
         }
         Ok(ResolvedWeights { terms, per_k })
     }

@@ -4,8 +4,8 @@
 mod common;
 
 use asero_rfa::{
-    AeroData, ConstraintSet, ErrorReport, FitSettings, FitStatus, Method, NelderMead, RootOptimization, Roots, Start,
-    RootProgress, TermWeights, Weighting, fit, fit_with_progress,
+    AeroData, ConstraintSet, ErrorReport, FitSettings, FitStatus, Method, NelderMead, RootOptimization, RootProgress,
+    Roots, Start, TermWeights, Weighting, fit, fit_with_progress,
 };
 use common::*;
 use proptest::prelude::*;
@@ -83,7 +83,8 @@ fn work_counters_of_a_fixed_problem_are_pinned() {
 #[test]
 fn a_fit_stopped_by_its_iteration_limit_says_so() {
     let data = fixed_problem();
-    let f = fit(&data, &FitSettings { roots: Roots::Default { lags: 3 }, max_iterations: 3, ..FitSettings::default() }).unwrap();
+    let f = fit(&data, &FitSettings { roots: Roots::Default { lags: 3 }, max_iterations: 3, ..FitSettings::default() })
+        .unwrap();
     assert_eq!(f.report.status, FitStatus::MaxIterations);
     assert_eq!(f.report.status.as_str(), "max_iterations");
     assert_eq!(f.report.iterations, 3);
@@ -98,7 +99,8 @@ fn a_fit_stopped_by_its_iteration_limit_says_so() {
 fn root_search_improves_the_fit_and_keeps_roots_distinct_and_positive() {
     let data = fixed_problem();
     for method in [Method::MinimumState, Method::Roger] {
-        let plain = fit(&data, &FitSettings { method, roots: Roots::Default { lags: 3 }, ..FitSettings::default() }).unwrap();
+        let plain =
+            fit(&data, &FitSettings { method, roots: Roots::Default { lags: 3 }, ..FitSettings::default() }).unwrap();
         let nm = NelderMead::default();
         let s = FitSettings {
             method,
@@ -111,7 +113,12 @@ fn root_search_improves_the_fit_and_keeps_roots_distinct_and_positive() {
         assert!(o.report.evaluations > 0 && o.report.evaluations <= nm.max_evaluations + 3);
         // The search starts at the plain fit's roots and keeps its best point; a small
         // slack allows the looser inner tolerance of the search (1e-6 relative in cost).
-        assert!(o.report.errors.cost <= plain.report.errors.cost * (1.0 + 1e-5), "{method:?}: {} vs {}", o.report.errors.cost, plain.report.errors.cost);
+        assert!(
+            o.report.errors.cost <= plain.report.errors.cost * (1.0 + 1e-5),
+            "{method:?}: {} vs {}",
+            o.report.errors.cost,
+            plain.report.errors.cost
+        );
         let g = &o.report.roots;
         assert_eq!(&o.approximation.roots(), g);
         assert!(g.iter().all(|&x| x > 0.0 && x.is_finite()));
@@ -150,7 +157,11 @@ fn progress_reports_every_root_evaluation_and_changes_nothing() {
     // the round-off of the two ways of summing the cost.
     assert!(seen.windows(2).all(|w| w[1].best_error <= w[0].best_error));
     let last = seen.last().unwrap().best_error;
-    assert!(with.report.errors.normalized_error <= last * (1.0 + 1e-12), "{} vs {last}", with.report.errors.normalized_error);
+    assert!(
+        with.report.errors.normalized_error <= last * (1.0 + 1e-12),
+        "{} vs {last}",
+        with.report.errors.normalized_error
+    );
     // No root search, no reports.
     let mut calls = 0;
     fit_with_progress(&data, &FitSettings::default(), &mut |_| calls += 1).unwrap();

@@ -5,8 +5,8 @@ mod common;
 
 use asero_model::parse::{Format, from_str, to_string};
 use asero_rfa::{
-    AeroData, Coefficient, ColumnSelection, ConstraintSet, FitSettings, Method, Override, RationalApproximation,
-    RowSelection, Roots, Rule, fit,
+    AeroData, Coefficient, ColumnSelection, ConstraintSet, FitSettings, Method, Override, RationalApproximation, Roots,
+    RowSelection, Rule, fit,
 };
 use common::*;
 
@@ -37,7 +37,12 @@ fn sets() -> Vec<ConstraintSet> {
                     a1: Some(Coefficient::Zero),
                     a2: Some(Coefficient::MatchAt(0.1)),
                 },
-                Override { rows: RowSelection::Modes(vec![1]), columns: ColumnSelection::Gusts, a1: Some(Coefficient::MatchHighest), a2: None },
+                Override {
+                    rows: RowSelection::Modes(vec![1]),
+                    columns: ColumnSelection::Gusts,
+                    a1: Some(Coefficient::MatchHighest),
+                    a2: None,
+                },
             ],
         },
     ]
@@ -90,7 +95,12 @@ fn every_constraint_holds_to_round_off_for_ms_and_roger() {
     let data = data();
     for set in sets() {
         for method in [Method::MinimumState, Method::Roger] {
-            let s = FitSettings { method, roots: Roots::Given(vec![0.05, 0.2, 0.6]), constraints: set.clone(), ..FitSettings::default() };
+            let s = FitSettings {
+                method,
+                roots: Roots::Given(vec![0.05, 0.2, 0.6]),
+                constraints: set.clone(),
+                ..FitSettings::default()
+            };
             let f = fit(&data, &s).unwrap();
             // Not an exact fit: the constraints hold although the data are not rational.
             assert!(f.report.errors.normalized_error > 1e-6);
@@ -126,7 +136,11 @@ fn the_special_preset_zeroes_the_partitions_the_seed_names() {
 fn constraint_sets_read_from_ron_and_json() {
     let cases = [
         ("regular", "\"regular\"", ConstraintSet::Regular),
-        ("special(eliminated: [2, 3])", r#"{"special": {"eliminated": [2, 3]}}"#, ConstraintSet::Special { eliminated: vec![2, 3] }),
+        (
+            "special(eliminated: [2, 3])",
+            r#"{"special": {"eliminated": [2, 3]}}"#,
+            ConstraintSet::Special { eliminated: vec![2, 3] },
+        ),
         (
             "custom(base: special(eliminated: [1]), overrides: [(columns: gusts, a1: zero), (rows: modes([0]), a2: match_at(0.3))])",
             r#"{"custom": {"base": {"special": {"eliminated": [1]}}, "overrides": [{"columns": "gusts", "a1": "zero"}, {"rows": {"modes": [0]}, "a2": {"match_at": 0.3}}]}}"#,
@@ -134,7 +148,11 @@ fn constraint_sets_read_from_ron_and_json() {
                 base: Box::new(ConstraintSet::Special { eliminated: vec![1] }),
                 overrides: vec![
                     Override { columns: ColumnSelection::Gusts, a1: Some(Coefficient::Zero), ..Override::default() },
-                    Override { rows: RowSelection::Modes(vec![0]), a2: Some(Coefficient::MatchAt(0.3)), ..Override::default() },
+                    Override {
+                        rows: RowSelection::Modes(vec![0]),
+                        a2: Some(Coefficient::MatchAt(0.3)),
+                        ..Override::default()
+                    },
                 ],
             },
         ),
@@ -155,7 +173,12 @@ fn constraint_sets_read_from_ron_and_json() {
 fn a_fit_round_trips_through_ron_and_json_bit_for_bit() {
     let data = data();
     for method in [Method::MinimumState, Method::Roger] {
-        let s = FitSettings { method, roots: Roots::Default { lags: 3 }, constraints: sets().pop().unwrap(), ..FitSettings::default() };
+        let s = FitSettings {
+            method,
+            roots: Roots::Default { lags: 3 },
+            constraints: sets().pop().unwrap(),
+            ..FitSettings::default()
+        };
         let a = fit(&data, &s).unwrap().approximation;
         for format in [Format::Ron, Format::Json] {
             let text = to_string(&a, format);

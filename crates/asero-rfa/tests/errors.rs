@@ -3,7 +3,7 @@
 mod common;
 
 use asero_rfa::{
-    AeroData, Coefficient, ColumnSelection, ConstraintSet, FitError, FitSettings, Override, RowSelection, Roots, Start,
+    AeroData, Coefficient, ColumnSelection, ConstraintSet, FitError, FitSettings, Override, Roots, RowSelection, Start,
     TermWeights, Weighting, fit,
 };
 use common::*;
@@ -39,7 +39,8 @@ fn fewer_tables_than_unknowns_per_term() {
     );
     // With A1 = A2 = 0 everywhere the same tables give 4 equations: 3 lags fit.
     let zero = custom(Override { a1: Some(Coefficient::Zero), a2: Some(Coefficient::Zero), ..Override::default() });
-    fit(&data(3), &FitSettings { roots: Roots::Default { lags: 3 }, constraints: zero, ..FitSettings::default() }).unwrap();
+    fit(&data(3), &FitSettings { roots: Roots::Default { lags: 3 }, constraints: zero, ..FitSettings::default() })
+        .unwrap();
 }
 
 #[test]
@@ -47,13 +48,19 @@ fn constraint_k_not_tabulated_or_steady() {
     let d = data(6); // k = 0, 0.2, ..., 1
     check(
         &d,
-        FitSettings { constraints: custom(Override { a2: Some(Coefficient::MatchAt(0.35)), ..Override::default() }), ..FitSettings::default() },
+        FitSettings {
+            constraints: custom(Override { a2: Some(Coefficient::MatchAt(0.35)), ..Override::default() }),
+            ..FitSettings::default()
+        },
         |e| matches!(e, FitError::ConstraintK { .. }),
         &["constraints.custom.overrides[0].a2", "k = 0.35", "not a tabulated", "0.2, 0.4"],
     );
     check(
         &d,
-        FitSettings { constraints: custom(Override { a1: Some(Coefficient::MatchAt(0.0)), ..Override::default() }), ..FitSettings::default() },
+        FitSettings {
+            constraints: custom(Override { a1: Some(Coefficient::MatchAt(0.0)), ..Override::default() }),
+            ..FitSettings::default()
+        },
         |e| matches!(e, FitError::ConstraintK { .. }),
         &["constraints.custom.overrides[0].a1", "steady table"],
     );
@@ -79,7 +86,12 @@ fn repeated_or_non_negative_roots() {
             &["roots[1]", text, "must be negative"],
         );
     }
-    check(&d, FitSettings { roots: Roots::Given(vec![]), ..FitSettings::default() }, |e| matches!(e, FitError::Settings { .. }), &["roots"]);
+    check(
+        &d,
+        FitSettings { roots: Roots::Given(vec![]), ..FitSettings::default() },
+        |e| matches!(e, FitError::Settings { .. }),
+        &["roots"],
+    );
     check(
         &d,
         FitSettings { roots: Roots::Default { lags: 0 }, ..FitSettings::default() },
@@ -105,24 +117,49 @@ fn constraint_indices_out_of_range() {
     );
     check(
         &d,
-        FitSettings { constraints: custom(Override { rows: RowSelection::Modes(vec![7]), a1: Some(Coefficient::Zero), ..Override::default() }), ..FitSettings::default() },
+        FitSettings {
+            constraints: custom(Override {
+                rows: RowSelection::Modes(vec![7]),
+                a1: Some(Coefficient::Zero),
+                ..Override::default()
+            }),
+            ..FitSettings::default()
+        },
         |e| matches!(e, FitError::IndexOutOfRange { .. }),
         &["constraints.custom.overrides[0].rows.modes[0]", "index 7"],
     );
     check(
         &d,
-        FitSettings { constraints: custom(Override { columns: ColumnSelection::Columns(vec![6]), a1: Some(Coefficient::Zero), ..Override::default() }), ..FitSettings::default() },
+        FitSettings {
+            constraints: custom(Override {
+                columns: ColumnSelection::Columns(vec![6]),
+                a1: Some(Coefficient::Zero),
+                ..Override::default()
+            }),
+            ..FitSettings::default()
+        },
         |e| matches!(e, FitError::IndexOutOfRange { count: 6, .. }),
         &["constraints.custom.overrides[0].columns.columns[0]", "6 columns"],
     );
-    let nested = ConstraintSet::Custom { base: Box::new(ConstraintSet::Special { eliminated: vec![9] }), overrides: vec![] };
-    check(&d, FitSettings { constraints: nested, ..FitSettings::default() }, |e| matches!(e, FitError::IndexOutOfRange { .. }), &[
-        "constraints.custom.base.special.eliminated[0]",
-    ]);
+    let nested =
+        ConstraintSet::Custom { base: Box::new(ConstraintSet::Special { eliminated: vec![9] }), overrides: vec![] };
+    check(
+        &d,
+        FitSettings { constraints: nested, ..FitSettings::default() },
+        |e| matches!(e, FitError::IndexOutOfRange { .. }),
+        &["constraints.custom.base.special.eliminated[0]"],
+    );
     // A data match for A2 on a gust column is refused (no gust-acceleration term).
     check(
         &d,
-        FitSettings { constraints: custom(Override { columns: ColumnSelection::Gusts, a2: Some(Coefficient::MatchHighest), ..Override::default() }), ..FitSettings::default() },
+        FitSettings {
+            constraints: custom(Override {
+                columns: ColumnSelection::Gusts,
+                a2: Some(Coefficient::MatchHighest),
+                ..Override::default()
+            }),
+            ..FitSettings::default()
+        },
         |e| matches!(e, FitError::Constraint { .. }),
         &["constraints.custom.overrides[0].a2", "gust column"],
     );
@@ -132,33 +169,56 @@ fn constraint_indices_out_of_range() {
 fn bad_weights_settings_and_start() {
     let d = data(8);
     let w = |terms, per_k| Weighting { terms, per_k };
-    check(&d, FitSettings { weighting: w(TermWeights::Given(vec![vec![1.0; 6]; 3]), None), ..FitSettings::default() }, |e| matches!(e, FitError::Weights { .. }), &[
-        "weighting.terms.given",
-        "3 rows",
-    ]);
+    check(
+        &d,
+        FitSettings { weighting: w(TermWeights::Given(vec![vec![1.0; 6]; 3]), None), ..FitSettings::default() },
+        |e| matches!(e, FitError::Weights { .. }),
+        &["weighting.terms.given", "3 rows"],
+    );
     let mut neg = vec![vec![1.0; 6]; 4];
     neg[2][5] = -1.0;
-    check(&d, FitSettings { weighting: w(TermWeights::Given(neg), None), ..FitSettings::default() }, |e| matches!(e, FitError::Weights { .. }), &[
-        "weighting.terms.given[2][5]",
-    ]);
-    check(&d, FitSettings { weighting: w(TermWeights::Normalized, Some(vec![1.0; 7])), ..FitSettings::default() }, |e| matches!(e, FitError::Weights { .. }), &[
-        "weighting.per_k",
-        "8",
-    ]);
-    check(&d, FitSettings { weighting: w(TermWeights::Given(vec![vec![0.0; 6]; 4]), None), ..FitSettings::default() }, |e| matches!(e, FitError::Weights { .. }), &[
-        "weighting.terms",
-        "nothing to fit",
-    ]);
-    check(&d, FitSettings { weighting: w(TermWeights::Normalized, Some(vec![0.0; 8])), ..FitSettings::default() }, |e| matches!(e, FitError::Weights { .. }), &[
-        "weighting.per_k",
-        "nothing to fit",
-    ]);
-    check(&d, FitSettings { tolerance: 0.0, ..FitSettings::default() }, |e| matches!(e, FitError::Settings { .. }), &["tolerance"]);
-    check(&d, FitSettings { max_iterations: 0, ..FitSettings::default() }, |e| matches!(e, FitError::Settings { .. }), &["max_iterations"]);
-    check(&d, FitSettings { start: Start::Given(vec![vec![0.0; 3]; 4]), ..FitSettings::default() }, |e| matches!(e, FitError::Settings { .. }), &[
-        "start.given[0]",
-        "n_L = 4",
-    ]);
+    check(
+        &d,
+        FitSettings { weighting: w(TermWeights::Given(neg), None), ..FitSettings::default() },
+        |e| matches!(e, FitError::Weights { .. }),
+        &["weighting.terms.given[2][5]"],
+    );
+    check(
+        &d,
+        FitSettings { weighting: w(TermWeights::Normalized, Some(vec![1.0; 7])), ..FitSettings::default() },
+        |e| matches!(e, FitError::Weights { .. }),
+        &["weighting.per_k", "8"],
+    );
+    check(
+        &d,
+        FitSettings { weighting: w(TermWeights::Given(vec![vec![0.0; 6]; 4]), None), ..FitSettings::default() },
+        |e| matches!(e, FitError::Weights { .. }),
+        &["weighting.terms", "nothing to fit"],
+    );
+    check(
+        &d,
+        FitSettings { weighting: w(TermWeights::Normalized, Some(vec![0.0; 8])), ..FitSettings::default() },
+        |e| matches!(e, FitError::Weights { .. }),
+        &["weighting.per_k", "nothing to fit"],
+    );
+    check(
+        &d,
+        FitSettings { tolerance: 0.0, ..FitSettings::default() },
+        |e| matches!(e, FitError::Settings { .. }),
+        &["tolerance"],
+    );
+    check(
+        &d,
+        FitSettings { max_iterations: 0, ..FitSettings::default() },
+        |e| matches!(e, FitError::Settings { .. }),
+        &["max_iterations"],
+    );
+    check(
+        &d,
+        FitSettings { start: Start::Given(vec![vec![0.0; 3]; 4]), ..FitSettings::default() },
+        |e| matches!(e, FitError::Settings { .. }),
+        &["start.given[0]", "n_L = 4"],
+    );
 }
 
 #[test]
@@ -170,7 +230,11 @@ fn bad_tables() {
         (vec![0.0, 0.5, 0.4], vec![table(); 3], "aero.tables[2].k"),
         (vec![0.01, 0.5, 1.0], vec![table(); 3], "aero.tables[0].k"),
         (vec![0.0, 0.5, 1.0], vec![table(), table(), vec![vec![z; 2]; 1]], "aero.tables[2]"),
-        (vec![0.0, 0.5, 1.0], vec![table(), table(), vec![vec![z, Complex64::new(f64::NAN, 0.0)]; 2]], "aero.tables[2][0][1]"),
+        (
+            vec![0.0, 0.5, 1.0],
+            vec![table(), table(), vec![vec![z, Complex64::new(f64::NAN, 0.0)]; 2]],
+            "aero.tables[2][0][1]",
+        ),
         (vec![0.0], vec![table()], "aero.tables"),
     ];
     for (k, q, field) in cases {

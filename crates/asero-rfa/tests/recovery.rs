@@ -4,7 +4,7 @@
 mod common;
 
 use asero_rfa::{
-    Coefficient, ColumnSelection, ConstraintSet, FitSettings, FitStatus, Method, Override, RowSelection, Roots, Start,
+    Coefficient, ColumnSelection, ConstraintSet, FitSettings, FitStatus, Method, Override, Roots, RowSelection, Start,
     fit,
 };
 use common::*;
@@ -78,7 +78,12 @@ fn ms_data_are_refitted_exactly_with_per_partition_overrides() {
     let set = ConstraintSet::Custom {
         base: Box::new(ConstraintSet::Special { eliminated: vec![3] }),
         overrides: vec![
-            Override { rows: RowSelection::All, columns: ColumnSelection::Gusts, a1: Some(Coefficient::Zero), a2: None },
+            Override {
+                rows: RowSelection::All,
+                columns: ColumnSelection::Gusts,
+                a1: Some(Coefficient::Zero),
+                a2: None,
+            },
             Override {
                 rows: RowSelection::Modes(vec![0, 1]),
                 columns: ColumnSelection::Controls,
@@ -123,11 +128,7 @@ fn roger_data_are_refitted_exactly_by_roger() {
     truth.E = (0..2 * nq).map(|r| (0..nq).map(|j| if r % nq == j { 1.0 } else { 0.0 }).collect()).collect();
     truth.D = rng.matrix(ns, 2 * nq);
     let data = data_of(&truth, &k);
-    let settings = FitSettings {
-        method: Method::Roger,
-        roots: Roots::Given(gamma.to_vec()),
-        ..FitSettings::default()
-    };
+    let settings = FitSettings { method: Method::Roger, roots: Roots::Given(gamma.to_vec()), ..FitSettings::default() };
     let f = fit(&data, &settings).unwrap();
     assert_eq!(f.report.status, FitStatus::Converged);
     assert!(f.report.errors.normalized_error < EXACT, "{:e}", f.report.errors.normalized_error);

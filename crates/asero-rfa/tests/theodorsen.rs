@@ -96,8 +96,9 @@ fn ms_beats_roger_with_as_many_states_on_the_3dof_section() {
     assert!(data.n_tables() >= 10 && data.k()[0] == 0.0 && data.k_max() == 1.0);
     let ms = fit(&data, &FitSettings { roots: Roots::Default { lags: 4 }, ..FitSettings::default() }).unwrap();
     // Roger with one lag per column has n_q = 4 states, as many as MS with 4 lags.
-    let roger = fit(&data, &FitSettings { method: Method::Roger, roots: Roots::Default { lags: 1 }, ..FitSettings::default() })
-        .unwrap();
+    let roger =
+        fit(&data, &FitSettings { method: Method::Roger, roots: Roots::Default { lags: 1 }, ..FitSettings::default() })
+            .unwrap();
     assert_eq!(ms.approximation.aero_states(), 4);
     assert!(roger.approximation.aero_states() >= ms.approximation.aero_states());
     let (e_ms, e_r) = (ms.report.errors.normalized_error, roger.report.errors.normalized_error);

@@ -105,9 +105,12 @@ impl Assembler {
             });
         }
         let k = model.k_values();
-        let same_k = fit.k.len() == k.len() && fit.k.iter().zip(&k).all(|(a, b)| (a - b).abs() <= 1e-12 * b.abs().max(1.0));
+        let same_k =
+            fit.k.len() == k.len() && fit.k.iter().zip(&k).all(|(a, b)| (a - b).abs() <= 1e-12 * b.abs().max(1.0));
         if !same_k {
-            return Err(StateSpaceError::FitMismatch { what: format!("fit k list {:?} differs from the model's {:?}", fit.k, k) });
+            return Err(StateSpaceError::FitMismatch {
+                what: format!("fit k list {:?} differs from the model's {:?}", fit.k, k),
+            });
         }
         let nq = ns + nc + ng;
         let na = fit.aero_states();
@@ -139,11 +142,8 @@ impl Assembler {
         let ccols: Vec<usize> = controls.iter().map(|j| ns + j).collect();
         let gcols: Vec<usize> = gusts.iter().map(|j| ns + nc + j).collect();
         let mc_all = from_rows(&model.control_mass_coupling(), ns, nc);
-        let sensors = model
-            .sensors
-            .iter()
-            .map(|s| (s.name.clone(), s.kind, Mat::from_fn(1, ns, |_, j| s.modal[j])))
-            .collect();
+        let sensors =
+            model.sensors.iter().map(|s| (s.name.clone(), s.kind, Mat::from_fn(1, ns, |_, j| s.modal[j]))).collect();
         Ok(Assembler {
             b: model.semichord,
             ns,
@@ -217,7 +217,8 @@ impl Assembler {
         let partition = Partition::standard(&self.mode_names, na, nx, nxg);
         let n = partition.n_states();
         let at = |k: BlockKind| partition.block(k).start;
-        let (ix, iv, ia, ic, ig) = (at(BlockKind::Xi), at(BlockKind::XiDot), at(BlockKind::Aero), at(BlockKind::Control), at(BlockKind::Gust));
+        let (ix, iv, ia, ic, ig) =
+            (at(BlockKind::Xi), at(BlockKind::XiDot), at(BlockKind::Aero), at(BlockKind::Control), at(BlockKind::Gust));
         let mut Z = Mat::<f64>::identity(n, n);
         put(&mut Z, iv, iv, &Mbar);
         let mut A = Mat::<f64>::zeros(n, n);
@@ -248,7 +249,9 @@ impl Assembler {
                 SensorKind::AngularVelocity => put(&mut C, r, iv, phi),
                 SensorKind::Acceleration => {
                     if minv.is_none() {
-                        minv = Some(inverse(&Mbar).ok_or_else(|| StateSpaceError::SingularMass { sensor: name.clone(), q })?);
+                        minv = Some(
+                            inverse(&Mbar).ok_or_else(|| StateSpaceError::SingularMass { sensor: name.clone(), q })?,
+                        );
                     }
                     let pm = phi * minv.as_ref().unwrap();
                     // φ ξ̈ = φ M̄⁻¹ (row 2 of A x + B_w w)
@@ -279,6 +282,10 @@ impl Assembler {
 
 /// Assembles the open-loop system of `model` with `fit` at `flight` (Eqs. 4–12); for
 /// many flight conditions, build an [`Assembler`] once.
-pub fn assemble(model: &Model, fit: &RationalApproximation, flight: FlightCondition) -> Result<StateSpace, StateSpaceError> {
+pub fn assemble(
+    model: &Model,
+    fit: &RationalApproximation,
+    flight: FlightCondition,
+) -> Result<StateSpace, StateSpaceError> {
     Assembler::new(model, fit)?.assemble(flight)
 }

@@ -26,7 +26,9 @@ pub enum StateSpaceError {
         what: String,
     },
     /// A fit with a non-zero `A2` in a gust column (the model has no `ẅ_g`).
-    #[error("the fit has A2[{row}][{col}] = {value} in a gust column; gust columns need A2 = 0 (no gust acceleration in Eq. 5)")]
+    #[error(
+        "the fit has A2[{row}][{col}] = {value} in a gust column; gust columns need A2 = 0 (no gust acceleration in Eq. 5)"
+    )]
     GustApparentMass {
         /// Row.
         row: usize,
@@ -36,7 +38,9 @@ pub enum StateSpaceError {
         value: f64,
     },
     /// Acceleration sensors need `M̄_s⁻¹` (Eq. 12).
-    #[error("sensor '{sensor}' measures acceleration, which needs a non-singular M̄s = Ms + (q b²/V²) As2 (Eq. 12); it is singular at q = {q}")]
+    #[error(
+        "sensor '{sensor}' measures acceleration, which needs a non-singular M̄s = Ms + (q b²/V²) As2 (Eq. 12); it is singular at q = {q}"
+    )]
     SingularMass {
         /// The first acceleration sensor.
         sensor: String,

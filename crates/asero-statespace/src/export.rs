@@ -68,7 +68,12 @@ impl SystemFile {
             C: to_rows(&s.C),
             D: to_rows(&s.D),
             Dw: to_rows(&s.Dw),
-            partition: s.partition.blocks.iter().map(|b| BlockEntry { name: b.kind.name().into(), start: b.start, len: b.len }).collect(),
+            partition: s
+                .partition
+                .blocks
+                .iter()
+                .map(|b| BlockEntry { name: b.kind.name().into(), start: b.start, len: b.len })
+                .collect(),
             modes: s.partition.modes.clone(),
             eliminated: s.partition.eliminated.clone(),
             inputs: s.inputs.clone(),

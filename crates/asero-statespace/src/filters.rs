@@ -32,7 +32,15 @@ impl Realization {
     pub fn phase_variable(den: &[f64], num: &[f64]) -> Realization {
         let n = den.len();
         assert_eq!(num.len(), n, "numerator must have n coefficients for a strictly proper filter");
-        let A = Mat::from_fn(n, n, |i, j| if i + 1 == n { -den[j] } else if j == i + 1 { 1.0 } else { 0.0 });
+        let A = Mat::from_fn(n, n, |i, j| {
+            if i + 1 == n {
+                -den[j]
+            } else if j == i + 1 {
+                1.0
+            } else {
+                0.0
+            }
+        });
         let B = Mat::from_fn(n, 1, |i, _| if i + 1 == n { 1.0 } else { 0.0 });
         let C0 = Mat::from_fn(1, n, |_, j| num[j]);
         let C1 = &C0 * &A;

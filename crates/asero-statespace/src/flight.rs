@@ -19,7 +19,11 @@ impl FlightCondition {
     /// From dynamic pressure and speed (the paper's sweep: fixed `V`, `q` varies).
     pub fn new(q: f64, velocity: f64) -> Result<FlightCondition, StateSpaceError> {
         if !velocity.is_finite() || velocity <= 0.0 {
-            return Err(StateSpaceError::Flight { field: "velocity", value: velocity, reason: "must be positive and finite" });
+            return Err(StateSpaceError::Flight {
+                field: "velocity",
+                value: velocity,
+                reason: "must be positive and finite",
+            });
         }
         if !q.is_finite() || q < 0.0 {
             return Err(StateSpaceError::Flight { field: "q", value: q, reason: "must be non-negative and finite" });
@@ -30,7 +34,11 @@ impl FlightCondition {
     /// From density and speed: `q = ½ ρ V²`.
     pub fn from_density(density: f64, velocity: f64) -> Result<FlightCondition, StateSpaceError> {
         if !density.is_finite() || density < 0.0 {
-            return Err(StateSpaceError::Flight { field: "density", value: density, reason: "must be non-negative and finite" });
+            return Err(StateSpaceError::Flight {
+                field: "density",
+                value: density,
+                reason: "must be non-negative and finite",
+            });
         }
         FlightCondition::new(0.5 * density * velocity * velocity, velocity)
     }

@@ -76,7 +76,13 @@ impl Partition {
     /// The partition `{ξ, ξ̇, x_a, x_c, x_g}` with the given block sizes and mode names.
     pub fn standard(mode_names: &[(usize, String)], n_aero: usize, n_control: usize, n_gust: usize) -> Partition {
         let ns = mode_names.len();
-        let sizes = [(BlockKind::Xi, ns), (BlockKind::XiDot, ns), (BlockKind::Aero, n_aero), (BlockKind::Control, n_control), (BlockKind::Gust, n_gust)];
+        let sizes = [
+            (BlockKind::Xi, ns),
+            (BlockKind::XiDot, ns),
+            (BlockKind::Aero, n_aero),
+            (BlockKind::Control, n_control),
+            (BlockKind::Gust, n_gust),
+        ];
         let mut start = 0;
         let blocks = sizes
             .iter()
@@ -89,7 +95,12 @@ impl Partition {
         let modes = mode_names
             .iter()
             .enumerate()
-            .map(|(i, (model_index, name))| ModeStates { name: name.clone(), model_index: *model_index, displacement: i, velocity: ns + i })
+            .map(|(i, (model_index, name))| ModeStates {
+                name: name.clone(),
+                model_index: *model_index,
+                displacement: i,
+                velocity: ns + i,
+            })
             .collect();
         Partition { blocks, modes, eliminated: Vec::new() }
     }
@@ -184,7 +195,12 @@ impl StateSpace {
     pub fn gains_from_list(&self, values: &[f64]) -> Result<Mat<f64>, StateSpaceError> {
         let (nu, ny) = (self.inputs.len(), self.outputs.len());
         if values.len() != nu * ny {
-            return Err(StateSpaceError::GainLength { expected: nu * ny, inputs: nu, outputs: ny, found: values.len() });
+            return Err(StateSpaceError::GainLength {
+                expected: nu * ny,
+                inputs: nu,
+                outputs: ny,
+                found: values.len(),
+            });
         }
         if let Some((i, &v)) = values.iter().enumerate().find(|(_, v)| !v.is_finite()) {
             return Err(StateSpaceError::NonFiniteGain { index: i, value: v });
@@ -202,7 +218,12 @@ impl StateSpace {
     pub fn closed_loop(&self, gains: &Mat<f64>) -> Result<StateSpace, StateSpaceError> {
         let (nu, ny) = (self.inputs.len(), self.outputs.len());
         if gains.nrows() != nu || gains.ncols() != ny {
-            return Err(StateSpaceError::GainLength { expected: nu * ny, inputs: nu, outputs: ny, found: gains.nrows() * gains.ncols() });
+            return Err(StateSpaceError::GainLength {
+                expected: nu * ny,
+                inputs: nu,
+                outputs: ny,
+                found: gains.nrows() * gains.ncols(),
+            });
         }
         for i in 0..nu {
             for j in 0..ny {

@@ -28,8 +28,18 @@ pub fn model(rng: &mut Rng) -> Model {
     let ns = 3;
     let nq = ns + 3 + 2;
     let f = rng.mat(ns, ns, 0.3);
-    let mass: Rows = (0..ns).map(|i| (0..ns).map(|j| (0..ns).map(|p| f[i][p] * f[j][p]).sum::<f64>() + if i == j { 1.0 + i as f64 } else { 0.0 }).collect()).collect();
-    let stiffness: Rows = (0..ns).map(|i| (0..ns).map(|j| if i == j { 10.0 * (1.0 + i as f64).powi(2) } else { 0.5 * (f[i][j] + f[j][i]) }).collect()).collect();
+    let mass: Rows = (0..ns)
+        .map(|i| {
+            (0..ns)
+                .map(|j| (0..ns).map(|p| f[i][p] * f[j][p]).sum::<f64>() + if i == j { 1.0 + i as f64 } else { 0.0 })
+                .collect()
+        })
+        .collect();
+    let stiffness: Rows = (0..ns)
+        .map(|i| {
+            (0..ns).map(|j| if i == j { 10.0 * (1.0 + i as f64).powi(2) } else { 0.5 * (f[i][j] + f[j][i]) }).collect()
+        })
+        .collect();
     let tables = K.iter().map(|&k| AeroTable { k, re: rng.mat(ns, nq, 1.0), im: rng.mat(ns, nq, 1.0) }).collect();
     Model {
         name: "random".into(),
@@ -39,9 +49,17 @@ pub fn model(rng: &mut Rng) -> Model {
         stiffness,
         damping: Some(rng.mat(ns, ns, 0.05)),
         controls: vec![
-            Control { name: "c1".into(), mass_coupling: Some(vec![0.1, -0.05, 0.02]), actuator: Some(Actuator::ThirdOrder { a0: 8000.0, a1: 1200.0, a2: 40.0 }) },
+            Control {
+                name: "c1".into(),
+                mass_coupling: Some(vec![0.1, -0.05, 0.02]),
+                actuator: Some(Actuator::ThirdOrder { a0: 8000.0, a1: 1200.0, a2: 40.0 }),
+            },
             Control { name: "locked".into(), mass_coupling: Some(vec![0.3, 0.3, 0.3]), actuator: None },
-            Control { name: "c2".into(), mass_coupling: None, actuator: Some(Actuator::ThirdOrder { a0: 50000.0, a1: 3900.0, a2: 90.0 }) },
+            Control {
+                name: "c2".into(),
+                mass_coupling: None,
+                actuator: Some(Actuator::ThirdOrder { a0: 50000.0, a1: 3900.0, a2: 90.0 }),
+            },
         ],
         gusts: vec![
             Gust { name: "dryden".into(), filter: Some(GustFilter::Dryden { sigma: 2.0, scale_length: 50.0 }) },

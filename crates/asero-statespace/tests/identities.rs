@@ -5,8 +5,8 @@ mod common;
 use asero_model::{Actuator, GustFilter, SensorKind};
 use asero_statespace::*;
 use common::*;
-use faer::{Mat, c64};
 use faer::linalg::solvers::Solve;
+use faer::{Mat, c64};
 use proptest::prelude::*;
 
 fn cmat(rows: usize, cols: usize, f: impl Fn(usize, usize) -> c64) -> Mat<c64> {
@@ -139,7 +139,15 @@ fn roots_at_zero_dynamic_pressure() {
     expected.extend(fit.R.iter().map(|r| c64::new(r * v / model.semichord, 0.0)));
     for (a0, a1, a2) in [(8000.0, 1200.0, 40.0), (50000.0, 3900.0, 90.0)] {
         // roots of s³ + a2 s² + a1 s + a0 from the companion matrix
-        let comp = Mat::from_fn(3, 3, |i, j| if i == 0 { [-a2, -a1, -a0][j] } else if j + 1 == i { 1.0 } else { 0.0 });
+        let comp = Mat::from_fn(3, 3, |i, j| {
+            if i == 0 {
+                [-a2, -a1, -a0][j]
+            } else if j + 1 == i {
+                1.0
+            } else {
+                0.0
+            }
+        });
         expected.extend(comp.eigenvalues().unwrap());
     }
     expected.extend([c64::new(-v / 50.0, 0.0); 2]);
@@ -219,9 +227,10 @@ fn von_karman_filter_has_variance_sigma_squared_and_the_fit_shape() {
     // The realization's transfer function is proportional to the published rational fit.
     let a = 1.339 * l / v;
     let tf = |s: c64| {
-        let x = (Mat::<c64>::from_fn(3, 3, |i, j| if i == j { s } else { c64::new(0.0, 0.0) }) - Mat::<c64>::from_fn(3, 3, |i, j| c64::new(r.A[(i, j)], 0.0)))
-            .partial_piv_lu()
-            .solve(Mat::<c64>::from_fn(3, 1, |i, _| c64::new(r.B[(i, 0)], 0.0)));
+        let x = (Mat::<c64>::from_fn(3, 3, |i, j| if i == j { s } else { c64::new(0.0, 0.0) })
+            - Mat::<c64>::from_fn(3, 3, |i, j| c64::new(r.A[(i, j)], 0.0)))
+        .partial_piv_lu()
+        .solve(Mat::<c64>::from_fn(3, 1, |i, _| c64::new(r.B[(i, 0)], 0.0)));
         (0..3).map(|j| r.C0[(0, j)] * x[(j, 0)]).sum::<c64>()
     };
     let fit = |s: c64| {

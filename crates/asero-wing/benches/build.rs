@@ -9,9 +9,17 @@ fn bench(c: &mut Criterion) {
     let planform = Samples::fighter_wing_planform();
     let wing = Wing::new(&planform).unwrap();
     c.bench_function("fighter wing: AIC + Q at 10 k", |b| b.iter(|| black_box(&wing).aero_tables().unwrap()));
-    c.bench_function("fighter wing: lattice, beam modes, interpolation", |b| b.iter(|| Wing::new(black_box(&planform)).unwrap()));
+    c.bench_function("fighter wing: lattice, beam modes, interpolation", |b| {
+        b.iter(|| Wing::new(black_box(&planform)).unwrap())
+    });
     c.bench_function("fighter wing: whole build (parse + build)", |b| {
-        b.iter(|| build(&asero_wing::Planform::parse(black_box(asero_wing::FIGHTER_WING_PLANFORM), asero_model::Format::Ron).unwrap()).unwrap())
+        b.iter(|| {
+            build(
+                &asero_wing::Planform::parse(black_box(asero_wing::FIGHTER_WING_PLANFORM), asero_model::Format::Ron)
+                    .unwrap(),
+            )
+            .unwrap()
+        })
     });
 }
 

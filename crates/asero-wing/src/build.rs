@@ -42,12 +42,20 @@ fn finite(field: impl Fn() -> String, x: f64) -> Result<(), WingError> {
 
 fn positive(field: impl Fn() -> String, x: f64) -> Result<(), WingError> {
     finite(&field, x)?;
-    if x > 0.0 { Ok(()) } else { Err(WingError::OutOfRange { field: field(), value: x, reason: "must be positive".into() }) }
+    if x > 0.0 {
+        Ok(())
+    } else {
+        Err(WingError::OutOfRange { field: field(), value: x, reason: "must be positive".into() })
+    }
 }
 
 fn non_negative(field: impl Fn() -> String, x: f64) -> Result<(), WingError> {
     finite(&field, x)?;
-    if x >= 0.0 { Ok(()) } else { Err(WingError::OutOfRange { field: field(), value: x, reason: "must not be negative".into() }) }
+    if x >= 0.0 {
+        Ok(())
+    } else {
+        Err(WingError::OutOfRange { field: field(), value: x, reason: "must not be negative".into() })
+    }
 }
 
 /// Leading edge and chord of a panel at `y` (linear in `y`, extrapolated beyond its ends).
@@ -62,7 +70,13 @@ fn panel_section(p: &PanelSpec, y: f64) -> (f64, f64) {
 fn panel_at(panels: &[PanelSpec], y: f64) -> &PanelSpec {
     let dist = |p: &PanelSpec| {
         let (a, b) = (p.root_leading_edge[1], p.tip_leading_edge[1]);
-        if y < a { a - y } else if y > b { y - b } else { 0.0 }
+        if y < a {
+            a - y
+        } else if y > b {
+            y - b
+        } else {
+            0.0
+        }
     };
     panels.iter().min_by(|a, b| dist(a).total_cmp(&dist(b))).expect("at least one panel (checked)")
 }
@@ -91,7 +105,11 @@ fn elastic_axis_x(axis: &ElasticAxis, panels: &[PanelSpec], y: f64) -> f64 {
 
 fn check_scalars(p: &Planform) -> Result<(), WingError> {
     if p.panels.is_empty() {
-        return Err(WingError::Count { field: "panels".into(), value: 0, reason: "at least one panel is needed".into() });
+        return Err(WingError::Count {
+            field: "panels".into(),
+            value: 0,
+            reason: "at least one panel is needed".into(),
+        });
     }
     finite(|| "mach".into(), p.mach)?;
     if !(0.0..1.0).contains(&p.mach) {
@@ -103,12 +121,20 @@ fn check_scalars(p: &Planform) -> Result<(), WingError> {
     }
     positive(|| "reference_semichord".into(), p.reference_semichord)?;
     if p.reduced_frequencies.is_empty() {
-        return Err(WingError::Count { field: "reduced_frequencies".into(), value: 0, reason: "at least one k is needed".into() });
+        return Err(WingError::Count {
+            field: "reduced_frequencies".into(),
+            value: 0,
+            reason: "at least one k is needed".into(),
+        });
     }
     for (i, &k) in p.reduced_frequencies.iter().enumerate() {
         finite(|| format!("reduced_frequencies[{i}]"), k)?;
         if k < 0.0 {
-            return Err(WingError::OutOfRange { field: format!("reduced_frequencies[{i}]"), value: k, reason: "k must not be negative".into() });
+            return Err(WingError::OutOfRange {
+                field: format!("reduced_frequencies[{i}]"),
+                value: k,
+                reason: "k must not be negative".into(),
+            });
         }
         if i > 0 && k <= p.reduced_frequencies[i - 1] {
             return Err(WingError::OutOfRange {
@@ -155,7 +181,11 @@ fn check_scalars(p: &Planform) -> Result<(), WingError> {
 pub(crate) fn beam_of(spec: &BeamSpec) -> Result<Beam, WingError> {
     let st = &spec.stations;
     if st.len() < 2 {
-        return Err(WingError::Count { field: "beam.stations".into(), value: st.len(), reason: "at least 2 stations (root and tip)".into() });
+        return Err(WingError::Count {
+            field: "beam.stations".into(),
+            value: st.len(),
+            reason: "at least 2 stations (root and tip)".into(),
+        });
     }
     for (i, s) in st.iter().enumerate() {
         finite(|| format!("beam.stations[{i}].y"), s.y)?;
@@ -173,13 +203,21 @@ pub(crate) fn beam_of(spec: &BeamSpec) -> Result<Beam, WingError> {
         finite(|| format!("beam.stations[{i}].cg_offset"), s.cg_offset)?;
     }
     if spec.elements == 0 {
-        return Err(WingError::Count { field: "beam.elements".into(), value: 0, reason: "at least one element".into() });
+        return Err(WingError::Count {
+            field: "beam.elements".into(),
+            value: 0,
+            reason: "at least one element".into(),
+        });
     }
     match &spec.elastic_axis {
         ElasticAxis::ChordFraction(f) => finite(|| "beam.elastic_axis.chord_fraction".into(), *f)?,
         ElasticAxis::Points(pts) => {
             if pts.is_empty() {
-                return Err(WingError::Count { field: "beam.elastic_axis.points".into(), value: 0, reason: "at least one point".into() });
+                return Err(WingError::Count {
+                    field: "beam.elastic_axis.points".into(),
+                    value: 0,
+                    reason: "at least one point".into(),
+                });
             }
             for (i, q) in pts.iter().enumerate() {
                 finite(|| format!("beam.elastic_axis.points[{i}]"), q[0])?;
@@ -215,7 +253,11 @@ pub(crate) fn beam_of(spec: &BeamSpec) -> Result<Beam, WingError> {
             }
         })
         .collect();
-    let point_masses = spec.point_masses.iter().map(|p| PointMass { y: p.y, mass: p.mass, inertia: p.inertia, x_offset: p.x_offset }).collect();
+    let point_masses = spec
+        .point_masses
+        .iter()
+        .map(|p| PointMass { y: p.y, mass: p.mass, inertia: p.inertia, x_offset: p.x_offset })
+        .collect();
     let root = match spec.root {
         RootSpec::Clamped => Root::Clamped,
         RootSpec::FreeInRoll { roll_inertia } => Root::FreeInRoll { roll_inertia },
@@ -251,7 +293,13 @@ impl Wing {
         let (root, tip) = (beam.root_station(), beam.tip_station());
         let n_s = modes.n_modes();
         let mode_names: Vec<String> = (0..n_s)
-            .map(|i| if i < modes.rigid_modes { "roll".to_string() } else { format!("elastic_{}", i + 1 - modes.rigid_modes) })
+            .map(|i| {
+                if i < modes.rigid_modes {
+                    "roll".to_string()
+                } else {
+                    format!("elastic_{}", i + 1 - modes.rigid_modes)
+                }
+            })
             .collect();
 
         // Control surfaces: span range, hinge, boxes.
@@ -261,14 +309,18 @@ impl Wing {
         let mut strip_edges: Vec<f64> = lattice.boxes.iter().flat_map(|b| [b.corners[0][1], b.corners[1][1]]).collect();
         strip_edges.sort_by(f64::total_cmp);
         strip_edges.dedup_by(|a, b| (*a - *b).abs() <= EDGE_TOLERANCE * span);
-        let chord_edges: Vec<Vec<f64>> = panels
-            .iter()
-            .map(|q| q.chordwise.fractions(&q.name, "chordwise"))
-            .collect::<Result<_, _>>()?;
+        let chord_edges: Vec<Vec<f64>> =
+            panels.iter().map(|q| q.chordwise.fractions(&q.name, "chordwise")).collect::<Result<_, _>>()?;
         let mut control_boxes = Vec::with_capacity(p.controls.len());
         for (ic, c) in p.controls.iter().enumerate() {
             let [eta0, eta1] = c.span;
-            let span_err = |reason: &str| WingError::SpanFractions { index: ic, name: c.name.clone(), eta0, eta1, reason: reason.into() };
+            let span_err = |reason: &str| WingError::SpanFractions {
+                index: ic,
+                name: c.name.clone(),
+                eta0,
+                eta1,
+                reason: reason.into(),
+            };
             if !(eta0.is_finite() && eta1.is_finite()) {
                 return Err(span_err("span fractions must be finite"));
             }
@@ -283,7 +335,8 @@ impl Wing {
             }
             let (ya, yb) = (y_min + eta0 * span, y_min + eta1 * span);
             for (eta, y) in [(eta0, ya), (eta1, yb)] {
-                let nearest = strip_edges.iter().copied().min_by(|a, b| (a - y).abs().total_cmp(&(b - y).abs())).unwrap_or(y);
+                let nearest =
+                    strip_edges.iter().copied().min_by(|a, b| (a - y).abs().total_cmp(&(b - y).abs())).unwrap_or(y);
                 if (nearest - y).abs() > EDGE_TOLERANCE * span {
                     return Err(WingError::SpanNotOnStripEdge { index: ic, name: c.name.clone(), eta, y, nearest });
                 }
@@ -334,7 +387,9 @@ impl Wing {
         let mut collocation_displacement = Mat::<f64>::zeros(n_b, n_s + n_c);
         let mut collocation_slope = Mat::<f64>::zeros(n_b, n_s + n_c);
         for (ib, b) in lattice.boxes.iter().enumerate() {
-            let what = || format!("box {ib} (panel '{}', strip {}, box {})", panels[b.panel].name, b.span_index, b.chord_index);
+            let what = || {
+                format!("box {ib} (panel '{}', strip {}, box {})", panels[b.panel].name, b.span_index, b.chord_index)
+            };
             let [xd, yd] = b.doublet;
             let sd = shape_at(&what(), yd)?;
             let xea = elastic_axis_x(axis, &p.panels, yd);
@@ -436,7 +491,9 @@ impl Wing {
             let w = self.normalwash(k);
             let dcp = asero_dlm::pressures(&d[l], w.as_ref())?;
             let q = self.generalized_forces(&dcp);
-            let rows = |f: &dyn Fn(c64) -> f64| -> Rows { (0..q.nrows()).map(|i| (0..q.ncols()).map(|j| f(q[(i, j)])).collect()).collect() };
+            let rows = |f: &dyn Fn(c64) -> f64| -> Rows {
+                (0..q.nrows()).map(|i| (0..q.ncols()).map(|j| f(q[(i, j)])).collect()).collect()
+            };
             tables.push(AeroTable { k, re: rows(&|z| z.re), im: rows(&|z| z.im) });
         }
         Ok(tables)
@@ -461,7 +518,12 @@ impl Wing {
                     finite(|| format!("sensors[{i}].x"), *x)?;
                     finite(|| format!("sensors[{i}].y"), *y)?;
                     if !(*y >= root && *y <= tip) {
-                        return Err(WingError::OutsideBeam { what: format!("sensors[{i}] ({name})"), y: *y, root, tip });
+                        return Err(WingError::OutsideBeam {
+                            what: format!("sensors[{i}] ({name})"),
+                            y: *y,
+                            root,
+                            tip,
+                        });
                     }
                     let xea = elastic_axis_x(&self.planform.beam.elastic_axis, &self.planform.panels, *y);
                     let modal = (0..n_s)
@@ -483,7 +545,9 @@ impl Wing {
         let p = &self.planform;
         let n_s = self.n_modes();
         let w = &self.modes.omega;
-        let diag = |f: &dyn Fn(usize) -> f64| -> Rows { (0..n_s).map(|i| (0..n_s).map(|j| if i == j { f(i) } else { 0.0 }).collect()).collect() };
+        let diag = |f: &dyn Fn(usize) -> f64| -> Rows {
+            (0..n_s).map(|i| (0..n_s).map(|j| if i == j { f(i) } else { 0.0 }).collect()).collect()
+        };
         let zeta = |i: usize| match &p.damping {
             None => 0.0,
             Some(Damping::Modal(z)) => *z,
@@ -501,7 +565,11 @@ impl Wing {
             controls: p
                 .controls
                 .iter()
-                .map(|c| Control { name: c.name.clone(), mass_coupling: c.mass_coupling.clone(), actuator: c.actuator.clone() })
+                .map(|c| Control {
+                    name: c.name.clone(),
+                    mass_coupling: c.mass_coupling.clone(),
+                    actuator: c.actuator.clone(),
+                })
                 .collect(),
             gusts: p.gust.iter().map(|g| Gust { name: g.name.clone(), filter: g.filter.clone() }).collect(),
             sensors: self.sensors()?,

@@ -42,7 +42,9 @@ pub enum WingError {
         reason: String,
     },
     /// A hinge line outside the surface (its chord fraction not strictly between 0 and 1).
-    #[error("controls[{index}].hinge ({name}): chord fraction {hinge} is outside the surface; a hinge line lies strictly between the leading edge (0) and the trailing edge (1)")]
+    #[error(
+        "controls[{index}].hinge ({name}): chord fraction {hinge} is outside the surface; a hinge line lies strictly between the leading edge (0) and the trailing edge (1)"
+    )]
     HingeOutside {
         /// The control's index.
         index: usize,
@@ -52,7 +54,9 @@ pub enum WingError {
         hinge: f64,
     },
     /// A hinge line that does not run along box edges.
-    #[error("controls[{index}].hinge ({name}): chord fraction {hinge} is not a chordwise box edge of panel '{panel}' (its edges are {edges:?}); put a box edge at the hinge with `chordwise: fractions([...])`")]
+    #[error(
+        "controls[{index}].hinge ({name}): chord fraction {hinge} is not a chordwise box edge of panel '{panel}' (its edges are {edges:?}); put a box edge at the hinge with `chordwise: fractions([...])`"
+    )]
     HingeNotOnBoxEdge {
         /// The control's index.
         index: usize,
@@ -80,7 +84,9 @@ pub enum WingError {
         reason: String,
     },
     /// A control-surface span end that does not fall on a strip edge.
-    #[error("controls[{index}].span ({name}): η = {eta} (y = {y}) is not a spanwise strip edge; the nearest strip edge is at y = {nearest}")]
+    #[error(
+        "controls[{index}].span ({name}): η = {eta} (y = {y}) is not a spanwise strip edge; the nearest strip edge is at y = {nearest}"
+    )]
     SpanNotOnStripEdge {
         /// The control's index.
         index: usize,

@@ -71,10 +71,10 @@ mod error;
 mod planform;
 mod samples;
 
-pub use build::{build, Wing, EDGE_TOLERANCE};
+pub use build::{EDGE_TOLERANCE, Wing, build};
 pub use error::WingError;
 pub use planform::{
-    BeamSpec, ControlSpec, Damping, DivisionSpec, Edge, ElasticAxis, GustSpec, PanelSpec, Planform, PointMassSpec, RootSpec,
-    SensorSpec, Station, SymmetrySpec,
+    BeamSpec, ControlSpec, Damping, DivisionSpec, Edge, ElasticAxis, GustSpec, PanelSpec, Planform, PointMassSpec,
+    RootSpec, SensorSpec, Station, SymmetrySpec,
 };
-pub use samples::{Flight, Samples, FIGHTER_WING_PLANFORM};
+pub use samples::{FIGHTER_WING_PLANFORM, Flight, Samples};

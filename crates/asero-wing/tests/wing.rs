@@ -2,7 +2,7 @@
 //! its fixture, and the errors of bad planforms.
 
 use asero_model::{Format, Model};
-use asero_wing::{build, ControlSpec, Edge, Planform, Samples, Wing, WingError};
+use asero_wing::{ControlSpec, Edge, Planform, Samples, Wing, WingError, build};
 
 /// A small swept, tapered wing with a leading- and a trailing-edge surface that share the
 /// hinge at 25 % chord over the whole span, a gust, and a clamped root.
@@ -196,7 +196,9 @@ fn a_hinge_outside_the_surface_is_an_error() {
 
 #[test]
 fn span_fractions_are_checked() {
-    for (span, reason) in [([-0.1, 0.5], "[0, 1]"), ([0.5, 1.5], "[0, 1]"), ([0.5, 0.5], "below"), ([0.8, 0.2], "below")] {
+    for (span, reason) in
+        [([-0.1, 0.5], "[0, 1]"), ([0.5, 1.5], "[0, 1]"), ([0.5, 0.5], "below"), ([0.8, 0.2], "below")]
+    {
         let mut p = small_wing();
         p.controls[0].span = span;
         let e = expect_err(&p);
@@ -209,7 +211,14 @@ fn span_fractions_are_checked() {
     assert!(matches!(expect_err(&p), WingError::SpanNotOnStripEdge { index: 0, .. }));
     let mut p = small_wing();
     p.controls[0].span = [1.0 / 6.0, 0.5];
-    p.controls.push(ControlSpec { name: "extra".into(), edge: Edge::TrailingEdge, span: [0.5, 1.0], hinge: 0.75, actuator: None, mass_coupling: None });
+    p.controls.push(ControlSpec {
+        name: "extra".into(),
+        edge: Edge::TrailingEdge,
+        span: [0.5, 1.0],
+        hinge: 0.75,
+        actuator: None,
+        mass_coupling: None,
+    });
     assert!(build(&p).is_ok());
 }
 

@@ -33,4 +33,3 @@ pub fn synthetic(n: usize) -> (faer::Mat<f64>, faer::Mat<f64>) {
     }
     (faer::Mat::identity(n, n), a)
 }
-

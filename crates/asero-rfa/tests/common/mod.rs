@@ -102,8 +102,13 @@ pub fn lag_matrix(a: &RationalApproximation, m: usize) -> Vec<Vec<f64>> {
 /// delay and lags with term-dependent constants.
 pub fn transcendental_data(rng: &mut Rng, ns: usize, nc: usize, ng: usize, k: &[f64]) -> AeroData {
     let nq = ns + nc + ng;
-    let p: Vec<Vec<[f64; 5]>> =
-        (0..ns).map(|_| (0..nq).map(|_| [rng.uniform(), rng.uniform(), rng.uniform(), rng.uniform(), 0.5 + 0.5 * rng.uniform().abs()]).collect()).collect();
+    let p: Vec<Vec<[f64; 5]>> = (0..ns)
+        .map(|_| {
+            (0..nq)
+                .map(|_| [rng.uniform(), rng.uniform(), rng.uniform(), rng.uniform(), 0.5 + 0.5 * rng.uniform().abs()])
+                .collect()
+        })
+        .collect();
     let q = k
         .iter()
         .map(|&k| {
@@ -141,7 +146,15 @@ pub fn strip_data(rng: &mut Rng, ns: usize, nc: usize, ng: usize, strips: usize,
     /// `(u, w0, w1, σ, x)` of one strip.
     type Strip = (Vec<f64>, Vec<f64>, Vec<f64>, f64, f64);
     let strips: Vec<Strip> = (0..strips)
-        .map(|_| (rng.matrix(1, ns).remove(0), rng.matrix(1, nq).remove(0), rng.matrix(1, nq).remove(0), 1.0 + 0.6 * rng.uniform(), 0.5 + 0.5 * rng.uniform()))
+        .map(|_| {
+            (
+                rng.matrix(1, ns).remove(0),
+                rng.matrix(1, nq).remove(0),
+                rng.matrix(1, nq).remove(0),
+                1.0 + 0.6 * rng.uniform(),
+                0.5 + 0.5 * rng.uniform(),
+            )
+        })
         .collect();
     let q = k
         .iter()
