@@ -20,6 +20,10 @@
 //! and returns a [`ModelError`] naming the field. The parsers in [`parse`] read RON and JSON
 //! text (no file I/O in this crate: the caller reads the file).
 //!
+//! [`Status`] is the verdict vocabulary that every iterative result in asero reports
+//! (`converged`, `at_bound`, `flagged`, `not_converged`), kept here, in the bottom layer,
+//! so that the fit and the flutter methods share it.
+//!
 //! ```
 //! use asero_model::{Model, Format};
 //! let text = r#"(
@@ -42,10 +46,12 @@
 
 mod model;
 pub mod parse;
+mod status;
 mod structure;
 mod validate;
 
 pub use model::{Actuator, Aero, AeroTable, Control, Gust, GustFilter, Model, Rows, Sensor, SensorKind};
 pub use parse::Format;
+pub use status::Status;
 pub use structure::{natural_frequencies, natural_frequencies_squared};
 pub use validate::{K_ZERO_THRESHOLD, MIN_TABLES, ModelError, SYMMETRY_TOLERANCE};
