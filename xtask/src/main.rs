@@ -1,7 +1,8 @@
 //! `cargo xtask`: asero's automation, written in Rust instead of shell scripts.
 //!
 //! - `cargo xtask ci`: what CI runs (`.ci/run` calls it): the layering and tidy checks,
-//!   the workspace tests, then `validate`.
+//!   `cargo fmt --check`, `cargo clippy --workspace --all-targets -- -D warnings`, the
+//!   workspace tests, then `validate`.
 //! - `cargo xtask validate [--bless]`: the study on every fixture model with regular and
 //!   special constraints against the golden files in `fixtures/expected/`.
 //! - `cargo xtask layers`: checks that workspace dependencies follow the layers of
@@ -28,7 +29,7 @@ fn main() -> Result<()> {
             eprintln!(
                 "  validate  run the study on the fixtures and compare with fixtures/expected/ (--bless rewrites)"
             );
-            eprintln!("  ci      run the workspace tests and the layering check (what CI runs)");
+            eprintln!("  ci      layering, tidy, fmt and clippy checks, the workspace tests, validate (what CI runs)");
             eprintln!("  layers  check the crate dependency direction of ARCHITECTURE.md");
             bail!("unknown or missing task")
         }
@@ -66,6 +67,12 @@ fn ci() -> Result<()> {
     if !tidy.is_empty() {
         bail!("tidy:\n{}", tidy.join("\n"));
     }
+    let mut fmt = cargo();
+    fmt.args(["fmt", "--all", "--check"]);
+    run(fmt)?;
+    let mut clippy = cargo();
+    clippy.args(["clippy", "--workspace", "--all-targets", "--locked", "--", "-D", "warnings"]);
+    run(clippy)?;
     let mut test = cargo();
     test.args(["test", "--workspace", "--locked"]);
     run(test)?;

@@ -753,6 +753,7 @@ pub fn flutter_search_with_progress<F: SystemFamily + ?Sized>(
 
 /// Advances `state` along `path` (parameter → flight condition and system) to `end`, calling `record` at each accepted
 /// point. `truncated` (when `Some`) receives whether `max_points` stopped the sweep.
+#[allow(clippy::too_many_arguments)] // one leg of the sweep: the tracker's state and the leg's ends, passed apart
 fn advance<F: SystemFamily + ?Sized>(
     tracker: &mut Tracker<'_, F>,
     path: &dyn Fn(f64) -> Result<(FlightCondition, StateSpace), SearchError>,
