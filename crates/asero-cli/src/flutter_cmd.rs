@@ -1,51 +1,23 @@
 //! `asero flutter`: root loci, flutter and divergence points by the state-space method
 //! (and, where `asero-flutter` provides them, the p-k and k methods on the tabulated data).
+//!
+//! Every method's result becomes one [`FlutterReport`]: `--json` serializes it (the schema
+//! of docs/flutter-format.md) and [`FlutterReport::text`] prints it.
 
-use crate::fit::FitSource;
-use crate::system_cmd::{damping_ratio, gains_for, prepare};
+use crate::acquire::{gains_for, prepare};
+use crate::args::{FitSource, PlotArgs, SweepArgs, sweep_start};
+use crate::labels::damping_ratio;
 use anyhow::{Result, bail};
-use asero_flutter::{FlutterSearch, LocusSettings, SearchError, Sweep, SweepProgress, flutter_search_with_progress};
-use asero_statespace::{Assembler, FlightCondition};
+use asero_flutter::kmethod::{KDiagnostics, KStatus};
+use asero_flutter::pk::{ExcludedCrossing, PkDiagnostics, PkStatus};
+use asero_flutter::{
+    Direction, DivergencePoint, FlutterPoint, FlutterSearch, LocusSettings, SearchError, SearchStatus, Sweep,
+    SweepProgress, flutter_search_with_progress,
+};
+use asero_statespace::Assembler;
+use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::PathBuf;
-
-/// The swept range: `--velocity V --q-max Q [--q-min]` or `--density RHO --v-max V [--v-min]`.
-#[derive(clap::Args, Clone, Debug)]
-pub struct SweepArgs {
-    /// Fixed true air speed of a dynamic-pressure sweep.
-    #[arg(long, requires = "q_max", conflicts_with_all = ["density", "v_max", "v_min"], allow_hyphen_values = true)]
-    pub velocity: Option<f64>,
-    /// Largest dynamic pressure of the sweep.
-    #[arg(long, allow_hyphen_values = true)]
-    pub q_max: Option<f64>,
-    /// Smallest dynamic pressure (default 0).
-    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
-    pub q_min: f64,
-    /// Fixed density of a velocity sweep.
-    #[arg(long, requires = "v_max", allow_hyphen_values = true)]
-    pub density: Option<f64>,
-    /// Largest speed of the sweep.
-    #[arg(long, allow_hyphen_values = true)]
-    pub v_max: Option<f64>,
-    /// Smallest speed (default v_max / 20).
-    #[arg(long, allow_hyphen_values = true)]
-    pub v_min: Option<f64>,
-}
-
-impl SweepArgs {
-    /// The sweep.
-    pub fn sweep(&self) -> Result<Sweep> {
-        Ok(match (self.velocity, self.q_max, self.density, self.v_max) {
-            (Some(velocity), Some(q_max), None, None) => Sweep::DynamicPressure { velocity, q_min: self.q_min, q_max },
-            (None, None, Some(density), Some(v_max)) => {
-                Sweep::Velocity { density, v_min: self.v_min.unwrap_or(v_max / 20.0), v_max }
-            }
-            _ => bail!(
-                "give either --velocity V --q-max Q (a q sweep at fixed speed) or --density RHO --v-max V (a speed sweep at fixed density)"
-            ),
-        })
-    }
-}
 
 /// `asero flutter MODEL [fit source] (--velocity V --q-max Q | --density RHO --v-max V) ...`.
 #[derive(clap::Args, Clone, Debug)]
@@ -78,7 +50,7 @@ pub struct FlutterArgs {
     /// Plots (docs/plots.md): `root-locus` (state space) and `damping-frequency` (every
     /// method).
     #[command(flatten)]
-    pub plots: crate::plots::PlotArgs,
+    pub plots: PlotArgs,
 }
 
 /// The `--method` values.
@@ -101,81 +73,13 @@ pub fn search(asm: &Assembler, sweep: Sweep, gains: Option<&[f64]>, settings: &L
     };
     let result: Result<FlutterSearch, SearchError> = match gains {
         Some(g) => {
-            let f = match sweep {
-                Sweep::DynamicPressure { velocity, q_min, .. } => FlightCondition::new(q_min, velocity)?,
-                Sweep::Velocity { density, v_min, .. } => FlightCondition::from_density(density, v_min)?,
-            };
-            let gains = gains_for(&asm.assemble(f)?, g)?;
+            let gains = gains_for(&asm.assemble(sweep_start(&sweep)?)?, g)?;
             flutter_search_with_progress(&asero_flutter::ClosedLoop { open: asm, gains }, sweep, settings, &mut report)
         }
         None => flutter_search_with_progress(asm, sweep, settings, &mut report),
     };
     reporter.finish("sweep done");
     Ok(result?)
-}
-
-/// The `--json` form of a search.
-pub fn json(r: &FlutterSearch) -> serde_json::Value {
-    serde_json::json!({
-        "method": "statespace",
-        "sweep": r.locus.sweep,
-        "flutter": r.flutter,
-        "divergence": r.divergence,
-        "beyond_range": r.beyond_range,
-        "status": r.status,
-    })
-}
-
-/// The printed flutter table.
-pub fn table(r: &FlutterSearch) -> String {
-    let mut s = String::new();
-    if r.flutter.is_empty() {
-        writeln!(s, "no flutter in range").unwrap();
-    } else {
-        writeln!(
-            s,
-            "{:<24} {:>15} {:>13} {:>13} {:>12} {:>9}  direction",
-            "branch", "q", "omega rad/s", "V", "density", "k"
-        )
-        .unwrap();
-        for f in &r.flutter {
-            let dir = match f.direction {
-                asero_flutter::Direction::Destabilizing => match f.restabilizes_at_q {
-                    Some(q) => format!("onset (hump: stable again at q = {q:.6e})"),
-                    None => "onset".into(),
-                },
-                asero_flutter::Direction::Stabilizing => "end".into(),
-            };
-            writeln!(
-                s,
-                "{:<24} {:>15.8e} {:>13.6} {:>13.6} {:>12.5e} {:>9.5}  {dir}",
-                f.branch, f.q, f.omega, f.velocity, f.density, f.k
-            )
-            .unwrap();
-        }
-    }
-    for d in &r.divergence {
-        writeln!(s, "divergence: branch {} at q = {:.8e} (V = {:.6}), {:?}", d.branch, d.q, d.velocity, d.direction)
-            .unwrap();
-    }
-    for f in &r.beyond_range {
-        writeln!(s, "beyond the tabulated k (not flutter: the fit extrapolates): branch {} crosses at q = {:.6e}, omega = {:.4} rad/s, k = {:.4}", f.branch, f.q, f.omega, f.k).unwrap();
-    }
-    let st = &r.status;
-    writeln!(
-        s,
-        "({} eigenvalue solves, {} points, {} forced steps{})",
-        st.eigen_solves,
-        r.locus.points.len(),
-        st.forced_steps,
-        if st.truncated { ", TRUNCATED at max_points" } else { "" }
-    )
-    .unwrap();
-    if st.unconverged_refinements > 0 {
-        writeln!(s, "warning: {} crossing(s) did not converge to the refinement tolerance", st.unconverged_refinements)
-            .unwrap();
-    }
-    s
 }
 
 /// The `--loci` CSV: one row per branch and point.
@@ -206,7 +110,188 @@ pub fn loci_csv(r: &FlutterSearch) -> String {
     s
 }
 
-/// The text and JSON of a p-k or k result.
+/// The counters behind a frequency-domain status.
+#[derive(Serialize, Clone, Copy, Debug)]
+#[serde(untagged)]
+pub enum Counters {
+    /// p-k.
+    Pk(PkDiagnostics),
+    /// k.
+    K(KDiagnostics),
+}
+
+/// How a method ended.
+#[derive(Serialize, Clone, Debug)]
+#[serde(untagged)]
+pub enum MethodStatus {
+    /// The state-space search's counters.
+    StateSpace(SearchStatus),
+    /// The p-k or k status word.
+    Frequency(String),
+}
+
+/// The report of `asero flutter`, every method: `--json` is this value
+/// (docs/flutter-format.md), the text is [`FlutterReport::text`].
+#[derive(Serialize, Clone, Debug)]
+pub struct FlutterReport {
+    /// `statespace`, `pk` or `k`.
+    pub method: &'static str,
+    /// The swept range.
+    pub sweep: Sweep,
+    /// Flutter crossings (onsets and ends) in the range.
+    pub flutter: Vec<FlutterPoint>,
+    /// Divergence crossings (empty for the k method).
+    pub divergence: Vec<DivergencePoint>,
+    /// State space: crossings above the tabulated `k` (the fit extrapolates there).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub beyond_range: Option<Vec<FlutterPoint>>,
+    /// p-k and k: crossings not reported, with the reason.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub excluded: Option<Vec<ExcludedCrossing>>,
+    /// How the method ended.
+    pub status: MethodStatus,
+    /// p-k and k: the counters behind the status.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub diagnostics: Option<Counters>,
+    /// State space: the number of points of the locus (text only).
+    #[serde(skip)]
+    pub points: usize,
+}
+
+impl FlutterReport {
+    /// The report of a state-space search.
+    pub fn statespace(r: &FlutterSearch) -> FlutterReport {
+        FlutterReport {
+            method: "statespace",
+            sweep: r.locus.sweep,
+            flutter: r.flutter.clone(),
+            divergence: r.divergence.clone(),
+            beyond_range: Some(r.beyond_range.clone()),
+            excluded: None,
+            status: MethodStatus::StateSpace(r.status.clone()),
+            diagnostics: None,
+            points: r.locus.points.len(),
+        }
+    }
+
+    /// The report of a p-k solution.
+    pub fn pk(r: &asero_flutter::pk::PkResult) -> FlutterReport {
+        FlutterReport {
+            method: "pk",
+            sweep: r.sweep,
+            flutter: r.flutter.clone(),
+            divergence: r.divergence.clone(),
+            beyond_range: None,
+            excluded: Some(r.excluded.clone()),
+            status: MethodStatus::Frequency(pk_word(r.status)),
+            diagnostics: Some(Counters::Pk(r.diagnostics)),
+            points: 0,
+        }
+    }
+
+    /// The report of a k-method solution.
+    pub fn k(r: &asero_flutter::kmethod::KResult) -> FlutterReport {
+        FlutterReport {
+            method: "k",
+            sweep: r.sweep,
+            flutter: r.flutter.clone(),
+            divergence: Vec::new(),
+            beyond_range: None,
+            excluded: Some(r.excluded.clone()),
+            status: MethodStatus::Frequency(k_word(r.status)),
+            diagnostics: Some(Counters::K(r.diagnostics)),
+            points: 0,
+        }
+    }
+
+    /// The printed report: the flutter table, divergence, crossings beyond the table, and
+    /// the work summary (state space) or the status with its counters (p-k, k).
+    pub fn text(&self) -> String {
+        let mut s = String::new();
+        if self.method != "statespace" {
+            writeln!(s, "{} method on the tabulated Q(ik)", self.method).unwrap();
+        }
+        self.flutter_table(&mut s);
+        for d in &self.divergence {
+            writeln!(
+                s,
+                "divergence: branch {} at q = {:.8e} (V = {:.6}), {:?}",
+                d.branch, d.q, d.velocity, d.direction
+            )
+            .unwrap();
+        }
+        for f in self.beyond_range.iter().flatten() {
+            writeln!(s, "beyond the tabulated k (not flutter: the fit extrapolates): branch {} crosses at q = {:.6e}, omega = {:.4} rad/s, k = {:.4}", f.branch, f.q, f.omega, f.k).unwrap();
+        }
+        match &self.status {
+            MethodStatus::StateSpace(st) => {
+                writeln!(
+                    s,
+                    "({} eigenvalue solves, {} points, {} forced steps{})",
+                    st.eigen_solves,
+                    self.points,
+                    st.forced_steps,
+                    if st.truncated { ", TRUNCATED at max_points" } else { "" }
+                )
+                .unwrap();
+                if st.unconverged_refinements > 0 {
+                    writeln!(
+                        s,
+                        "warning: {} crossing(s) did not converge to the refinement tolerance",
+                        st.unconverged_refinements
+                    )
+                    .unwrap();
+                }
+            }
+            MethodStatus::Frequency(word) => {
+                // The counters behind the status (a `Flagged` status says which points to look at).
+                let counts = serde_json::to_value(self.diagnostics).expect("counters serialize");
+                let counts: Vec<String> =
+                    counts.as_object().map(|m| m.iter().map(|(k, v)| format!("{k} {v}")).collect()).unwrap_or_default();
+                writeln!(s, "status: {word} ({})", counts.join(", ")).unwrap();
+            }
+        }
+        s
+    }
+
+    fn flutter_table(&self, s: &mut String) {
+        if self.flutter.is_empty() {
+            writeln!(s, "no flutter in range").unwrap();
+            return;
+        }
+        writeln!(
+            s,
+            "{:<24} {:>15} {:>13} {:>13} {:>12} {:>9}  direction",
+            "branch", "q", "omega rad/s", "V", "density", "k"
+        )
+        .unwrap();
+        for f in &self.flutter {
+            let dir = match f.direction {
+                Direction::Destabilizing => match f.restabilizes_at_q {
+                    Some(q) => format!("onset (hump: stable again at q = {q:.6e})"),
+                    None => "onset".into(),
+                },
+                Direction::Stabilizing => "end".into(),
+            };
+            writeln!(
+                s,
+                "{:<24} {:>15.8e} {:>13.6} {:>13.6} {:>12.5e} {:>9.5}  {dir}",
+                f.branch, f.q, f.omega, f.velocity, f.density, f.k
+            )
+            .unwrap();
+        }
+    }
+}
+
+fn pk_word(s: PkStatus) -> String {
+    format!("{s:?}")
+}
+
+fn k_word(s: KStatus) -> String {
+    format!("{s:?}")
+}
+
+/// A p-k or k run: its report, and its branches for the damping/frequency plot.
 fn frequency_domain(args: &FlutterArgs) -> Result<()> {
     if args.gains.is_some() {
         bail!("--gains: the p-k and k methods here are open loop; use --method statespace for a closed loop");
@@ -217,7 +302,7 @@ fn frequency_domain(args: &FlutterArgs) -> Result<()> {
     let model = crate::files::read_model(&args.model)?;
     let sweep = args.sweep.sweep()?;
     use crate::plots::FrequencyBranch;
-    let (name, flutter, divergence, excluded, status, diagnostics, branches) = match args.method {
+    let (report, branches) = match args.method {
         MethodArg::Pk => {
             let r = asero_flutter::pk::pk_flutter(&model, sweep, &asero_flutter::pk::PkSettings::default())?;
             let branches: Vec<FrequencyBranch> = r
@@ -228,16 +313,7 @@ fn frequency_domain(args: &FlutterArgs) -> Result<()> {
                     points: b.points.iter().map(|p| (p.q, p.velocity, p.damping_g, p.omega)).collect(),
                 })
                 .collect();
-            let d = serde_json::to_value(r.diagnostics)?;
-            (
-                "pk",
-                r.flutter,
-                r.divergence,
-                serde_json::to_value(&r.excluded)?,
-                serde_json::to_value(format!("{:?}", r.status))?,
-                d,
-                branches,
-            )
+            (FlutterReport::pk(&r), branches)
         }
         MethodArg::K => {
             let r = asero_flutter::kmethod::k_method(&model, sweep, &asero_flutter::kmethod::KSettings::default())?;
@@ -249,57 +325,28 @@ fn frequency_domain(args: &FlutterArgs) -> Result<()> {
                     points: b.points.iter().map(|p| (p.q, p.velocity, p.damping_g, p.omega)).collect(),
                 })
                 .collect();
-            let d = serde_json::to_value(r.diagnostics)?;
-            (
-                "k",
-                r.flutter,
-                Vec::new(),
-                serde_json::to_value(&r.excluded)?,
-                serde_json::to_value(format!("{:?}", r.status))?,
-                d,
-                branches,
-            )
+            (FlutterReport::k(&r), branches)
         }
         MethodArg::Statespace => unreachable!("handled by run"),
     };
     let mut plotted = Vec::new();
     if let Some(dir) = &args.plots.plot {
-        let figure = crate::plots::flutter_frequency_domain(&model.name, name, &sweep, &branches)?;
+        let figure = crate::plots::flutter_frequency_domain(&model.name, report.method, &sweep, &branches)?;
         plotted = crate::plots::write(dir, args.plots.plot_format, "damping-frequency", &figure)?;
     }
-    if args.json {
-        let v = serde_json::json!({"method": name, "sweep": sweep, "flutter": flutter, "divergence": divergence, "excluded": excluded, "status": status, "diagnostics": diagnostics});
-        println!("{}", serde_json::to_string_pretty(&v).unwrap());
-        return Ok(());
-    }
-    let search = FlutterSearch {
-        locus: asero_flutter::Locus { sweep, points: Vec::new(), branches: Vec::new() },
-        flutter,
-        divergence,
-        beyond_range: Vec::new(),
-        status: asero_flutter::SearchStatus {
-            eigen_solves: 0,
-            forced_steps: 0,
-            unconverged_refinements: 0,
-            truncated: false,
-        },
-    };
-    let text = table(&search);
-    // The last line is the state-space work summary; the frequency-domain status replaces it.
-    let mut lines: Vec<&str> = text.lines().collect();
-    lines.pop();
-    println!("{} method on the tabulated Q(ik)", name);
-    for l in lines {
-        println!("{l}");
-    }
-    // The counters behind the status (a `Flagged` status says which points to look at).
-    let counts: Vec<String> =
-        diagnostics.as_object().map(|m| m.iter().map(|(k, v)| format!("{k} {v}")).collect()).unwrap_or_default();
-    println!("status: {} ({})", status.as_str().unwrap_or(""), counts.join(", "));
-    if !plotted.is_empty() {
-        println!("{}", crate::plots::written(&plotted));
-    }
+    print_report(&report, args.json, &plotted);
     Ok(())
+}
+
+fn print_report(report: &FlutterReport, json: bool, plotted: &[PathBuf]) {
+    if json {
+        println!("{}", serde_json::to_string_pretty(report).expect("a flutter report serializes"));
+        return;
+    }
+    print!("{}", report.text());
+    if !plotted.is_empty() {
+        println!("{}", crate::plots::written(plotted));
+    }
 }
 
 /// Runs `asero flutter`.
@@ -321,13 +368,6 @@ pub fn run(args: &FlutterArgs) -> Result<()> {
             plotted.extend(crate::plots::write(dir, args.plots.plot_format, stem, &figure)?);
         }
     }
-    if args.json {
-        println!("{}", serde_json::to_string_pretty(&json(&r)).unwrap());
-    } else {
-        print!("{}", table(&r));
-        if !plotted.is_empty() {
-            println!("{}", crate::plots::written(&plotted));
-        }
-    }
+    print_report(&FlutterReport::statespace(&r), args.json, &plotted);
     Ok(())
 }

@@ -5,11 +5,14 @@
 //! any layer are printed once, here, with the file name, and exit with status 1 (2 for
 //! bad command-line syntax, clap's convention).
 
+mod acquire;
+mod args;
 mod build_cmd;
 mod files;
 mod fit;
 mod flutter_cmd;
 mod import_op4;
+mod labels;
 mod plots;
 mod progress;
 mod reduce_cmd;

@@ -2,36 +2,13 @@
 //! their results with `asero-plot` and written into `DIR` (created if missing) through the
 //! atomic writes of [`crate::files`]. File names and contents: docs/plots.md.
 
+use crate::args::PlotFormat;
 use anyhow::{Context, Result, bail};
 use asero_flutter::{FlutterSearch, Sweep};
 use asero_model::Model;
 use asero_plot::{BarSeries, Bars, Content, Figure, Legend, Panel, Series, Style};
 use asero_rfa::{AeroData, RationalApproximation};
 use std::path::{Path, PathBuf};
-
-/// The plot options shared by the commands that draw.
-#[derive(clap::Args, Clone, Debug, Default)]
-pub struct PlotArgs {
-    /// Write plots into this folder (created if missing); the file names per command are
-    /// in docs/plots.md.
-    #[arg(long, value_name = "DIR")]
-    pub plot: Option<PathBuf>,
-    /// The image formats of --plot.
-    #[arg(long, value_enum, default_value_t = PlotFormat::Both, value_name = "svg|png|both")]
-    pub plot_format: PlotFormat,
-}
-
-/// The `--plot-format` values.
-#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq, Default)]
-pub enum PlotFormat {
-    /// SVG only.
-    Svg,
-    /// PNG only.
-    Png,
-    /// Both (default).
-    #[default]
-    Both,
-}
 
 /// Writes `figure` as `DIR/STEM.svg` and/or `DIR/STEM.png`; returns the files written.
 pub fn write(dir: &Path, format: PlotFormat, stem: &str, figure: &Figure) -> Result<Vec<PathBuf>> {
@@ -90,7 +67,7 @@ pub fn flutter_statespace(model: &str, r: &FlutterSearch) -> Result<Vec<(&'stati
         locus.push(Series::new(label, b.roots.iter().map(|l| (l.re, l.im)).collect(), Style::Line));
         damping.push(Series::new(
             label,
-            xs.iter().zip(&b.roots).map(|(&x, l)| (x, crate::system_cmd::damping_ratio(*l))).collect(),
+            xs.iter().zip(&b.roots).map(|(&x, l)| (x, crate::labels::damping_ratio(*l))).collect(),
             Style::Line,
         ));
         frequency.push(Series::new(
@@ -185,7 +162,7 @@ pub fn flutter_frequency_domain(
 /// Parses `--plot-terms "i,j;k,l"`: 0-based (row, column) of `Q`, row a mode, column a
 /// mode, control or gust; a row or column may also be a name.
 pub fn parse_terms(text: &str, model: &Model) -> Result<Vec<(usize, usize)>> {
-    let columns = crate::fit::column_names(model);
+    let columns = crate::labels::column_names(model);
     let index = |tok: &str, names: &[String], what: &str, n: usize| -> Result<usize> {
         let tok = tok.trim();
         if let Some(i) = names.iter().position(|x| x == tok) {
@@ -219,7 +196,7 @@ pub const FINE_K: usize = 201;
 /// 0 to `k_max`, a line) against `k`, for each term.
 pub fn fit_terms(model: &Model, a: &RationalApproximation, terms: &[(usize, usize)]) -> Result<Vec<(String, Figure)>> {
     let data = AeroData::from_model(model).with_context(|| format!("model '{}'", model.name))?;
-    let columns = crate::fit::column_names(model);
+    let columns = crate::labels::column_names(model);
     let k_max = data.k_max();
     let fine: Vec<f64> = (0..FINE_K).map(|i| k_max * i as f64 / (FINE_K - 1) as f64).collect();
     let curves: Vec<_> = fine.iter().map(|&k| a.evaluate_at_k(k)).collect();

@@ -1,8 +1,8 @@
 //! `asero reduce`: the reduced-order system (Karpel's Eqs. 15-25) at one flight
 //! condition, written in the schema of `asero ss` (JSON, .mat, .npz or .csv).
 
-use crate::fit::FitSource;
-use crate::system_cmd::{FlightArgs, gains_for, prepare};
+use crate::acquire::{gains_for, prepare};
+use crate::args::{FitSource, FlightArgs};
 use anyhow::{Result, bail};
 use asero_model::Model;
 use asero_reduce::{Method, ReductionSpec, Selection};

@@ -1,53 +1,14 @@
-//! `asero ss` (the state-space system at one flight condition, as JSON), `asero roots`
-//! (its roots, labelled by their origin), and the flight-condition options they share.
+//! `asero ss` (the state-space system at one flight condition, as JSON or an export) and
+//! `asero roots` (its roots, labelled by their origin), and the system writer that
+//! `asero reduce` shares.
 
-use crate::fit::FitSource;
-use anyhow::{Context, Result, bail};
-use asero_model::Model;
-use asero_statespace::{Assembler, FlightCondition, StateSpace, SystemFile};
+use crate::acquire::{gains_for, prepare};
+use crate::args::SystemArgs;
+use crate::labels::damping_ratio;
+use anyhow::Result;
+use asero_statespace::{FlightCondition, SystemFile};
+use serde::Serialize;
 use std::path::PathBuf;
-
-/// One flight condition: `--q Q --velocity V`, or `--density RHO --velocity V`.
-#[derive(clap::Args, Clone, Debug)]
-pub struct FlightArgs {
-    /// Dynamic pressure q (model units).
-    #[arg(long, conflicts_with = "density", allow_hyphen_values = true)]
-    pub q: Option<f64>,
-    /// Air density rho (q = rho V^2 / 2).
-    #[arg(long, allow_hyphen_values = true)]
-    pub density: Option<f64>,
-    /// True air speed V.
-    #[arg(long, allow_hyphen_values = true)]
-    pub velocity: f64,
-}
-
-impl FlightArgs {
-    /// The flight condition.
-    pub fn flight(&self) -> Result<FlightCondition> {
-        Ok(match (self.q, self.density) {
-            (Some(q), None) => FlightCondition::new(q, self.velocity)?,
-            (None, Some(rho)) => FlightCondition::from_density(rho, self.velocity)?,
-            _ => bail!("give --q Q or --density RHO with --velocity V"),
-        })
-    }
-}
-
-/// The system at one flight condition: the model, its fit, the flight condition and
-/// optional closed-loop gains (shared by `asero ss` and `asero roots`).
-#[derive(clap::Args, Clone, Debug)]
-pub struct SystemArgs {
-    /// The model file.
-    pub model: PathBuf,
-    /// Where the aerodynamic fit comes from.
-    #[command(flatten)]
-    pub fit: FitSource,
-    /// The flight condition.
-    #[command(flatten)]
-    pub flight: FlightArgs,
-    /// Closed-loop gains G_c (n_u x n_y, row by row; n_u values for one sensor).
-    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
-    pub gains: Option<Vec<f64>>,
-}
 
 /// `asero ss MODEL (--fit FIT | fit options) --q Q --velocity V [--gains ..] [--out FILE]`.
 #[derive(clap::Args, Clone, Debug)]
@@ -70,31 +31,6 @@ pub struct RootsArgs {
     /// Print JSON.
     #[arg(long)]
     pub json: bool,
-}
-
-/// Warns on stderr about control surfaces without actuators and gusts without filters,
-/// which the state-space model leaves out.
-pub fn warn_left_out(model: &Model) {
-    for c in model.controls.iter().filter(|c| c.actuator.is_none()) {
-        eprintln!("note: control '{}' has no actuator: it is locked (delta = 0) in the state-space model", c.name);
-    }
-    for g in model.gusts.iter().filter(|g| g.filter.is_none()) {
-        eprintln!("note: gust '{}' has no filter: it is not an input of the state-space model", g.name);
-    }
-}
-
-/// The model, its fit and the assembler.
-pub fn prepare(model_path: &std::path::Path, fit: &FitSource) -> Result<(Model, Assembler)> {
-    let model = crate::files::read_model(model_path)?;
-    let approximation = crate::fit::obtain_fit(fit, &model)?;
-    let asm = Assembler::new(&model, &approximation).with_context(|| format!("{}", model_path.display()))?;
-    warn_left_out(&model);
-    Ok((model, asm))
-}
-
-/// The gain matrix from a `--gains` list, for `sys`.
-pub fn gains_for(sys: &StateSpace, gains: &[f64]) -> Result<faer::Mat<f64>> {
-    Ok(sys.gains_from_list(gains)?)
 }
 
 /// Runs `asero ss`.
@@ -162,23 +98,68 @@ pub fn run_roots(args: &RootsArgs) -> Result<()> {
         None => Box::new(asm),
     };
     let labelled = asero_flutter::roots_at(family.as_ref(), flight, &asero_flutter::LocusSettings::default())?;
-    if args.json {
-        let rows: Vec<serde_json::Value> = labelled
+    let report = RootsReport {
+        flight,
+        roots: labelled
             .iter()
-            .map(|(label, l)| serde_json::json!({"branch": label, "re": l.re, "im": l.im, "frequency": l.norm(), "damping_ratio": damping_ratio(*l)}))
-            .collect();
-        println!("{}", serde_json::to_string_pretty(&serde_json::json!({"flight": flight, "roots": rows})).unwrap());
-        return Ok(());
-    }
-    println!("roots at q = {}, V = {}, density = {}", flight.q, flight.velocity, flight.density);
-    println!("{:<28} {:>16} {:>16} {:>14} {:>10}", "branch", "Re (1/s)", "Im (rad/s)", "|lambda|", "zeta");
-    for (label, l) in &labelled {
-        println!("{:<28} {:>16.6} {:>16.6} {:>14.6} {:>10.5}", label, l.re, l.im, l.norm(), damping_ratio(*l));
+            .map(|(label, l)| LabelledRoot {
+                branch: label.clone(),
+                re: l.re,
+                im: l.im,
+                frequency: l.norm(),
+                damping_ratio: damping_ratio(*l),
+            })
+            .collect(),
+    };
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&report).expect("a roots report serializes"));
+    } else {
+        print!("{}", report.text());
     }
     Ok(())
 }
 
-/// `ζ = −Re λ / |λ|` (1 for a root at zero).
-pub fn damping_ratio(l: faer::c64) -> f64 {
-    if l.norm() == 0.0 { 1.0 } else { -l.re / l.norm() }
+/// One root of `asero roots`.
+#[derive(Serialize, Clone, Debug)]
+pub struct LabelledRoot {
+    /// The branch label: the mode, lag, actuator or filter state it starts from at `q = 0`.
+    pub branch: String,
+    /// Real part, 1/s.
+    pub re: f64,
+    /// Imaginary part, rad/s.
+    pub im: f64,
+    /// `|λ|`, rad/s.
+    pub frequency: f64,
+    /// `ζ = −Re λ / |λ|`.
+    pub damping_ratio: f64,
+}
+
+/// The report of `asero roots` (`--json` is this value; docs/flutter-format.md).
+#[derive(Serialize, Clone, Debug)]
+pub struct RootsReport {
+    /// The flight condition.
+    pub flight: FlightCondition,
+    /// The roots, labelled.
+    pub roots: Vec<LabelledRoot>,
+}
+
+impl RootsReport {
+    /// The printed table.
+    pub fn text(&self) -> String {
+        use std::fmt::Write as _;
+        let f = &self.flight;
+        let mut s = String::new();
+        writeln!(s, "roots at q = {}, V = {}, density = {}", f.q, f.velocity, f.density).unwrap();
+        writeln!(s, "{:<28} {:>16} {:>16} {:>14} {:>10}", "branch", "Re (1/s)", "Im (rad/s)", "|lambda|", "zeta")
+            .unwrap();
+        for r in &self.roots {
+            writeln!(
+                s,
+                "{:<28} {:>16.6} {:>16.6} {:>14.6} {:>10.5}",
+                r.branch, r.re, r.im, r.frequency, r.damping_ratio
+            )
+            .unwrap();
+        }
+        s
+    }
 }

@@ -1,0 +1,193 @@
+//! Fit acquisition: what every command that needs a rational approximation does to get
+//! one — the fit settings of the options ([`fit_settings_from`], [`parse_constraints`]), a
+//! fresh fit with a progress report ([`fit_reporting`]), or a `--fit` file checked against
+//! the model ([`load_fit`]); [`obtain_fit_with_errors`] chooses between them. Also the
+//! assembled open-loop system of a command ([`prepare`]) and its `--gains` ([`gains_for`]).
+
+use crate::args::{FitMethodArg, FitOptions, FitSource};
+use anyhow::{Context, Result, bail};
+use asero_model::{Format, Model};
+use asero_rfa::{
+    AeroData, ConstraintSet, ErrorReport, Fit, FitSettings, FitStatus, Method, NelderMead, RationalApproximation,
+    RootOptimization, Roots, Weighting,
+};
+use asero_statespace::{Assembler, StateSpace};
+use std::path::Path;
+
+/// Number of lags when neither `--lags` nor `--roots` is given: four, as in the seed's
+/// example (11 modes, 4 lag states).
+pub const DEFAULT_LAGS: usize = 4;
+
+/// Runs the fit, with a progress report of the root search when it is on.
+pub fn fit_reporting(data: &AeroData, settings: &FitSettings, label: &str) -> Result<Fit, asero_rfa::FitError> {
+    let reporter = match &settings.root_optimization {
+        RootOptimization::NelderMead(nm) => {
+            Some(crate::progress::Reporter::new(format!("{label}: root search"), nm.max_evaluations as u64))
+        }
+        RootOptimization::Off => None,
+    };
+    let fit = asero_rfa::fit_with_progress(data, settings, &mut |p| {
+        if let Some(r) = &reporter {
+            r.tick(p.evaluations as u64, &format!("best normalized error {:.4e}", p.best_error));
+        }
+    });
+    if let Some(r) = reporter {
+        r.finish(&match &fit {
+            Ok(f) => format!(
+                "{} evaluations, normalized error {:.4e}",
+                f.report.evaluations, f.report.errors.normalized_error
+            ),
+            Err(_) => "failed".into(),
+        });
+    }
+    fit
+}
+
+/// The fit settings of the options for this model (the model resolves mode names in
+/// `--constraints special:<modes>`).
+pub fn fit_settings_from(options: &FitOptions, method: Option<FitMethodArg>, model: &Model) -> Result<FitSettings> {
+    let method = match method.unwrap_or(FitMethodArg::Ms) {
+        FitMethodArg::Ms => Method::MinimumState,
+        FitMethodArg::Roger => Method::Roger,
+    };
+    let roots = match (&options.roots, options.lags) {
+        (Some(g), Some(n)) if g.len() != n => {
+            bail!("--lags {n} but --roots gives {} lag coefficients", g.len())
+        }
+        (Some(g), _) => Roots::Given(g.clone()),
+        (None, n) => Roots::Default { lags: n.unwrap_or(DEFAULT_LAGS) },
+    };
+    let constraints = match &options.constraints {
+        None => ConstraintSet::Regular,
+        Some(text) => parse_constraints(text, model)?,
+    };
+    let root_optimization = if options.optimize_roots {
+        RootOptimization::NelderMead(NelderMead::default())
+    } else {
+        RootOptimization::Off
+    };
+    Ok(FitSettings { method, roots, constraints, root_optimization, ..FitSettings::default() })
+}
+
+/// Parses `--constraints`: `regular`, `special:<modes>` (names or 0-based indices; a
+/// token that is a mode's name is that mode, otherwise it must be an index), or the path
+/// of a constraint-set file (.ron/.json, the serde form of `ConstraintSet`).
+pub fn parse_constraints(text: &str, model: &Model) -> Result<ConstraintSet> {
+    let t = text.trim();
+    if t == "regular" {
+        return Ok(ConstraintSet::Regular);
+    }
+    if t == "special" {
+        bail!("--constraints special needs the modes to be eliminated: special:<modes>, e.g. special:3,4");
+    }
+    if let Some(list) = t.strip_prefix("special:") {
+        let mut eliminated = Vec::new();
+        for tok in list.split(',').map(str::trim) {
+            if tok.is_empty() {
+                bail!("--constraints {text}: empty mode in the list");
+            }
+            let index = match model.mode_index(tok) {
+                Some(i) => i,
+                None => tok.parse::<usize>().map_err(|_| {
+                    anyhow::anyhow!(
+                        "--constraints {text}: '{tok}' is neither a mode name nor a 0-based mode index (modes: {})",
+                        model.modes.join(", ")
+                    )
+                })?,
+            };
+            if index >= model.n_modes() {
+                bail!(
+                    "--constraints {text}: mode index {index} is out of range: the model has {} modes",
+                    model.n_modes()
+                );
+            }
+            eliminated.push(index);
+        }
+        return Ok(ConstraintSet::Special { eliminated });
+    }
+    let path = Path::new(t);
+    let format = Format::from_path(path).with_context(|| {
+        format!("--constraints {text}: expected regular, special:<modes>, or a constraint-set file (.ron or .json)")
+    })?;
+    let body = std::fs::read_to_string(path).with_context(|| format!("{}: cannot read", path.display()))?;
+    asero_model::parse::from_str(&body, format).with_context(|| format!("{}", path.display()))
+}
+
+/// Reads a fit file and checks it against the model (well formed, same sizes and `k`).
+pub fn load_fit(path: &Path, model: &Model) -> Result<RationalApproximation> {
+    let format = Format::from_path(path).with_context(|| format!("{}", path.display()))?;
+    let text = std::fs::read_to_string(path).with_context(|| format!("{}: cannot read", path.display()))?;
+    let a: RationalApproximation =
+        asero_model::parse::from_str(&text, format).with_context(|| format!("{}", path.display()))?;
+    let data = AeroData::from_model(model).with_context(|| format!("model '{}'", model.name))?;
+    a.check_against(&data).with_context(|| format!("{}: does not match the model '{}'", path.display(), model.name))?;
+    Ok(a)
+}
+
+/// The approximation a command uses: the `--fit` file (checked against the model), or a
+/// fit made now from the options. A fresh fit that did not converge is used, with a
+/// warning on stderr naming its status.
+pub fn obtain_fit(src: &FitSource, model: &Model) -> Result<RationalApproximation> {
+    Ok(obtain_fit_with_errors(src, model)?.approximation)
+}
+
+/// A fit a command uses and how good it is.
+pub struct ObtainedFit {
+    /// The approximation.
+    pub approximation: RationalApproximation,
+    /// Its errors against the model's tables (default weighting, as `asero fit` reports).
+    pub errors: ErrorReport,
+    /// How the fit ended; `None` for a `--fit` file.
+    pub status: Option<FitStatus>,
+}
+
+/// [`obtain_fit`] with the fit's errors: the report of a fresh fit, or for a `--fit` file
+/// the errors computed against the model's tables with the default weighting (the
+/// weighting of every CLI fit).
+pub fn obtain_fit_with_errors(src: &FitSource, model: &Model) -> Result<ObtainedFit> {
+    if let Some(path) = &src.fit {
+        let approximation = load_fit(path, model)?;
+        let data = AeroData::from_model(model).with_context(|| format!("model '{}'", model.name))?;
+        let errors = ErrorReport::compute(&approximation, &data, &Weighting::default())
+            .with_context(|| format!("{}: errors against the model '{}'", path.display(), model.name))?;
+        return Ok(ObtainedFit { approximation, errors, status: None });
+    }
+    let settings = fit_settings_from(&src.options, src.method, model)?;
+    let data = AeroData::from_model(model).with_context(|| format!("model '{}'", model.name))?;
+    let fit = fit_reporting(&data, &settings, &model.name).with_context(|| format!("model '{}': fit", model.name))?;
+    if fit.report.status != FitStatus::Converged {
+        eprintln!(
+            "warning: the fit of '{}' stopped with status {} after {} iterations (normalized error {:.4e}); using it",
+            model.name,
+            fit.report.status.as_str(),
+            fit.report.iterations,
+            fit.report.errors.normalized_error
+        );
+    }
+    Ok(ObtainedFit { approximation: fit.approximation, errors: fit.report.errors, status: Some(fit.report.status) })
+}
+
+/// Warns on stderr about control surfaces without actuators and gusts without filters,
+/// which the state-space model leaves out.
+pub fn warn_left_out(model: &Model) {
+    for c in model.controls.iter().filter(|c| c.actuator.is_none()) {
+        eprintln!("note: control '{}' has no actuator: it is locked (delta = 0) in the state-space model", c.name);
+    }
+    for g in model.gusts.iter().filter(|g| g.filter.is_none()) {
+        eprintln!("note: gust '{}' has no filter: it is not an input of the state-space model", g.name);
+    }
+}
+
+/// The model, its fit and the assembler.
+pub fn prepare(model_path: &std::path::Path, fit: &FitSource) -> Result<(Model, Assembler)> {
+    let model = crate::files::read_model(model_path)?;
+    let approximation = obtain_fit(fit, &model)?;
+    let asm = Assembler::new(&model, &approximation).with_context(|| format!("{}", model_path.display()))?;
+    warn_left_out(&model);
+    Ok((model, asm))
+}
+
+/// The gain matrix from a `--gains` list, for `sys`.
+pub fn gains_for(sys: &StateSpace, gains: &[f64]) -> Result<faer::Mat<f64>> {
+    Ok(sys.gains_from_list(gains)?)
+}

@@ -1,0 +1,184 @@
+//! The argument groups that several commands share (clap `Args` structs flattened into
+//! each command's own arguments): where the fit comes from ([`FitSource`], [`FitOptions`]),
+//! one flight condition ([`FlightArgs`]), a swept range ([`SweepArgs`]), the system at one
+//! flight condition ([`SystemArgs`]) and the plot options ([`PlotArgs`]).
+//!
+//! This module owns the flags and their parsing into library values; it runs nothing and
+//! depends on no other module of the CLI.
+
+use anyhow::{Result, bail};
+use asero_flutter::Sweep;
+use asero_statespace::FlightCondition;
+use std::path::PathBuf;
+
+/// The fit `--method` (`asero fit`) and `--fit-method` (commands that fit on the way) values.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FitMethodArg {
+    /// Karpel's minimum-state method: n_L lag states in total.
+    Ms,
+    /// Roger's method: n_L lags per column of Q.
+    Roger,
+}
+
+/// How to make a fit: the options shared by `asero fit` and the commands that need one.
+#[derive(clap::Args, Clone, Debug, Default)]
+pub struct FitOptions {
+    /// Number of lag roots n_L (default 4, or the number of --roots).
+    #[arg(long, value_name = "N")]
+    pub lags: Option<usize>,
+    /// Lag coefficients gamma_i > 0, comma-separated, for the lag terms s/(s + gamma)
+    /// (R = -diag(gamma)). Default: gamma_i = 1.7 k_max (i/(n_L+1))^2 (ZAERO's default).
+    #[arg(long, value_name = "G1,G2,..", value_delimiter = ',', allow_hyphen_values = true)]
+    pub roots: Option<Vec<f64>>,
+    /// Optimize the lag roots (Nelder-Mead over ln gamma, the alternation inside).
+    #[arg(long)]
+    pub optimize_roots: bool,
+    /// Constraints of Eqs. (26)-(28): `regular` (default), `special:<modes>` (modes to be
+    /// eliminated, comma-separated, by name or 0-based index), or a constraint-set file
+    /// (.ron or .json).
+    #[arg(long, value_name = "regular|special:<modes>|FILE")]
+    pub constraints: Option<String>,
+}
+
+/// Where a command gets its rational approximation: a fit file, or a fit made now from
+/// the fit options.
+#[derive(clap::Args, Clone, Debug, Default)]
+pub struct FitSource {
+    /// A fit file written by `asero fit --out` (.ron or .json), instead of fitting; it must
+    /// match the model (sizes and k list).
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["fit_method", "lags", "roots", "optimize_roots", "constraints"])]
+    pub fit: Option<PathBuf>,
+    /// Fit method when fitting now (default ms); `--fit-method` because `--method` of
+    /// `asero flutter` chooses the flutter method.
+    #[arg(long = "fit-method", id = "fit_method", value_name = "ms|roger", value_enum)]
+    pub method: Option<FitMethodArg>,
+    /// The fit options (used when there is no --fit).
+    #[command(flatten)]
+    pub options: FitOptions,
+}
+
+/// One flight condition: `--q Q --velocity V`, or `--density RHO --velocity V`.
+#[derive(clap::Args, Clone, Debug)]
+pub struct FlightArgs {
+    /// Dynamic pressure q (model units).
+    #[arg(long, conflicts_with = "density", allow_hyphen_values = true)]
+    pub q: Option<f64>,
+    /// Air density rho (q = rho V^2 / 2).
+    #[arg(long, allow_hyphen_values = true)]
+    pub density: Option<f64>,
+    /// True air speed V.
+    #[arg(long, allow_hyphen_values = true)]
+    pub velocity: f64,
+}
+
+impl FlightArgs {
+    /// The flight condition.
+    pub fn flight(&self) -> Result<FlightCondition> {
+        Ok(match (self.q, self.density) {
+            (Some(q), None) => FlightCondition::new(q, self.velocity)?,
+            (None, Some(rho)) => FlightCondition::from_density(rho, self.velocity)?,
+            _ => bail!("give --q Q or --density RHO with --velocity V"),
+        })
+    }
+}
+
+/// The system at one flight condition: the model, its fit, the flight condition and
+/// optional closed-loop gains (shared by `asero ss` and `asero roots`).
+#[derive(clap::Args, Clone, Debug)]
+pub struct SystemArgs {
+    /// The model file.
+    pub model: PathBuf,
+    /// Where the aerodynamic fit comes from.
+    #[command(flatten)]
+    pub fit: FitSource,
+    /// The flight condition.
+    #[command(flatten)]
+    pub flight: FlightArgs,
+    /// Closed-loop gains G_c (n_u x n_y, row by row; n_u values for one sensor).
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+    pub gains: Option<Vec<f64>>,
+}
+
+/// The swept range: `--velocity V --q-max Q [--q-min]` or `--density RHO --v-max V [--v-min]`.
+#[derive(clap::Args, Clone, Debug)]
+pub struct SweepArgs {
+    /// Fixed true air speed of a dynamic-pressure sweep.
+    #[arg(long, requires = "q_max", conflicts_with_all = ["density", "v_max", "v_min"], allow_hyphen_values = true)]
+    pub velocity: Option<f64>,
+    /// Largest dynamic pressure of the sweep.
+    #[arg(long, allow_hyphen_values = true)]
+    pub q_max: Option<f64>,
+    /// Smallest dynamic pressure (default 0).
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    pub q_min: f64,
+    /// Fixed density of a velocity sweep.
+    #[arg(long, requires = "v_max", allow_hyphen_values = true)]
+    pub density: Option<f64>,
+    /// Largest speed of the sweep.
+    #[arg(long, allow_hyphen_values = true)]
+    pub v_max: Option<f64>,
+    /// Smallest speed (default v_max / 20).
+    #[arg(long, allow_hyphen_values = true)]
+    pub v_min: Option<f64>,
+}
+
+impl SweepArgs {
+    /// The sweep.
+    pub fn sweep(&self) -> Result<Sweep> {
+        Ok(match (self.velocity, self.q_max, self.density, self.v_max) {
+            (Some(velocity), Some(q_max), None, None) => Sweep::DynamicPressure { velocity, q_min: self.q_min, q_max },
+            (None, None, Some(density), Some(v_max)) => {
+                Sweep::Velocity { density, v_min: self.v_min.unwrap_or(v_max / 20.0), v_max }
+            }
+            _ => bail!(
+                "give either --velocity V --q-max Q (a q sweep at fixed speed) or --density RHO --v-max V (a speed sweep at fixed density)"
+            ),
+        })
+    }
+
+    /// Whether no range option was given at all (the study's default model then uses its
+    /// own sweep).
+    pub fn is_empty(&self) -> bool {
+        self.velocity.is_none() && self.q_max.is_none() && self.density.is_none() && self.v_max.is_none()
+    }
+}
+
+/// The flight condition at the start of a sweep (the lowest `q` or `V`).
+pub fn sweep_start(sweep: &Sweep) -> Result<FlightCondition> {
+    Ok(match *sweep {
+        Sweep::DynamicPressure { velocity, q_min, .. } => FlightCondition::new(q_min, velocity)?,
+        Sweep::Velocity { density, v_min, .. } => FlightCondition::from_density(density, v_min)?,
+    })
+}
+
+/// The flight condition at the end of a sweep (the highest `q` or `V`).
+pub fn sweep_end(sweep: &Sweep) -> Result<FlightCondition> {
+    Ok(match *sweep {
+        Sweep::DynamicPressure { velocity, q_max, .. } => FlightCondition::new(q_max, velocity)?,
+        Sweep::Velocity { density, v_max, .. } => FlightCondition::from_density(density, v_max)?,
+    })
+}
+
+/// The plot options shared by the commands that draw.
+#[derive(clap::Args, Clone, Debug, Default)]
+pub struct PlotArgs {
+    /// Write plots into this folder (created if missing); the file names per command are
+    /// in docs/plots.md.
+    #[arg(long, value_name = "DIR")]
+    pub plot: Option<PathBuf>,
+    /// The image formats of --plot.
+    #[arg(long, value_enum, default_value_t = PlotFormat::Both, value_name = "svg|png|both")]
+    pub plot_format: PlotFormat,
+}
+
+/// The `--plot-format` values.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum PlotFormat {
+    /// SVG only.
+    Svg,
+    /// PNG only.
+    Png,
+    /// Both (default).
+    #[default]
+    Both,
+}

@@ -1,0 +1,437 @@
+//! `asero study`: Karpel's "Numerical Example" on any model. The full model's open- and
+//! closed-loop flutter, then for 1..=N eliminated highest-frequency modes the flutter of
+//! the truncated, statically and dynamically residualized models and their errors
+//! (Table 1), regular vs special constraints for the full model (Table 2), model sizes and
+//! time per root extraction (Table 3), and the error ratios residualization / truncation.
+//! Schema: docs/study-format.md.
+//!
+//! [`run`] reads the inputs ([`Inputs`]), runs the flutter cases ([`Cases`]), draws the
+//! plots, times the root extractions, and builds one [`report::StudyReport`] from which the
+//! text and the JSON are both produced.
+
+mod report;
+
+use crate::acquire::gains_for;
+use crate::args::{FitSource, PlotArgs, SweepArgs, sweep_end, sweep_start};
+use anyhow::{Context, Result, bail};
+use asero_flutter::{ClosedLoop, Direction, FlutterPoint, LocusSettings, Sweep, SystemFamily, flutter_search};
+use asero_model::Model;
+use asero_reduce::{Method, ReduceError, ReducedFamily, ReductionSpec, Selection};
+use asero_statespace::{Assembler, FlightCondition, StateSpace, StateSpaceError};
+use faer::Mat;
+use report::{
+    ConstrainedFull, Constraints, FitQuality, Pair, Point, PointReport, Ratios, Reduction, StudyReport, Summary,
+    TimedModel, Timing, pct,
+};
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// What the study runs on without MODEL: the default fighter-like wing
+/// (`asero_wing::Samples::fighter_wing()`, built from the embedded planform
+/// `fixtures/planform/fighter-wing.ron` by the doublet-lattice and beam code), its sweep
+/// (`Samples::fighter_wing_flight()`: sea level, 22.5 to 450 m/s) and its gains
+/// (`Samples::fighter_wing_gains()`, unless `--gains` is given).
+const DEFAULT_LABEL: &str = "fighter wing (embedded default: fixtures/planform/fighter-wing.ron, built by asero-wing)";
+
+/// `asero study [MODEL] [fit source] [(--velocity V --q-max Q | --density RHO --v-max V)]
+/// [--eliminate-up-to N] [--constraints regular|special] [--gains ..] [--json]`.
+///
+/// Without MODEL the default fighter wing (`asero_wing::Samples::fighter_wing()`) is
+/// studied with its default gains, and without a range its sweep is density 1.225, V from
+/// 22.5 to 450 (SI units). `--constraints special`
+/// fits twice (regular, and special:<the N eliminated modes>) and compares the full
+/// model's flutter with each (Table 2); the reductions use the regular fit.
+#[derive(clap::Args, Clone, Debug)]
+#[command(
+    after_help = "Without MODEL the default model is studied: the fighter-like wing on a roll sting built from fixtures/planform/fighter-wing.ron (docs/planform-format.md; the same as fixtures/fighter-wing.ron), with its default gains unless --gains is given; without a range its sweep is --density 1.225 with V from 22.5 to 450 (m/s). HA145B: asero study fixtures/ha145b.ron --density 1.1468e-7 --v-min 1000 --v-max 20000. Each model's first destabilizing flutter point in the range is compared with the full model's. --constraints special fits twice (regular, and special:<the N eliminated modes>) and compares the full model's flutter with each. Output: docs/study-format.md."
+)]
+pub struct StudyArgs {
+    /// The model file (default: the fighter wing of asero-wing, with its gains).
+    pub model: Option<PathBuf>,
+    /// Where the aerodynamic fit comes from (`--constraints special` compares regular
+    /// and special constraints).
+    #[command(flatten)]
+    pub fit: FitSource,
+    /// The swept range (default for the default model: --density 1.225 --v-min 22.5
+    /// --v-max 450).
+    #[command(flatten)]
+    pub sweep: SweepArgs,
+    /// Largest number N of highest-frequency modes eliminated (default min(5, n_modes - 1)).
+    #[arg(long, value_name = "N")]
+    pub eliminate_up_to: Option<usize>,
+    /// Closed-loop gains G_c (n_u x n_y, row by row): closed-loop flutter too.
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+    pub gains: Option<Vec<f64>>,
+    /// Root extractions timed per model (Table 3).
+    #[arg(long, default_value_t = 200, value_name = "COUNT")]
+    pub repetitions: usize,
+    /// Print JSON (docs/study-format.md).
+    #[arg(long)]
+    pub json: bool,
+    /// Plots (docs/plots.md): `study-open-loop` (and `study-closed-loop` with --gains), the
+    /// q_f and omega_f errors of the three reductions against the number of eliminated modes.
+    #[command(flatten)]
+    pub plots: PlotArgs,
+}
+
+/// A reduced model as a flutter family (asero-reduce does not depend on asero-flutter).
+struct Reduced(ReducedFamily);
+
+impl SystemFamily for Reduced {
+    fn system(&self, flight: FlightCondition) -> Result<StateSpace, StateSpaceError> {
+        self.0.system(flight).map_err(|e| match e {
+            ReduceError::StateSpace(s) => s,
+            // `ReducedFamily::new` checked the spec at q = 0; only a K̄_ee turning singular
+            // inside the range (aerodynamic stiffness cancelling the structure) gets here.
+            other => StateSpaceError::Family { q: flight.q, message: format!("the reduction failed: {other}") },
+        })
+    }
+    fn semichord(&self) -> f64 {
+        self.0.semichord()
+    }
+    fn k_max(&self) -> f64 {
+        self.0.k_max()
+    }
+}
+
+/// Open- and closed-loop flutter points of one model (before they are reported).
+#[derive(Clone, Copy, Debug)]
+struct Flutter {
+    open: Option<Point>,
+    closed: Option<Point>,
+}
+
+impl Flutter {
+    /// The report of these points against `reference` (`None`: the full model itself).
+    fn report(&self, reference: Option<&Flutter>, closed_loop: bool) -> Pair {
+        Pair {
+            open_loop: PointReport::of(self.open, reference.and_then(|r| r.open)),
+            closed_loop: closed_loop.then(|| PointReport::of(self.closed, reference.and_then(|r| r.closed))),
+        }
+    }
+}
+
+/// The first destabilizing flutter point in the range.
+fn first_onset<F: SystemFamily>(f: F, sweep: Sweep, gains: Option<&Mat<f64>>) -> Result<Option<Point>> {
+    let settings = LocusSettings::default();
+    let r = match gains {
+        Some(g) => flutter_search(&ClosedLoop { open: f, gains: g.clone() }, sweep, &settings)?,
+        None => flutter_search(&f, sweep, &settings)?,
+    };
+    Ok(r.flutter.iter().find(|p| p.direction == Direction::Destabilizing).map(|p: &FlutterPoint| Point {
+        q: p.q,
+        omega: p.omega,
+        velocity: p.velocity,
+    }))
+}
+
+fn pair<F: SystemFamily + Copy>(f: F, sweep: Sweep, gains: Option<&Mat<f64>>) -> Result<Flutter> {
+    Ok(Flutter {
+        open: first_onset(f, sweep, None)?,
+        closed: match gains {
+            Some(g) => first_onset(f, sweep, Some(g))?,
+            None => None,
+        },
+    })
+}
+
+fn method_name(m: Method) -> &'static str {
+    match m {
+        Method::Truncation => "truncation",
+        Method::StaticResidualization => "static",
+        Method::DynamicResidualization => "dynamic",
+    }
+}
+
+const METHODS: [Method; 3] = [Method::Truncation, Method::StaticResidualization, Method::DynamicResidualization];
+
+/// One row of Table 1.
+struct Row {
+    eliminated: usize,
+    names: Vec<String>,
+    results: [Flutter; 3],
+}
+
+/// Mean seconds per root extraction of `sys` over `reps` calls.
+fn time_roots(sys: &StateSpace, reps: usize) -> f64 {
+    let reps = reps.max(1);
+    let t = Instant::now();
+    for _ in 0..reps {
+        std::hint::black_box(asero_flutter::eigen::system_roots(&sys.Z, &sys.A, asero_flutter::eigen::Vectors::None));
+    }
+    t.elapsed().as_secs_f64() / reps as f64
+}
+
+fn assembler(model: &Model, fit: &FitSource, label: &str) -> Result<(Assembler, FitQuality)> {
+    let f = crate::acquire::obtain_fit_with_errors(fit, model)?;
+    let quality = FitQuality {
+        normalized_error: f.errors.normalized_error,
+        max_term_error: f.errors.max_term_error,
+        status: f.status,
+        aero_states: f.approximation.aero_states(),
+    };
+    Ok((Assembler::new(model, &f.approximation).with_context(|| label.to_string())?, quality))
+}
+
+/// What the study runs on: the model, the sweep, `N`, the fit and the gains.
+struct Inputs {
+    model: Model,
+    label: String,
+    sweep: Sweep,
+    n_max: usize,
+    special: bool,
+    asm: Assembler,
+    quality: FitQuality,
+    /// The start of the sweep (where gains are sized and modes ranked).
+    rest: FlightCondition,
+    /// The `--gains` list, or the default model's.
+    gain_list: Option<Vec<f64>>,
+    gains: Option<Mat<f64>>,
+}
+
+impl Inputs {
+    fn read(args: &StudyArgs) -> Result<Inputs> {
+        let (model, label) = match &args.model {
+            Some(p) => (crate::files::read_model(p)?, p.display().to_string()),
+            None => (asero_wing::Samples::fighter_wing(), DEFAULT_LABEL.to_string()),
+        };
+        let s = &args.sweep;
+        let sweep = if s.is_empty() && args.model.is_none() {
+            let f = asero_wing::Samples::fighter_wing_flight();
+            Sweep::Velocity { density: f.density, v_min: s.v_min.unwrap_or(f.v_min), v_max: f.v_max }
+        } else {
+            s.sweep()?
+        };
+        sweep.validate()?;
+        let n_modes = model.n_modes();
+        if n_modes < 2 {
+            bail!("the model has {n_modes} mode(s): a study needs at least two (one retained, one eliminated)");
+        }
+        let n_max = args.eliminate_up_to.unwrap_or(5.min(n_modes - 1));
+        if n_max == 0 {
+            bail!("--eliminate-up-to 0: nothing to eliminate");
+        }
+        if n_max >= n_modes {
+            bail!(
+                "--eliminate-up-to {n_max}: the model has {n_modes} modes and at least one must be retained (N <= {})",
+                n_modes - 1
+            );
+        }
+        let special = args.fit.options.constraints.as_deref().map(str::trim) == Some("special");
+        let mut regular_fit = args.fit.clone();
+        if special {
+            regular_fit.options.constraints = Some("regular".into());
+        }
+        let (asm, quality) = assembler(&model, &regular_fit, &label)?;
+        crate::acquire::warn_left_out(&model);
+        let rest = sweep_start(&sweep)?;
+        let default_gains = args.model.is_none().then(asero_wing::Samples::fighter_wing_gains);
+        let gain_list = args.gains.clone().or(default_gains);
+        let gains = match &gain_list {
+            Some(g) => Some(gains_for(&asm.assemble(rest)?, g)?),
+            None => None,
+        };
+        Ok(Inputs { model, label, sweep, n_max, special, asm, quality, rest, gain_list, gains })
+    }
+}
+
+/// The flutter cases: the full model, Table 1's reductions, Table 2's special fit.
+struct Cases {
+    full: Flutter,
+    rows: Vec<Row>,
+    /// The special fit's modes, flutter and quality (`--constraints special`).
+    special: Option<(Vec<String>, Flutter, FitQuality)>,
+}
+
+impl Cases {
+    fn run(inp: &Inputs, args: &StudyArgs) -> Result<Cases> {
+        let (model, sweep, n_max, gains) = (&inp.model, inp.sweep, inp.n_max, inp.gains.as_ref());
+        // Progress: one step per flutter case (full, each reduction, the special fit's model).
+        let cases = 1 + 3 * n_max + usize::from(inp.special);
+        let progress = crate::progress::Reporter::new("study", cases as u64);
+        let mut done = 0u64;
+        let full = pair(&inp.asm, sweep, gains)?;
+        done += 1;
+        progress.tick(done, "full model");
+        let mut rows = Vec::new();
+        for n in 1..=n_max {
+            let mut results = [Flutter { open: None, closed: None }; 3];
+            let mut names = Vec::new();
+            for (j, m) in METHODS.iter().enumerate() {
+                let spec = ReductionSpec { method: *m, eliminate: Selection::Highest(n) };
+                let fam = ReducedFamily::new(inp.asm.clone(), spec)
+                    .with_context(|| format!("eliminating the {n} highest modes by {}", method_name(*m)))?;
+                if names.is_empty() {
+                    names = fam.eliminated(inp.rest.velocity)?.iter().map(|&i| model.modes[i].clone()).collect();
+                }
+                let r = Reduced(fam);
+                results[j] = pair(&r, sweep, gains)?;
+                done += 1;
+                progress.tick(done, &format!("{n} eliminated, {}", method_name(*m)));
+            }
+            rows.push(Row { eliminated: n, names, results });
+        }
+        // Table 2: regular vs special constraints (the full model).
+        let special = if inp.special {
+            let names = &rows[n_max - 1].names;
+            let ix: Vec<String> =
+                names.iter().map(|n| model.mode_index(n).expect("a model mode").to_string()).collect();
+            let mut sf = args.fit.clone();
+            sf.options.constraints = Some(format!("special:{}", ix.join(",")));
+            let (sasm, special_quality) = assembler(model, &sf, &inp.label)?;
+            let sgains = match &inp.gain_list {
+                Some(g) => Some(gains_for(&sasm.assemble(inp.rest)?, g)?),
+                None => None,
+            };
+            let p = pair(&sasm, sweep, sgains.as_ref())?;
+            done += 1;
+            progress.tick(done, "special constraints");
+            Some((names.clone(), p, special_quality))
+        } else {
+            None
+        };
+        progress.finish(&format!("{cases} flutter cases"));
+        Ok(Cases { full, rows, special })
+    }
+
+    /// Residualization `|q_f error|` of row `row`, method `j`, as a fraction of truncation's.
+    fn ratio(&self, row: &Row, j: usize) -> Option<f64> {
+        let f = self.full.open?;
+        let t = pct(row.results[0].open?.q, f.q).abs();
+        let e = pct(row.results[j].open?.q, f.q).abs();
+        if t > 0.0 { Some(e / t) } else { None }
+    }
+
+    fn summary(&self) -> Summary {
+        let mean = |j: usize| -> Option<f64> {
+            let v: Vec<f64> = self.rows.iter().filter_map(|r| self.ratio(r, j)).collect();
+            if v.is_empty() { None } else { Some(v.iter().sum::<f64>() / v.len() as f64) }
+        };
+        Summary {
+            per_eliminated: self
+                .rows
+                .iter()
+                .map(|r| Ratios {
+                    eliminated: r.eliminated,
+                    static_over_truncation: self.ratio(r, 1),
+                    dynamic_over_truncation: self.ratio(r, 2),
+                })
+                .collect(),
+            mean_static_over_truncation: mean(1),
+            mean_dynamic_over_truncation: mean(2),
+        }
+    }
+}
+
+/// Table 3: sizes and time per root extraction at the full model's flutter condition (or
+/// the end of the sweep).
+fn timing(inp: &Inputs, full: &Flutter, repetitions: usize) -> Result<Timing> {
+    let at = match full.open {
+        Some(p) => FlightCondition::new(p.q, p.velocity)?,
+        None => sweep_end(&inp.sweep)?,
+    };
+    let full_sys = inp.asm.assemble(at)?;
+    let mut models = vec![TimedModel {
+        model: "full",
+        n_states: full_sys.n_states(),
+        seconds_per_root_extraction: time_roots(&full_sys, repetitions),
+    }];
+    for m in METHODS {
+        let spec = ReductionSpec { method: m, eliminate: Selection::Highest(inp.n_max) };
+        let sys = ReducedFamily::new(inp.asm.clone(), spec)?.system(at)?;
+        models.push(TimedModel {
+            model: method_name(m),
+            n_states: sys.n_states(),
+            seconds_per_root_extraction: time_roots(&sys, repetitions),
+        });
+    }
+    Ok(Timing { flight: at, repetitions: repetitions.max(1), eliminated: inp.n_max, models })
+}
+
+/// The plots of `--plot DIR`: the errors of Table 1 as bars against the number eliminated.
+fn plots(inp: &Inputs, cases: &Cases, plots: &PlotArgs) -> Result<Vec<PathBuf>> {
+    let mut plotted = Vec::new();
+    let Some(dir) = &plots.plot else { return Ok(plotted) };
+    let loops: Vec<(&str, &str, bool)> = if inp.gains.is_some() {
+        vec![("study-open-loop", "open loop", false), ("study-closed-loop", "closed loop", true)]
+    } else {
+        vec![("study-open-loop", "open loop", false)]
+    };
+    for (stem, title, cl) in loops {
+        let reference = if cl { cases.full.closed } else { cases.full.open };
+        let errors: crate::plots::StudyErrors = cases
+            .rows
+            .iter()
+            .map(|row| {
+                std::array::from_fn(|j| {
+                    let p = if cl { row.results[j].closed } else { row.results[j].open };
+                    match (p, reference) {
+                        (Some(p), Some(r)) => Some((pct(p.q, r.q), pct(p.omega, r.omega))),
+                        _ => None,
+                    }
+                })
+            })
+            .collect();
+        match crate::plots::study(&inp.model.name, title, &errors) {
+            Some(figure) => plotted.extend(crate::plots::write(dir, plots.plot_format, stem, &figure)?),
+            None => eprintln!(
+                "note: no {title} flutter errors to plot (no flutter point of the full model or of any reduced model in the range); {stem} not written"
+            ),
+        }
+    }
+    Ok(plotted)
+}
+
+/// The report of the study.
+fn report(inp: Inputs, cases: &Cases, timing: Timing) -> StudyReport {
+    let closed = inp.gains.is_some();
+    let full = &cases.full;
+    let reductions = cases
+        .rows
+        .iter()
+        .flat_map(|row| {
+            METHODS.iter().zip(&row.results).map(|(m, r)| Reduction {
+                eliminated: row.eliminated,
+                eliminated_modes: row.names.clone(),
+                method: method_name(*m),
+                flutter: r.report(Some(full), closed),
+            })
+        })
+        .collect();
+    let constraints = cases.special.as_ref().map(|(names, p, special_quality)| Constraints {
+        special_modes: names.clone(),
+        regular: ConstrainedFull { flutter: full.report(None, closed), fit: inp.quality.clone() },
+        special: ConstrainedFull { flutter: p.report(Some(full), closed), fit: special_quality.clone() },
+    });
+    StudyReport {
+        model: inp.model.name.clone(),
+        sweep: inp.sweep,
+        n_modes: inp.model.n_modes(),
+        eliminate_up_to: inp.n_max,
+        full: full.report(None, closed),
+        fit: inp.quality,
+        reductions,
+        timing,
+        summary: cases.summary(),
+        constraints,
+        label: inp.label,
+    }
+}
+
+/// Runs `asero study`.
+pub fn run(args: &StudyArgs) -> Result<()> {
+    let inputs = Inputs::read(args)?;
+    let cases = Cases::run(&inputs, args)?;
+    let plotted = plots(&inputs, &cases, &args.plots)?;
+    let timing = timing(&inputs, &cases.full, args.repetitions)?;
+    let report = report(inputs, &cases, timing);
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&report).expect("a study report serializes"));
+        return Ok(());
+    }
+    print!("{}", report.text());
+    if !plotted.is_empty() {
+        println!("{}", crate::plots::written(&plotted));
+    }
+    Ok(())
+}

@@ -1,0 +1,315 @@
+//! The study's report: one [`StudyReport`] value, serialized for `--json` (the schema of
+//! docs/study-format.md, checked by the compiler and by `cargo xtask validate`) and printed
+//! by [`StudyReport::text`] (Tables 1–3 of the seed and the error ratios).
+
+use asero_flutter::Sweep;
+use asero_statespace::FlightCondition;
+use serde::Serialize;
+use std::fmt::Write as _;
+
+/// One flutter point of the study: the first destabilizing crossing in the range.
+#[derive(Clone, Copy, Debug)]
+pub struct Point {
+    /// Dynamic pressure.
+    pub q: f64,
+    /// Frequency, rad/s.
+    pub omega: f64,
+    /// True air speed.
+    pub velocity: f64,
+}
+
+/// `100 (x − reference) / reference`.
+pub fn pct(x: f64, reference: f64) -> f64 {
+    100.0 * (x - reference) / reference
+}
+
+/// A flutter point in the report, with its errors against a reference when there is one.
+#[derive(Serialize, Clone, Copy, Debug)]
+pub struct PointReport {
+    /// Dynamic pressure.
+    pub q: f64,
+    /// Frequency, rad/s.
+    pub omega: f64,
+    /// True air speed.
+    pub velocity: f64,
+    /// `q` error, % of the reference's.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub q_error_pct: Option<f64>,
+    /// `ω` error, % of the reference's.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub omega_error_pct: Option<f64>,
+}
+
+impl PointReport {
+    /// `p` against `reference` (`None` for no flutter in range).
+    pub fn of(p: Option<Point>, reference: Option<Point>) -> Option<PointReport> {
+        p.map(|p| PointReport {
+            q: p.q,
+            omega: p.omega,
+            velocity: p.velocity,
+            q_error_pct: reference.map(|r| pct(p.q, r.q)),
+            omega_error_pct: reference.map(|r| pct(p.omega, r.omega)),
+        })
+    }
+}
+
+/// Open- and closed-loop flutter of one model (with its errors against the full model's).
+#[derive(Serialize, Clone, Copy, Debug)]
+pub struct Pair {
+    /// Open loop (`null`: no flutter in range).
+    pub open_loop: Option<PointReport>,
+    /// Closed loop, with gains only (`null`: no flutter in range).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub closed_loop: Option<Option<PointReport>>,
+}
+
+/// How good a fit of the study is (from its report, or computed for a `--fit` file).
+#[derive(Serialize, Clone, Debug)]
+pub struct FitQuality {
+    /// Normalized error over all terms and `k`.
+    pub normalized_error: f64,
+    /// The largest term error.
+    pub max_term_error: f64,
+    /// How the fit ended (`null` for a `--fit` file).
+    pub status: Option<asero_rfa::FitStatus>,
+    /// Aerodynamic states.
+    pub aero_states: usize,
+}
+
+/// One reduced model of Table 1.
+#[derive(Serialize, Clone, Debug)]
+pub struct Reduction {
+    /// Number of eliminated modes `N`.
+    pub eliminated: usize,
+    /// Their names.
+    pub eliminated_modes: Vec<String>,
+    /// `truncation`, `static` or `dynamic`.
+    pub method: &'static str,
+    /// Its flutter, errors against the full model's.
+    #[serde(flatten)]
+    pub flutter: Pair,
+}
+
+/// One model of Table 3.
+#[derive(Serialize, Clone, Debug)]
+pub struct TimedModel {
+    /// `full`, `truncation`, `static` or `dynamic`.
+    pub model: &'static str,
+    /// Its number of states.
+    pub n_states: usize,
+    /// Mean time of one root extraction.
+    pub seconds_per_root_extraction: f64,
+}
+
+/// Table 3: sizes and time per root extraction.
+#[derive(Serialize, Clone, Debug)]
+pub struct Timing {
+    /// Where the systems were assembled (the full model's open-loop flutter point, or the
+    /// end of the sweep).
+    pub flight: FlightCondition,
+    /// Root extractions per model.
+    pub repetitions: usize,
+    /// Modes eliminated in the reduced models.
+    pub eliminated: usize,
+    /// The full model and the three reductions.
+    pub models: Vec<TimedModel>,
+}
+
+/// Residualization `q_f` errors as fractions of truncation's, for one `N`.
+#[derive(Serialize, Clone, Debug)]
+pub struct Ratios {
+    /// `N`.
+    pub eliminated: usize,
+    /// `|static error| / |truncation error|`.
+    pub static_over_truncation: Option<f64>,
+    /// `|dynamic error| / |truncation error|`.
+    pub dynamic_over_truncation: Option<f64>,
+}
+
+/// The error ratios and their means over `N`.
+#[derive(Serialize, Clone, Debug)]
+pub struct Summary {
+    /// Per `N`.
+    pub per_eliminated: Vec<Ratios>,
+    /// Mean of `static_over_truncation`.
+    pub mean_static_over_truncation: Option<f64>,
+    /// Mean of `dynamic_over_truncation`.
+    pub mean_dynamic_over_truncation: Option<f64>,
+}
+
+/// One side of Table 2: the full model's flutter with one constraint set, and its fit.
+#[derive(Serialize, Clone, Debug)]
+pub struct ConstrainedFull {
+    /// Flutter (special: errors against the regular fit's).
+    #[serde(flatten)]
+    pub flutter: Pair,
+    /// The fit's quality.
+    pub fit: FitQuality,
+}
+
+/// Table 2: the full model with regular and special constraints.
+#[derive(Serialize, Clone, Debug)]
+pub struct Constraints {
+    /// The modes the special constraints are for (the `N` eliminated at the largest `N`).
+    pub special_modes: Vec<String>,
+    /// Regular constraints.
+    pub regular: ConstrainedFull,
+    /// Special constraints.
+    pub special: ConstrainedFull,
+}
+
+/// The report of `asero study` (docs/study-format.md).
+#[derive(Serialize, Clone, Debug)]
+pub struct StudyReport {
+    /// The model's name.
+    pub model: String,
+    /// The swept range.
+    pub sweep: Sweep,
+    /// Number of structural modes.
+    pub n_modes: usize,
+    /// The largest `N`.
+    pub eliminate_up_to: usize,
+    /// The full model's flutter.
+    pub full: Pair,
+    /// The (regular) fit's quality.
+    pub fit: FitQuality,
+    /// Table 1: every `N` and method, in that order.
+    pub reductions: Vec<Reduction>,
+    /// Table 3.
+    pub timing: Timing,
+    /// The error ratios.
+    pub summary: Summary,
+    /// Table 2 (`--constraints special` only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub constraints: Option<Constraints>,
+    /// What was studied, in words (the model file or the default model; text only).
+    #[serde(skip)]
+    pub label: String,
+}
+
+impl StudyReport {
+    /// Whether the study has a closed loop (gains were given).
+    fn closed(&self) -> bool {
+        self.full.closed_loop.is_some()
+    }
+
+    /// The printed report.
+    pub fn text(&self) -> String {
+        let mut s = String::new();
+        let fit = &self.fit;
+        writeln!(s, "study of {} ({} modes), {:?}", self.label, self.n_modes, self.sweep).unwrap();
+        writeln!(
+            s,
+            "fit ({} aerodynamic states): normalized error {:.4e}, max term error {:.4e}",
+            fit.aero_states, fit.normalized_error, fit.max_term_error
+        )
+        .unwrap();
+        writeln!(s, "full model, open loop:   {}", fmt_pt(self.full.open_loop)).unwrap();
+        if let Some(c) = self.full.closed_loop {
+            writeln!(s, "full model, closed loop: {}", fmt_pt(c)).unwrap();
+        }
+        self.table1(&mut s, false);
+        if self.closed() {
+            self.table1(&mut s, true);
+        }
+        if let Some(c) = &self.constraints {
+            self.table2(&mut s, c);
+        }
+        let t = &self.timing;
+        writeln!(
+            s,
+            "\nTable 3: size and time per root extraction ({} eliminated; {} repetitions at q = {:.6e}, V = {:.4})",
+            t.eliminated, t.repetitions, t.flight.q, t.flight.velocity
+        )
+        .unwrap();
+        writeln!(s, "{:<12} {:>6} {:>16}", "model", "n", "ms per extraction").unwrap();
+        for m in &t.models {
+            writeln!(s, "{:<12} {:>6} {:>16.5}", m.model, m.n_states, m.seconds_per_root_extraction * 1e3).unwrap();
+        }
+        let f = |x: Option<f64>| x.map(|x| format!("{:.1}%", 100.0 * x)).unwrap_or_else(|| "-".into());
+        writeln!(
+            s,
+            "\nopen-loop q_f error relative to truncation's (mean over N): static {}, dynamic {}",
+            f(self.summary.mean_static_over_truncation),
+            f(self.summary.mean_dynamic_over_truncation)
+        )
+        .unwrap();
+        s
+    }
+
+    fn table1(&self, s: &mut String, closed: bool) {
+        let title = if closed { "closed loop" } else { "open loop" };
+        writeln!(s, "\nTable 1 ({title}): flutter errors, % of the full model").unwrap();
+        writeln!(
+            s,
+            "{:>4}  {:>11} {:>11} {:>11}  {:>11} {:>11} {:>11}  eliminated",
+            "N", "q trunc", "q static", "q dynamic", "w trunc", "w static", "w dynamic"
+        )
+        .unwrap();
+        let reference = if closed { self.full.closed_loop.flatten() } else { self.full.open_loop };
+        for row in self.reductions.chunks(3) {
+            let get = |j: usize| if closed { row[j].flutter.closed_loop.flatten() } else { row[j].flutter.open_loop };
+            let cell = |p: Option<PointReport>, q: bool| match (p, reference) {
+                (Some(p), Some(_)) => {
+                    format!("{:>11.4}", if q { p.q_error_pct } else { p.omega_error_pct }.expect("error vs reference"))
+                }
+                (None, _) => format!("{:>11}", "none"),
+                _ => format!("{:>11}", "-"),
+            };
+            writeln!(
+                s,
+                "{:>4}  {} {} {}  {} {} {}  {}",
+                row[0].eliminated,
+                cell(get(0), true),
+                cell(get(1), true),
+                cell(get(2), true),
+                cell(get(0), false),
+                cell(get(1), false),
+                cell(get(2), false),
+                row[0].eliminated_modes.join(", ")
+            )
+            .unwrap();
+        }
+    }
+
+    fn table2(&self, s: &mut String, c: &Constraints) {
+        let shift = |x: Option<PointReport>| match x {
+            Some(PointReport { q_error_pct: Some(q), omega_error_pct: Some(w), .. }) => {
+                format!("  (q_f {q:+.4} %, omega_f {w:+.4} % of regular)")
+            }
+            _ => String::new(),
+        };
+        writeln!(
+            s,
+            "\nTable 2: full model with regular and special constraints (special: {})",
+            c.special_modes.join(", ")
+        )
+        .unwrap();
+        writeln!(s, "  regular, open loop:   {}", fmt_pt(c.regular.flutter.open_loop)).unwrap();
+        writeln!(
+            s,
+            "  special, open loop:   {}{}",
+            fmt_pt(c.special.flutter.open_loop),
+            shift(c.special.flutter.open_loop)
+        )
+        .unwrap();
+        if let (Some(r), Some(sp)) = (c.regular.flutter.closed_loop, c.special.flutter.closed_loop) {
+            writeln!(s, "  regular, closed loop: {}", fmt_pt(r)).unwrap();
+            writeln!(s, "  special, closed loop: {}{}", fmt_pt(sp), shift(sp)).unwrap();
+        }
+        writeln!(s, "  fit errors ({} aerodynamic states; the special constraints fix more coefficients, so their fit is poorer):", c.regular.fit.aero_states).unwrap();
+        writeln!(s, "    {:<10} {:>17} {:>15}  status", "fit", "normalized error", "max term error").unwrap();
+        for (name, q) in [("regular", &c.regular.fit), ("special", &c.special.fit)] {
+            let status = q.status.map_or("(fit file)", |st| st.as_str());
+            writeln!(s, "    {:<10} {:>17.4e} {:>15.4e}  {status}", name, q.normalized_error, q.max_term_error)
+                .unwrap();
+        }
+    }
+}
+
+fn fmt_pt(p: Option<PointReport>) -> String {
+    match p {
+        Some(p) => format!("q_f = {:.6e}, omega_f = {:.5} rad/s, V_f = {:.4}", p.q, p.omega, p.velocity),
+        None => "no flutter in range".into(),
+    }
+}
