@@ -8,7 +8,7 @@ use crate::args::{FitMethodArg, FitOptions, FitSource};
 use anyhow::{Context, Result, bail};
 use asero_model::{Format, Model};
 use asero_rfa::{
-    AeroData, ConstraintSet, ErrorReport, Fit, FitSettings, FitStatus, Method, NelderMead, RationalApproximation,
+    AeroData, ConstraintSet, ErrorReport, Fit, FitSettings, Method, NelderMead, RationalApproximation,
     RootOptimization, Roots, Weighting,
 };
 use asero_statespace::{Assembler, StateSpace};
@@ -138,7 +138,7 @@ pub struct ObtainedFit {
     /// Its errors against the model's tables (default weighting, as `asero fit` reports).
     pub errors: ErrorReport,
     /// How the fit ended; `None` for a `--fit` file.
-    pub status: Option<FitStatus>,
+    pub status: Option<asero_rfa::Status>,
 }
 
 /// [`obtain_fit`] with the fit's errors: the report of a fresh fit, or for a `--fit` file
@@ -155,13 +155,10 @@ pub fn obtain_fit_with_errors(src: &FitSource, model: &Model) -> Result<Obtained
     let settings = fit_settings_from(&src.options, src.method, model)?;
     let data = AeroData::from_model(model).with_context(|| format!("model '{}'", model.name))?;
     let fit = fit_reporting(&data, &settings, &model.name).with_context(|| format!("model '{}': fit", model.name))?;
-    if fit.report.status != FitStatus::Converged {
+    if !fit.report.status.is_converged() {
         eprintln!(
             "warning: the fit of '{}' stopped with status {} after {} iterations (normalized error {:.4e}); using it",
-            model.name,
-            fit.report.status.as_str(),
-            fit.report.iterations,
-            fit.report.errors.normalized_error
+            model.name, fit.report.status, fit.report.iterations, fit.report.errors.normalized_error
         );
     }
     Ok(ObtainedFit { approximation: fit.approximation, errors: fit.report.errors, status: Some(fit.report.status) })

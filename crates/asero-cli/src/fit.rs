@@ -9,7 +9,7 @@ use crate::acquire::fit_reporting;
 use crate::args::{FitMethodArg, FitOptions, PlotArgs};
 use anyhow::{Context, Result};
 use asero_model::{Format, Model};
-use asero_rfa::{AeroData, ConstraintSet, Fit, FitStatus, Method, TermError};
+use asero_rfa::{AeroData, ConstraintSet, Fit, FitLimit, Method, Status, TermError};
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -142,8 +142,13 @@ pub struct FitReport {
     pub initial_roots: Vec<f64>,
     /// Aerodynamic states of the state-space model.
     pub aero_states: usize,
-    /// How the fit ended.
-    pub status: FitStatus,
+    /// How the fit ended: `converged`, `at_bound` or `not_converged` (docs/fit-format.md).
+    pub status: Status,
+    /// With `not_converged`: the limit it stopped on (`max_iterations`, `max_evaluations`).
+    pub limit: Option<FitLimit>,
+    /// With `at_bound`: the indices into `roots` of the roots held at a bound of the root
+    /// search.
+    pub roots_at_bound: Vec<usize>,
     /// Alternation iterations at the final roots.
     pub iterations: usize,
     /// Alternation iterations in all (every root evaluation).
@@ -202,6 +207,8 @@ impl FitReport {
             initial_roots: r.initial_roots.clone(),
             aero_states: fit.approximation.aero_states(),
             status: r.status,
+            limit: r.limit,
+            roots_at_bound: r.roots_at_bound.clone(),
             iterations: r.iterations,
             total_iterations: r.total_iterations,
             root_evaluations: r.evaluations,
@@ -235,12 +242,18 @@ impl FitReport {
             writeln!(s, "initial roots     {}", list(&self.initial_roots)).unwrap();
         }
         writeln!(s, "constraints       {}", self.constraints_summary()).unwrap();
-        let status = match self.status {
-            FitStatus::Converged => "converged".to_string(),
-            FitStatus::MaxIterations => "stopped at the iteration limit (max_iterations), not converged".to_string(),
-            FitStatus::RootsMaxEvaluations => {
-                "root search stopped at its evaluation limit (max_evaluations)".to_string()
+        let status = match (self.status, self.limit) {
+            (Status::NotConverged, Some(FitLimit::MaxIterations)) => {
+                "not_converged (stopped at the iteration limit, max_iterations)".to_string()
             }
+            (Status::NotConverged, Some(FitLimit::MaxEvaluations)) => {
+                "not_converged (the root search stopped at its evaluation limit, max_evaluations)".to_string()
+            }
+            (Status::AtBound, _) => format!(
+                "at_bound (root(s) {} held at a bound of the root search, 1e-3 or 10 k_max: the best roots may lie beyond)",
+                self.roots_at_bound.iter().map(|&i| format!("{:.6}", self.roots[i])).collect::<Vec<_>>().join(", ")
+            ),
+            (status, _) => status.to_string(),
         };
         writeln!(
             s,

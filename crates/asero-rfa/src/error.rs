@@ -1,6 +1,6 @@
 //! [`FitError`]: what is wrong with the input of a fit. Every variant names the field or
 //! the term it concerns. How a fit *ended* (converged or not) is not an error: see
-//! [`crate::FitStatus`].
+//! [`crate::Status`].
 
 use thiserror::Error;
 

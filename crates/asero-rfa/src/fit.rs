@@ -30,9 +30,10 @@ use crate::constraints::{Rule, TermConstraint, TermConstraints};
 use crate::data::AeroData;
 use crate::error::{FitError, settings};
 use crate::lstsq;
-use crate::report::{ErrorReport, FitReport, FitStatus};
+use crate::report::{ErrorReport, FitLimit, FitReport};
 use crate::settings::{FitSettings, NelderMead, RootOptimization, Start};
 use crate::weights::ResolvedWeights;
+use asero_model::Status;
 use asero_model::{Model, Rows};
 use faer::Mat;
 use num_complex::Complex64;
@@ -70,7 +71,7 @@ pub fn fit_model(model: &Model, settings: &FitSettings) -> Result<Fit, FitError>
 /// after each sweep the rows of `E` are scaled to unit length (the `D S`, `S⁻¹ E`
 /// freedom). The cost never increases; the alternation stops when a sweep lowers it by
 /// at most [`FitSettings::tolerance`] of itself (or it reaches round-off), or at
-/// [`FitSettings::max_iterations`] ([`FitStatus::MaxIterations`]).
+/// [`FitSettings::max_iterations`] ([`FitLimit::MaxIterations`]).
 ///
 /// **Roots** ([`RootOptimization::NelderMead`]): a derivative-free Nelder–Mead search over
 /// `ln γ` (no gradients, so none to verify), each evaluation an alternation warm-started
@@ -79,7 +80,7 @@ pub fn fit_model(model: &Model, settings: &FitSettings) -> Result<Fit, FitError>
 ///
 /// Errors are bad input only: bad roots, constraints that name untabulated `k` or
 /// indices out of range, too few tables for the lags, bad weights or settings. A fit that
-/// stops on a limit returns normally with its [`FitStatus`].
+/// stops on a limit returns normally with its [`Status`].
 pub fn fit(data: &AeroData, settings: &FitSettings) -> Result<Fit, FitError> {
     fit_with_progress(data, settings, &mut |_| {})
 }
@@ -117,12 +118,11 @@ pub fn fit_with_progress(
         _ => None,
     };
     let mut counters = Counters::default();
-    let (gamma, roots_converged, warm) = match &settings.root_optimization {
-        RootOptimization::Off => (gamma0.clone(), true, d_start),
+    let (gamma, roots_converged, warm, roots_at_bound) = match &settings.root_optimization {
+        RootOptimization::Off => (gamma0.clone(), true, d_start, Vec::new()),
         RootOptimization::NelderMead(nm) => {
-            let (g, d, converged) =
-                search_roots(&problem, &gamma0, d_start, settings, nm, data.k_max(), &mut counters, progress);
-            (g, converged, d)
+            let found = search_roots(&problem, &gamma0, d_start, settings, nm, data.k_max(), &mut counters, progress);
+            (found.gamma, found.converged, found.d, found.at_bound)
         }
     };
     let (approximation, iterations, history, alternation_converged) = match settings.method {
@@ -144,15 +144,22 @@ pub fn fit_with_progress(
         }
     };
     let errors = ErrorReport::with_weights(&approximation, data, &problem.w);
-    let status = if !alternation_converged {
-        FitStatus::MaxIterations
+    let limit = if !alternation_converged {
+        Some(FitLimit::MaxIterations)
     } else if !roots_converged {
-        FitStatus::RootsMaxEvaluations
+        Some(FitLimit::MaxEvaluations)
     } else {
-        FitStatus::Converged
+        None
+    };
+    let status = match (limit, roots_at_bound.is_empty()) {
+        (Some(_), _) => Status::NotConverged,
+        (None, false) => Status::AtBound,
+        (None, true) => Status::Converged,
     };
     let report = FitReport {
         status,
+        limit,
+        roots_at_bound,
         method: settings.method,
         roots: gamma,
         initial_roots: gamma0,
@@ -653,9 +660,20 @@ impl<'a> Problem<'a> {
     }
 }
 
-/// Nelder–Mead over `x = ln γ` of the converged cost. Returns the best roots (sorted
-/// increasing), the matching warm start for the final alternation (MS), and whether the
-/// search met its tolerance.
+/// What the root search found.
+struct FoundRoots {
+    /// The best roots, sorted increasing.
+    gamma: Vec<f64>,
+    /// The matching warm start for the final alternation (MS).
+    d: Option<Rows>,
+    /// Whether the search met its tolerance.
+    converged: bool,
+    /// Indices into `gamma` of the roots within `x_tolerance` (in `ln γ`, the search's own
+    /// resolution) of a bound: the search cannot tell them from the bound.
+    at_bound: Vec<usize>,
+}
+
+/// Nelder–Mead over `x = ln γ` of the converged cost.
 #[allow(clippy::too_many_arguments)]
 fn search_roots(
     problem: &Problem<'_>,
@@ -666,7 +684,7 @@ fn search_roots(
     k_max: f64,
     counters: &mut Counters,
     progress: &mut dyn FnMut(RootProgress),
-) -> (Vec<f64>, Option<Rows>, bool) {
+) -> FoundRoots {
     let n = gamma0.len();
     let lo = (nm.bounds[0] * k_max).min(gamma0.iter().cloned().fold(f64::INFINITY, f64::min)).ln();
     let hi = (nm.bounds[1] * k_max).max(gamma0.iter().cloned().fold(0.0, f64::max)).ln();
@@ -783,5 +801,6 @@ fn search_roots(
     order.sort_by(|&a, &b| xb[a].total_cmp(&xb[b]));
     let gamma: Vec<f64> = order.iter().map(|&m| xb[m].exp()).collect();
     let d = best_d.map(|d| d.iter().map(|row| order.iter().map(|&m| row[m]).collect()).collect());
-    (gamma, d, converged)
+    let at_bound = (0..n).filter(|&i| xb[order[i]] - lo <= x_tolerance || hi - xb[order[i]] <= x_tolerance).collect();
+    FoundRoots { gamma, d, converged, at_bound }
 }

@@ -18,7 +18,8 @@
 //!   [`default_roots`]), [`ConstraintSet`] (serde data: `regular`, `special(..)`,
 //!   `custom(..)`), [`Weighting`], iteration limits, [`RootOptimization`];
 //! - [`fit`] → [`Fit`]: a [`RationalApproximation`] (serde: the fit file) and a
-//!   [`FitReport`] with its [`FitStatus`], work counters and [`ErrorReport`].
+//!   [`FitReport`] with its [`Status`] (asero's one vocabulary, re-exported from
+//!   `asero-model`), the [`FitLimit`] it stopped on, work counters and [`ErrorReport`].
 //!
 //! How the fit works (substitution of the constraints, projection, the alternation of
 //! exact least squares for `E` and `D`, the root search) is documented at [`fit()`] and,
@@ -27,7 +28,7 @@
 //! and written by the caller (e.g. with `asero_model::parse`).
 //!
 //! ```
-//! use asero_rfa::{AeroData, FitSettings, FitStatus, Roots};
+//! use asero_rfa::{AeroData, FitSettings, Roots, Status};
 //! use num_complex::Complex64;
 //! // One term, Q(ik) = 1 + 0.3 ik − 0.1 k² + 0.5 ik/(ik + 0.2): Eq. (2) with one lag.
 //! let k = vec![0.0, 0.1, 0.2, 0.4, 0.6, 0.8, 1.0];
@@ -38,7 +39,7 @@
 //! let data = AeroData::from_complex(1, 0, 0, k, q)?;
 //! let settings = FitSettings { roots: Roots::Given(vec![0.2]), ..FitSettings::default() };
 //! let fit = asero_rfa::fit(&data, &settings)?;
-//! assert_eq!(fit.report.status, FitStatus::Converged);
+//! assert_eq!(fit.report.status, Status::Converged);
 //! assert!(fit.report.errors.normalized_error < 1e-12);
 //! assert!((fit.approximation.A1[0][0] - 0.3).abs() < 1e-12);
 //! # Ok::<(), asero_rfa::FitError>(())
@@ -57,12 +58,13 @@ mod settings;
 mod weights;
 
 pub use approximation::{Method, RationalApproximation};
+pub use asero_model::Status;
 pub use constraints::{
     Coefficient, ColumnSelection, ConstraintSet, Override, RowSelection, Rule, TermConstraint, TermConstraints,
 };
 pub use data::AeroData;
 pub use error::FitError;
 pub use fit::{Fit, RootProgress, fit, fit_model, fit_with_progress};
-pub use report::{ErrorReport, FitReport, FitStatus, TermError};
+pub use report::{ErrorReport, FitLimit, FitReport, TermError};
 pub use settings::{FitSettings, NelderMead, RootOptimization, Roots, Start, check_roots, default_roots};
 pub use weights::{TermWeights, Weighting};

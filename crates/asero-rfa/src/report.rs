@@ -1,34 +1,31 @@
-//! How a fit ended ([`FitStatus`], [`FitReport`]) and how good it is ([`ErrorReport`]).
+//! How a fit ended ([`FitReport`]: its [`Status`], the [`FitLimit`] it stopped on) and how good
+//! it is ([`ErrorReport`]).
 
 use crate::approximation::{Method, RationalApproximation};
 use crate::data::AeroData;
 use crate::error::{FitError, mismatch};
 use crate::weights::{ResolvedWeights, Weighting};
-use asero_model::Rows;
+use asero_model::{Rows, Status};
 use serde::{Deserialize, Serialize};
 
-/// How a fit ended. Not an error: a fit that stopped on a limit is still a usable fit,
-/// and says so here.
+/// The limit a fit stopped on before its tolerance ([`FitReport::limit`]; the status is
+/// then [`Status::NotConverged`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
-pub enum FitStatus {
-    /// The alternation met its tolerance (and the root search, when on, met its own).
-    Converged,
-    /// The alternation at the final roots stopped on `max_iterations`.
+pub enum FitLimit {
+    /// The alternation at the final roots stopped on [`crate::FitSettings::max_iterations`].
     MaxIterations,
-    /// The root search stopped on its `max_evaluations`; the alternation at the roots it
-    /// returns converged.
-    RootsMaxEvaluations,
+    /// The root search stopped on [`crate::NelderMead::max_evaluations`]; the alternation
+    /// at the roots it returns converged.
+    MaxEvaluations,
 }
 
-impl FitStatus {
-    /// The name used in reports and the CLI's JSON (`converged`, `max_iterations`,
-    /// `roots_max_evaluations`).
-    pub fn as_str(&self) -> &'static str {
+impl FitLimit {
+    /// The word used in reports and the CLI's JSON (`max_iterations`, `max_evaluations`).
+    pub fn as_str(self) -> &'static str {
         match self {
-            FitStatus::Converged => "converged",
-            FitStatus::MaxIterations => "max_iterations",
-            FitStatus::RootsMaxEvaluations => "roots_max_evaluations",
+            FitLimit::MaxIterations => "max_iterations",
+            FitLimit::MaxEvaluations => "max_evaluations",
         }
     }
 }
@@ -146,8 +143,20 @@ impl ErrorReport {
 /// The account of a fit: how it ended, its work counters, its errors.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct FitReport {
-    /// How the fit ended.
-    pub status: FitStatus,
+    /// How the fit ended, in asero's one vocabulary: [`Status::Converged`];
+    /// [`Status::AtBound`] when the root search converged with a root within its
+    /// `x_tolerance` of a bound of [`crate::NelderMead::bounds`] (the best root may lie
+    /// beyond; [`FitReport::roots_at_bound`] says which); [`Status::NotConverged`] when a
+    /// limit stopped it ([`FitReport::limit`] says which). Never an error: a fit that
+    /// stopped on a limit is still a usable fit, and says so here.
+    pub status: Status,
+    /// The limit the fit stopped on (`None` unless the status is
+    /// [`Status::NotConverged`]).
+    #[serde(default)]
+    pub limit: Option<FitLimit>,
+    /// Indices into [`FitReport::roots`] of the roots the root search left at a bound.
+    #[serde(default)]
+    pub roots_at_bound: Vec<usize>,
     /// The method.
     pub method: Method,
     /// The final lag coefficients `γ` (distinct, positive; `R = −diag(γ)` for MS).

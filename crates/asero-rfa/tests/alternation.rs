@@ -4,8 +4,8 @@
 mod common;
 
 use asero_rfa::{
-    AeroData, ConstraintSet, ErrorReport, FitSettings, FitStatus, Method, NelderMead, RootOptimization, RootProgress,
-    Roots, Start, TermWeights, Weighting, fit, fit_with_progress,
+    AeroData, ConstraintSet, ErrorReport, FitLimit, FitSettings, Method, NelderMead, RootOptimization, RootProgress,
+    Roots, Start, Status, TermWeights, Weighting, fit, fit_with_progress,
 };
 use common::*;
 use proptest::prelude::*;
@@ -61,7 +61,7 @@ fn work_counters_of_a_fixed_problem_are_pinned() {
     // fails when they change, which is its purpose.
     let data = fixed_problem();
     let f = fit(&data, &FitSettings { roots: Roots::Default { lags: 3 }, ..FitSettings::default() }).unwrap();
-    assert_eq!(f.report.status, FitStatus::Converged);
+    assert_eq!(f.report.status, Status::Converged);
     assert_eq!(f.report.iterations, 161);
     assert_eq!(f.report.total_iterations, 161);
     assert_eq!(f.report.evaluations, 0);
@@ -75,7 +75,7 @@ fn work_counters_of_a_fixed_problem_are_pinned() {
         },
     )
     .unwrap();
-    assert_eq!(o.report.status, FitStatus::Converged);
+    assert_eq!(o.report.status, Status::Converged);
     assert_eq!(o.report.evaluations, 47);
     assert_eq!(o.report.iterations, 6);
 }
@@ -85,8 +85,9 @@ fn a_fit_stopped_by_its_iteration_limit_says_so() {
     let data = fixed_problem();
     let f = fit(&data, &FitSettings { roots: Roots::Default { lags: 3 }, max_iterations: 3, ..FitSettings::default() })
         .unwrap();
-    assert_eq!(f.report.status, FitStatus::MaxIterations);
-    assert_eq!(f.report.status.as_str(), "max_iterations");
+    assert_eq!(f.report.status, Status::NotConverged);
+    assert_eq!(f.report.limit, Some(FitLimit::MaxIterations));
+    assert_eq!(f.report.limit.unwrap().as_str(), "max_iterations");
     assert_eq!(f.report.iterations, 3);
     assert_eq!(f.report.cost_history.len(), 1 + 2 * 3);
     // Still a usable fit: better than where it started.
@@ -109,7 +110,9 @@ fn root_search_improves_the_fit_and_keeps_roots_distinct_and_positive() {
             ..FitSettings::default()
         };
         let o = fit(&data, &s).unwrap();
-        assert!(matches!(o.report.status, FitStatus::Converged | FitStatus::RootsMaxEvaluations));
+        // The alternation at the final roots converged (the search itself may end on a
+        // bound or its evaluation limit).
+        assert_ne!(o.report.limit, Some(FitLimit::MaxIterations));
         assert!(o.report.evaluations > 0 && o.report.evaluations <= nm.max_evaluations + 3);
         // The search starts at the plain fit's roots and keeps its best point; a small
         // slack allows the looser inner tolerance of the search (1e-6 relative in cost).
@@ -133,7 +136,9 @@ fn root_search_improves_the_fit_and_keeps_roots_distinct_and_positive() {
         root_optimization: RootOptimization::NelderMead(NelderMead { max_evaluations: 5, ..NelderMead::default() }),
         ..FitSettings::default()
     };
-    assert_eq!(fit(&data, &short).unwrap().report.status, FitStatus::RootsMaxEvaluations);
+    let r = fit(&data, &short).unwrap().report;
+    assert_eq!(r.status, Status::NotConverged);
+    assert_eq!(r.limit, Some(FitLimit::MaxEvaluations));
 }
 
 #[test]
@@ -229,8 +234,37 @@ fn root_search_with_a_single_root() {
         },
     )
     .unwrap();
-    assert_eq!(o.report.status, FitStatus::Converged);
+    assert_eq!(o.report.status, Status::Converged);
     assert!(o.report.errors.cost <= plain.report.errors.cost * (1.0 + 1e-5));
     // The search moved the root (the default 1.7 k_max / 4 is not optimal here).
     assert!(o.report.roots[0] != plain.report.roots[0] && o.report.errors.cost < plain.report.errors.cost);
+}
+
+#[test]
+fn a_root_held_at_its_bound_is_reported_at_bound() {
+    // One lag started low with an upper bound of 0.06 k_max: the search is stopped by the
+    // bound and cannot tell the root from it (within its x_tolerance in ln γ); the fit says
+    // so instead of `converged`.
+    let data = fixed_problem();
+    let k_max = data.k_max();
+    let nm = NelderMead { bounds: [1e-3, 0.06], ..NelderMead::default() };
+    let s = FitSettings {
+        roots: Roots::Given(vec![0.05 * k_max]),
+        root_optimization: RootOptimization::NelderMead(nm.clone()),
+        ..FitSettings::default()
+    };
+    let r = fit(&data, &s).unwrap().report;
+    assert_eq!(r.status, Status::AtBound, "roots {:?}", r.roots);
+    assert_eq!(r.roots_at_bound, vec![0]);
+    assert!(
+        (r.roots[0] / (0.06 * k_max)).ln().abs() <= nm.x_tolerance,
+        "root {} vs bound {}",
+        r.roots[0],
+        0.06 * k_max
+    );
+    // The same search with the default bounds is free.
+    let free = fit(&data, &FitSettings { root_optimization: RootOptimization::NelderMead(NelderMead::default()), ..s })
+        .unwrap()
+        .report;
+    assert!(free.roots_at_bound.is_empty() && free.status != Status::AtBound, "roots {:?}", free.roots);
 }

@@ -4,8 +4,7 @@
 mod common;
 
 use asero_rfa::{
-    Coefficient, ColumnSelection, ConstraintSet, FitSettings, FitStatus, Method, Override, Roots, RowSelection, Start,
-    fit,
+    Coefficient, ColumnSelection, ConstraintSet, FitSettings, Method, Override, Roots, RowSelection, Start, Status, fit,
 };
 use common::*;
 
@@ -29,7 +28,7 @@ fn check_recovery(constraints: ConstraintSet, start: Start, seed: u64) {
         ..FitSettings::default()
     };
     let f = fit(&data, &settings).unwrap();
-    assert_eq!(f.report.status, FitStatus::Converged);
+    assert_eq!(f.report.status, Status::Converged);
     assert!(f.report.errors.normalized_error < EXACT, "normalized error {:e}", f.report.errors.normalized_error);
     assert!(f.report.errors.max_term_error < EXACT, "max term error {:e}", f.report.errors.max_term_error);
     let a = &f.approximation;
@@ -130,7 +129,7 @@ fn roger_data_are_refitted_exactly_by_roger() {
     let data = data_of(&truth, &k);
     let settings = FitSettings { method: Method::Roger, roots: Roots::Given(gamma.to_vec()), ..FitSettings::default() };
     let f = fit(&data, &settings).unwrap();
-    assert_eq!(f.report.status, FitStatus::Converged);
+    assert_eq!(f.report.status, Status::Converged);
     assert!(f.report.errors.normalized_error < EXACT, "{:e}", f.report.errors.normalized_error);
     let a = &f.approximation;
     assert_eq!(a.aero_states(), 2 * nq);

@@ -3,7 +3,7 @@
 
 mod common;
 
-use asero_rfa::{AeroData, FitSettings, FitStatus, Method, Roots, fit};
+use asero_rfa::{AeroData, FitSettings, Method, Roots, Status, fit};
 use num_complex::Complex64;
 
 /// R. T. Jones' approximation of Theodorsen's function (NACA Report 681, 1940):
@@ -69,7 +69,7 @@ fn jones_section_is_fitted_exactly_by_ms_with_jones_roots() {
     let data = jones_data();
     let settings = FitSettings { roots: Roots::Given(vec![0.0455, 0.3]), ..FitSettings::default() };
     let f = fit(&data, &settings).unwrap();
-    assert_eq!(f.report.status, FitStatus::Converged);
+    assert_eq!(f.report.status, Status::Converged);
     assert_eq!(f.approximation.aero_states(), 2);
     // Round-off amplified by the lag basis over 12 k (roots 0.0455 and 0.3): 1e-10.
     assert!(f.report.errors.normalized_error < 1e-10, "{:e}", f.report.errors.normalized_error);
@@ -112,7 +112,7 @@ fn ms_error_falls_as_the_number_of_lags_grows() {
         .iter()
         .map(|&lags| {
             let f = fit(&data, &FitSettings { roots: Roots::Default { lags }, ..FitSettings::default() }).unwrap();
-            assert_eq!(f.report.status, FitStatus::Converged);
+            assert_eq!(f.report.status, Status::Converged);
             f.report.errors.normalized_error
         })
         .collect();

@@ -71,7 +71,7 @@ pub struct FitQuality {
     /// The largest term error.
     pub max_term_error: f64,
     /// How the fit ended (`null` for a `--fit` file).
-    pub status: Option<asero_rfa::FitStatus>,
+    pub status: Option<asero_rfa::Status>,
     /// Aerodynamic states.
     pub aero_states: usize,
 }
