@@ -1,15 +1,35 @@
-//! NumPy `.npz` writer: a zip archive (PKWARE APPNOTE, method 0 "stored", no Zip64) of
-//! `.npy` files in format version 1.0 (NumPy NEP 1).
+//! NumPy `.npz` writer: a zip archive (PKWARE APPNOTE, method 0 "stored", no Zip64 entries)
+//! of `.npy` files in format version 1.0 (NumPy NEP 1). The archive is written by the `zip`
+//! crate into memory; the entries carry the fixed DOS date 1980-01-01 00:00, so the output is
+//! reproducible.
 
 use super::{ExportError, Var};
+use std::io::{Cursor, Write as _};
+use zip::write::{SimpleFileOptions, ZipWriter};
+use zip::{CompressionMethod, DateTime};
 
 /// The archive of every variable as `NAME.npy`.
+///
+/// [`ExportError::TooLarge`] when an entry is over 4 GiB (no Zip64 entries are written); the
+/// writer goes to memory, so that is the only way it fails.
 pub(crate) fn write(vars: &[Var]) -> Result<Vec<u8>, ExportError> {
-    let mut zip = Zip::default();
+    let options = SimpleFileOptions::default()
+        .compression_method(CompressionMethod::Stored)
+        .last_modified_time(DateTime::DEFAULT)
+        .large_file(false);
+    let mut zip = ZipWriter::new(Cursor::new(Vec::new()));
     for var in vars {
-        zip.add(&format!("{}.npy", var.name()), &npy(var))?;
+        let name = format!("{}.npy", var.name());
+        zip.start_file(name.as_str(), options).map_err(|_| too_large(&name))?;
+        zip.write_all(&npy(var)).map_err(|_| too_large(&name))?;
     }
-    zip.finish()
+    let archive = zip.finish().map_err(|_| too_large("central directory"))?;
+    Ok(archive.into_inner())
+}
+
+/// [`ExportError::TooLarge`] for `name` in the `npz` format.
+fn too_large(name: &str) -> ExportError {
+    ExportError::TooLarge { name: name.to_string(), format: "npz" }
 }
 
 /// One `.npy` file: magic, version 1.0, header dictionary, row-major little-endian data.
@@ -54,93 +74,4 @@ fn utf32(s: &str, width: usize) -> Vec<u8> {
     let mut out: Vec<u8> = s.chars().flat_map(|c| u32::from(c).to_le_bytes()).collect();
     out.resize(4 * width, 0);
     out
-}
-
-/// CRC-32 (IEEE 802.3, reflected polynomial `0xEDB88320`), as zip uses.
-fn crc32(data: &[u8]) -> u32 {
-    let mut crc = !0u32;
-    for &byte in data {
-        crc ^= u32::from(byte);
-        for _ in 0..8 {
-            crc = if crc & 1 != 0 { (crc >> 1) ^ 0xEDB8_8320 } else { crc >> 1 };
-        }
-    }
-    !crc
-}
-
-/// A stored (uncompressed) zip archive being built.
-#[derive(Default)]
-struct Zip {
-    out: Vec<u8>,
-    central: Vec<u8>,
-    entries: u16,
-}
-
-/// Zip's DOS date of 1980-01-01 00:00 (a fixed stamp keeps the output reproducible).
-const DOS_DATE: u16 = (1 << 5) | 1;
-
-impl Zip {
-    fn add(&mut self, name: &str, data: &[u8]) -> Result<(), ExportError> {
-        let too_large = || ExportError::TooLarge { name: name.to_string(), format: "npz" };
-        let size = u32::try_from(data.len()).map_err(|_| too_large())?;
-        let offset = u32::try_from(self.out.len()).map_err(|_| too_large())?;
-        let name_len = u16::try_from(name.len()).map_err(|_| too_large())?;
-        self.entries = self.entries.checked_add(1).ok_or_else(too_large)?;
-        let crc = crc32(data);
-        // Fields common to the local and central headers, from "version needed" on.
-        let mut common = Vec::with_capacity(26);
-        common.extend_from_slice(&20u16.to_le_bytes()); // version needed: 2.0
-        common.extend_from_slice(&0u16.to_le_bytes()); // flags
-        common.extend_from_slice(&0u16.to_le_bytes()); // method: stored
-        common.extend_from_slice(&0u16.to_le_bytes()); // time
-        common.extend_from_slice(&DOS_DATE.to_le_bytes());
-        common.extend_from_slice(&crc.to_le_bytes());
-        common.extend_from_slice(&size.to_le_bytes()); // compressed size
-        common.extend_from_slice(&size.to_le_bytes()); // uncompressed size
-        common.extend_from_slice(&name_len.to_le_bytes());
-        common.extend_from_slice(&0u16.to_le_bytes()); // extra field length
-
-        self.out.extend_from_slice(&0x0403_4b50u32.to_le_bytes());
-        self.out.extend_from_slice(&common);
-        self.out.extend_from_slice(name.as_bytes());
-        self.out.extend_from_slice(data);
-
-        self.central.extend_from_slice(&0x0201_4b50u32.to_le_bytes());
-        self.central.extend_from_slice(&20u16.to_le_bytes()); // version made by
-        self.central.extend_from_slice(&common);
-        self.central.extend_from_slice(&0u16.to_le_bytes()); // comment length
-        self.central.extend_from_slice(&0u16.to_le_bytes()); // disk number
-        self.central.extend_from_slice(&0u16.to_le_bytes()); // internal attributes
-        self.central.extend_from_slice(&0u32.to_le_bytes()); // external attributes
-        self.central.extend_from_slice(&offset.to_le_bytes());
-        self.central.extend_from_slice(name.as_bytes());
-        Ok(())
-    }
-
-    fn finish(mut self) -> Result<Vec<u8>, ExportError> {
-        let too_large = || ExportError::TooLarge { name: "central directory".to_string(), format: "npz" };
-        let offset = u32::try_from(self.out.len()).map_err(|_| too_large())?;
-        let size = u32::try_from(self.central.len()).map_err(|_| too_large())?;
-        self.out.extend_from_slice(&self.central);
-        self.out.extend_from_slice(&0x0605_4b50u32.to_le_bytes());
-        self.out.extend_from_slice(&0u16.to_le_bytes()); // this disk
-        self.out.extend_from_slice(&0u16.to_le_bytes()); // disk of the central directory
-        self.out.extend_from_slice(&self.entries.to_le_bytes());
-        self.out.extend_from_slice(&self.entries.to_le_bytes());
-        self.out.extend_from_slice(&size.to_le_bytes());
-        self.out.extend_from_slice(&offset.to_le_bytes());
-        self.out.extend_from_slice(&0u16.to_le_bytes()); // comment length
-        Ok(self.out)
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::crc32;
-
-    #[test]
-    fn crc32_check_value() {
-        // The standard check value of CRC-32/ISO-HDLC.
-        assert_eq!(crc32(b"123456789"), 0xCBF4_3926);
-    }
 }
