@@ -6,10 +6,10 @@
 //! aero.tables[l]`. The model has modes only (no controls, gusts or sensors), named
 //! `mode 1 … mode n`.
 
-use crate::op4::Op4Matrix;
+use crate::error::ImportError;
+use crate::op4::{Op4Matrix, all_named};
 use crate::qhh::qhh_tables;
-use asero_model::{Aero, AeroTable, Model, ModelError};
-use thiserror::Error;
+use asero_model::{Aero, AeroTable, Model};
 
 /// The names of the matrices [`import_op4`] reads.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -29,87 +29,6 @@ impl ImportNames {
     pub fn nastran() -> ImportNames {
         ImportNames { mass: "MHH".into(), stiffness: "KHH".into(), damping: None, aero: "QHHL".into() }
     }
-}
-
-/// Why matrices could not be imported into a model. Each variant names the matrix.
-#[derive(Clone, Debug, PartialEq, Error)]
-#[non_exhaustive]
-pub enum ImportError {
-    /// No matrix of that name in the file.
-    #[error("{role}: no matrix named '{name}' in the file (it has: {})", available.join(", "))]
-    Missing {
-        /// `mass`, `stiffness`, `damping` or `aero`.
-        role: &'static str,
-        /// The name asked for.
-        name: String,
-        /// The names in the file.
-        available: Vec<String>,
-    },
-    /// A structural matrix that is complex.
-    #[error("{role}: matrix {name} is complex; a structural matrix must be real")]
-    NotReal {
-        /// The role.
-        role: &'static str,
-        /// The matrix.
-        name: String,
-    },
-    /// A matrix of the wrong size.
-    #[error("{role}: matrix {name} is {} x {}, expected {} x {}", found.0, found.1, expected.0, expected.1)]
-    Shape {
-        /// The role.
-        role: &'static str,
-        /// The matrix.
-        name: String,
-        /// Expected rows and columns.
-        expected: (usize, usize),
-        /// Rows and columns found.
-        found: (usize, usize),
-    },
-    /// A side-by-side aerodynamic matrix whose columns do not match the modes and `k` list.
-    #[error("aero: matrix {name} is {nrows} x {ncols}; {reason} ({n_k} values of k were given)")]
-    AeroColumns {
-        /// The matrix.
-        name: String,
-        /// Its rows.
-        nrows: usize,
-        /// Its columns.
-        ncols: usize,
-        /// Number of `k` values given.
-        n_k: usize,
-        /// What does not match.
-        reason: String,
-    },
-    /// Several matrices of the aerodynamic name, but not one per `k`.
-    #[error("aero: {found} matrices are named '{name}', but {n_k} values of k were given")]
-    AeroCount {
-        /// The name.
-        name: String,
-        /// How many matrices have it.
-        found: usize,
-        /// Number of `k` values given.
-        n_k: usize,
-    },
-    /// An empty `k` list.
-    #[error("aero: no reduced frequencies k were given")]
-    NoK,
-    /// The model built does not validate.
-    #[error("the imported model is invalid: {0}")]
-    Model(#[from] ModelError),
-}
-
-impl ImportError {
-    pub(crate) fn missing(role: &'static str, name: &str, matrices: &[Op4Matrix]) -> ImportError {
-        ImportError::Missing { role, name: name.into(), available: matrices.iter().map(|m| m.name.clone()).collect() }
-    }
-}
-
-/// All matrices called `name`, exactly or else ignoring case, in file order.
-pub(crate) fn all_named<'a>(matrices: &'a [Op4Matrix], name: &str) -> Vec<&'a Op4Matrix> {
-    let exact: Vec<&Op4Matrix> = matrices.iter().filter(|m| m.name == name).collect();
-    if !exact.is_empty() {
-        return exact;
-    }
-    matrices.iter().filter(|m| m.name.eq_ignore_ascii_case(name)).collect()
 }
 
 /// A real `n × n` structural matrix as rows; `n = None` takes the matrix's own size.

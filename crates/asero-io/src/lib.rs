@@ -41,10 +41,12 @@
 //! ```
 #![deny(missing_docs)]
 
+mod error;
 pub mod export;
 mod import;
 pub mod op4;
 pub mod qhh;
 
-pub use import::{ImportError, ImportNames, import_op4};
+pub use error::ImportError;
+pub use import::{ImportNames, import_op4};
 pub use num_complex::Complex64;

@@ -6,8 +6,8 @@
 //! `k`; [`split_side_by_side`] and [`join_side_by_side`] convert between the side-by-side
 //! matrix and the tables.
 
-use crate::import::ImportError;
-use crate::op4::{Form, Op4Matrix, Precision};
+use crate::error::ImportError;
+use crate::op4::{Form, Op4Matrix, Precision, all_named};
 use num_complex::Complex64;
 
 /// A dense complex matrix, column-major: entry `(i, j)` at `i + j·nrows`.
@@ -97,7 +97,7 @@ pub fn qhh_tables(matrices: &[Op4Matrix], name: &str, n_k: usize) -> Result<Vec<
     if n_k == 0 {
         return Err(ImportError::NoK);
     }
-    let found = crate::import::all_named(matrices, name);
+    let found = all_named(matrices, name);
     match found.as_slice() {
         [] => Err(ImportError::missing("aero", name, matrices)),
         [one] => split_side_by_side(one, n_k),

@@ -328,6 +328,15 @@ impl Default for WriteOptions {
     }
 }
 
+/// All matrices called `name`, exactly or else ignoring case, in file order.
+pub(crate) fn all_named<'a>(matrices: &'a [Op4Matrix], name: &str) -> Vec<&'a Op4Matrix> {
+    let exact: Vec<&Op4Matrix> = matrices.iter().filter(|m| m.name == name).collect();
+    if !exact.is_empty() {
+        return exact;
+    }
+    matrices.iter().filter(|m| m.name.eq_ignore_ascii_case(name)).collect()
+}
+
 /// The encoding of a file's bytes: binary when the first 4 bytes, read in either byte
 /// order, are the header record's length 24; ASCII otherwise.
 pub fn detect_encoding(bytes: &[u8]) -> Encoding {
