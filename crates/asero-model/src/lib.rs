@@ -20,6 +20,10 @@
 //! and returns a [`ModelError`] naming the field. The parsers in [`parse`] read RON and JSON
 //! text (no file I/O in this crate: the caller reads the file).
 //!
+//! [`FieldError`] (module [`field`]) is the one error of an input number or count that is
+//! not finite or out of range, naming the field, with its `check_*` functions; the model,
+//! the aerodynamic settings and the planform all report it.
+//!
 //! [`Status`] is the verdict vocabulary that every iterative result in asero reports
 //! (`converged`, `at_bound`, `flagged`, `not_converged`), kept here, in the bottom layer,
 //! so that the fit and the flutter methods share it.
@@ -44,12 +48,14 @@
 #![deny(missing_docs)]
 #![allow(non_snake_case)]
 
+pub mod field;
 mod model;
 pub mod parse;
 mod status;
 mod structure;
 mod validate;
 
+pub use field::FieldError;
 pub use model::{Actuator, Aero, AeroTable, Control, Gust, GustFilter, Model, Rows, Sensor, SensorKind};
 pub use parse::Format;
 pub use status::Status;

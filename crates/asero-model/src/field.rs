@@ -1,0 +1,101 @@
+//! [`FieldError`]: one input number or count that is not finite or is out of its range,
+//! naming the field (as a path such as `aero.tables[3].k` or `flap.control.c`), and the
+//! `check_*` functions that make one.
+//!
+//! It is the shared vocabulary of the input checks of the model ([`crate::ModelError`]),
+//! of the aerodynamic settings (`asero-aero`) and of the planform (`asero-wing`): each of
+//! their error types wraps it in one transparent variant, so the messages are the same
+//! whichever crate checks the field.
+//!
+//! ```
+//! use asero_model::field::{self, FieldError};
+//!
+//! assert_eq!(field::check_positive("semichord", 2.0), Ok(2.0));
+//! let e = field::check_positive("semichord", 0.0).unwrap_err();
+//! assert!(matches!(e, FieldError::OutOfRange { .. }));
+//! assert_eq!(e.to_string(), "semichord: value 0 is out of range: must be positive");
+//! assert_eq!(field::check_finite("mach", f64::NAN).unwrap_err().to_string(), "mach: value NaN is not finite");
+//! ```
+
+use std::borrow::Cow;
+use thiserror::Error;
+
+/// A number or a count of an input that is not finite or is out of its allowed range.
+/// Each variant names the field.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum FieldError {
+    /// A NaN or infinite number.
+    #[error("{field}: value {value} is not finite")]
+    NonFinite {
+        /// The field, e.g. `stiffness[1][0]`.
+        field: String,
+        /// The value.
+        value: f64,
+    },
+    /// A number outside its allowed range.
+    #[error("{field}: value {value} is out of range: {reason}")]
+    OutOfRange {
+        /// The field.
+        field: String,
+        /// The value.
+        value: f64,
+        /// The allowed range, in words (`"must be positive"`, or formatted with the
+        /// neighbouring value, as a planform's increasing stations are).
+        reason: Cow<'static, str>,
+    },
+    /// A count or a list length outside its allowed range (numbers of modes, of Ritz
+    /// functions, of beam stations, …).
+    #[error("{field}: {value} is out of range: {reason}")]
+    CountOutOfRange {
+        /// The field.
+        field: String,
+        /// The count.
+        value: usize,
+        /// The allowed range, in words.
+        reason: Cow<'static, str>,
+    },
+}
+
+/// `x` if it is finite, else [`FieldError::NonFinite`].
+pub fn check_finite(field: &str, x: f64) -> Result<f64, FieldError> {
+    if x.is_finite() { Ok(x) } else { Err(FieldError::NonFinite { field: field.into(), value: x }) }
+}
+
+/// `x` if it is finite and `> 0`, else [`FieldError::NonFinite`] or
+/// [`FieldError::OutOfRange`] (`must be positive`).
+pub fn check_positive(field: &str, x: f64) -> Result<f64, FieldError> {
+    check_finite(field, x)?;
+    if x > 0.0 {
+        Ok(x)
+    } else {
+        Err(FieldError::OutOfRange { field: field.into(), value: x, reason: "must be positive".into() })
+    }
+}
+
+/// `x` if it is finite and `≥ 0`, else [`FieldError::NonFinite`] or
+/// [`FieldError::OutOfRange`] (`must not be negative`).
+pub fn check_non_negative(field: &str, x: f64) -> Result<f64, FieldError> {
+    check_finite(field, x)?;
+    if x >= 0.0 {
+        Ok(x)
+    } else {
+        Err(FieldError::OutOfRange { field: field.into(), value: x, reason: "must not be negative".into() })
+    }
+}
+
+/// A reduced frequency `k` if it is finite and `≥ 0`, else [`FieldError::NonFinite`] or
+/// [`FieldError::OutOfRange`] (`reduced frequency must not be negative`). Sorting and the
+/// steady table are [`crate::Model::validate`]'s.
+pub fn check_reduced_frequency(field: &str, k: f64) -> Result<f64, FieldError> {
+    check_finite(field, k)?;
+    if k >= 0.0 {
+        Ok(k)
+    } else {
+        Err(FieldError::OutOfRange {
+            field: field.into(),
+            value: k,
+            reason: "reduced frequency must not be negative".into(),
+        })
+    }
+}
