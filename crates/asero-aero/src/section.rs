@@ -19,8 +19,9 @@
 //! his `P` is the force in `+h`, his `M_α` and `M_β` the moments above. They are checked
 //! against an independent vortex-lattice solution (`fixtures/reference/flap_vlm.py`).
 
-use crate::error::{AeroError, check_finite, check_non_negative, check_positive, check_reduced_frequencies};
+use crate::error::{AeroError, check_reduced_frequencies};
 use crate::functions::{sears, theodorsen};
+use asero_model::field::{FieldError, check_finite, check_non_negative, check_positive};
 use asero_model::{Actuator, Aero, AeroTable, Control, Gust, GustFilter, Model, Rows, Sensor, SensorKind};
 use num_complex::Complex64;
 use std::f64::consts::PI;
@@ -431,11 +432,11 @@ impl TypicalSection {
         check_finite("x_alpha", self.x_alpha)?;
         check_positive("r_alpha2", self.r_alpha2)?;
         if self.r_alpha2 <= self.x_alpha * self.x_alpha {
-            return Err(AeroError::OutOfRange {
+            return Err(AeroError::Field(FieldError::OutOfRange {
                 field: "r_alpha2".into(),
                 value: self.r_alpha2,
-                reason: "must exceed x_alpha² (the mass matrix must be positive definite)",
-            });
+                reason: "must exceed x_alpha² (the mass matrix must be positive definite)".into(),
+            }));
         }
         check_non_negative("omega_h", self.omega_h)?;
         check_non_negative("omega_alpha", self.omega_alpha)?;
@@ -453,11 +454,11 @@ impl TypicalSection {
         };
         check_finite(&format!("{prefix}.c"), c)?;
         if !(-1.0..=1.0).contains(&c) {
-            return Err(AeroError::OutOfRange {
+            return Err(AeroError::Field(FieldError::OutOfRange {
                 field: format!("{prefix}.c"),
                 value: c,
-                reason: "the hinge must lie on the chord, -1 <= c <= 1",
-            });
+                reason: "the hinge must lie on the chord, -1 <= c <= 1".into(),
+            }));
         }
         check_finite(&format!("{prefix}.x_beta"), x_beta)?;
         check_positive(&format!("{prefix}.r_beta2"), r_beta2)?;

@@ -1,8 +1,9 @@
 //! A straight, uniform cantilever wing by strip theory: Ritz structure, Theodorsen strips.
 
-use crate::error::{AeroError, check_finite, check_positive, check_reduced_frequencies};
+use crate::error::{AeroError, check_reduced_frequencies};
 use crate::quadrature::gauss_legendre;
 use crate::section::{GustColumn, section_q};
+use asero_model::field::{FieldError, check_finite, check_positive};
 use asero_model::{Aero, AeroTable, Gust, Model, Rows};
 use faer::Mat;
 
@@ -123,30 +124,30 @@ impl StripWing {
         check_positive("pitch_inertia", self.pitch_inertia)?;
         let unbalance = self.mass_per_length * self.x_alpha * self.semichord;
         if self.pitch_inertia * self.mass_per_length <= unbalance * unbalance {
-            return Err(AeroError::OutOfRange {
+            return Err(AeroError::Field(FieldError::OutOfRange {
                 field: "pitch_inertia".into(),
                 value: self.pitch_inertia,
-                reason: "must exceed m (x_alpha b)² (the mass matrix must be positive definite)",
-            });
+                reason: "must exceed m (x_alpha b)² (the mass matrix must be positive definite)".into(),
+            }));
         }
         check_positive("bending_stiffness", self.bending_stiffness)?;
         check_positive("torsional_stiffness", self.torsional_stiffness)?;
         check_positive("density", self.density)?;
         for (field, n) in [("bending_modes", self.bending_modes), ("torsion_modes", self.torsion_modes)] {
             if n > MAX_RITZ_FUNCTIONS {
-                return Err(AeroError::CountOutOfRange {
+                return Err(AeroError::Field(FieldError::CountOutOfRange {
                     field: field.into(),
                     value: n,
-                    reason: "at most MAX_RITZ_FUNCTIONS (20) Ritz functions of each kind",
-                });
+                    reason: "at most MAX_RITZ_FUNCTIONS (20) Ritz functions of each kind".into(),
+                }));
             }
         }
         if self.bending_modes + self.torsion_modes == 0 {
-            return Err(AeroError::CountOutOfRange {
+            return Err(AeroError::Field(FieldError::CountOutOfRange {
                 field: "torsion_modes".into(),
                 value: 0,
-                reason: "bending_modes + torsion_modes must be at least 1",
-            });
+                reason: "bending_modes + torsion_modes must be at least 1".into(),
+            }));
         }
         check_reduced_frequencies("reduced_frequencies", &self.reduced_frequencies)?;
         Ok(())
@@ -212,11 +213,11 @@ impl StripWing {
             _ => 0.0,
         });
         let (omega2, modes) = mass_normalized_modes(&mass_ritz, &stiff_ritz).map_err(|e| match e {
-            ModalError::MassNotPositiveDefinite => AeroError::OutOfRange {
+            ModalError::MassNotPositiveDefinite => AeroError::Field(FieldError::OutOfRange {
                 field: "pitch_inertia".into(),
                 value: self.pitch_inertia,
-                reason: "the Ritz mass matrix is not positive definite",
-            },
+                reason: "the Ritz mass matrix is not positive definite".into(),
+            }),
             ModalError::NoConvergence => AeroError::EigenSolve { field: "StripWing".into() },
         })?;
 

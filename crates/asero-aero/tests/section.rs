@@ -6,7 +6,7 @@ use asero_aero::{
     AeroError, Flap, GustColumn, SectionSensor, TFunctions, TypicalSection, gust_hinge_coefficient, section_q,
     theodorsen,
 };
-use asero_model::{Actuator, GustFilter, ModelError, SensorKind};
+use asero_model::{Actuator, FieldError, GustFilter, ModelError, SensorKind};
 use num_complex::Complex64;
 use std::f64::consts::PI;
 
@@ -289,7 +289,7 @@ fn control_flap_is_a_control_column_with_mass_coupling() {
 
 fn field_of(err: AeroError) -> String {
     match err {
-        AeroError::NonFinite { field, .. } | AeroError::OutOfRange { field, .. } => field,
+        AeroError::Field(FieldError::NonFinite { field, .. } | FieldError::OutOfRange { field, .. }) => field,
         other => panic!("unexpected error {other:?}"),
     }
 }
@@ -349,5 +349,5 @@ fn bad_settings_name_the_field() {
         },
         ..base
     };
-    assert!(matches!(unstable.model(), Err(AeroError::Model(ModelError::OutOfRange { .. }))));
+    assert!(matches!(unstable.model(), Err(AeroError::Model(ModelError::Field(FieldError::OutOfRange { .. })))));
 }

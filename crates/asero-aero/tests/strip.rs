@@ -3,6 +3,7 @@
 //! and the validation of the settings.
 
 use asero_aero::{AeroError, GustColumn, StripWing, section_q};
+use asero_model::FieldError;
 use num_complex::Complex64;
 use std::f64::consts::PI;
 
@@ -116,8 +117,8 @@ fn goland_flutter_point() {
 fn bad_settings_name_the_field() {
     let base = StripWing::goland();
     let field = |w: StripWing| match w.model().unwrap_err() {
-        AeroError::NonFinite { field, .. } | AeroError::OutOfRange { field, .. } => field,
-        AeroError::CountOutOfRange { field, .. } => field,
+        AeroError::Field(FieldError::NonFinite { field, .. } | FieldError::OutOfRange { field, .. }) => field,
+        AeroError::Field(FieldError::CountOutOfRange { field, .. }) => field,
         other => panic!("{other:?}"),
     };
     assert_eq!(field(StripWing { semispan: 0.0, ..base.clone() }), "semispan");

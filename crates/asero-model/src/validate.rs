@@ -1,6 +1,7 @@
 //! Validation of a [`Model`]: every failure is a [`ModelError`] that names the field (as a
 //! path such as `aero.tables[3].re[2]`) and says what is wrong.
 
+use crate::field::{FieldError, check_non_negative, check_positive, check_reduced_frequency};
 use crate::model::{Actuator, GustFilter, Model, Rows};
 use thiserror::Error;
 
@@ -85,24 +86,10 @@ pub enum ModelError {
         /// Entries found.
         found: usize,
     },
-    /// A NaN or infinite number.
-    #[error("{field}: value {value} is not finite")]
-    NonFinite {
-        /// The entry, e.g. `stiffness[1][0]`.
-        field: String,
-        /// The value.
-        value: f64,
-    },
-    /// A number outside its allowed range.
-    #[error("{field}: value {value} is out of range: {reason}")]
-    OutOfRange {
-        /// The entry.
-        field: String,
-        /// The value.
-        value: f64,
-        /// The allowed range, in words.
-        reason: &'static str,
-    },
+    /// A NaN or infinite entry, or a number outside its allowed range (a non-positive
+    /// semichord, an unstable actuator, a negative `k`), naming the entry.
+    #[error(transparent)]
+    Field(#[from] FieldError),
     /// The mass matrix is not symmetric.
     #[error("{field}: not symmetric: entry [{row}][{col}] = {a} but [{col}][{row}] = {b}")]
     NotSymmetric {
@@ -176,18 +163,8 @@ pub(crate) fn check_vector(field: &str, v: &[f64], len: usize) -> Result<(), Mod
     }
     for (j, &x) in v.iter().enumerate() {
         if !x.is_finite() {
-            return Err(ModelError::NonFinite { field: format!("{field}[{j}]"), value: x });
+            return Err(FieldError::NonFinite { field: format!("{field}[{j}]"), value: x }.into());
         }
-    }
-    Ok(())
-}
-
-fn check_positive(field: &str, x: f64) -> Result<(), ModelError> {
-    if !x.is_finite() {
-        return Err(ModelError::NonFinite { field: field.into(), value: x });
-    }
-    if x <= 0.0 {
-        return Err(ModelError::OutOfRange { field: field.into(), value: x, reason: "must be positive" });
     }
     Ok(())
 }
@@ -253,11 +230,12 @@ impl Model {
                 check_positive(&format!("{f}.a2"), a2)?;
                 // Routh–Hurwitz for s³ + a2 s² + a1 s + a0: all positive and a2 a1 > a0.
                 if a2 * a1 <= a0 {
-                    return Err(ModelError::OutOfRange {
+                    return Err(FieldError::OutOfRange {
                         field: format!("{f}.a0"),
                         value: a0,
-                        reason: "unstable actuator: a stable third-order actuator needs a2*a1 > a0",
-                    });
+                        reason: "unstable actuator: a stable third-order actuator needs a2*a1 > a0".into(),
+                    }
+                    .into());
                 }
             }
         }
@@ -275,33 +253,14 @@ impl Model {
         for (j, s) in self.sensors.iter().enumerate() {
             check_vector(&format!("sensors[{j}].modal"), &s.modal, ns)?;
         }
-        let mach = self.aero.mach;
-        if !mach.is_finite() {
-            return Err(ModelError::NonFinite { field: "aero.mach".into(), value: mach });
-        }
-        if mach < 0.0 {
-            return Err(ModelError::OutOfRange {
-                field: "aero.mach".into(),
-                value: mach,
-                reason: "must not be negative",
-            });
-        }
+        check_non_negative("aero.mach", self.aero.mach)?;
         let tables = &self.aero.tables;
         if tables.len() < MIN_TABLES {
             return Err(ModelError::TooFewTables { found: tables.len(), minimum: MIN_TABLES });
         }
         for (l, t) in tables.iter().enumerate() {
             let f = format!("aero.tables[{l}]");
-            if !t.k.is_finite() {
-                return Err(ModelError::NonFinite { field: format!("{f}.k"), value: t.k });
-            }
-            if t.k < 0.0 {
-                return Err(ModelError::OutOfRange {
-                    field: format!("{f}.k"),
-                    value: t.k,
-                    reason: "reduced frequency must not be negative",
-                });
-            }
+            check_reduced_frequency(&format!("{f}.k"), t.k)?;
             if l > 0 && t.k <= tables[l - 1].k {
                 return Err(ModelError::UnsortedK { index: l, k: t.k, previous: tables[l - 1].k });
             }

@@ -73,14 +73,14 @@ fn ragged_row() {
 fn nan_entry() {
     let mut m = valid();
     m.mass[0][1] = f64::NAN;
-    check(m, |e| matches!(e, ModelError::NonFinite { .. }), &["mass[0][1]", "NaN"]);
+    check(m, |e| matches!(e, ModelError::Field(FieldError::NonFinite { .. })), &["mass[0][1]", "NaN"]);
 }
 
 #[test]
 fn infinite_entry() {
     let mut m = valid();
     m.aero.tables[2].re[0][3] = f64::INFINITY;
-    check(m, |e| matches!(e, ModelError::NonFinite { .. }), &["aero.tables[2].re[0][3]", "inf"]);
+    check(m, |e| matches!(e, ModelError::Field(FieldError::NonFinite { .. })), &["aero.tables[2].re[0][3]", "inf"]);
 }
 
 #[test]
@@ -101,14 +101,14 @@ fn mass_not_positive_definite() {
 fn negative_k() {
     let mut m = valid();
     m.aero.tables[0].k = -0.1;
-    check(m, |e| matches!(e, ModelError::OutOfRange { .. }), &["aero.tables[0].k", "negative"]);
+    check(m, |e| matches!(e, ModelError::Field(FieldError::OutOfRange { .. })), &["aero.tables[0].k", "negative"]);
 }
 
 #[test]
 fn non_finite_k() {
     let mut m = valid();
     m.aero.tables[1].k = f64::NAN;
-    check(m, |e| matches!(e, ModelError::NonFinite { .. }), &["aero.tables[1].k"]);
+    check(m, |e| matches!(e, ModelError::Field(FieldError::NonFinite { .. })), &["aero.tables[1].k"]);
 }
 
 #[test]
@@ -166,21 +166,29 @@ fn control_mass_coupling_length_mismatch() {
 fn unstable_actuator() {
     let mut m = valid();
     m.controls[0].actuator = Some(Actuator::ThirdOrder { a0: 1000.0, a1: 10.0, a2: 10.0 });
-    check(m, |e| matches!(e, ModelError::OutOfRange { .. }), &["controls[0].actuator.third_order", "unstable"]);
+    check(
+        m,
+        |e| matches!(e, ModelError::Field(FieldError::OutOfRange { .. })),
+        &["controls[0].actuator.third_order", "unstable"],
+    );
 }
 
 #[test]
 fn non_positive_gust_scale_length() {
     let mut m = valid();
     m.gusts[0].filter = Some(GustFilter::Dryden { sigma: 1.0, scale_length: 0.0 });
-    check(m, |e| matches!(e, ModelError::OutOfRange { .. }), &["gusts[0].filter.dryden.scale_length", "positive"]);
+    check(
+        m,
+        |e| matches!(e, ModelError::Field(FieldError::OutOfRange { .. })),
+        &["gusts[0].filter.dryden.scale_length", "positive"],
+    );
 }
 
 #[test]
 fn non_positive_semichord() {
     let mut m = valid();
     m.semichord = -1.0;
-    check(m, |e| matches!(e, ModelError::OutOfRange { .. }), &["semichord", "positive"]);
+    check(m, |e| matches!(e, ModelError::Field(FieldError::OutOfRange { .. })), &["semichord", "positive"]);
 }
 
 #[test]
@@ -201,7 +209,7 @@ fn duplicate_mode_names() {
 fn negative_mach() {
     let mut m = valid();
     m.aero.mach = -0.1;
-    check(m, |e| matches!(e, ModelError::OutOfRange { .. }), &["aero.mach"]);
+    check(m, |e| matches!(e, ModelError::Field(FieldError::OutOfRange { .. })), &["aero.mach"]);
 }
 
 #[test]
