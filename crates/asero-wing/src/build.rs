@@ -5,6 +5,7 @@ use crate::error::WingError;
 use crate::planform::{BeamSpec, Damping, Edge, ElasticAxis, PanelSpec, Planform, RootSpec, SensorSpec, SymmetrySpec};
 use asero_beam::{Beam, Modes, PointMass, Root, Section};
 use asero_dlm::{Flow, Lattice, Mat, Symmetry, c64};
+use asero_model::field::{FieldError, check_finite, check_non_negative, check_positive};
 use asero_model::{Aero, AeroTable, Control, Gust, Model, Rows, Sensor, SensorKind};
 
 /// Relative tolerance (of the span or of the chord) within which a hinge line or a
@@ -34,28 +35,6 @@ pub struct Wing {
     pub collocation_slope: Mat<f64>,
     /// Each control surface's boxes (indices into the lattice).
     pub control_boxes: Vec<Vec<usize>>,
-}
-
-fn finite(field: impl Fn() -> String, x: f64) -> Result<(), WingError> {
-    if x.is_finite() { Ok(()) } else { Err(WingError::NonFinite { field: field(), value: x }) }
-}
-
-fn positive(field: impl Fn() -> String, x: f64) -> Result<(), WingError> {
-    finite(&field, x)?;
-    if x > 0.0 {
-        Ok(())
-    } else {
-        Err(WingError::OutOfRange { field: field(), value: x, reason: "must be positive".into() })
-    }
-}
-
-fn non_negative(field: impl Fn() -> String, x: f64) -> Result<(), WingError> {
-    finite(&field, x)?;
-    if x >= 0.0 {
-        Ok(())
-    } else {
-        Err(WingError::OutOfRange { field: field(), value: x, reason: "must not be negative".into() })
-    }
 }
 
 /// Leading edge and chord of a panel at `y` (linear in `y`, extrapolated beyond its ends).
@@ -105,67 +84,75 @@ fn elastic_axis_x(axis: &ElasticAxis, panels: &[PanelSpec], y: f64) -> f64 {
 
 fn check_scalars(p: &Planform) -> Result<(), WingError> {
     if p.panels.is_empty() {
-        return Err(WingError::Count {
+        return Err(WingError::Field(FieldError::CountOutOfRange {
             field: "panels".into(),
             value: 0,
             reason: "at least one panel is needed".into(),
-        });
+        }));
     }
-    finite(|| "mach".into(), p.mach)?;
+    check_finite("mach", p.mach)?;
     if !(0.0..1.0).contains(&p.mach) {
-        return Err(WingError::OutOfRange {
+        return Err(WingError::Field(FieldError::OutOfRange {
             field: "mach".into(),
             value: p.mach,
             reason: "the doublet-lattice method here is subsonic: 0 <= M < 1".into(),
-        });
+        }));
     }
-    positive(|| "reference_semichord".into(), p.reference_semichord)?;
+    check_positive("reference_semichord", p.reference_semichord)?;
     if p.reduced_frequencies.is_empty() {
-        return Err(WingError::Count {
+        return Err(WingError::Field(FieldError::CountOutOfRange {
             field: "reduced_frequencies".into(),
             value: 0,
             reason: "at least one k is needed".into(),
-        });
+        }));
     }
     for (i, &k) in p.reduced_frequencies.iter().enumerate() {
-        finite(|| format!("reduced_frequencies[{i}]"), k)?;
+        check_finite(&format!("reduced_frequencies[{i}]"), k)?;
         if k < 0.0 {
-            return Err(WingError::OutOfRange {
+            return Err(WingError::Field(FieldError::OutOfRange {
                 field: format!("reduced_frequencies[{i}]"),
                 value: k,
                 reason: "k must not be negative".into(),
-            });
+            }));
         }
         if i > 0 && k <= p.reduced_frequencies[i - 1] {
-            return Err(WingError::OutOfRange {
+            return Err(WingError::Field(FieldError::OutOfRange {
                 field: format!("reduced_frequencies[{i}]"),
                 value: k,
-                reason: format!("must exceed the previous k = {}", p.reduced_frequencies[i - 1]),
-            });
+                reason: format!("must exceed the previous k = {}", p.reduced_frequencies[i - 1]).into(),
+            }));
         }
     }
     if p.modes == 0 {
-        return Err(WingError::Count { field: "modes".into(), value: 0, reason: "at least one mode".into() });
+        return Err(WingError::Field(FieldError::CountOutOfRange {
+            field: "modes".into(),
+            value: 0,
+            reason: "at least one mode".into(),
+        }));
     }
     match &p.damping {
         None => {}
-        Some(Damping::Modal(z)) => non_negative(|| "damping.modal".into(), *z)?,
-        Some(Damping::Structural(g)) => non_negative(|| "damping.structural".into(), *g)?,
+        Some(Damping::Modal(z)) => {
+            check_non_negative("damping.modal", *z)?;
+        }
+        Some(Damping::Structural(g)) => {
+            check_non_negative("damping.structural", *g)?;
+        }
         Some(Damping::Ratios(r)) => {
             if r.len() != p.modes {
-                return Err(WingError::Count {
+                return Err(WingError::Field(FieldError::CountOutOfRange {
                     field: "damping.ratios".into(),
                     value: r.len(),
-                    reason: format!("one ratio per mode: {} expected", p.modes),
-                });
+                    reason: format!("one ratio per mode: {} expected", p.modes).into(),
+                }));
             }
             for (i, z) in r.iter().enumerate() {
-                non_negative(|| format!("damping.ratios[{i}]"), *z)?;
+                check_non_negative(&format!("damping.ratios[{i}]"), *z)?;
             }
         }
     }
     if let Some(g) = &p.gust {
-        finite(|| "gust.reference_x".into(), g.reference_x)?;
+        check_finite("gust.reference_x", g.reference_x)?;
     }
     if let (RootSpec::FreeInRoll { .. }, SymmetrySpec::Symmetric) = (&p.beam.root, p.symmetry) {
         return Err(WingError::Inconsistent {
@@ -181,53 +168,55 @@ fn check_scalars(p: &Planform) -> Result<(), WingError> {
 pub(crate) fn beam_of(spec: &BeamSpec) -> Result<Beam, WingError> {
     let st = &spec.stations;
     if st.len() < 2 {
-        return Err(WingError::Count {
+        return Err(WingError::Field(FieldError::CountOutOfRange {
             field: "beam.stations".into(),
             value: st.len(),
             reason: "at least 2 stations (root and tip)".into(),
-        });
+        }));
     }
     for (i, s) in st.iter().enumerate() {
-        finite(|| format!("beam.stations[{i}].y"), s.y)?;
+        check_finite(&format!("beam.stations[{i}].y"), s.y)?;
         if i > 0 && s.y <= st[i - 1].y {
-            return Err(WingError::OutOfRange {
+            return Err(WingError::Field(FieldError::OutOfRange {
                 field: format!("beam.stations[{i}].y"),
                 value: s.y,
-                reason: format!("stations must increase in y; the previous is at {}", st[i - 1].y),
-            });
+                reason: format!("stations must increase in y; the previous is at {}", st[i - 1].y).into(),
+            }));
         }
-        positive(|| format!("beam.stations[{i}].bending_stiffness"), s.bending_stiffness)?;
-        positive(|| format!("beam.stations[{i}].torsional_stiffness"), s.torsional_stiffness)?;
-        positive(|| format!("beam.stations[{i}].mass_per_length"), s.mass_per_length)?;
-        positive(|| format!("beam.stations[{i}].torsional_inertia"), s.torsional_inertia)?;
-        finite(|| format!("beam.stations[{i}].cg_offset"), s.cg_offset)?;
+        check_positive(&format!("beam.stations[{i}].bending_stiffness"), s.bending_stiffness)?;
+        check_positive(&format!("beam.stations[{i}].torsional_stiffness"), s.torsional_stiffness)?;
+        check_positive(&format!("beam.stations[{i}].mass_per_length"), s.mass_per_length)?;
+        check_positive(&format!("beam.stations[{i}].torsional_inertia"), s.torsional_inertia)?;
+        check_finite(&format!("beam.stations[{i}].cg_offset"), s.cg_offset)?;
     }
     if spec.elements == 0 {
-        return Err(WingError::Count {
+        return Err(WingError::Field(FieldError::CountOutOfRange {
             field: "beam.elements".into(),
             value: 0,
             reason: "at least one element".into(),
-        });
+        }));
     }
     match &spec.elastic_axis {
-        ElasticAxis::ChordFraction(f) => finite(|| "beam.elastic_axis.chord_fraction".into(), *f)?,
+        ElasticAxis::ChordFraction(f) => {
+            check_finite("beam.elastic_axis.chord_fraction", *f)?;
+        }
         ElasticAxis::Points(pts) => {
             if pts.is_empty() {
-                return Err(WingError::Count {
+                return Err(WingError::Field(FieldError::CountOutOfRange {
                     field: "beam.elastic_axis.points".into(),
                     value: 0,
                     reason: "at least one point".into(),
-                });
+                }));
             }
             for (i, q) in pts.iter().enumerate() {
-                finite(|| format!("beam.elastic_axis.points[{i}]"), q[0])?;
-                finite(|| format!("beam.elastic_axis.points[{i}]"), q[1])?;
+                check_finite(&format!("beam.elastic_axis.points[{i}]"), q[0])?;
+                check_finite(&format!("beam.elastic_axis.points[{i}]"), q[1])?;
                 if i > 0 && q[0] <= pts[i - 1][0] {
-                    return Err(WingError::OutOfRange {
+                    return Err(WingError::Field(FieldError::OutOfRange {
                         field: format!("beam.elastic_axis.points[{i}]"),
                         value: q[0],
                         reason: "points must increase in y".into(),
-                    });
+                    }));
                 }
             }
         }
@@ -515,8 +504,8 @@ impl Wing {
                     modal: (0..n_s).map(|m| self.modes.nodal(m, 0).slope).collect(),
                 }),
                 SensorSpec::Accelerometer { name, x, y } => {
-                    finite(|| format!("sensors[{i}].x"), *x)?;
-                    finite(|| format!("sensors[{i}].y"), *y)?;
+                    check_finite(&format!("sensors[{i}].x"), *x)?;
+                    check_finite(&format!("sensors[{i}].y"), *y)?;
                     if !(*y >= root && *y <= tip) {
                         return Err(WingError::OutsideBeam {
                             what: format!("sensors[{i}] ({name})"),

@@ -2,7 +2,7 @@
 
 use asero_beam::BeamError;
 use asero_dlm::DlmError;
-use asero_model::ModelError;
+use asero_model::{FieldError, ModelError};
 use thiserror::Error;
 
 /// What is wrong with a planform. Fields are named as paths of the planform file, e.g.
@@ -13,34 +13,10 @@ pub enum WingError {
     /// Malformed text, an unknown or a missing field (line and column in the message).
     #[error("{0}")]
     Parse(ModelError),
-    /// A NaN or infinite number.
-    #[error("{field}: value {value} is not finite")]
-    NonFinite {
-        /// The field.
-        field: String,
-        /// The value.
-        value: f64,
-    },
-    /// A number outside its allowed range.
-    #[error("{field}: value {value} is out of range: {reason}")]
-    OutOfRange {
-        /// The field.
-        field: String,
-        /// The value.
-        value: f64,
-        /// The allowed range, in words.
-        reason: String,
-    },
-    /// A count or a list length outside its allowed range.
-    #[error("{field}: {value} is out of range: {reason}")]
-    Count {
-        /// The field.
-        field: String,
-        /// The count.
-        value: usize,
-        /// The allowed range, in words.
-        reason: String,
-    },
+    /// A NaN or infinite number, or a number, a count or a list length outside its allowed
+    /// range, naming the field.
+    #[error(transparent)]
+    Field(#[from] FieldError),
     /// A hinge line outside the surface (its chord fraction not strictly between 0 and 1).
     #[error(
         "controls[{index}].hinge ({name}): chord fraction {hinge} is outside the surface; a hinge line lies strictly between the leading edge (0) and the trailing edge (1)"

@@ -1,7 +1,7 @@
 //! The planform build: exact identities of the generalized forces, the default model and
 //! its fixture, and the errors of bad planforms.
 
-use asero_model::{Format, Model};
+use asero_model::{FieldError, Format, Model};
 use asero_wing::{ControlSpec, Edge, Planform, Samples, Wing, WingError, build};
 
 /// A small swept, tapered wing with a leading- and a trailing-edge surface that share the
@@ -227,11 +227,14 @@ fn mach_k_and_boxes_are_checked() {
     let mut p = small_wing();
     p.mach = 1.0;
     let e = expect_err(&p);
-    assert!(matches!(&e, WingError::OutOfRange { field, .. } if field == "mach"), "{e}");
+    assert!(matches!(&e, WingError::Field(FieldError::OutOfRange { field, .. }) if field == "mach"), "{e}");
     let mut p = small_wing();
     p.reduced_frequencies = vec![0.0, -0.1, 0.3];
     let e = expect_err(&p);
-    assert!(matches!(&e, WingError::OutOfRange { field, .. } if field == "reduced_frequencies[1]"), "{e}");
+    assert!(
+        matches!(&e, WingError::Field(FieldError::OutOfRange { field, .. }) if field == "reduced_frequencies[1]"),
+        "{e}"
+    );
     // A panel of zero span: boxes of zero area, reported by the lattice with the panel.
     let mut p = small_wing();
     p.panels[0].tip_leading_edge[1] = 0.0;
@@ -258,7 +261,7 @@ fn other_bad_planforms_name_the_field() {
     assert!(matches!(expect_err(&p), WingError::Inconsistent { .. }));
     let mut p = small_wing();
     p.modes = 0;
-    assert!(matches!(expect_err(&p), WingError::Count { .. }));
+    assert!(matches!(expect_err(&p), WingError::Field(FieldError::CountOutOfRange { .. })));
     let mut p = small_wing();
     p.controls[0].mass_coupling = Some(vec![1.0]); // 4 modes
     assert!(matches!(expect_err(&p), WingError::Model(_)));
