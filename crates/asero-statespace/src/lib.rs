@@ -14,6 +14,11 @@
 //! [`StateSpace::closed_loop`] (Eq. 25, which is Eq. 14 when `D = 0`) and the frequency
 //! response [`StateSpace::frequency_response`].
 //!
+//! **Families.** [`SystemFamily`] ([`family`]) is a family of systems over flight
+//! conditions, with its own error type: the full open loop [`Assembler`] (Eqs. 4–14), the
+//! closed loop [`ClosedLoop`] of any family (Eq. 25), and reduced models (`asero-reduce`'s
+//! `ReducedFamily`). Root loci and flutter searches (`asero-flutter`) take any family.
+//!
 //! **Signs.** Model files and fits use the force convention `+q Q ξ`; [`Assembler::new`]
 //! is the one place that converts to the paper's `Q_paper = −Q_file`. Gust columns are per
 //! unit gust angle `w_g/V`, so `1/V` appears in `K̄_g`, `B̄_g` and the lag-state gust term.
@@ -37,6 +42,7 @@
 mod assemble;
 mod error;
 mod export;
+pub mod family;
 pub mod filters;
 mod flight;
 pub mod linalg;
@@ -47,5 +53,6 @@ pub use asero_rfa::RationalApproximation;
 pub use assemble::{Assembler, assemble};
 pub use error::StateSpaceError;
 pub use export::{BlockEntry, SystemFile};
+pub use family::{ClosedLoop, SystemFamily};
 pub use flight::FlightCondition;
 pub use system::{Block, BlockKind, Input, Loop, ModeStates, Output, Partition, StateSpace};
