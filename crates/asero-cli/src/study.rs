@@ -71,6 +71,7 @@ pub struct StudyArgs {
 struct Reduced(ReducedFamily);
 
 impl SystemFamily for Reduced {
+    type Error = StateSpaceError;
     fn system(&self, flight: FlightCondition) -> Result<StateSpace, StateSpaceError> {
         self.0.system(flight).map_err(|e| match e {
             ReduceError::StateSpace(s) => s,

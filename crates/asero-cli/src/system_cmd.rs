@@ -153,7 +153,7 @@ pub fn run_roots(args: &RootsArgs) -> Result<()> {
     let a = &args.system;
     let flight = a.flight.flight()?;
     let (_, asm) = prepare(&a.model, &a.fit)?;
-    let family: Box<dyn asero_flutter::SystemFamily> = match &a.gains {
+    let family: Box<dyn asero_flutter::SystemFamily<Error = asero_statespace::StateSpaceError>> = match &a.gains {
         Some(g) => {
             let sys = asm.assemble(flight)?;
             let gains = gains_for(&sys, g)?;

@@ -12,12 +12,15 @@
 //!   16–38 states; nalgebra 0.35's unlimited `complex_eigenvalues` can fail to return, its
 //!   issue #611, and is not used), eigenvectors by faer.
 //! - [`flutter_search`] over a [`SystemFamily`] (the open loop [`asero_statespace::Assembler`],
-//!   a [`ClosedLoop`], or a reduced model): every root tracked from `q = 0` by an optimal
-//!   assignment on predicted roots, eigenvector correlation deciding ambiguous steps,
-//!   adaptive steps; branches labelled by their `q = 0` origin ([`Origin`]); flutter onsets
-//!   and ends (hump modes) and divergence refined by Newton on the bordered eigenproblem
-//!   with the analytic `dλ/dp`; crossings above the tabulated `k` reported apart (the fit
-//!   extrapolates there). [`roots_at`] labels the roots at one flight condition.
+//!   a [`ClosedLoop`], or a reduced model, `asero_reduce::ReducedFamily`; the trait and
+//!   `ClosedLoop` live in `asero-statespace` and are re-exported here; each family has its
+//!   own error type, which [`SearchError::System`] carries as it is): every root tracked
+//!   from `q = 0` by an optimal assignment on predicted roots, eigenvector correlation
+//!   deciding ambiguous steps, adaptive steps; branches labelled by their `q = 0` origin
+//!   ([`Origin`]); flutter onsets and ends (hump modes) and divergence refined by Newton on
+//!   the bordered eigenproblem with the analytic `dλ/dp`; crossings above the tabulated `k`
+//!   reported apart (the fit extrapolates there). [`roots_at`] labels the roots at one
+//!   flight condition.
 //! - [`pk`] and [`kmethod`]: Nastran-style p-k and the k (V-g) method on the *tabulated*
 //!   `Q(ik)` (cubic-spline interpolation in `k`), with the same kind of tracking.
 //!
@@ -42,8 +45,9 @@ mod locus;
 pub mod pk;
 mod types;
 
+pub use asero_statespace::{ClosedLoop, SystemFamily};
 pub use locus::{
-    Branch, ClosedLoop, FlutterSearch, Locus, LocusPoint, LocusSettings, Origin, SearchError, SearchStatus,
-    SweepProgress, SystemFamily, flutter_search, flutter_search_with_progress, label_roots, roots_at,
+    Branch, FlutterSearch, Locus, LocusPoint, LocusSettings, Origin, SearchError, SearchStatus, SweepProgress,
+    flutter_search, flutter_search_with_progress, label_roots, roots_at,
 };
 pub use types::{Direction, DivergencePoint, FlutterPoint, Sweep};

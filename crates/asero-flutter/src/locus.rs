@@ -34,89 +34,10 @@
 
 use crate::eigen::{Roots, Vectors, eigen, state_matrix};
 use crate::types::{Direction, DivergencePoint, FlutterPoint, Sweep};
-use asero_statespace::{Assembler, BlockKind, FlightCondition, StateSpace, StateSpaceError};
+use asero_statespace::{BlockKind, FlightCondition, StateSpace, StateSpaceError, SystemFamily};
 use faer::linalg::solvers::Solve;
 use faer::{Mat, c64};
 use serde::{Deserialize, Serialize};
-
-/// A family of systems over flight conditions: the full open loop ([`Assembler`]), a
-/// closed loop ([`ClosedLoop`]), or a reduced model (from `asero-reduce`).
-pub trait SystemFamily {
-    /// The system at one flight condition.
-    fn system(&self, flight: FlightCondition) -> Result<StateSpace, StateSpaceError>;
-    /// The reference semichord `b` (for `k = ω b / V`).
-    fn semichord(&self) -> f64;
-    /// The largest reduced frequency the aerodynamic data cover.
-    fn k_max(&self) -> f64;
-    /// The system with its feedback gains scaled by `fraction ∈ [0, 1]`: branches are
-    /// labelled on the open loop at `q = 0` and followed as the gains grow to their value.
-    /// Families without feedback return [`SystemFamily::system`].
-    fn system_with_gain_fraction(&self, flight: FlightCondition, fraction: f64) -> Result<StateSpace, StateSpaceError> {
-        let _ = fraction;
-        self.system(flight)
-    }
-    /// Whether [`SystemFamily::system_with_gain_fraction`] depends on its fraction.
-    fn has_feedback(&self) -> bool {
-        false
-    }
-}
-
-impl SystemFamily for Assembler {
-    fn system(&self, flight: FlightCondition) -> Result<StateSpace, StateSpaceError> {
-        self.assemble(flight)
-    }
-    fn semichord(&self) -> f64 {
-        Assembler::semichord(self)
-    }
-    fn k_max(&self) -> f64 {
-        Assembler::k_max(self)
-    }
-}
-
-impl<F: SystemFamily + ?Sized> SystemFamily for &F {
-    fn system(&self, flight: FlightCondition) -> Result<StateSpace, StateSpaceError> {
-        (**self).system(flight)
-    }
-    fn semichord(&self) -> f64 {
-        (**self).semichord()
-    }
-    fn k_max(&self) -> f64 {
-        (**self).k_max()
-    }
-    fn system_with_gain_fraction(&self, flight: FlightCondition, fraction: f64) -> Result<StateSpace, StateSpaceError> {
-        (**self).system_with_gain_fraction(flight, fraction)
-    }
-    fn has_feedback(&self) -> bool {
-        (**self).has_feedback()
-    }
-}
-
-/// The closed loop `u = G_c y` of another family (Eq. 14, or Eq. 25 with feedthrough),
-/// owning it or borrowing it (`open: &assembler`).
-pub struct ClosedLoop<F: SystemFamily> {
-    /// The open-loop family.
-    pub open: F,
-    /// `G_c`, `n_u × n_y`.
-    pub gains: Mat<f64>,
-}
-
-impl<F: SystemFamily> SystemFamily for ClosedLoop<F> {
-    fn system(&self, flight: FlightCondition) -> Result<StateSpace, StateSpaceError> {
-        self.open.system(flight)?.closed_loop(&self.gains)
-    }
-    fn semichord(&self) -> f64 {
-        self.open.semichord()
-    }
-    fn k_max(&self) -> f64 {
-        self.open.k_max()
-    }
-    fn system_with_gain_fraction(&self, flight: FlightCondition, fraction: f64) -> Result<StateSpace, StateSpaceError> {
-        self.open.system_with_gain_fraction(flight, fraction)?.closed_loop(&(&self.gains * faer::Scale(fraction)))
-    }
-    fn has_feedback(&self) -> bool {
-        true
-    }
-}
 
 /// Settings of the sweep, tracking and refinement.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -241,7 +162,7 @@ pub struct FlutterSearch {
 }
 
 /// Bad input to a search.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum SearchError {
     /// The range is empty, reversed or not finite.
@@ -250,9 +171,22 @@ pub enum SearchError {
         /// What is wrong.
         what: String,
     },
-    /// The state-space layer rejected a flight condition or gains.
+    /// The state-space layer rejected a flight condition of the sweep.
     #[error(transparent)]
     StateSpace(#[from] StateSpaceError),
+    /// The family could not produce the system at a flight condition: its own error
+    /// ([`SystemFamily::Error`]: a [`StateSpaceError`] for the open or closed loop of an
+    /// `Assembler`, a `ReduceError` for a reduced model), carried as it is (downcast it to
+    /// inspect it); displayed as that error, whose source is this one's.
+    #[error(transparent)]
+    System(Box<dyn std::error::Error + Send + Sync + 'static>),
+}
+
+impl SearchError {
+    /// Wraps a family's error.
+    fn system<E: std::error::Error + Send + Sync + 'static>(error: E) -> SearchError {
+        SearchError::System(Box::new(error))
+    }
 }
 
 impl Sweep {
@@ -615,7 +549,7 @@ pub fn flutter_search_with_progress<F: SystemFamily + ?Sized>(
         Sweep::Velocity { v_min, .. } => v_min,
     };
     let f0 = FlightCondition::new(0.0, v0)?;
-    let sys0 = family.system_with_gain_fraction(f0, 0.0)?;
+    let sys0 = family.system_with_gain_fraction(f0, 0.0).map_err(SearchError::system)?;
     let matrix0 = state_matrix(&sys0.Z, &sys0.A);
     tracker.eigen_solves += 1;
     let roots0 = eigen(&matrix0, Vectors::Right);
@@ -635,7 +569,7 @@ pub fn flutter_search_with_progress<F: SystemFamily + ?Sized>(
     let mut sink = |_: &State| {};
     // Gains from zero to their value at q = 0 (closed loops are labelled by their open loop).
     if family.has_feedback() {
-        let path = |t: f64| Ok((f0, family.system_with_gain_fraction(f0, t)?));
+        let path = |t: f64| Ok((f0, family.system_with_gain_fraction(f0, t).map_err(SearchError::system)?));
         advance(&mut tracker, &path, &mut state, &mut slope, 1.0, Leg::LeadIn, &mut sink, &mut None)?;
         slope = None;
     }
@@ -645,7 +579,7 @@ pub fn flutter_search_with_progress<F: SystemFamily + ?Sized>(
         state.p = 0.0;
         let path = |q: f64| {
             let f = FlightCondition::new(q, v0)?;
-            Ok((f, family.system(f)?))
+            Ok((f, family.system(f).map_err(SearchError::system)?))
         };
         advance(&mut tracker, &path, &mut state, &mut slope, q_start, Leg::LeadIn, &mut sink, &mut None)?;
     }
@@ -669,7 +603,7 @@ pub fn flutter_search_with_progress<F: SystemFamily + ?Sized>(
     let mut truncated = Some(false);
     let path = |p: f64| {
         let f = sweep.flight(p)?;
-        Ok((f, family.system(f)?))
+        Ok((f, family.system(f).map_err(SearchError::system)?))
     };
     advance(&mut tracker, &path, &mut state, &mut slope, hi, Leg::Sweep, &mut record, &mut truncated)?;
     let truncated = truncated.unwrap_or(false);
@@ -862,7 +796,7 @@ fn refine<F: SystemFamily + ?Sized>(
             .unwrap_or(0)
     };
     let matrix_at = |p: f64| -> Result<Mat<f64>, SearchError> {
-        let sys = tracker.family.system(sweep.flight(p)?)?;
+        let sys = tracker.family.system(sweep.flight(p)?).map_err(SearchError::system)?;
         Ok(state_matrix(&sys.Z, &sys.A))
     };
     let p0 = left.0 + (right.0 - left.0) * (-la.re) / (lb.re - la.re);
@@ -958,7 +892,7 @@ fn illinois<F: SystemFamily + ?Sized>(
             p = 0.5 * (a + b);
         }
         let pred = la + (lb - la) * ((p - left.0) / (right.0 - left.0));
-        let sys = tracker.family.system(sweep.flight(p)?)?;
+        let sys = tracker.family.system(sweep.flight(p)?).map_err(SearchError::system)?;
         let (_, values) = tracker.values(&sys);
         lambda = values[pick(&values, pred)];
         let f = lambda.re;
@@ -1010,6 +944,7 @@ mod tests {
     struct Negative;
 
     impl SystemFamily for Negative {
+        type Error = StateSpaceError;
         fn system(&self, flight: FlightCondition) -> Result<StateSpace, StateSpaceError> {
             let a = Mat::from_fn(2, 2, |i, j| match (i, j) {
                 (0, 1) => 1.0,

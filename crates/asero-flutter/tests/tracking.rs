@@ -13,6 +13,7 @@ struct Synthetic {
 }
 
 impl SystemFamily for Synthetic {
+    type Error = StateSpaceError;
     fn system(&self, flight: FlightCondition) -> Result<StateSpace, StateSpaceError> {
         let n = self.names.len();
         let k = (self.stiffness)(flight.q);
@@ -177,6 +178,7 @@ fn a_hump_mode_is_reported_with_its_end() {
     // the roots of 0.4 q² − 0.4 q + 0.1 = 0 … shifted: onset and end inside the range.
     struct Hump;
     impl SystemFamily for Hump {
+        type Error = StateSpaceError;
         fn system(&self, flight: FlightCondition) -> Result<StateSpace, StateSpaceError> {
             let q = flight.q;
             let c = 0.05 - 0.4 * q * (1.0 - q);

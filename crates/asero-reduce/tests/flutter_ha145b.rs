@@ -15,6 +15,7 @@ use asero_statespace::{FlightCondition, StateSpace, StateSpaceError};
 struct Reduced(ReducedFamily);
 
 impl SystemFamily for Reduced {
+    type Error = StateSpaceError;
     fn system(&self, flight: FlightCondition) -> Result<StateSpace, StateSpaceError> {
         self.0.system(flight).map_err(|e| match e {
             ReduceError::StateSpace(s) => s,
@@ -29,7 +30,7 @@ impl SystemFamily for Reduced {
     }
 }
 
-fn first_onset(f: &dyn SystemFamily, sweep: Sweep) -> Option<(f64, f64)> {
+fn first_onset(f: &dyn SystemFamily<Error = StateSpaceError>, sweep: Sweep) -> Option<(f64, f64)> {
     let r = flutter_search(f, sweep, &LocusSettings::default()).unwrap();
     r.flutter.iter().find(|p| p.direction == asero_flutter::Direction::Destabilizing).map(|p| (p.velocity, p.omega))
 }

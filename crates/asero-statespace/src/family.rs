@@ -19,8 +19,9 @@ use faer::Mat;
 /// Eqs. 4–14), a closed loop ([`ClosedLoop`], Eq. 25), or a reduced model (from
 /// `asero-reduce`, Eqs. 15–18).
 pub trait SystemFamily {
-    /// What can go wrong producing a system of this family.
-    type Error: std::error::Error + Send + Sync + 'static;
+    /// What can go wrong producing a system of this family. It can hold the state-space
+    /// layer's errors (every family is built on it, and [`ClosedLoop`] adds its own).
+    type Error: std::error::Error + From<StateSpaceError> + Send + Sync + 'static;
     /// The system at one flight condition.
     fn system(&self, flight: FlightCondition) -> Result<StateSpace, Self::Error>;
     /// The reference semichord `b` (for `k = ω b / V`).
@@ -77,9 +78,8 @@ impl<F: SystemFamily + ?Sized> SystemFamily for &F {
 /// owning it or borrowing it (`open: &assembler`).
 ///
 /// Its error type is the open family's: closing the loop can fail with a
-/// [`StateSpaceError`] (gains of the wrong size, a singular `I − D G_c`), which the open
-/// family's error must be able to hold (`F::Error: From<StateSpaceError>`, as
-/// [`StateSpaceError`] itself and `ReduceError` do).
+/// [`StateSpaceError`] (gains of the wrong size, a singular `I − D G_c`), which every
+/// family's error can hold ([`SystemFamily::Error`]).
 pub struct ClosedLoop<F: SystemFamily> {
     /// The open-loop family.
     pub open: F,
@@ -87,10 +87,7 @@ pub struct ClosedLoop<F: SystemFamily> {
     pub gains: Mat<f64>,
 }
 
-impl<F: SystemFamily> SystemFamily for ClosedLoop<F>
-where
-    F::Error: From<StateSpaceError>,
-{
+impl<F: SystemFamily> SystemFamily for ClosedLoop<F> {
     type Error = F::Error;
     fn system(&self, flight: FlightCondition) -> Result<StateSpace, F::Error> {
         Ok(self.open.system(flight)?.closed_loop(&self.gains)?)
