@@ -11,8 +11,8 @@ use crate::system_cmd::gains_for;
 use anyhow::{Context, Result, bail};
 use asero_flutter::{ClosedLoop, Direction, FlutterPoint, LocusSettings, Sweep, SystemFamily, flutter_search};
 use asero_model::Model;
-use asero_reduce::{Method, ReduceError, ReducedFamily, ReductionSpec, Selection};
-use asero_statespace::{Assembler, FlightCondition, StateSpace, StateSpaceError};
+use asero_reduce::{Method, ReducedFamily, ReductionSpec, Selection};
+use asero_statespace::{Assembler, FlightCondition, StateSpace};
 use faer::Mat;
 use serde_json::{Value, json};
 use std::fmt::Write as _;
@@ -65,27 +65,6 @@ pub struct StudyArgs {
     /// q_f and omega_f errors of the three reductions against the number of eliminated modes.
     #[command(flatten)]
     pub plots: crate::plots::PlotArgs,
-}
-
-/// A reduced model as a flutter family (asero-reduce does not depend on asero-flutter).
-struct Reduced(ReducedFamily);
-
-impl SystemFamily for Reduced {
-    type Error = StateSpaceError;
-    fn system(&self, flight: FlightCondition) -> Result<StateSpace, StateSpaceError> {
-        self.0.system(flight).map_err(|e| match e {
-            ReduceError::StateSpace(s) => s,
-            // `ReducedFamily::new` checked the spec at q = 0; only a K̄_ee turning singular
-            // inside the range (aerodynamic stiffness cancelling the structure) gets here.
-            other => StateSpaceError::Family { q: flight.q, message: format!("the reduction failed: {other}") },
-        })
-    }
-    fn semichord(&self) -> f64 {
-        self.0.semichord()
-    }
-    fn k_max(&self) -> f64 {
-        self.0.k_max()
-    }
 }
 
 /// One flutter point of the study.
@@ -269,8 +248,7 @@ pub fn run(args: &StudyArgs) -> Result<()> {
             if names.is_empty() {
                 names = fam.eliminated(rest.velocity)?.iter().map(|&i| model.modes[i].clone()).collect();
             }
-            let r = Reduced(fam);
-            results[j] = pair(&r, sweep, gains)?;
+            results[j] = pair(&fam, sweep, gains)?;
             done += 1;
             progress.tick(done, &format!("{n} eliminated, {}", method_name(*m)));
         }

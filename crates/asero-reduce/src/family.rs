@@ -1,14 +1,17 @@
-//! A reduced model over flight conditions: assemble the full system, reduce it.
+//! A reduced model over flight conditions: assemble the full system, reduce it. It is a
+//! [`SystemFamily`] (the trait of `asero-statespace`), so flutter searches take it as it is.
 
 use crate::error::ReduceError;
 use crate::reduce::{Method, ReductionSpec, Selection, reduce_modes};
-use asero_statespace::{Assembler, FlightCondition, StateSpace};
+use asero_statespace::{Assembler, FlightCondition, StateSpace, SystemFamily};
 
 /// The reduced model of an [`Assembler`]'s full model at any flight condition: each call
 /// of [`ReducedFamily::system`] assembles the full system (Eqs. 5–12) and reduces it
 /// (Eqs. 16–18). The eliminated set is the same at every flight condition: names and
 /// indices are what they say, and [`Selection::Highest`] is ranked on the system at
-/// `q = 0` (the structural `K_s`, `M_s`).
+/// `q = 0` (the structural `K_s`, `M_s`). It is a [`SystemFamily`] with [`ReduceError`]
+/// as its error: a flutter search or an [`asero_statespace::ClosedLoop`] takes it (or
+/// `&ReducedFamily`) directly.
 #[derive(Clone, Debug)]
 pub struct ReducedFamily {
     /// The full model's assembler.
@@ -61,5 +64,20 @@ impl ReducedFamily {
     /// The largest tabulated reduced frequency of the fit.
     pub fn k_max(&self) -> f64 {
         self.assembler.k_max()
+    }
+}
+
+/// The reduced model as a family of systems: [`ReducedFamily::system`] (Eqs. 16–18 on the
+/// full system of Eqs. 5–12) at each flight condition.
+impl SystemFamily for ReducedFamily {
+    type Error = ReduceError;
+    fn system(&self, flight: FlightCondition) -> Result<StateSpace, ReduceError> {
+        ReducedFamily::system(self, flight)
+    }
+    fn semichord(&self) -> f64 {
+        ReducedFamily::semichord(self)
+    }
+    fn k_max(&self) -> f64 {
+        ReducedFamily::k_max(self)
     }
 }

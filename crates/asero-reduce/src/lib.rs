@@ -28,10 +28,12 @@
 //! Main types: [`Method`], [`Selection`] (by model index, by name, or the `n`
 //! highest-frequency modes, ranked by `K̄_ii / M̄_ii`), [`ReductionSpec`], [`Constraint`],
 //! [`Split`], the entry points [`reduce`] and [`reduce_modes`], and [`ReducedFamily`]
-//! (assembler + spec, one reduced system per flight condition; a flutter search can wrap
-//! it). The reduced [`Partition`] drops the eliminated modes (blocks and
-//! [`asero_statespace::ModeStates`] renumbered) and lists their names in
-//! `partition.eliminated`. The closed loop of a reduced model is
+//! (assembler + spec, one reduced system per flight condition). `ReducedFamily`
+//! implements `asero-statespace`'s [`asero_statespace::SystemFamily`] with [`ReduceError`]
+//! as its error, so a flutter search (`asero-flutter`) or an
+//! [`asero_statespace::ClosedLoop`] takes it directly. The reduced [`Partition`] drops the
+//! eliminated modes (blocks and [`asero_statespace::ModeStates`] renumbered) and lists
+//! their names in `partition.eliminated`. The closed loop of a reduced model is
 //! [`StateSpace::closed_loop`] (Eq. 25, with `D̃`).
 //!
 //! Rigid-body modes (zero stiffness, singular `K̄_ee`) cannot be residualized

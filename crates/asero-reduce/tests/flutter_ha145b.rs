@@ -6,31 +6,9 @@
 mod common;
 
 use asero_flutter::{LocusSettings, Sweep, SystemFamily, flutter_search};
-use asero_reduce::{Method, ReduceError, ReducedFamily, ReductionSpec, Selection};
-use asero_statespace::{FlightCondition, StateSpace, StateSpaceError};
+use asero_reduce::{Method, ReducedFamily, ReductionSpec, Selection};
 
-/// The test-local `SystemFamily` of a reduced model (asero-reduce does not depend on
-/// asero-flutter). Reduction errors other than the state-space layer's cannot occur after
-/// `ReducedFamily::new` checked the spec at q = 0 unless K̄_ee turns singular in the range.
-struct Reduced(ReducedFamily);
-
-impl SystemFamily for Reduced {
-    type Error = StateSpaceError;
-    fn system(&self, flight: FlightCondition) -> Result<StateSpace, StateSpaceError> {
-        self.0.system(flight).map_err(|e| match e {
-            ReduceError::StateSpace(s) => s,
-            other => panic!("reduction failed in the sweep: {other}"),
-        })
-    }
-    fn semichord(&self) -> f64 {
-        self.0.semichord()
-    }
-    fn k_max(&self) -> f64 {
-        self.0.k_max()
-    }
-}
-
-fn first_onset(f: &dyn SystemFamily<Error = StateSpaceError>, sweep: Sweep) -> Option<(f64, f64)> {
+fn first_onset(f: &impl SystemFamily, sweep: Sweep) -> Option<(f64, f64)> {
     let r = flutter_search(f, sweep, &LocusSettings::default()).unwrap();
     r.flutter.iter().find(|p| p.direction == asero_flutter::Direction::Destabilizing).map(|p| (p.velocity, p.omega))
 }
@@ -47,7 +25,7 @@ fn ha145b_reduced_flutter_speeds() {
         for m in [Method::Truncation, Method::StaticResidualization, Method::DynamicResidualization] {
             let fam =
                 ReducedFamily::new(asm.clone(), ReductionSpec { method: m, eliminate: Selection::Highest(n) }).unwrap();
-            let got = first_onset(&Reduced(fam), sweep);
+            let got = first_onset(&fam, sweep);
             let err = got.map(|(v, _)| (v - vf).abs() / vf);
             println!("eliminate {n} highest, {m:?}: {got:?}, relative V_f error {err:?}");
             row.push(err.unwrap_or(f64::INFINITY));

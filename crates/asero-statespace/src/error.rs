@@ -67,15 +67,6 @@ pub enum StateSpaceError {
         /// The value.
         value: f64,
     },
-    /// A family of systems built on this layer (a reduced model, say) could not produce
-    /// the system at a flight condition.
-    #[error("at q = {q}: {message}")]
-    Family {
-        /// The dynamic pressure.
-        q: f64,
-        /// What went wrong, from the family's own error.
-        message: String,
-    },
     /// `I − D G_c` is singular (Eq. 25).
     #[error("the closed loop is ill-posed: I - D Gc is singular (Eq. 25)")]
     SingularFeedthroughLoop,
