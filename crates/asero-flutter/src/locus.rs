@@ -177,7 +177,7 @@ pub enum SearchError {
     /// The family could not produce the system at a flight condition: its own error
     /// ([`SystemFamily::Error`]: a [`StateSpaceError`] for the open or closed loop of an
     /// `Assembler`, a `ReduceError` for a reduced model), carried as it is (downcast it to
-    /// inspect it); displayed as that error, whose source is this one's.
+    /// inspect it). Transparent: its `Display` and `source()` are that error's.
     #[error(transparent)]
     System(Box<dyn std::error::Error + Send + Sync + 'static>),
 }
