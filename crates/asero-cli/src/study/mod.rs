@@ -16,8 +16,8 @@ use crate::args::{FitSource, PlotArgs, SweepArgs, sweep_end, sweep_start};
 use anyhow::{Context, Result, bail};
 use asero_flutter::{ClosedLoop, Direction, FlutterPoint, LocusSettings, Sweep, SystemFamily, flutter_search};
 use asero_model::Model;
-use asero_reduce::{Method, ReduceError, ReducedFamily, ReductionSpec, Selection};
-use asero_statespace::{Assembler, FlightCondition, StateSpace, StateSpaceError};
+use asero_reduce::{Method, ReducedFamily, ReductionSpec, Selection};
+use asero_statespace::{Assembler, FlightCondition, StateSpace};
 use faer::Mat;
 use report::{
     ConstrainedFull, Constraints, FitQuality, Pair, Point, PointReport, Ratios, Reduction, StudyReport, Summary,
@@ -72,26 +72,6 @@ pub struct StudyArgs {
     /// q_f and omega_f errors of the three reductions against the number of eliminated modes.
     #[command(flatten)]
     pub plots: PlotArgs,
-}
-
-/// A reduced model as a flutter family (asero-reduce does not depend on asero-flutter).
-struct Reduced(ReducedFamily);
-
-impl SystemFamily for Reduced {
-    fn system(&self, flight: FlightCondition) -> Result<StateSpace, StateSpaceError> {
-        self.0.system(flight).map_err(|e| match e {
-            ReduceError::StateSpace(s) => s,
-            // `ReducedFamily::new` checked the spec at q = 0; only a K̄_ee turning singular
-            // inside the range (aerodynamic stiffness cancelling the structure) gets here.
-            other => StateSpaceError::Family { q: flight.q, message: format!("the reduction failed: {other}") },
-        })
-    }
-    fn semichord(&self) -> f64 {
-        self.0.semichord()
-    }
-    fn k_max(&self) -> f64 {
-        self.0.k_max()
-    }
 }
 
 /// Open- and closed-loop flutter points of one model (before they are reported).
@@ -264,8 +244,7 @@ impl Cases {
                 if names.is_empty() {
                     names = fam.eliminated(inp.rest.velocity)?.iter().map(|&i| model.modes[i].clone()).collect();
                 }
-                let r = Reduced(fam);
-                results[j] = pair(&r, sweep, gains)?;
+                results[j] = pair(&fam, sweep, gains)?;
                 done += 1;
                 progress.tick(done, &format!("{n} eliminated, {}", method_name(*m)));
             }
