@@ -30,9 +30,23 @@
 //! `Im Q / k` grows like `ln k` as `k → 0`; the interpolant's slope is finite, the
 //! difference is confined to `k < k_1`.)
 
-use crate::pk::Interpolation;
 use asero_model::Model;
 use faer::Mat;
+use serde::{Deserialize, Serialize};
+
+/// How `Q(ik)` is interpolated between the tabulated reduced frequencies (each real and each
+/// imaginary entry separately; the range rules and the damping term `Im Q / k` are in
+/// [`crate::pk`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Interpolation {
+    /// Natural cubic spline per real and imaginary entry (de Boor 1978): `O(h⁴)` error
+    /// inside the table. The default, for accuracy on the tables of typical decks.
+    #[default]
+    CubicSpline,
+    /// Piecewise linear (Nastran's FLUTTER `IMETH = L`): `O(h²)` error.
+    Linear,
+}
 
 /// `Q_ss` at one `k`: real part, imaginary part and `Im Q / k`.
 #[derive(Clone, Debug)]

@@ -58,14 +58,16 @@
 //! The complex eigenproblems (`n_s × n_s`) are solved with faer's complex eigensolver
 //! without balancing: they are small, and scaled by `M` or `K − ω² M`.
 
-use crate::interp::TabulatedQ;
-use crate::pk::tracking::{self, Candidate, Step};
-use crate::pk::{
-    ExcludedCrossing, Exclusion, FlutterError, Interpolation, Pred, Root, Tracking, TrackingSettings, brent,
-    check_count, check_positive, check_sweep, continuation, interpolate, label_modes, linspace, mark_restabilization,
-    mat,
+use crate::crossing::{ExcludedCrossing, Exclusion, mark_restabilization};
+use crate::error::{FlutterError, check_count, check_positive};
+use crate::interp::{Interpolation, TabulatedQ};
+use crate::modes::{label_modes, mat};
+use crate::root1d::{MAX_BRENT, brent};
+use crate::sweep::Sweep;
+use crate::tracking::{
+    self, Candidate, Pred, Root, Step, Tracking, TrackingSettings, continuation, interpolate, linspace,
 };
-use crate::types::{Direction, FlutterPoint, Sweep};
+use crate::types::{Direction, FlutterPoint};
 use asero_model::Model;
 use faer::linalg::solvers::Solve;
 use faer::{Mat, c64};
@@ -469,7 +471,7 @@ impl KSettings {
 /// validation, or a model with viscous damping (`damping ≠ 0`:
 /// [`FlutterError::Unsupported`]).
 pub fn k_method(model: &Model, sweep: Sweep, settings: &KSettings) -> Result<KResult, FlutterError> {
-    check_sweep(&sweep)?;
+    sweep.range()?;
     settings.check()?;
     model.validate()?;
     if model.damping.as_ref().is_some_and(|d| d.iter().flatten().any(|&x| x != 0.0)) {
@@ -579,7 +581,7 @@ pub fn k_method(model: &Model, sweep: Sweep, settings: &KSettings) -> Result<KRe
                     let p = point(solve_at(k, &mut solves).value, k);
                     if p.kind == KRootKind::Oscillatory { p.damping_g } else { f64::NAN }
                 };
-                brent(&mut f, a.s, z.s, g0, g1, settings.refine_tolerance)
+                brent(&mut f, a.s, z.s, g0, g1, settings.refine_tolerance, MAX_BRENT).map(|r| r.x)
             };
             let Some(k_star) = k_star else {
                 excluded.push(ExcludedCrossing {
@@ -688,7 +690,7 @@ fn side(
                 continue;
             }
             let mut h = |k: f64| branch_point(k, solves).velocity - v;
-            let k = brent(&mut h, ka, kb, ha, hb, 1e-12)?;
+            let k = brent(&mut h, ka, kb, ha, hb, 1e-12, MAX_BRENT)?.x;
             let g = branch_point(k, solves).damping_g;
             return g.is_finite().then_some(g);
         }

@@ -21,6 +21,14 @@
 //! - [`pk`] and [`kmethod`]: Nastran-style p-k and the k (V-g) method on the *tabulated*
 //!   `Q(ik)` (cubic-spline interpolation in `k`), with the same kind of tracking.
 //!
+//! Inside, one file per job: `locus` (the state-space search), `pk`, `kmethod`, and what
+//! they share: `sweep` ([`Sweep`], its one set of validation rules and the flight condition
+//! at each parameter value, an [`asero_statespace::FlightCondition`]), `error`
+//! ([`SearchError`], [`pk::FlutterError`] and the input checks), `root1d` (the one bracketed
+//! root finder, Brent's method), `interp` (the tabulated `Q(ik)`), `tracking` (the p-k and
+//! k branch continuation), `modes` (structural matrices and mode labels), `crossing`
+//! (excluded crossings, hump marking) and `types` (flutter and divergence points).
+//!
 //! "No flutter in range" is an empty list, not an error; bad ranges are [`SearchError`]s;
 //! non-convergence is counted in [`SearchStatus`].
 //!
@@ -35,15 +43,23 @@
 #![deny(missing_docs)]
 #![allow(non_snake_case)]
 
+mod crossing;
 pub mod eigen;
+mod error;
 mod interp;
 pub mod kmethod;
 mod locus;
+mod modes;
 pub mod pk;
+mod root1d;
+mod sweep;
+mod tracking;
 mod types;
 
+pub use error::SearchError;
 pub use locus::{
-    Branch, ClosedLoop, FlutterSearch, Locus, LocusPoint, LocusSettings, Origin, SearchError, SearchStatus,
-    SweepProgress, SystemFamily, flutter_search, flutter_search_with_progress, label_roots, roots_at,
+    Branch, ClosedLoop, FlutterSearch, Locus, LocusPoint, LocusSettings, Origin, SearchStatus, SweepProgress,
+    SystemFamily, flutter_search, flutter_search_with_progress, label_roots, roots_at,
 };
-pub use types::{Direction, DivergencePoint, FlutterPoint, Sweep};
+pub use sweep::Sweep;
+pub use types::{Direction, DivergencePoint, FlutterPoint};

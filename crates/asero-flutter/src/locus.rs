@@ -33,7 +33,9 @@
 //! unstable at every speed).
 
 use crate::eigen::{Roots, Vectors, eigen, state_matrix};
-use crate::types::{Direction, DivergencePoint, FlutterPoint, Sweep};
+use crate::error::SearchError;
+use crate::sweep::Sweep;
+use crate::types::{Direction, DivergencePoint, FlutterPoint};
 use asero_statespace::{Assembler, BlockKind, FlightCondition, StateSpace, StateSpaceError};
 use faer::linalg::solvers::Solve;
 use faer::{Mat, c64};
@@ -238,65 +240,6 @@ pub struct FlutterSearch {
     pub beyond_range: Vec<FlutterPoint>,
     /// Counters and status.
     pub status: SearchStatus,
-}
-
-/// Bad input to a search.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[non_exhaustive]
-pub enum SearchError {
-    /// The range is empty, reversed or not finite.
-    #[error("sweep range: {what}")]
-    Range {
-        /// What is wrong.
-        what: String,
-    },
-    /// The state-space layer rejected a flight condition or gains.
-    #[error(transparent)]
-    StateSpace(#[from] StateSpaceError),
-}
-
-impl Sweep {
-    fn bounds(&self) -> (f64, f64) {
-        match *self {
-            Sweep::DynamicPressure { q_min, q_max, .. } => (q_min, q_max),
-            Sweep::Velocity { v_min, v_max, .. } => (v_min, v_max),
-        }
-    }
-
-    fn flight(&self, p: f64) -> Result<FlightCondition, StateSpaceError> {
-        match *self {
-            Sweep::DynamicPressure { velocity, .. } => FlightCondition::new(p, velocity),
-            Sweep::Velocity { density, .. } => FlightCondition::from_density(density, p),
-        }
-    }
-
-    /// Checks the range: finite, `min < max`, `q_min ≥ 0`, `v_min > 0`, positive fixed
-    /// speed or density.
-    pub fn validate(&self) -> Result<(), SearchError> {
-        let (lo, hi) = self.bounds();
-        let (fixed_name, fixed) = match *self {
-            Sweep::DynamicPressure { velocity, .. } => ("velocity", velocity),
-            Sweep::Velocity { density, .. } => ("density", density),
-        };
-        if !(lo.is_finite() && hi.is_finite()) {
-            return Err(SearchError::Range { what: format!("bounds {lo} .. {hi} are not finite") });
-        }
-        if lo >= hi {
-            return Err(SearchError::Range { what: format!("empty or reversed range {lo} .. {hi}") });
-        }
-        if !(fixed.is_finite() && fixed > 0.0) {
-            return Err(SearchError::Range { what: format!("{fixed_name} = {fixed} must be positive") });
-        }
-        match *self {
-            Sweep::DynamicPressure { .. } if lo < 0.0 => {
-                Err(SearchError::Range { what: format!("q_min = {lo} is negative") })
-            }
-            Sweep::Velocity { .. } if lo <= 0.0 => {
-                Err(SearchError::Range { what: format!("v_min = {lo} must be positive") })
-            }
-            _ => Ok(()),
-        }
-    }
 }
 
 /// Labels the roots of a system at `q = 0` by the block of the state vector that is

@@ -1,31 +1,7 @@
-//! Result types shared by the state-space flutter search and the p-k / k methods.
+//! Result types shared by the state-space flutter search and the p-k / k methods: the
+//! flutter and divergence points and the direction of a crossing.
 
 use serde::{Deserialize, Serialize};
-
-/// Which parameter a root locus sweeps.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Sweep {
-    /// Dynamic pressure from `q_min` to `q_max` at fixed true air speed (the paper's case:
-    /// fixed Mach, the density varies).
-    DynamicPressure {
-        /// True air speed `V`.
-        velocity: f64,
-        /// Start of the range.
-        q_min: f64,
-        /// End of the range.
-        q_max: f64,
-    },
-    /// True air speed from `v_min` to `v_max` at fixed density.
-    Velocity {
-        /// Air density `ρ`.
-        density: f64,
-        /// Start of the range.
-        v_min: f64,
-        /// End of the range.
-        v_max: f64,
-    },
-}
 
 /// The direction of a crossing of `Re λ = 0`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]

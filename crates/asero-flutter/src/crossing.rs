@@ -1,0 +1,58 @@
+//! Crossings of the p-k and k methods that are not called flutter ([`ExcludedCrossing`]),
+//! and the marking of hump modes among the reported ones.
+
+use crate::types::{Direction, FlutterPoint};
+use serde::{Deserialize, Serialize};
+
+/// Why a crossing is not reported as flutter or divergence.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Exclusion {
+    /// The root's `k` lies above the table.
+    BeyondTable {
+        /// The reduced frequency the root asks for.
+        k_wanted: f64,
+    },
+    /// The `k` iteration did not converge at the crossing.
+    NotConverged,
+    /// The refinement could not evaluate the branch (k-method: a root without a real
+    /// frequency inside the bracket).
+    RefinementFailed,
+    /// k-method at fixed speed: the side of the matched point that is unstable could not
+    /// be determined.
+    DirectionUndetermined,
+}
+
+/// A sign change of the damping that is not reported as flutter or divergence.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ExcludedCrossing {
+    /// Dynamic pressure at the crossing.
+    pub q: f64,
+    /// True air speed at the crossing.
+    pub velocity: f64,
+    /// Reduced frequency of the root (the wanted one when beyond the table).
+    pub k: f64,
+    /// Branch label.
+    pub branch: String,
+    /// Why it is excluded.
+    pub reason: Exclusion,
+}
+
+/// Sets `restabilizes_at_q` of each onset to the next end on the same branch.
+pub(crate) fn mark_restabilization(flutter: &mut [FlutterPoint], order: impl Fn(&FlutterPoint) -> f64) {
+    let n = flutter.len();
+    for i in 0..n {
+        if flutter[i].direction != Direction::Destabilizing {
+            continue;
+        }
+        let key = order(&flutter[i]);
+        let next = (0..n)
+            .filter(|&j| flutter[j].branch == flutter[i].branch && order(&flutter[j]) > key)
+            .min_by(|&x, &y| order(&flutter[x]).total_cmp(&order(&flutter[y])));
+        if let Some(j) = next {
+            if flutter[j].direction == Direction::Stabilizing {
+                flutter[i].restabilizes_at_q = Some(flutter[j].q);
+            }
+        }
+    }
+}

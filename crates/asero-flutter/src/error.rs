@@ -1,0 +1,117 @@
+//! Errors of the flutter library and the checks of its inputs.
+//!
+//! [`FlutterError`] is the bad input of the frequency-domain methods ([`crate::pk`],
+//! [`crate::kmethod`]), each variant naming the field; [`SearchError`] the bad input of the
+//! state-space search ([`crate::flutter_search`]). Both methods validate a [`crate::Sweep`]
+//! by the same rules (module `sweep`), each reporting it in its own words. How a solution
+//! went (no flutter, points beyond the table, steps forced) is never an error: it is the
+//! status of the result.
+
+use asero_model::ModelError;
+use asero_statespace::StateSpaceError;
+use thiserror::Error;
+
+/// Bad input to [`crate::pk::pk_flutter`] or [`crate::kmethod::k_method`]. Each variant names the
+/// field.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum FlutterError {
+    /// A NaN or infinite number.
+    #[error("{field}: value {value} is not finite")]
+    NonFinite {
+        /// The field, e.g. `sweep.velocity.v_min`.
+        field: String,
+        /// The value.
+        value: f64,
+    },
+    /// A number outside its allowed range.
+    #[error("{field}: value {value} is out of range: {reason}")]
+    OutOfRange {
+        /// The field.
+        field: String,
+        /// The value.
+        value: f64,
+        /// The allowed range, in words.
+        reason: &'static str,
+    },
+    /// A sweep range whose end equals its start.
+    #[error("{field}: the range {min} .. {max} is empty; the end must exceed the start")]
+    EmptyRange {
+        /// The range, e.g. `sweep.velocity` (`v_min .. v_max`).
+        field: String,
+        /// Its start.
+        min: f64,
+        /// Its end.
+        max: f64,
+    },
+    /// A sweep range whose end lies below its start.
+    #[error("{field}: the range {min} .. {max} is reversed; the end must exceed the start")]
+    ReversedRange {
+        /// The range.
+        field: String,
+        /// Its start.
+        min: f64,
+        /// Its end.
+        max: f64,
+    },
+    /// A count or setting that must be positive is not.
+    #[error("{field}: {value} is out of range: {reason}")]
+    CountOutOfRange {
+        /// The field.
+        field: String,
+        /// The value.
+        value: usize,
+        /// The allowed range, in words.
+        reason: &'static str,
+    },
+    /// A model feature the method does not handle.
+    #[error("{field}: {reason}")]
+    Unsupported {
+        /// The model field.
+        field: String,
+        /// Why, and what to use instead.
+        reason: &'static str,
+    },
+    /// The model fails [`asero_model::Model::validate`].
+    #[error("invalid model: {0}")]
+    Model(#[from] ModelError),
+}
+
+/// Bad input to a search.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum SearchError {
+    /// The range is empty, reversed or not finite.
+    #[error("sweep range: {what}")]
+    Range {
+        /// What is wrong.
+        what: String,
+    },
+    /// The state-space layer rejected a flight condition or gains.
+    #[error(transparent)]
+    StateSpace(#[from] StateSpaceError),
+}
+
+/// `Ok` when `x` is finite, else [`FlutterError::NonFinite`] naming `field`.
+pub(crate) fn check_finite(field: &str, x: f64) -> Result<(), FlutterError> {
+    if x.is_finite() { Ok(()) } else { Err(FlutterError::NonFinite { field: field.into(), value: x }) }
+}
+
+/// `Ok` when `x` is finite and positive.
+pub(crate) fn check_positive(field: &str, x: f64) -> Result<(), FlutterError> {
+    check_finite(field, x)?;
+    if x > 0.0 {
+        Ok(())
+    } else {
+        Err(FlutterError::OutOfRange { field: field.into(), value: x, reason: "must be positive" })
+    }
+}
+
+/// `Ok` when `value ≥ 1`.
+pub(crate) fn check_count(field: &str, value: usize) -> Result<(), FlutterError> {
+    if value >= 1 {
+        Ok(())
+    } else {
+        Err(FlutterError::CountOutOfRange { field: field.into(), value, reason: "must be at least 1" })
+    }
+}

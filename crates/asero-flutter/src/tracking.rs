@@ -1,0 +1,345 @@
+//! Mode tracking of the p-k and k methods: the branches' candidates, their assignment to
+//! predicted roots by the Hungarian algorithm (Kuhn 1955, Munkres 1957; the `lsap` crate's
+//! Jonker–Volgenant solver) on the cost `|p − p_pred| / max(|p_pred|, p_floor) + w (1 − MAC)`,
+//! and the continuation over a parameter grid with step halving (see [`crate::pk`] for the
+//! rules that make a step acceptable). The swept parameter is the p-k method's `V` or `q`, or
+//! the k-method's `k`; the solver of one parameter value is the method's.
+
+use crate::error::{FlutterError, check_finite, check_positive};
+use num_complex::Complex64;
+use serde::{Deserialize, Serialize};
+
+/// Settings of the mode tracking shared by the p-k and k methods.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TrackingSettings {
+    /// Weight `w` of `1 − MAC` in the assignment cost (the eigenvalue distance is relative,
+    /// so both terms are of order one). Default 1: neither dominates.
+    pub mac_weight: f64,
+    /// A branch's assignment is ambiguous when its cost exceeds this fraction of the cost
+    /// of its next-best root. Default 0.5: the assigned root must be at least twice as
+    /// close as any other.
+    pub ambiguity_ratio: f64,
+    /// A root that moved more than this fraction of `max(|p_pred|, p_floor)` from its
+    /// linear prediction makes the step too long. Default 0.2.
+    pub max_relative_jump: f64,
+    /// A root whose distance from its linear prediction exceeds this fraction of its
+    /// expected movement over the step (its movement over the previous step, scaled by
+    /// the step length), plus `10⁻⁶ max(|p_pred|, p_floor)`, makes the step too long.
+    /// This is what tells a veering (the eigenvalue continues, the eigenvector turns) from
+    /// a crossing (the eigenvector continues) when one step jumps over either: a wrong
+    /// assignment lands a gap away from the prediction. Default 0.5: a linear predictor's
+    /// error is `½ h² |p''|` against a movement `h |p'|`, far below it on a resolved locus.
+    pub prediction_ratio: f64,
+    /// Two branches whose roots, moving linearly over the step, pass closer to each other
+    /// than this fraction of the larger of their movements make the step too long: a
+    /// veering (roots approach, mode shapes swap, eigenvalues continue) is only told from a
+    /// crossing (mode shapes continue) once the steps are short against the gap. A true
+    /// crossing (the gap closes) is refined to [`TrackingSettings::max_halvings`] and
+    /// flagged. Default 1.
+    pub close_ratio: f64,
+    /// How often one step may be halved before it is accepted and flagged
+    /// [`Tracking::Ambiguous`]. Default 10 (steps down to 1/1024 of the grid).
+    pub max_halvings: u32,
+}
+
+impl Default for TrackingSettings {
+    fn default() -> Self {
+        TrackingSettings {
+            mac_weight: 1.0,
+            ambiguity_ratio: 0.5,
+            max_relative_jump: 0.2,
+            prediction_ratio: 0.5,
+            close_ratio: 1.0,
+            max_halvings: 10,
+        }
+    }
+}
+
+impl TrackingSettings {
+    pub(crate) fn check(&self, prefix: &str) -> Result<(), FlutterError> {
+        check_finite(&format!("{prefix}.mac_weight"), self.mac_weight)?;
+        if self.mac_weight < 0.0 {
+            return Err(FlutterError::OutOfRange {
+                field: format!("{prefix}.mac_weight"),
+                value: self.mac_weight,
+                reason: "must not be negative",
+            });
+        }
+        check_positive(&format!("{prefix}.ambiguity_ratio"), self.ambiguity_ratio)?;
+        if self.ambiguity_ratio > 1.0 {
+            return Err(FlutterError::OutOfRange {
+                field: format!("{prefix}.ambiguity_ratio"),
+                value: self.ambiguity_ratio,
+                reason: "must not exceed 1",
+            });
+        }
+        check_positive(&format!("{prefix}.max_relative_jump"), self.max_relative_jump)?;
+        check_positive(&format!("{prefix}.prediction_ratio"), self.prediction_ratio)?;
+        check_positive(&format!("{prefix}.close_ratio"), self.close_ratio)
+    }
+}
+
+/// Whether the step that produced a point was assigned unambiguously.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Tracking {
+    /// Unambiguous.
+    Clear,
+    /// Accepted after [`TrackingSettings::max_halvings`] without a clear assignment
+    /// (coalescing roots, a real root splitting): branch identities may swap here.
+    Ambiguous,
+}
+
+/// `n + 1` equally spaced values from `a` to `b` (the ends exact).
+pub(crate) fn linspace(a: f64, b: f64, n: usize) -> Vec<f64> {
+    (0..=n).map(|i| if i == n { b } else { a + (b - a) * i as f64 / n as f64 }).collect()
+}
+
+/// A branch's predicted root and eigenvector.
+#[derive(Clone, Debug)]
+pub struct Pred {
+    pub value: Complex64,
+    pub vector: Vec<Complex64>,
+    /// Expected movement of the root over the step (`None`: unknown, first step).
+    pub movement: Option<f64>,
+}
+
+/// A root assigned to a branch.
+#[derive(Clone, Debug)]
+pub struct Root<E> {
+    pub value: Complex64,
+    pub vector: Vec<Complex64>,
+    /// Cost of the assigned root over the cost of the branch's next-best root.
+    pub ambiguity: f64,
+    pub extra: E,
+}
+
+/// A candidate root and its (structural, unit-norm) eigenvector.
+#[derive(Clone, Debug)]
+pub struct Candidate {
+    pub value: Complex64,
+    pub vector: Vec<Complex64>,
+}
+
+/// One accepted parameter value.
+#[derive(Clone, Debug)]
+pub struct Step<E> {
+    pub s: f64,
+    pub roots: Vec<Root<E>>,
+    /// Per branch: accepted without a clear assignment.
+    pub flagged: Vec<bool>,
+}
+
+impl<E> Step<E> {
+    /// Whether any branch of the step is flagged.
+    pub fn ambiguous(&self) -> bool {
+        self.flagged.iter().any(|&f| f)
+    }
+}
+
+/// Modal assurance criterion `|aᴴb|² / (|a|² |b|²)`.
+pub fn mac(a: &[Complex64], b: &[Complex64]) -> f64 {
+    let ab: Complex64 = a.iter().zip(b).map(|(x, y)| x.conj() * y).sum();
+    let aa: f64 = a.iter().map(|x| x.norm_sqr()).sum();
+    let bb: f64 = b.iter().map(|x| x.norm_sqr()).sum();
+    if aa == 0.0 || bb == 0.0 { 0.0 } else { ab.norm_sqr() / (aa * bb) }
+}
+
+/// Assignment cost of candidate `c` to a branch predicted at `p`.
+pub fn cost(p: &Pred, c: &Candidate, floor: f64, w: f64) -> f64 {
+    let d = (c.value - p.value).norm() / p.value.norm().max(floor);
+    let v = d + w * (1.0 - mac(&p.vector, &c.vector)).max(0.0);
+    if v.is_finite() { v } else { 1e300 }
+}
+
+/// Minimum-cost assignment of `n` rows to distinct columns of an `n × m` cost matrix,
+/// `n ≤ m`, by the `lsap` crate (Jonker–Volgenant, SciPy's `linear_sum_assignment`,
+/// also used by the state-space tracker). Returns the column of each row.
+pub fn hungarian(cost: &[Vec<f64>]) -> Vec<usize> {
+    let n = cost.len();
+    if n == 0 {
+        return Vec::new();
+    }
+    let m = cost[0].len();
+    assert!(n <= m, "hungarian: more rows than columns");
+    let flat: Vec<f64> = cost.iter().flat_map(|r| r.iter().copied()).collect();
+    let (rows, cols) = lsap::solve(n, m, &flat, false).expect("a finite cost matrix has an assignment");
+    let mut out = vec![0usize; n];
+    for (r, c) in rows.into_iter().zip(cols) {
+        out[r] = c;
+    }
+    out
+}
+
+/// Assigns candidates to all predicted branches; returns each branch's candidate index
+/// and its ambiguity.
+pub fn assign(preds: &[Pred], cands: &[Candidate], floor: f64, w: f64) -> (Vec<usize>, Vec<f64>) {
+    let c: Vec<Vec<f64>> = preds.iter().map(|p| cands.iter().map(|c| cost(p, c, floor, w)).collect()).collect();
+    let a = hungarian(&c);
+    let amb = (0..preds.len())
+        .map(|b| {
+            let own = c[b][a[b]];
+            let second = (0..cands.len()).filter(|&j| j != a[b]).map(|j| c[b][j]).fold(f64::INFINITY, f64::min);
+            if !second.is_finite() {
+                0.0
+            } else if second > 0.0 {
+                own / second
+            } else if own > 0.0 {
+                f64::INFINITY
+            } else {
+                1.0
+            }
+        })
+        .collect();
+    (a, amb)
+}
+
+/// Linear prediction of every branch at `s` from the last two accepted steps.
+pub fn predict<E>(steps: &[Step<E>], s: f64) -> Vec<Pred> {
+    let last = &steps[steps.len() - 1];
+    let prev = (steps.len() >= 2).then(|| &steps[steps.len() - 2]);
+    last.roots
+        .iter()
+        .enumerate()
+        .map(|(b, r)| {
+            let (value, movement) = match prev {
+                Some(p) if p.s != last.s => {
+                    let ratio = (s - last.s) / (last.s - p.s);
+                    let d = r.value - p.roots[b].value;
+                    (r.value + d * ratio, Some(d.norm() * ratio.abs()))
+                }
+                _ => (r.value, None),
+            };
+            Pred { value, vector: r.vector.clone(), movement }
+        })
+        .collect()
+}
+
+/// Closest approach of two roots moving linearly from `a0`, `b0` to `a1`, `b1`.
+fn closest(a0: Complex64, a1: Complex64, b0: Complex64, b1: Complex64) -> f64 {
+    let d0 = a0 - b0;
+    let dd = (a1 - a0) - (b1 - b0);
+    let n = dd.norm_sqr();
+    let t = if n > 0.0 { (-(d0.conj() * dd).re / n).clamp(0.0, 1.0) } else { 0.0 };
+    (d0 + dd * t).norm()
+}
+
+/// Which branches of a step from `last` are assigned acceptably: clearly (ambiguity
+/// within the ratio), near their prediction, not on the same root as another branch,
+/// and not passing another branch closer than the step's movement.
+pub fn acceptable<E>(
+    last: &[Root<E>],
+    roots: &[Root<E>],
+    preds: &[Pred],
+    floor: f64,
+    t: &TrackingSettings,
+) -> Vec<bool> {
+    let mut ok: Vec<bool> = roots
+        .iter()
+        .zip(preds)
+        .map(|(r, p)| {
+            let miss = (r.value - p.value).norm();
+            let scale = p.value.norm().max(floor);
+            r.ambiguity <= t.ambiguity_ratio
+                && miss <= t.max_relative_jump * scale
+                && p.movement.is_none_or(|m| miss <= t.prediction_ratio * m + 1e-6 * scale)
+        })
+        .collect();
+    for a in 0..roots.len() {
+        for b in a + 1..roots.len() {
+            let scale = roots[a].value.norm().max(roots[b].value.norm()).max(floor);
+            let (a0, a1, b0, b1) = (last[a].value, roots[a].value, last[b].value, roots[b].value);
+            let moved = (a1 - a0).norm().max((b1 - b0).norm());
+            if (a1 - b1).norm() <= 1e-9 * scale || closest(a0, a1, b0, b1) < t.close_ratio * moved {
+                ok[a] = false;
+                ok[b] = false;
+            }
+        }
+    }
+    ok
+}
+
+/// The solver of one parameter value: given the predictions of all branches, the roots
+/// of all branches (or, with `Some(b)`, of branch `b`, the others copied from the
+/// predictions).
+pub type Solver<'a, E> = dyn FnMut(f64, &[Pred], Option<usize>) -> Vec<Root<E>> + 'a;
+
+/// Continuation of the branches `first` (at `grid[0]`) over `grid`, halving steps whose
+/// assignment is not acceptable. After a step accepted only at the halving limit, the
+/// following steps double until the grid point is reached (accepted flagged if still
+/// unclear), so a persistent ambiguity costs `O(max_halvings)` steps, not `2^max`.
+pub fn continuation<E: Clone>(
+    grid: &[f64],
+    first: Vec<Root<E>>,
+    t: &TrackingSettings,
+    floor: f64,
+    solve: &mut Solver<'_, E>,
+) -> Vec<Step<E>> {
+    let flagged = vec![false; first.len()];
+    let mut steps = vec![Step { s: grid[0], roots: first, flagged }];
+    for &target in &grid[1..] {
+        let mut forced_h: Option<f64> = None;
+        while steps[steps.len() - 1].s != target {
+            let s0 = steps[steps.len() - 1].s;
+            let remaining = target - s0;
+            let mut h = match forced_h {
+                Some(hf) if (2.0 * hf).abs() < remaining.abs() => 2.0 * hf,
+                _ => remaining,
+            };
+            let mut halvings = 0;
+            loop {
+                let s = if h == remaining { target } else { s0 + h };
+                let preds = predict(&steps, s);
+                let roots = solve(s, &preds, None);
+                let branch_ok = acceptable(&steps[steps.len() - 1].roots, &roots, &preds, floor, t);
+                let ok = branch_ok.iter().all(|&o| o);
+                if ok || halvings >= t.max_halvings || forced_h.is_some() {
+                    forced_h = if ok { None } else { Some(h) };
+                    steps.push(Step { s, roots, flagged: branch_ok.iter().map(|o| !o).collect() });
+                    break;
+                }
+                h *= 0.5;
+                halvings += 1;
+            }
+        }
+    }
+    steps
+}
+
+/// Interpolated predictions between two accepted steps (vectors from the nearer one).
+pub(crate) fn interpolate<E>(a: &Step<E>, b: &Step<E>, s: f64) -> Vec<Pred> {
+    let t = (s - a.s) / (b.s - a.s);
+    a.roots
+        .iter()
+        .zip(&b.roots)
+        .map(|(ra, rb)| Pred {
+            value: ra.value + (rb.value - ra.value) * t,
+            vector: if t < 0.5 { ra.vector.clone() } else { rb.vector.clone() },
+            movement: None,
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn hungarian_finds_the_optimum_of_a_small_rectangular_problem() {
+        // Brute force over all injective maps of 3 rows into 4 columns.
+        let c = vec![vec![4.0, 1.0, 3.0, 2.5], vec![2.0, 0.0, 5.0, 1.0], vec![3.0, 2.0, 2.0, 9.0]];
+        let a = hungarian(&c);
+        let total: f64 = (0..3).map(|i| c[i][a[i]]).sum();
+        let mut best = f64::INFINITY;
+        for x in 0..4 {
+            for y in 0..4 {
+                for z in 0..4 {
+                    if x != y && y != z && x != z {
+                        best = best.min(c[0][x] + c[1][y] + c[2][z]);
+                    }
+                }
+            }
+        }
+        assert_eq!(total, best);
+    }
+}
