@@ -24,8 +24,8 @@
 //! conjugate is not counted twice) from `≤ 0` to `> 0` (onset) or back (end of a hump),
 //! refined by Newton's method on the bordered eigenproblem in `(p, λ, v)` with the
 //! analytic sensitivity `dλ/dp` (see `refine`: one small LU per iteration instead of an
-//! eigen-solve), confirmed by an eigenvalue solve at the result, with a bracketed secant
-//! as the fallback. **Divergence** is the same for a real root crossing zero.
+//! eigen-solve), confirmed by an eigenvalue solve at the result, with Brent's method (the
+//! crate's one bracketed root finder) as the fallback. **Divergence** is the same for a real root crossing zero.
 //!
 //! **Frequency range of interest.** A crossing whose reduced frequency `k = ω b / V`
 //! exceeds the largest tabulated `k` is reported in [`FlutterSearch::beyond_range`], not
@@ -34,6 +34,7 @@
 
 use crate::eigen::{Roots, Vectors, eigen, state_matrix};
 use crate::error::SearchError;
+use crate::root1d::{Solution, brent};
 use crate::sweep::Sweep;
 use crate::types::{Direction, DivergencePoint, FlutterPoint};
 use asero_statespace::{Assembler, BlockKind, FlightCondition, StateSpace, StateSpaceError};
@@ -783,8 +784,8 @@ fn advance<F: SystemFamily + ?Sized>(
 /// Then `p ← p − Re λ / Re λ_p`. The start is the secant point of the bracket and the
 /// eigenpair there; the result is confirmed by one eigenvalue solve at the final `p` (the
 /// reported root is the solver's, so its real part is that of an eigenvalue, not of the
-/// iteration). Should the iteration leave the bracket or not settle, a bracketed secant
-/// (Illinois) on `Re λ(p)`, eigenvalues only, takes over.
+/// iteration). Should the iteration leave the bracket or not settle, Brent's method on
+/// `Re λ(p)`, eigenvalues only, takes over (`fallback`).
 fn refine<F: SystemFamily + ?Sized>(
     tracker: &mut Tracker<'_, F>,
     sweep: &Sweep,
@@ -878,12 +879,16 @@ fn refine<F: SystemFamily + ?Sized>(
             return Ok((p, values[j], true));
         }
     }
-    illinois(tracker, sweep, left, right, i, settings, &pick)
+    fallback(tracker, sweep, left, right, i, settings, &pick)
 }
 
-/// The fallback refinement: a bracketed secant with the Illinois modification on
-/// `Re λ_i(p)`, following the branch by the root nearest to the last one.
-fn illinois<F: SystemFamily + ?Sized>(
+/// The fallback refinement: Brent's method (the crate's one bracketed root finder, module
+/// `root1d`) on `Re λ_i(p)` over the bracket of the two accepted points, eigenvalues only,
+/// following the branch by the root nearest to its linear interpolation between them; to
+/// a bracket of relative width [`LocusSettings::refine_tolerance`], in at most
+/// [`LocusSettings::max_refine_iterations`] evaluations. Returns the parameter, the root
+/// there (the one the method evaluated at that parameter) and whether it converged.
+fn fallback<F: SystemFamily + ?Sized>(
     tracker: &mut Tracker<'_, F>,
     sweep: &Sweep,
     left: &(f64, FlightCondition, Vec<c64>),
@@ -892,33 +897,38 @@ fn illinois<F: SystemFamily + ?Sized>(
     settings: &LocusSettings,
     pick: &dyn Fn(&[c64], c64) -> usize,
 ) -> Result<(f64, c64, bool), SearchError> {
-    let (mut a, mut fa, mut b, mut fb) = (left.0, left.2[i].re, right.0, right.2[i].re);
-    let mut lambda = left.2[i];
     let (la, lb) = (left.2[i], right.2[i]);
-    for _ in 0..settings.max_refine_iterations {
-        let mut p = b - fb * (b - a) / (fb - fa);
-        if !(p > a.min(b) && p < a.max(b)) {
-            p = 0.5 * (a + b);
-        }
+    // Every evaluated (p, λ), so that the root at Brent's answer is known without a solve.
+    let mut seen: Vec<(f64, c64)> = vec![(left.0, la), (right.0, lb)];
+    let mut failure: Option<SearchError> = None;
+    let mut f = |p: f64| -> f64 {
         let pred = la + (lb - la) * ((p - left.0) / (right.0 - left.0));
-        let sys = tracker.family.system(sweep.flight(p)?)?;
+        let sys = match sweep.flight(p).map_err(SearchError::from).and_then(|f| Ok(tracker.family.system(f)?)) {
+            Ok(sys) => sys,
+            Err(e) => {
+                failure = Some(e);
+                return f64::NAN;
+            }
+        };
         let (_, values) = tracker.values(&sys);
-        lambda = values[pick(&values, pred)];
-        let f = lambda.re;
-        if f.abs() <= 1e-15 * tracker.scale(lambda) || (b - a).abs() <= settings.refine_tolerance * p.abs().max(1e-300)
-        {
-            return Ok((p, lambda, true));
-        }
-        if (f <= 0.0) != (fb <= 0.0) {
-            a = b;
-            fa = fb;
-        } else {
-            fa /= 2.0;
-        }
-        b = p;
-        fb = f;
+        let lambda = values[pick(&values, pred)];
+        seen.push((p, lambda));
+        lambda.re
+    };
+    let solution =
+        brent(&mut f, left.0, right.0, la.re, lb.re, settings.refine_tolerance, settings.max_refine_iterations);
+    if let Some(e) = failure {
+        return Err(e);
     }
-    Ok((0.5 * (a + b), lambda, false))
+    let root_at = |p: f64| seen.iter().rev().find(|(x, _)| *x == p).map(|&(_, l)| l);
+    match solution {
+        Some(Solution { x, converged }) => Ok((x, root_at(x).expect("Brent answers an evaluated point"), converged)),
+        // A non-finite root: the last point evaluated, not converged.
+        None => {
+            let &(p, lambda) = seen.last().expect("the ends are in the list");
+            Ok((p, lambda, false))
+        }
+    }
 }
 
 /// The roots of `family` at `flight`, each with the label of its branch, found by tracking
@@ -992,10 +1002,10 @@ mod tests {
         (q, f, v)
     }
 
-    /// Both refinements — the bordered Newton and its Illinois fallback — find the exact
+    /// Both refinements — the bordered Newton and its Brent fallback — find the exact
     /// crossing `q = 0.1` (to 1e-12: the tolerance is 1e-13, the root's sensitivity 1/2).
     #[test]
-    fn newton_and_the_illinois_fallback_find_the_exact_crossing() {
+    fn newton_and_the_brent_fallback_find_the_exact_crossing() {
         let settings = LocusSettings::default();
         let sweep = Sweep::DynamicPressure { velocity: 1.0, q_min: 0.0, q_max: 0.3 };
         let (left, right) = (root_at(0.02), root_at(0.25));
@@ -1012,7 +1022,7 @@ mod tests {
                 .min_by(|&x, &y| (values[x] - pred).norm().total_cmp(&(values[y] - pred).norm()))
                 .unwrap()
         };
-        let (p, lambda, converged) = illinois(&mut tracker, &sweep, &left, &right, 0, &settings, &pick).unwrap();
-        assert!(converged && (p - 0.1).abs() < 1e-12 && lambda.re.abs() < 1e-12, "Illinois: {p} {lambda}");
+        let (p, lambda, converged) = fallback(&mut tracker, &sweep, &left, &right, 0, &settings, &pick).unwrap();
+        assert!(converged && (p - 0.1).abs() < 1e-12 && lambda.re.abs() < 1e-12, "Brent: {p} {lambda}");
     }
 }
