@@ -122,7 +122,7 @@ pub fn json(r: &FlutterSearch) -> serde_json::Value {
         "flutter": r.flutter,
         "divergence": r.divergence,
         "beyond_range": r.beyond_range,
-        "status": r.status,
+        "status": r.diagnostics,
     })
 }
 
@@ -161,7 +161,7 @@ pub fn table(r: &FlutterSearch) -> String {
     for f in &r.beyond_range {
         writeln!(s, "beyond the tabulated k (not flutter: the fit extrapolates): branch {} crosses at q = {:.6e}, omega = {:.4} rad/s, k = {:.4}", f.branch, f.q, f.omega, f.k).unwrap();
     }
-    let st = &r.status;
+    let st = &r.diagnostics;
     writeln!(
         s,
         "({} eigenvalue solves, {} points, {} forced steps{})",
@@ -234,7 +234,7 @@ fn frequency_domain(args: &FlutterArgs) -> Result<()> {
                 r.flutter,
                 r.divergence,
                 serde_json::to_value(&r.excluded)?,
-                serde_json::to_value(format!("{:?}", r.status))?,
+                serde_json::to_value(format!("{}", r.status))?,
                 d,
                 branches,
             )
@@ -255,7 +255,7 @@ fn frequency_domain(args: &FlutterArgs) -> Result<()> {
                 r.flutter,
                 Vec::new(),
                 serde_json::to_value(&r.excluded)?,
-                serde_json::to_value(format!("{:?}", r.status))?,
+                serde_json::to_value(format!("{}", r.status))?,
                 d,
                 branches,
             )
@@ -277,7 +277,8 @@ fn frequency_domain(args: &FlutterArgs) -> Result<()> {
         flutter,
         divergence,
         beyond_range: Vec::new(),
-        status: asero_flutter::SearchStatus {
+        status: asero_flutter::Status::Converged,
+        diagnostics: asero_flutter::SearchDiagnostics {
             eigen_solves: 0,
             forced_steps: 0,
             unconverged_refinements: 0,

@@ -68,7 +68,7 @@ use crate::tracking::{
     self, Candidate, Pred, Root, Step, Tracking, TrackingSettings, continuation, interpolate, linspace,
 };
 use crate::types::{Direction, FlutterPoint};
-use asero_model::Model;
+use asero_model::{Model, Status};
 use faer::linalg::solvers::Solve;
 use faer::{Mat, c64};
 use num_complex::Complex64;
@@ -185,16 +185,6 @@ pub struct KBranch {
     pub points: Vec<KPoint>,
 }
 
-/// Summary of a k-method solution.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum KStatus {
-    /// Every step was assigned clearly.
-    Clean,
-    /// Some steps were accepted as ambiguous ([`KDiagnostics::ambiguous_steps`]).
-    Flagged,
-}
-
 /// Counters of a k-method solution.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct KDiagnostics {
@@ -202,6 +192,15 @@ pub struct KDiagnostics {
     pub ambiguous_steps: usize,
     /// Eigenvalue problems solved, lead-in and refinement included.
     pub eigen_solves: usize,
+}
+
+impl KDiagnostics {
+    /// The verdict of these counters: [`Status::Flagged`] when steps were accepted as
+    /// ambiguous (`ambiguous_steps > 0`), else [`Status::Converged`] (the k-method has no
+    /// iteration that can fail to converge: each `k` is one eigen-solve).
+    pub fn status(&self) -> Status {
+        if self.ambiguous_steps > 0 { Status::Flagged } else { Status::Converged }
+    }
 }
 
 /// The result of [`k_method`].
@@ -217,9 +216,10 @@ pub struct KResult {
     pub flutter: Vec<FlutterPoint>,
     /// Crossings not reported, with the reason.
     pub excluded: Vec<ExcludedCrossing>,
-    /// Summary.
-    pub status: KStatus,
-    /// Counters.
+    /// The verdict, from the counters by [`KDiagnostics::status`]: `flagged` if steps were
+    /// ambiguous, else `converged`.
+    pub status: Status,
+    /// The counters behind the status.
     pub diagnostics: KDiagnostics,
 }
 
@@ -638,15 +638,8 @@ pub fn k_method(model: &Model, sweep: Sweep, settings: &KSettings) -> Result<KRe
     flutter.sort_by(|x: &FlutterPoint, y| x.q.total_cmp(&y.q));
     mark_restabilization(&mut flutter, |f| f.q);
     let ambiguous_steps = steps.iter().filter(|s: &&Step<()>| s.ambiguous()).count();
-    Ok(KResult {
-        sweep,
-        formulation,
-        branches,
-        flutter,
-        excluded,
-        status: if ambiguous_steps == 0 { KStatus::Clean } else { KStatus::Flagged },
-        diagnostics: KDiagnostics { ambiguous_steps, eigen_solves: solves },
-    })
+    let diagnostics = KDiagnostics { ambiguous_steps, eigen_solves: solves };
+    Ok(KResult { sweep, formulation, branches, flutter, excluded, status: diagnostics.status(), diagnostics })
 }
 
 /// Direction of a fixed-speed neutral point `(k_f, q_f)`: the fixed-density k-method's `g`

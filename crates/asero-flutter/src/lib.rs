@@ -29,8 +29,11 @@
 //! k branch continuation), `modes` (structural matrices and mode labels), `crossing`
 //! (excluded crossings, hump marking) and `types` (flutter and divergence points).
 //!
-//! "No flutter in range" is an empty list, not an error; bad ranges are [`SearchError`]s;
-//! non-convergence is counted in [`SearchStatus`].
+//! "No flutter in range" is an empty list, not an error; bad ranges are [`SearchError`]s.
+//! Every method ends with a [`Status`] (`asero_model`'s verdict, re-exported here) and the
+//! counters behind it: [`FlutterSearch::status`] and [`SearchDiagnostics`],
+//! [`pk::PkResult::status`] and [`pk::PkDiagnostics`], [`kmethod::KResult::status`] and
+//! [`kmethod::KDiagnostics`]; each counters type's `status()` documents its rule.
 //!
 //! ```
 //! use asero_flutter::{LocusSettings, Sweep, flutter_search};
@@ -56,9 +59,10 @@ mod sweep;
 mod tracking;
 mod types;
 
+pub use asero_model::Status;
 pub use error::SearchError;
 pub use locus::{
-    Branch, ClosedLoop, FlutterSearch, Locus, LocusPoint, LocusSettings, Origin, SearchStatus, SweepProgress,
+    Branch, ClosedLoop, FlutterSearch, Locus, LocusPoint, LocusSettings, Origin, SearchDiagnostics, SweepProgress,
     SystemFamily, flutter_search, flutter_search_with_progress, label_roots, roots_at,
 };
 pub use sweep::Sweep;

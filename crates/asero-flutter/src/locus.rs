@@ -37,6 +37,7 @@ use crate::error::SearchError;
 use crate::root1d::{Solution, brent};
 use crate::sweep::Sweep;
 use crate::types::{Direction, DivergencePoint, FlutterPoint};
+use asero_model::Status;
 use asero_statespace::{Assembler, BlockKind, FlightCondition, StateSpace, StateSpaceError};
 use faer::linalg::solvers::Solve;
 use faer::{Mat, c64};
@@ -215,9 +216,10 @@ pub struct Locus {
     pub branches: Vec<Branch>,
 }
 
-/// How a search ended and what it cost.
+/// The counters of a search: what it cost and what went wrong. Their verdict,
+/// [`SearchDiagnostics::status`], is [`FlutterSearch::status`].
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct SearchStatus {
+pub struct SearchDiagnostics {
     /// Eigenvalue problems solved (sweep and refinement).
     pub eigen_solves: usize,
     /// Steps accepted at the minimum step size although ambiguous.
@@ -226,6 +228,22 @@ pub struct SearchStatus {
     pub unconverged_refinements: usize,
     /// Whether the sweep stopped at `max_points` before the end of the range.
     pub truncated: bool,
+}
+
+impl SearchDiagnostics {
+    /// The verdict of these counters: [`Status::NotConverged`] when a refinement hit its
+    /// iteration limit (`unconverged_refinements > 0`); else [`Status::Flagged`] when steps
+    /// were forced at the minimum size or the sweep was cut at `max_points`
+    /// (`forced_steps > 0` or `truncated`); else [`Status::Converged`].
+    pub fn status(&self) -> Status {
+        if self.unconverged_refinements > 0 {
+            Status::NotConverged
+        } else if self.forced_steps > 0 || self.truncated {
+            Status::Flagged
+        } else {
+            Status::Converged
+        }
+    }
 }
 
 /// The result of a flutter search.
@@ -239,8 +257,12 @@ pub struct FlutterSearch {
     pub divergence: Vec<DivergencePoint>,
     /// Crossings above the frequency range of interest (not flutter: the fit extrapolates).
     pub beyond_range: Vec<FlutterPoint>,
-    /// Counters and status.
-    pub status: SearchStatus,
+    /// The verdict, from the counters by [`SearchDiagnostics::status`]: `not_converged` if a
+    /// refinement hit its limit, `flagged` if steps were forced or the sweep truncated, else
+    /// `converged`.
+    pub status: Status,
+    /// The counters behind the status.
+    pub diagnostics: SearchDiagnostics,
 }
 
 /// Labels the roots of a system at `q = 0` by the block of the state vector that is
@@ -681,17 +703,19 @@ pub fn flutter_search_with_progress<F: SystemFamily + ?Sized>(
         }
     }
     divergence.sort_by(|x, y| x.q.total_cmp(&y.q));
+    let diagnostics = SearchDiagnostics {
+        eigen_solves: tracker.eigen_solves,
+        forced_steps: tracker.forced_steps,
+        unconverged_refinements: unconverged,
+        truncated,
+    };
     Ok(FlutterSearch {
         locus: Locus { sweep, points, branches },
         flutter,
         divergence,
         beyond_range: beyond,
-        status: SearchStatus {
-            eigen_solves: tracker.eigen_solves,
-            forced_steps: tracker.forced_steps,
-            unconverged_refinements: unconverged,
-            truncated,
-        },
+        status: diagnostics.status(),
+        diagnostics,
     })
 }
 

@@ -98,7 +98,7 @@ use crate::root1d::{MAX_BRENT, brent};
 use crate::sweep::Sweep;
 use crate::tracking::{self, Pred, Root, continuation, interpolate, linspace};
 use crate::types::{Direction, DivergencePoint, FlutterPoint};
-use asero_model::Model;
+use asero_model::{Model, Status};
 use asero_statespace::FlightCondition;
 use faer::Mat;
 use faer::linalg::solvers::Solve;
@@ -216,16 +216,6 @@ pub struct PkBranch {
     pub points: Vec<PkPoint>,
 }
 
-/// Summary of a p-k solution.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum PkStatus {
-    /// Every point converged inside the table and every step was assigned clearly.
-    Clean,
-    /// Some points are flagged; see [`PkDiagnostics`].
-    Flagged,
-}
-
 /// Counters of a p-k solution (pinned by tests, so that an algorithm change shows up).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct PkDiagnostics {
@@ -237,6 +227,23 @@ pub struct PkDiagnostics {
     pub ambiguous_steps: usize,
     /// Eigenvalue problems solved, lead-in and refinement included.
     pub eigen_solves: usize,
+}
+
+impl PkDiagnostics {
+    /// The verdict of these counters: [`Status::NotConverged`] when a point of the sweep
+    /// reached [`PkSettings::max_iterations`] (`not_converged > 0`); else
+    /// [`Status::Flagged`] when points lie beyond the table or steps were accepted as
+    /// ambiguous (`beyond_table > 0` or `ambiguous_steps > 0`); else
+    /// [`Status::Converged`].
+    pub fn status(&self) -> Status {
+        if self.not_converged > 0 {
+            Status::NotConverged
+        } else if self.beyond_table > 0 || self.ambiguous_steps > 0 {
+            Status::Flagged
+        } else {
+            Status::Converged
+        }
+    }
 }
 
 /// The result of [`pk_flutter`].
@@ -252,9 +259,11 @@ pub struct PkResult {
     pub divergence: Vec<DivergencePoint>,
     /// Crossings not reported as flutter or divergence, with the reason.
     pub excluded: Vec<ExcludedCrossing>,
-    /// Summary.
-    pub status: PkStatus,
-    /// Counters.
+    /// The verdict, from the counters by [`PkDiagnostics::status`]: `not_converged` if a
+    /// point's `k` iteration hit its limit, `flagged` if points lie beyond the table or steps
+    /// were ambiguous, else `converged`.
+    pub status: Status,
+    /// The counters behind the status.
     pub diagnostics: PkDiagnostics,
 }
 
@@ -662,11 +671,6 @@ pub fn pk_flutter(model: &Model, sweep: Sweep, settings: &PkSettings) -> Result<
     // Along either sweep q grows with the parameter.
     mark_restabilization(&mut flutter, |f| f.q);
     diagnostics.eigen_solves = solves;
-    let status = if diagnostics.not_converged == 0 && diagnostics.beyond_table == 0 && diagnostics.ambiguous_steps == 0
-    {
-        PkStatus::Clean
-    } else {
-        PkStatus::Flagged
-    };
+    let status = diagnostics.status();
     Ok(PkResult { sweep, branches, flutter, divergence, excluded, status, diagnostics })
 }

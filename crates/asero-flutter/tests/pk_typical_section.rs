@@ -5,8 +5,8 @@
 
 use asero_aero::{Flap, GustColumn, Samples, TypicalSection, section_q};
 use asero_flutter::kmethod::{KSettings, k_method};
-use asero_flutter::pk::{PkSettings, PkStatus, PointStatus, pk_flutter};
-use asero_flutter::{Direction, FlutterPoint, Sweep};
+use asero_flutter::pk::{PkSettings, PointStatus, pk_flutter};
+use asero_flutter::{Direction, FlutterPoint, Status, Sweep};
 use asero_model::Model;
 use num_complex::Complex64;
 
@@ -265,7 +265,7 @@ fn no_flutter_below_the_flutter_speed_is_a_result() {
     let sweep = Sweep::Velocity { density: 1.0, v_min: 0.6, v_max: 2.0 };
     let r = pk_flutter(&model, sweep, &PkSettings::default()).unwrap();
     assert!(r.flutter.is_empty() && r.divergence.is_empty() && r.excluded.is_empty());
-    assert_eq!(r.status, PkStatus::Clean);
+    assert_eq!(r.status, Status::Converged);
     let k = k_method(&model, sweep, &KSettings::default()).unwrap();
     assert!(k.flutter.is_empty());
     // Every branch, every point: converged, inside the table, labelled by mode.
@@ -286,7 +286,7 @@ fn a_branch_beyond_the_table_is_reported_not_hidden() {
     let model = Samples::typical_section_2dof();
     let r =
         pk_flutter(&model, Sweep::Velocity { density: 1.0, v_min: 0.5, v_max: 0.9 }, &PkSettings::default()).unwrap();
-    assert_eq!(r.status, PkStatus::Flagged);
+    assert_eq!(r.status, Status::Flagged);
     assert!(r.diagnostics.beyond_table > 0);
     let alpha = &r.branches[1];
     assert!(matches!(alpha.points[0].status, PointStatus::BeyondTable { k_wanted } if k_wanted > 1.0));

@@ -59,7 +59,7 @@ fn refined_flutter_point_is_on_the_imaginary_axis() {
     let result =
         flutter_search(&asm, Sweep::DynamicPressure { velocity: v, q_min: 0.0, q_max: 8.0 }, &LocusSettings::default())
             .unwrap();
-    assert_eq!(result.status.unconverged_refinements, 0);
+    assert_eq!(result.diagnostics.unconverged_refinements, 0);
     let f = &result.flutter[0];
     let sys = asm.assemble(FlightCondition::new(f.q, v).unwrap()).unwrap();
     let roots = eigen::system_roots(&sys.Z, &sys.A, eigen::Vectors::None);
@@ -197,7 +197,7 @@ fn roger_repeated_lag_roots_do_not_stall_the_tracker() {
     let r =
         flutter_search(&asm, Sweep::Velocity { density: 1.225, v_min: 30.0, v_max: 600.0 }, &LocusSettings::default())
             .unwrap();
-    assert!(!r.status.truncated && r.status.forced_steps == 0, "{:?}", r.status);
+    assert!(!r.diagnostics.truncated && r.diagnostics.forced_steps == 0, "{:?}", r.diagnostics);
     assert_eq!(r.flutter.len(), 1);
 }
 
@@ -217,7 +217,7 @@ fn real_lag_roots_meeting_on_the_axis_do_not_stall_the_tracker() {
         &LocusSettings::default(),
     )
     .unwrap();
-    assert_eq!(r.status.forced_steps, 0, "{:?}", r.status);
+    assert_eq!(r.diagnostics.forced_steps, 0, "{:?}", r.diagnostics);
     let lags: Vec<&Branch> = r.locus.branches.iter().filter(|b| matches!(b.origin, Origin::Lag(_))).collect();
     let paired = (0..r.locus.points.len()).filter(|&s| {
         lags.iter().any(|a| {

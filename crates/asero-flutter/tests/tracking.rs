@@ -81,7 +81,7 @@ fn crossing_branches_keep_their_labels() {
     // ω = √(K − c²/4) for damping c: close to 2.8 and 1.2.
     assert!((rising.im - 2.8).abs() < 1e-3, "rising ends at {rising}");
     assert!((falling.im - 1.2).abs() < 1e-3, "falling ends at {falling}");
-    assert_eq!(r.status.forced_steps, 0);
+    assert_eq!(r.diagnostics.forced_steps, 0);
 }
 
 #[test]
