@@ -57,7 +57,7 @@ fn flutter_26(c: &mut Criterion) {
         "26-state Goland: {} flutter point(s), first {:?}; {:?}",
         r.flutter.len(),
         r.flutter.first().map(|f| (f.velocity, f.omega)),
-        r.status
+        r.diagnostics
     );
     c.bench_function("flutter_search/goland_26_states", |bench| {
         bench.iter(|| flutter_search(black_box(&asm), sweep, &settings).unwrap())
