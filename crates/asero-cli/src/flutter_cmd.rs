@@ -8,11 +8,11 @@ use crate::acquire::{gains_for, prepare};
 use crate::args::{FitSource, PlotArgs, SweepArgs, sweep_start};
 use crate::labels::damping_ratio;
 use anyhow::{Result, bail};
-use asero_flutter::kmethod::{KDiagnostics, KStatus};
-use asero_flutter::pk::{ExcludedCrossing, PkDiagnostics, PkStatus};
+use asero_flutter::kmethod::KDiagnostics;
+use asero_flutter::pk::{ExcludedCrossing, PkDiagnostics};
 use asero_flutter::{
-    Direction, DivergencePoint, FlutterPoint, FlutterSearch, LocusSettings, SearchError, SearchStatus, Sweep,
-    SweepProgress, flutter_search_with_progress,
+    Direction, DivergencePoint, FlutterPoint, FlutterSearch, LocusSettings, SearchDiagnostics, SearchError, Status,
+    Sweep, SweepProgress, flutter_search_with_progress,
 };
 use asero_statespace::Assembler;
 use serde::Serialize;
@@ -110,24 +110,16 @@ pub fn loci_csv(r: &FlutterSearch) -> String {
     s
 }
 
-/// The counters behind a frequency-domain status.
-#[derive(Serialize, Clone, Copy, Debug)]
+/// The counters behind a method's status.
+#[derive(Serialize, Clone, Debug)]
 #[serde(untagged)]
 pub enum Counters {
+    /// The state-space search.
+    StateSpace(SearchDiagnostics),
     /// p-k.
     Pk(PkDiagnostics),
     /// k.
     K(KDiagnostics),
-}
-
-/// How a method ended.
-#[derive(Serialize, Clone, Debug)]
-#[serde(untagged)]
-pub enum MethodStatus {
-    /// The state-space search's counters.
-    StateSpace(SearchStatus),
-    /// The p-k or k status word.
-    Frequency(String),
 }
 
 /// The report of `asero flutter`, every method: `--json` is this value
@@ -148,11 +140,11 @@ pub struct FlutterReport {
     /// p-k and k: crossings not reported, with the reason.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub excluded: Option<Vec<ExcludedCrossing>>,
-    /// How the method ended.
-    pub status: MethodStatus,
-    /// p-k and k: the counters behind the status.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub diagnostics: Option<Counters>,
+    /// How the method ended: `converged`, `flagged` or `not_converged`
+    /// (docs/flutter-format.md).
+    pub status: Status,
+    /// The counters behind the status.
+    pub diagnostics: Counters,
     /// State space: the number of points of the locus (text only).
     #[serde(skip)]
     pub points: usize,
@@ -168,8 +160,8 @@ impl FlutterReport {
             divergence: r.divergence.clone(),
             beyond_range: Some(r.beyond_range.clone()),
             excluded: None,
-            status: MethodStatus::StateSpace(r.status.clone()),
-            diagnostics: None,
+            status: r.status,
+            diagnostics: Counters::StateSpace(r.diagnostics.clone()),
             points: r.locus.points.len(),
         }
     }
@@ -183,8 +175,8 @@ impl FlutterReport {
             divergence: r.divergence.clone(),
             beyond_range: None,
             excluded: Some(r.excluded.clone()),
-            status: MethodStatus::Frequency(pk_word(r.status)),
-            diagnostics: Some(Counters::Pk(r.diagnostics)),
+            status: r.status,
+            diagnostics: Counters::Pk(r.diagnostics),
             points: 0,
         }
     }
@@ -198,8 +190,8 @@ impl FlutterReport {
             divergence: Vec::new(),
             beyond_range: None,
             excluded: Some(r.excluded.clone()),
-            status: MethodStatus::Frequency(k_word(r.status)),
-            diagnostics: Some(Counters::K(r.diagnostics)),
+            status: r.status,
+            diagnostics: Counters::K(r.diagnostics),
             points: 0,
         }
     }
@@ -223,11 +215,12 @@ impl FlutterReport {
         for f in self.beyond_range.iter().flatten() {
             writeln!(s, "beyond the tabulated k (not flutter: the fit extrapolates): branch {} crosses at q = {:.6e}, omega = {:.4} rad/s, k = {:.4}", f.branch, f.q, f.omega, f.k).unwrap();
         }
-        match &self.status {
-            MethodStatus::StateSpace(st) => {
+        match &self.diagnostics {
+            Counters::StateSpace(st) => {
                 writeln!(
                     s,
-                    "({} eigenvalue solves, {} points, {} forced steps{})",
+                    "status: {} ({} eigenvalue solves, {} points, {} forced steps{})",
+                    self.status,
                     st.eigen_solves,
                     self.points,
                     st.forced_steps,
@@ -243,12 +236,12 @@ impl FlutterReport {
                     .unwrap();
                 }
             }
-            MethodStatus::Frequency(word) => {
-                // The counters behind the status (a `Flagged` status says which points to look at).
-                let counts = serde_json::to_value(self.diagnostics).expect("counters serialize");
+            counters => {
+                // The counters behind the status (a `flagged` status says which points to look at).
+                let counts = serde_json::to_value(counters).expect("counters serialize");
                 let counts: Vec<String> =
                     counts.as_object().map(|m| m.iter().map(|(k, v)| format!("{k} {v}")).collect()).unwrap_or_default();
-                writeln!(s, "status: {word} ({})", counts.join(", ")).unwrap();
+                writeln!(s, "status: {} ({})", self.status, counts.join(", ")).unwrap();
             }
         }
         s
@@ -281,14 +274,6 @@ impl FlutterReport {
             .unwrap();
         }
     }
-}
-
-fn pk_word(s: PkStatus) -> String {
-    format!("{s:?}")
-}
-
-fn k_word(s: KStatus) -> String {
-    format!("{s:?}")
 }
 
 /// A p-k or k run: its report, and its branches for the damping/frequency plot.

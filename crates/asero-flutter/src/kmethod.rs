@@ -58,15 +58,17 @@
 //! The complex eigenproblems (`n_s × n_s`) are solved with faer's complex eigensolver
 //! without balancing: they are small, and scaled by `M` or `K − ω² M`.
 
-use crate::interp::TabulatedQ;
-use crate::pk::tracking::{self, Candidate, Step};
-use crate::pk::{
-    ExcludedCrossing, Exclusion, FlutterError, Interpolation, Pred, Root, Tracking, TrackingSettings, brent,
-    check_count, check_positive, check_sweep, continuation, interpolate, label_modes, linspace, mark_restabilization,
-    mat,
+use crate::crossing::{ExcludedCrossing, Exclusion, mark_restabilization};
+use crate::error::{FlutterError, check_count, check_positive};
+use crate::interp::{Interpolation, TabulatedQ};
+use crate::modes::{label_modes, mat};
+use crate::root1d::{MAX_BRENT, brent};
+use crate::sweep::Sweep;
+use crate::tracking::{
+    self, Candidate, Pred, Root, Step, Tracking, TrackingSettings, continuation, interpolate, linspace,
 };
-use crate::types::{Direction, FlutterPoint, Sweep};
-use asero_model::Model;
+use crate::types::{Direction, FlutterPoint};
+use asero_model::{Model, Status};
 use faer::linalg::solvers::Solve;
 use faer::{Mat, c64};
 use num_complex::Complex64;
@@ -183,16 +185,6 @@ pub struct KBranch {
     pub points: Vec<KPoint>,
 }
 
-/// Summary of a k-method solution.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum KStatus {
-    /// Every step was assigned clearly.
-    Clean,
-    /// Some steps were accepted as ambiguous ([`KDiagnostics::ambiguous_steps`]).
-    Flagged,
-}
-
 /// Counters of a k-method solution.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct KDiagnostics {
@@ -200,6 +192,15 @@ pub struct KDiagnostics {
     pub ambiguous_steps: usize,
     /// Eigenvalue problems solved, lead-in and refinement included.
     pub eigen_solves: usize,
+}
+
+impl KDiagnostics {
+    /// The verdict of these counters: [`Status::Flagged`] when steps were accepted as
+    /// ambiguous (`ambiguous_steps > 0`), else [`Status::Converged`] (the k-method has no
+    /// iteration that can fail to converge: each `k` is one eigen-solve).
+    pub fn status(&self) -> Status {
+        if self.ambiguous_steps > 0 { Status::Flagged } else { Status::Converged }
+    }
 }
 
 /// The result of [`k_method`].
@@ -215,9 +216,10 @@ pub struct KResult {
     pub flutter: Vec<FlutterPoint>,
     /// Crossings not reported, with the reason.
     pub excluded: Vec<ExcludedCrossing>,
-    /// Summary.
-    pub status: KStatus,
-    /// Counters.
+    /// The verdict, from the counters by [`KDiagnostics::status`]: `flagged` if steps were
+    /// ambiguous, else `converged`.
+    pub status: Status,
+    /// The counters behind the status.
     pub diagnostics: KDiagnostics,
 }
 
@@ -469,7 +471,7 @@ impl KSettings {
 /// validation, or a model with viscous damping (`damping ≠ 0`:
 /// [`FlutterError::Unsupported`]).
 pub fn k_method(model: &Model, sweep: Sweep, settings: &KSettings) -> Result<KResult, FlutterError> {
-    check_sweep(&sweep)?;
+    sweep.range()?;
     settings.check()?;
     model.validate()?;
     if model.damping.as_ref().is_some_and(|d| d.iter().flatten().any(|&x| x != 0.0)) {
@@ -579,7 +581,7 @@ pub fn k_method(model: &Model, sweep: Sweep, settings: &KSettings) -> Result<KRe
                     let p = point(solve_at(k, &mut solves).value, k);
                     if p.kind == KRootKind::Oscillatory { p.damping_g } else { f64::NAN }
                 };
-                brent(&mut f, a.s, z.s, g0, g1, settings.refine_tolerance)
+                brent(&mut f, a.s, z.s, g0, g1, settings.refine_tolerance, MAX_BRENT).map(|r| r.x)
             };
             let Some(k_star) = k_star else {
                 excluded.push(ExcludedCrossing {
@@ -636,15 +638,8 @@ pub fn k_method(model: &Model, sweep: Sweep, settings: &KSettings) -> Result<KRe
     flutter.sort_by(|x: &FlutterPoint, y| x.q.total_cmp(&y.q));
     mark_restabilization(&mut flutter, |f| f.q);
     let ambiguous_steps = steps.iter().filter(|s: &&Step<()>| s.ambiguous()).count();
-    Ok(KResult {
-        sweep,
-        formulation,
-        branches,
-        flutter,
-        excluded,
-        status: if ambiguous_steps == 0 { KStatus::Clean } else { KStatus::Flagged },
-        diagnostics: KDiagnostics { ambiguous_steps, eigen_solves: solves },
-    })
+    let diagnostics = KDiagnostics { ambiguous_steps, eigen_solves: solves };
+    Ok(KResult { sweep, formulation, branches, flutter, excluded, status: diagnostics.status(), diagnostics })
 }
 
 /// Direction of a fixed-speed neutral point `(k_f, q_f)`: the fixed-density k-method's `g`
@@ -688,7 +683,7 @@ fn side(
                 continue;
             }
             let mut h = |k: f64| branch_point(k, solves).velocity - v;
-            let k = brent(&mut h, ka, kb, ha, hb, 1e-12)?;
+            let k = brent(&mut h, ka, kb, ha, hb, 1e-12, MAX_BRENT)?.x;
             let g = branch_point(k, solves).damping_g;
             return g.is_finite().then_some(g);
         }

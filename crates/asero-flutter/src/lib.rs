@@ -24,8 +24,19 @@
 //! - [`pk`] and [`kmethod`]: Nastran-style p-k and the k (V-g) method on the *tabulated*
 //!   `Q(ik)` (cubic-spline interpolation in `k`), with the same kind of tracking.
 //!
-//! "No flutter in range" is an empty list, not an error; bad ranges are [`SearchError`]s;
-//! non-convergence is counted in [`SearchStatus`].
+//! Inside, one file per job: `locus` (the state-space search), `pk`, `kmethod`, and what
+//! they share: `sweep` ([`Sweep`], its one set of validation rules and the flight condition
+//! at each parameter value, an [`asero_statespace::FlightCondition`]), `error`
+//! ([`SearchError`], [`pk::FlutterError`] and the input checks), `root1d` (the one bracketed
+//! root finder, Brent's method), `interp` (the tabulated `Q(ik)`), `tracking` (the p-k and
+//! k branch continuation), `modes` (structural matrices and mode labels), `crossing`
+//! (excluded crossings, hump marking) and `types` (flutter and divergence points).
+//!
+//! "No flutter in range" is an empty list, not an error; bad ranges are [`SearchError`]s.
+//! Every method ends with a [`Status`] (`asero_model`'s verdict, re-exported here) and the
+//! counters behind it: [`FlutterSearch::status`] and [`SearchDiagnostics`],
+//! [`pk::PkResult::status`] and [`pk::PkDiagnostics`], [`kmethod::KResult::status`] and
+//! [`kmethod::KDiagnostics`]; each counters type's `status()` documents its rule.
 //!
 //! ```
 //! use asero_flutter::{LocusSettings, Sweep, flutter_search};
@@ -38,16 +49,25 @@
 #![deny(missing_docs)]
 #![allow(non_snake_case)]
 
+mod crossing;
 pub mod eigen;
+mod error;
 mod interp;
 pub mod kmethod;
 mod locus;
+mod modes;
 pub mod pk;
+mod root1d;
+mod sweep;
+mod tracking;
 mod types;
 
+pub use asero_model::Status;
 pub use asero_statespace::{ClosedLoop, SystemFamily};
+pub use error::SearchError;
 pub use locus::{
-    Branch, FlutterSearch, Locus, LocusPoint, LocusSettings, Origin, SearchError, SearchStatus, SweepProgress,
-    flutter_search, flutter_search_with_progress, label_roots, roots_at,
+    Branch, FlutterSearch, Locus, LocusPoint, LocusSettings, Origin, SearchDiagnostics, SweepProgress, flutter_search,
+    flutter_search_with_progress, label_roots, roots_at,
 };
-pub use types::{Direction, DivergencePoint, FlutterPoint, Sweep};
+pub use sweep::Sweep;
+pub use types::{Direction, DivergencePoint, FlutterPoint};

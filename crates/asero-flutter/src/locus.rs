@@ -24,8 +24,8 @@
 //! conjugate is not counted twice) from `≤ 0` to `> 0` (onset) or back (end of a hump),
 //! refined by Newton's method on the bordered eigenproblem in `(p, λ, v)` with the
 //! analytic sensitivity `dλ/dp` (see `refine`: one small LU per iteration instead of an
-//! eigen-solve), confirmed by an eigenvalue solve at the result, with a bracketed secant
-//! as the fallback. **Divergence** is the same for a real root crossing zero.
+//! eigen-solve), confirmed by an eigenvalue solve at the result, with Brent's method (the
+//! crate's one bracketed root finder) as the fallback. **Divergence** is the same for a real root crossing zero.
 //!
 //! **Frequency range of interest.** A crossing whose reduced frequency `k = ω b / V`
 //! exceeds the largest tabulated `k` is reported in [`FlutterSearch::beyond_range`], not
@@ -33,8 +33,12 @@
 //! unstable at every speed).
 
 use crate::eigen::{Roots, Vectors, eigen, state_matrix};
-use crate::types::{Direction, DivergencePoint, FlutterPoint, Sweep};
-use asero_statespace::{BlockKind, FlightCondition, StateSpace, StateSpaceError, SystemFamily};
+use crate::error::SearchError;
+use crate::root1d::{Solution, brent};
+use crate::sweep::Sweep;
+use crate::types::{Direction, DivergencePoint, FlutterPoint};
+use asero_model::Status;
+use asero_statespace::{BlockKind, FlightCondition, StateSpace, SystemFamily};
 use faer::linalg::solvers::Solve;
 use faer::{Mat, c64};
 use serde::{Deserialize, Serialize};
@@ -133,9 +137,10 @@ pub struct Locus {
     pub branches: Vec<Branch>,
 }
 
-/// How a search ended and what it cost.
+/// The counters of a search: what it cost and what went wrong. Their verdict,
+/// [`SearchDiagnostics::status`], is [`FlutterSearch::status`].
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct SearchStatus {
+pub struct SearchDiagnostics {
     /// Eigenvalue problems solved (sweep and refinement).
     pub eigen_solves: usize,
     /// Steps accepted at the minimum step size although ambiguous.
@@ -144,6 +149,22 @@ pub struct SearchStatus {
     pub unconverged_refinements: usize,
     /// Whether the sweep stopped at `max_points` before the end of the range.
     pub truncated: bool,
+}
+
+impl SearchDiagnostics {
+    /// The verdict of these counters: [`Status::NotConverged`] when a refinement hit its
+    /// iteration limit (`unconverged_refinements > 0`); else [`Status::Flagged`] when steps
+    /// were forced at the minimum size or the sweep was cut at `max_points`
+    /// (`forced_steps > 0` or `truncated`); else [`Status::Converged`].
+    pub fn status(&self) -> Status {
+        if self.unconverged_refinements > 0 {
+            Status::NotConverged
+        } else if self.forced_steps > 0 || self.truncated {
+            Status::Flagged
+        } else {
+            Status::Converged
+        }
+    }
 }
 
 /// The result of a flutter search.
@@ -157,80 +178,12 @@ pub struct FlutterSearch {
     pub divergence: Vec<DivergencePoint>,
     /// Crossings above the frequency range of interest (not flutter: the fit extrapolates).
     pub beyond_range: Vec<FlutterPoint>,
-    /// Counters and status.
-    pub status: SearchStatus,
-}
-
-/// Bad input to a search.
-#[derive(Debug, thiserror::Error)]
-#[non_exhaustive]
-pub enum SearchError {
-    /// The range is empty, reversed or not finite.
-    #[error("sweep range: {what}")]
-    Range {
-        /// What is wrong.
-        what: String,
-    },
-    /// The state-space layer rejected a flight condition of the sweep.
-    #[error(transparent)]
-    StateSpace(#[from] StateSpaceError),
-    /// The family could not produce the system at a flight condition: its own error
-    /// ([`SystemFamily::Error`]: a [`StateSpaceError`] for the open or closed loop of an
-    /// `Assembler`, a `ReduceError` for a reduced model), carried as it is (downcast it to
-    /// inspect it). Transparent: its `Display` and `source()` are that error's.
-    #[error(transparent)]
-    System(Box<dyn std::error::Error + Send + Sync + 'static>),
-}
-
-impl SearchError {
-    /// Wraps a family's error.
-    fn system<E: std::error::Error + Send + Sync + 'static>(error: E) -> SearchError {
-        SearchError::System(Box::new(error))
-    }
-}
-
-impl Sweep {
-    fn bounds(&self) -> (f64, f64) {
-        match *self {
-            Sweep::DynamicPressure { q_min, q_max, .. } => (q_min, q_max),
-            Sweep::Velocity { v_min, v_max, .. } => (v_min, v_max),
-        }
-    }
-
-    fn flight(&self, p: f64) -> Result<FlightCondition, StateSpaceError> {
-        match *self {
-            Sweep::DynamicPressure { velocity, .. } => FlightCondition::new(p, velocity),
-            Sweep::Velocity { density, .. } => FlightCondition::from_density(density, p),
-        }
-    }
-
-    /// Checks the range: finite, `min < max`, `q_min ≥ 0`, `v_min > 0`, positive fixed
-    /// speed or density.
-    pub fn validate(&self) -> Result<(), SearchError> {
-        let (lo, hi) = self.bounds();
-        let (fixed_name, fixed) = match *self {
-            Sweep::DynamicPressure { velocity, .. } => ("velocity", velocity),
-            Sweep::Velocity { density, .. } => ("density", density),
-        };
-        if !(lo.is_finite() && hi.is_finite()) {
-            return Err(SearchError::Range { what: format!("bounds {lo} .. {hi} are not finite") });
-        }
-        if lo >= hi {
-            return Err(SearchError::Range { what: format!("empty or reversed range {lo} .. {hi}") });
-        }
-        if !(fixed.is_finite() && fixed > 0.0) {
-            return Err(SearchError::Range { what: format!("{fixed_name} = {fixed} must be positive") });
-        }
-        match *self {
-            Sweep::DynamicPressure { .. } if lo < 0.0 => {
-                Err(SearchError::Range { what: format!("q_min = {lo} is negative") })
-            }
-            Sweep::Velocity { .. } if lo <= 0.0 => {
-                Err(SearchError::Range { what: format!("v_min = {lo} must be positive") })
-            }
-            _ => Ok(()),
-        }
-    }
+    /// The verdict, from the counters by [`SearchDiagnostics::status`]: `not_converged` if a
+    /// refinement hit its limit, `flagged` if steps were forced or the sweep truncated, else
+    /// `converged`.
+    pub status: Status,
+    /// The counters behind the status.
+    pub diagnostics: SearchDiagnostics,
 }
 
 /// Labels the roots of a system at `q = 0` by the block of the state vector that is
@@ -671,17 +624,19 @@ pub fn flutter_search_with_progress<F: SystemFamily + ?Sized>(
         }
     }
     divergence.sort_by(|x, y| x.q.total_cmp(&y.q));
+    let diagnostics = SearchDiagnostics {
+        eigen_solves: tracker.eigen_solves,
+        forced_steps: tracker.forced_steps,
+        unconverged_refinements: unconverged,
+        truncated,
+    };
     Ok(FlutterSearch {
         locus: Locus { sweep, points, branches },
         flutter,
         divergence,
         beyond_range: beyond,
-        status: SearchStatus {
-            eigen_solves: tracker.eigen_solves,
-            forced_steps: tracker.forced_steps,
-            unconverged_refinements: unconverged,
-            truncated,
-        },
+        status: diagnostics.status(),
+        diagnostics,
     })
 }
 
@@ -775,8 +730,8 @@ fn advance<F: SystemFamily + ?Sized>(
 /// Then `p ← p − Re λ / Re λ_p`. The start is the secant point of the bracket and the
 /// eigenpair there; the result is confirmed by one eigenvalue solve at the final `p` (the
 /// reported root is the solver's, so its real part is that of an eigenvalue, not of the
-/// iteration). Should the iteration leave the bracket or not settle, a bracketed secant
-/// (Illinois) on `Re λ(p)`, eigenvalues only, takes over.
+/// iteration). Should the iteration leave the bracket or not settle, Brent's method on
+/// `Re λ(p)`, eigenvalues only, takes over (`fallback`).
 fn refine<F: SystemFamily + ?Sized>(
     tracker: &mut Tracker<'_, F>,
     sweep: &Sweep,
@@ -870,12 +825,16 @@ fn refine<F: SystemFamily + ?Sized>(
             return Ok((p, values[j], true));
         }
     }
-    illinois(tracker, sweep, left, right, i, settings, &pick)
+    fallback(tracker, sweep, left, right, i, settings, &pick)
 }
 
-/// The fallback refinement: a bracketed secant with the Illinois modification on
-/// `Re λ_i(p)`, following the branch by the root nearest to the last one.
-fn illinois<F: SystemFamily + ?Sized>(
+/// The fallback refinement: Brent's method (the crate's one bracketed root finder, module
+/// `root1d`) on `Re λ_i(p)` over the bracket of the two accepted points, eigenvalues only,
+/// following the branch by the root nearest to its linear interpolation between them; to
+/// a bracket of relative width [`LocusSettings::refine_tolerance`], in at most
+/// [`LocusSettings::max_refine_iterations`] evaluations. Returns the parameter, the root
+/// there (the one the method evaluated at that parameter) and whether it converged.
+fn fallback<F: SystemFamily + ?Sized>(
     tracker: &mut Tracker<'_, F>,
     sweep: &Sweep,
     left: &(f64, FlightCondition, Vec<c64>),
@@ -884,33 +843,42 @@ fn illinois<F: SystemFamily + ?Sized>(
     settings: &LocusSettings,
     pick: &dyn Fn(&[c64], c64) -> usize,
 ) -> Result<(f64, c64, bool), SearchError> {
-    let (mut a, mut fa, mut b, mut fb) = (left.0, left.2[i].re, right.0, right.2[i].re);
-    let mut lambda = left.2[i];
     let (la, lb) = (left.2[i], right.2[i]);
-    for _ in 0..settings.max_refine_iterations {
-        let mut p = b - fb * (b - a) / (fb - fa);
-        if !(p > a.min(b) && p < a.max(b)) {
-            p = 0.5 * (a + b);
-        }
+    // Every evaluated (p, λ), so that the root at Brent's answer is known without a solve.
+    let mut seen: Vec<(f64, c64)> = vec![(left.0, la), (right.0, lb)];
+    let mut failure: Option<SearchError> = None;
+    let mut f = |p: f64| -> f64 {
         let pred = la + (lb - la) * ((p - left.0) / (right.0 - left.0));
-        let sys = tracker.family.system(sweep.flight(p)?).map_err(SearchError::system)?;
-        let (_, values) = tracker.values(&sys);
-        lambda = values[pick(&values, pred)];
-        let f = lambda.re;
-        if f.abs() <= 1e-15 * tracker.scale(lambda) || (b - a).abs() <= settings.refine_tolerance * p.abs().max(1e-300)
+        let sys = match sweep
+            .flight(p)
+            .map_err(SearchError::from)
+            .and_then(|f| tracker.family.system(f).map_err(SearchError::system))
         {
-            return Ok((p, lambda, true));
-        }
-        if (f <= 0.0) != (fb <= 0.0) {
-            a = b;
-            fa = fb;
-        } else {
-            fa /= 2.0;
-        }
-        b = p;
-        fb = f;
+            Ok(sys) => sys,
+            Err(e) => {
+                failure = Some(e);
+                return f64::NAN;
+            }
+        };
+        let (_, values) = tracker.values(&sys);
+        let lambda = values[pick(&values, pred)];
+        seen.push((p, lambda));
+        lambda.re
+    };
+    let solution =
+        brent(&mut f, left.0, right.0, la.re, lb.re, settings.refine_tolerance, settings.max_refine_iterations);
+    if let Some(e) = failure {
+        return Err(e);
     }
-    Ok((0.5 * (a + b), lambda, false))
+    let root_at = |p: f64| seen.iter().rev().find(|(x, _)| *x == p).map(|&(_, l)| l);
+    match solution {
+        Some(Solution { x, converged }) => Ok((x, root_at(x).expect("Brent answers an evaluated point"), converged)),
+        // A non-finite root: the last point evaluated, not converged.
+        None => {
+            let &(p, lambda) = seen.last().expect("the ends are in the list");
+            Ok((p, lambda, false))
+        }
+    }
 }
 
 /// The roots of `family` at `flight`, each with the label of its branch, found by tracking
@@ -938,7 +906,7 @@ pub fn roots_at<F: SystemFamily + ?Sized>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use asero_statespace::{Loop, Partition};
+    use asero_statespace::{Loop, Partition, StateSpaceError};
 
     /// `ξ̈ + (0.1 − q) ξ̇ + ξ = 0`: `Re λ = −(0.1 − q)/2`, flutter exactly at `q = 0.1`
     /// with `ω = √(1 − (0.1 − q)²/4) = 1`.
@@ -985,10 +953,10 @@ mod tests {
         (q, f, v)
     }
 
-    /// Both refinements — the bordered Newton and its Illinois fallback — find the exact
+    /// Both refinements — the bordered Newton and its Brent fallback — find the exact
     /// crossing `q = 0.1` (to 1e-12: the tolerance is 1e-13, the root's sensitivity 1/2).
     #[test]
-    fn newton_and_the_illinois_fallback_find_the_exact_crossing() {
+    fn newton_and_the_brent_fallback_find_the_exact_crossing() {
         let settings = LocusSettings::default();
         let sweep = Sweep::DynamicPressure { velocity: 1.0, q_min: 0.0, q_max: 0.3 };
         let (left, right) = (root_at(0.02), root_at(0.25));
@@ -1005,7 +973,7 @@ mod tests {
                 .min_by(|&x, &y| (values[x] - pred).norm().total_cmp(&(values[y] - pred).norm()))
                 .unwrap()
         };
-        let (p, lambda, converged) = illinois(&mut tracker, &sweep, &left, &right, 0, &settings, &pick).unwrap();
-        assert!(converged && (p - 0.1).abs() < 1e-12 && lambda.re.abs() < 1e-12, "Illinois: {p} {lambda}");
+        let (p, lambda, converged) = fallback(&mut tracker, &sweep, &left, &right, 0, &settings, &pick).unwrap();
+        assert!(converged && (p - 0.1).abs() < 1e-12 && lambda.re.abs() < 1e-12, "Brent: {p} {lambda}");
     }
 }
