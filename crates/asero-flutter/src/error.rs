@@ -8,6 +8,7 @@
 //! status of the result.
 
 use asero_model::ModelError;
+use asero_model::field::{self, FieldError};
 use asero_statespace::StateSpaceError;
 use thiserror::Error;
 
@@ -16,24 +17,11 @@ use thiserror::Error;
 #[derive(Debug, Clone, PartialEq, Error)]
 #[non_exhaustive]
 pub enum FlutterError {
-    /// A NaN or infinite number.
-    #[error("{field}: value {value} is not finite")]
-    NonFinite {
-        /// The field, e.g. `sweep.velocity.v_min`.
-        field: String,
-        /// The value.
-        value: f64,
-    },
-    /// A number outside its allowed range.
-    #[error("{field}: value {value} is out of range: {reason}")]
-    OutOfRange {
-        /// The field.
-        field: String,
-        /// The value.
-        value: f64,
-        /// The allowed range, in words.
-        reason: &'static str,
-    },
+    /// A number or count that is not finite or outside its range
+    /// ([`asero_model::FieldError`]: `NonFinite`, `OutOfRange`, `CountOutOfRange`, the
+    /// field named as a path such as `sweep.velocity.v_min` or `settings.steps`).
+    #[error(transparent)]
+    Field(#[from] FieldError),
     /// A sweep range whose end equals its start.
     #[error("{field}: the range {min} .. {max} is empty; the end must exceed the start")]
     EmptyRange {
@@ -53,16 +41,6 @@ pub enum FlutterError {
         min: f64,
         /// Its end.
         max: f64,
-    },
-    /// A count or setting that must be positive is not.
-    #[error("{field}: {value} is out of range: {reason}")]
-    CountOutOfRange {
-        /// The field.
-        field: String,
-        /// The value.
-        value: usize,
-        /// The allowed range, in words.
-        reason: &'static str,
     },
     /// A model feature the method does not handle.
     #[error("{field}: {reason}")]
@@ -108,24 +86,19 @@ impl SearchError {
 
 /// `Ok` when `x` is finite, else [`FlutterError::NonFinite`] naming `field`.
 pub(crate) fn check_finite(field: &str, x: f64) -> Result<(), FlutterError> {
-    if x.is_finite() { Ok(()) } else { Err(FlutterError::NonFinite { field: field.into(), value: x }) }
+    field::check_finite(field, x)?;
+    Ok(())
 }
 
-/// `Ok` when `x` is finite and positive.
 pub(crate) fn check_positive(field: &str, x: f64) -> Result<(), FlutterError> {
-    check_finite(field, x)?;
-    if x > 0.0 {
-        Ok(())
-    } else {
-        Err(FlutterError::OutOfRange { field: field.into(), value: x, reason: "must be positive" })
-    }
+    field::check_positive(field, x)?;
+    Ok(())
 }
 
-/// `Ok` when `value ≥ 1`.
 pub(crate) fn check_count(field: &str, value: usize) -> Result<(), FlutterError> {
     if value >= 1 {
         Ok(())
     } else {
-        Err(FlutterError::CountOutOfRange { field: field.into(), value, reason: "must be at least 1" })
+        Err(FieldError::CountOutOfRange { field: field.into(), value, reason: "must be at least 1".into() }.into())
     }
 }

@@ -68,6 +68,7 @@ use crate::tracking::{
     self, Candidate, Pred, Root, Step, Tracking, TrackingSettings, continuation, interpolate, linspace,
 };
 use crate::types::{Direction, FlutterPoint};
+use asero_model::FieldError;
 use asero_model::{Model, Status};
 use faer::linalg::solvers::Solve;
 use faer::{Mat, c64};
@@ -375,27 +376,27 @@ impl KSettings {
                 check_positive("settings.grid.uniform.k_min", *k_min)?;
                 check_positive("settings.grid.uniform.k_max", *k_max)?;
                 if k_max <= k_min {
-                    return Err(FlutterError::OutOfRange {
+                    return Err(FlutterError::Field(FieldError::OutOfRange {
                         field: "settings.grid.uniform.k_max".into(),
                         value: *k_max,
-                        reason: "must exceed k_min",
-                    });
+                        reason: "must exceed k_min".into(),
+                    }));
                 }
                 if *count < 2 {
-                    return Err(FlutterError::CountOutOfRange {
+                    return Err(FlutterError::Field(FieldError::CountOutOfRange {
                         field: "settings.grid.uniform.count".into(),
                         value: *count,
-                        reason: "must be at least 2",
-                    });
+                        reason: "must be at least 2".into(),
+                    }));
                 }
             }
             KGrid::Values(v) => {
                 if v.len() < 2 {
-                    return Err(FlutterError::CountOutOfRange {
+                    return Err(FlutterError::Field(FieldError::CountOutOfRange {
                         field: "settings.grid.values".into(),
                         value: v.len(),
-                        reason: "needs at least 2 values",
-                    });
+                        reason: "needs at least 2 values".into(),
+                    }));
                 }
                 for (i, &k) in v.iter().enumerate() {
                     check_positive(&format!("settings.grid.values[{i}]"), k)?;
@@ -406,11 +407,11 @@ impl KSettings {
         check_count("settings.lead_in_steps", self.lead_in_steps)?;
         check_positive("settings.density_perturbation", self.density_perturbation)?;
         if self.density_perturbation >= 0.5 {
-            return Err(FlutterError::OutOfRange {
+            return Err(FlutterError::Field(FieldError::OutOfRange {
                 field: "settings.density_perturbation".into(),
                 value: self.density_perturbation,
-                reason: "must be below 0.5",
-            });
+                reason: "must be below 0.5".into(),
+            }));
         }
         self.tracking.check("settings.tracking")
     }
@@ -435,22 +436,22 @@ impl KSettings {
             }
             KGrid::Uniform { k_min, k_max, count } => {
                 if *k_max > top {
-                    return Err(FlutterError::OutOfRange {
+                    return Err(FlutterError::Field(FieldError::OutOfRange {
                         field: "settings.grid.uniform.k_max".into(),
                         value: *k_max,
-                        reason: "must not exceed the largest tabulated k (no extrapolation)",
-                    });
+                        reason: "must not exceed the largest tabulated k (no extrapolation)".into(),
+                    }));
                 }
                 linspace(*k_min, *k_max, count - 1)
             }
             KGrid::Values(v) => {
                 for (i, &k) in v.iter().enumerate() {
                     if k > top {
-                        return Err(FlutterError::OutOfRange {
+                        return Err(FlutterError::Field(FieldError::OutOfRange {
                             field: format!("settings.grid.values[{i}]"),
                             value: k,
-                            reason: "must not exceed the largest tabulated k (no extrapolation)",
-                        });
+                            reason: "must not exceed the largest tabulated k (no extrapolation)".into(),
+                        }));
                     }
                 }
                 v.clone()

@@ -7,6 +7,7 @@
 //! [`FlutterError`] that names the field.
 
 use crate::error::{FlutterError, SearchError};
+use asero_model::FieldError;
 use asero_statespace::{FlightCondition, StateSpaceError};
 use serde::{Deserialize, Serialize};
 
@@ -53,13 +54,19 @@ pub(crate) enum SweepProblem {
 impl From<SweepProblem> for FlutterError {
     fn from(p: SweepProblem) -> FlutterError {
         match p {
-            SweepProblem::NonFinite { field, value } => FlutterError::NonFinite { field: field.into(), value },
-            SweepProblem::NotPositive { field, value } => {
-                FlutterError::OutOfRange { field: field.into(), value, reason: "must be positive" }
+            SweepProblem::NonFinite { field, value } => {
+                FlutterError::Field(FieldError::NonFinite { field: field.into(), value })
             }
-            SweepProblem::Negative { field, value } => {
-                FlutterError::OutOfRange { field: field.into(), value, reason: "must not be negative" }
-            }
+            SweepProblem::NotPositive { field, value } => FlutterError::Field(FieldError::OutOfRange {
+                field: field.into(),
+                value,
+                reason: "must be positive".into(),
+            }),
+            SweepProblem::Negative { field, value } => FlutterError::Field(FieldError::OutOfRange {
+                field: field.into(),
+                value,
+                reason: "must not be negative".into(),
+            }),
             SweepProblem::Empty { field, min, max } => FlutterError::EmptyRange { field: field.into(), min, max },
             SweepProblem::Reversed { field, min, max } => FlutterError::ReversedRange { field: field.into(), min, max },
         }

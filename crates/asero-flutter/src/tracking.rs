@@ -6,6 +6,7 @@
 //! the k-method's `k`; the solver of one parameter value is the method's.
 
 use crate::error::{FlutterError, check_finite, check_positive};
+use asero_model::FieldError;
 use num_complex::Complex64;
 use serde::{Deserialize, Serialize};
 
@@ -59,19 +60,19 @@ impl TrackingSettings {
     pub(crate) fn check(&self, prefix: &str) -> Result<(), FlutterError> {
         check_finite(&format!("{prefix}.mac_weight"), self.mac_weight)?;
         if self.mac_weight < 0.0 {
-            return Err(FlutterError::OutOfRange {
+            return Err(FlutterError::Field(FieldError::OutOfRange {
                 field: format!("{prefix}.mac_weight"),
                 value: self.mac_weight,
-                reason: "must not be negative",
-            });
+                reason: "must not be negative".into(),
+            }));
         }
         check_positive(&format!("{prefix}.ambiguity_ratio"), self.ambiguity_ratio)?;
         if self.ambiguity_ratio > 1.0 {
-            return Err(FlutterError::OutOfRange {
+            return Err(FlutterError::Field(FieldError::OutOfRange {
                 field: format!("{prefix}.ambiguity_ratio"),
                 value: self.ambiguity_ratio,
-                reason: "must not exceed 1",
-            });
+                reason: "must not exceed 1".into(),
+            }));
         }
         check_positive(&format!("{prefix}.max_relative_jump"), self.max_relative_jump)?;
         check_positive(&format!("{prefix}.prediction_ratio"), self.prediction_ratio)?;

@@ -5,6 +5,7 @@ use asero_aero::Samples;
 use asero_flutter::Sweep;
 use asero_flutter::kmethod::{KGrid, KSettings, k_method};
 use asero_flutter::pk::{FlutterError, PkSettings, pk_flutter};
+use asero_model::FieldError;
 
 fn pk_err(sweep: Sweep) -> FlutterError {
     pk_flutter(&Samples::typical_section_2dof(), sweep, &PkSettings::default()).expect_err("bad input")
@@ -38,11 +39,11 @@ fn empty_and_reversed_ranges() {
 #[test]
 fn nan_and_non_positive_values() {
     let e = check(Sweep::Velocity { density: 1.0, v_min: f64::NAN, v_max: 2.0 }, "sweep.velocity.v_min");
-    assert!(matches!(e, FlutterError::NonFinite { .. }));
+    assert!(matches!(e, FlutterError::Field(FieldError::NonFinite { .. })));
     check(Sweep::Velocity { density: 1.0, v_min: 1.0, v_max: f64::NAN }, "sweep.velocity.v_max");
     check(Sweep::Velocity { density: f64::INFINITY, v_min: 1.0, v_max: 2.0 }, "sweep.velocity.density");
     let e = check(Sweep::Velocity { density: 0.0, v_min: 1.0, v_max: 2.0 }, "sweep.velocity.density");
-    assert!(matches!(e, FlutterError::OutOfRange { .. }) && e.to_string().contains("positive"));
+    assert!(matches!(e, FlutterError::Field(FieldError::OutOfRange { .. })) && e.to_string().contains("positive"));
     // V = 0 has no reduced frequency (k = ω b / V).
     check(Sweep::Velocity { density: 1.0, v_min: 0.0, v_max: 2.0 }, "sweep.velocity.v_min");
     check(Sweep::DynamicPressure { velocity: f64::NAN, q_min: 0.0, q_max: 1.0 }, "sweep.dynamic_pressure.velocity");
@@ -55,13 +56,20 @@ fn bad_settings() {
     let model = Samples::typical_section_2dof();
     let sweep = Sweep::Velocity { density: 1.0, v_min: 1.0, v_max: 2.0 };
     let e = pk_flutter(&model, sweep, &PkSettings { steps: 0, ..PkSettings::default() }).unwrap_err();
-    assert!(matches!(e, FlutterError::CountOutOfRange { value: 0, .. }) && e.to_string().contains("settings.steps"));
+    assert!(
+        matches!(e, FlutterError::Field(FieldError::CountOutOfRange { value: 0, .. }))
+            && e.to_string().contains("settings.steps")
+    );
     let e = pk_flutter(&model, sweep, &PkSettings { k_tolerance: f64::NAN, ..PkSettings::default() }).unwrap_err();
     assert!(e.to_string().contains("settings.k_tolerance"), "{e}");
     // A k-method grid above the table would need extrapolation.
     let grid = KGrid::Values(vec![0.5, 1.5]);
     let e = k_method(&model, sweep, &KSettings { grid, ..KSettings::default() }).unwrap_err();
-    assert!(matches!(e, FlutterError::OutOfRange { .. }) && e.to_string().contains("settings.grid.values[1]"), "{e}");
+    assert!(
+        matches!(e, FlutterError::Field(FieldError::OutOfRange { .. }))
+            && e.to_string().contains("settings.grid.values[1]"),
+        "{e}"
+    );
 }
 
 #[test]
