@@ -163,25 +163,38 @@ pub fn compare(run: &Value, golden: &Value) -> Vec<String> {
     problems
 }
 
-fn study(model: &str, extra: &[&str]) -> Result<Value> {
+/// Builds the `asero` binary and returns its path. The build selects the workspace's bins
+/// and tests, so its features (dev-dependencies included) are those of `cargo test
+/// --workspace`: after the tests (as in `cargo xtask ci`) it is the same build and
+/// compiles nothing, where `cargo run -p asero-cli` would resolve other features and
+/// rebuild the numerical crates and their dependencies once more.
+fn asero_binary() -> Result<PathBuf> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let out = Command::new(cargo)
         .current_dir(root())
-        .args([
-            "run",
-            "--quiet",
-            "--locked",
-            "-p",
-            "asero-cli",
-            "--",
-            "study",
-            model,
-            "--json",
-            "--constraints",
-            "special",
-            "--repetitions",
-            "1",
-        ])
+        .args(["build", "--workspace", "--bins", "--tests", "--locked", "--message-format=json-render-diagnostics"])
+        .stderr(std::process::Stdio::inherit())
+        .output()
+        .context("building asero")?;
+    if !out.status.success() {
+        bail!("building asero failed");
+    }
+    for line in String::from_utf8_lossy(&out.stdout).lines() {
+        let Ok(msg) = serde_json::from_str::<Value>(line) else { continue };
+        let is_asero = msg["reason"] == "compiler-artifact"
+            && msg["target"]["name"] == "asero"
+            && msg["target"]["kind"].as_array().is_some_and(|k| k.iter().any(|k| k == "bin"));
+        if let (true, Some(exe)) = (is_asero, msg["executable"].as_str()) {
+            return Ok(PathBuf::from(exe));
+        }
+    }
+    bail!("cargo build reported no asero executable")
+}
+
+fn study(asero: &Path, model: &str, extra: &[&str]) -> Result<Value> {
+    let out = Command::new(asero)
+        .current_dir(root())
+        .args(["study", model, "--json", "--constraints", "special", "--repetitions", "1"])
         .args(extra)
         .output()
         .context("running asero study")?;
@@ -193,10 +206,11 @@ fn study(model: &str, extra: &[&str]) -> Result<Value> {
 
 /// Runs the validation; with `bless`, rewrites the golden files.
 pub fn run(bless: bool) -> Result<()> {
+    let asero = asero_binary()?;
     let mut failed = 0;
     println!("{:<24} {:>8} {:>10}  result", "case", "figures", "worst rel");
     for (case, model, extra) in CASES {
-        let result = study(model, extra)?;
+        let result = study(&asero, model, extra)?;
         let path = root().join("fixtures/expected").join(format!("{case}.json"));
         let mut text = serde_json::to_string_pretty(&result)?;
         text.push('\n');
