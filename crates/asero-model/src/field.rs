@@ -3,8 +3,9 @@
 //! `check_*` functions that make one.
 //!
 //! It is the shared vocabulary of the input checks of the model ([`crate::ModelError`]),
-//! of the aerodynamic settings (`asero-aero`) and of the planform (`asero-wing`): each of
-//! their error types wraps it in one transparent variant, so the messages are the same
+//! of the aerodynamic settings (`asero-aero`), of the planform (`asero-wing`) and of the
+//! p-k and k settings and sweeps (`asero-flutter`): each of their error types wraps it in
+//! one transparent variant, so the messages are the same
 //! whichever crate checks the field.
 //!
 //! ```
