@@ -18,7 +18,8 @@ use std::process::Command;
 pub const TOLERANCE: f64 = 1e-7;
 
 /// `(case, model file, extra study arguments)`: every model file in `fixtures/` (a JSON
-/// twin of a RON file is checked to be the same model, [`fixture_models_are_covered`]).
+/// twin of a RON file, checked to be the same model by `asero-cli`'s fixture tests;
+/// [`fixture_models_are_covered`]).
 /// Flight ranges: HA145B and Goland as in their tests and docs/validation.md; the typical
 /// sections over speeds that contain their flutter points; the closed-loop section with the
 /// rate-damper gain of asero-flutter's closed-loop test; the fighter wing (the study's
@@ -89,14 +90,10 @@ pub fn fixture_models_are_covered() -> Result<Vec<String>> {
         }
         let twin = rel.trim_end_matches(".json").to_string() + ".ron";
         if ext == "json" && CASES.iter().any(|(_, m, _)| *m == twin) {
-            let read = |p: &str| -> Result<asero_model::Model> {
-                let text = std::fs::read_to_string(root().join(p)).with_context(|| p.to_string())?;
-                let format = asero_model::parse::Format::from_path(Path::new(p)).with_context(|| p.to_string())?;
-                asero_model::parse::from_str(&text, format).with_context(|| p.to_string())
-            };
-            if read(&rel)? != read(&twin)? {
-                problems.push(format!("{rel}: differs from its twin {twin}"));
-            }
+            // The twin holds the same model: `asero-cli`'s test
+            // `json_twins_hold_the_same_model` checks it (xtask stays free of the numerical
+            // crates, so that its own build shares nothing with, and delays nothing of, the
+            // workspace's).
             continue;
         }
         problems.push(format!(
@@ -181,9 +178,12 @@ fn asero_binary() -> Result<PathBuf> {
     }
     for line in String::from_utf8_lossy(&out.stdout).lines() {
         let Ok(msg) = serde_json::from_str::<Value>(line) else { continue };
+        // The binary itself, not the unit-test harness of its `main.rs` (also a `bin`
+        // target named `asero`, with `profile.test`).
         let is_asero = msg["reason"] == "compiler-artifact"
             && msg["target"]["name"] == "asero"
-            && msg["target"]["kind"].as_array().is_some_and(|k| k.iter().any(|k| k == "bin"));
+            && msg["target"]["kind"].as_array().is_some_and(|k| k.iter().any(|k| k == "bin"))
+            && msg["profile"]["test"] == false;
         if let (true, Some(exe)) = (is_asero, msg["executable"].as_str()) {
             return Ok(PathBuf::from(exe));
         }

@@ -104,6 +104,29 @@ fn sample_fixtures_are_up_to_date() {
     );
 }
 
+/// Every JSON model at the top of `fixtures/` with a RON file of the same stem holds the
+/// same model (`cargo xtask validate` runs the RON one and takes the JSON twin as covered).
+#[test]
+fn json_twins_hold_the_same_model() {
+    let mut twins = 0;
+    for entry in std::fs::read_dir(fixtures()).unwrap() {
+        let json = entry.unwrap().path();
+        let ron = json.with_extension("ron");
+        if json.extension().is_none_or(|e| e != "json") || !ron.is_file() {
+            continue;
+        }
+        let read = |p: &Path| {
+            let format = asero_model::Format::from_path(p).unwrap();
+            asero_model::Model::from_str_as(&std::fs::read_to_string(p).unwrap(), format)
+                .unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+        };
+        assert_eq!(read(&json), read(&ron), "{} differs from its twin {}", json.display(), ron.display());
+        twins += 1;
+    }
+    // typical-section-ase and two-mode-example have JSON twins today.
+    assert!(twins >= 2, "{twins} twins found");
+}
+
 #[test]
 fn sample_command_lists_writes_and_rejects() {
     let (ok, out, _) = asero(&["sample", "--list"]);
