@@ -143,22 +143,6 @@ impl SweepArgs {
     }
 }
 
-/// The flight condition at the start of a sweep (the lowest `q` or `V`).
-pub fn sweep_start(sweep: &Sweep) -> Result<FlightCondition> {
-    Ok(match *sweep {
-        Sweep::DynamicPressure { velocity, q_min, .. } => FlightCondition::new(q_min, velocity)?,
-        Sweep::Velocity { density, v_min, .. } => FlightCondition::from_density(density, v_min)?,
-    })
-}
-
-/// The flight condition at the end of a sweep (the highest `q` or `V`).
-pub fn sweep_end(sweep: &Sweep) -> Result<FlightCondition> {
-    Ok(match *sweep {
-        Sweep::DynamicPressure { velocity, q_max, .. } => FlightCondition::new(q_max, velocity)?,
-        Sweep::Velocity { density, v_max, .. } => FlightCondition::from_density(density, v_max)?,
-    })
-}
-
 /// The plot options shared by the commands that draw.
 #[derive(clap::Args, Clone, Debug, Default)]
 pub struct PlotArgs {

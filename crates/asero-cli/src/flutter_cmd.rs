@@ -5,7 +5,7 @@
 //! of docs/flutter-format.md) and [`FlutterReport::text`] prints it.
 
 use crate::acquire::{gains_for, prepare};
-use crate::args::{FitSource, PlotArgs, SweepArgs, sweep_start};
+use crate::args::{FitSource, PlotArgs, SweepArgs};
 use crate::labels::damping_ratio;
 use anyhow::{Result, bail};
 use asero_flutter::kmethod::KDiagnostics;
@@ -73,7 +73,7 @@ pub fn search(asm: &Assembler, sweep: Sweep, gains: Option<&[f64]>, settings: &L
     };
     let result: Result<FlutterSearch, SearchError> = match gains {
         Some(g) => {
-            let gains = gains_for(&asm.assemble(sweep_start(&sweep)?)?, g)?;
+            let gains = gains_for(&asm.assemble(sweep.flight(sweep.bounds().0)?)?, g)?;
             flutter_search_with_progress(&asero_flutter::ClosedLoop { open: asm, gains }, sweep, settings, &mut report)
         }
         None => flutter_search_with_progress(asm, sweep, settings, &mut report),

@@ -102,7 +102,7 @@ fn ordered(field: &'static str, min: f64, max: f64) -> Result<(), SweepProblem> 
 
 impl Sweep {
     /// The swept range `(min, max)` as given (unchecked).
-    pub(crate) fn bounds(&self) -> (f64, f64) {
+    pub fn bounds(&self) -> (f64, f64) {
         match *self {
             Sweep::DynamicPressure { q_min, q_max, .. } => (q_min, q_max),
             Sweep::Velocity { v_min, v_max, .. } => (v_min, v_max),
@@ -165,8 +165,9 @@ impl Sweep {
 
     /// The flight condition of the state-space search at parameter `p` (`q` or `V`, as
     /// swept), through the checked constructors of [`FlightCondition`] (for a velocity
-    /// sweep the density is recomputed as `2q/V²`).
-    pub(crate) fn flight(&self, p: f64) -> Result<FlightCondition, StateSpaceError> {
+    /// sweep the density is recomputed as `2q/V²`). `flight(bounds().0)` is the start of
+    /// the sweep, where the CLI sizes closed-loop gains and ranks modes.
+    pub fn flight(&self, p: f64) -> Result<FlightCondition, StateSpaceError> {
         match *self {
             Sweep::DynamicPressure { velocity, .. } => FlightCondition::new(p, velocity),
             Sweep::Velocity { density, .. } => FlightCondition::from_density(density, p),

@@ -12,7 +12,7 @@
 mod report;
 
 use crate::acquire::gains_for;
-use crate::args::{FitSource, PlotArgs, SweepArgs, sweep_end, sweep_start};
+use crate::args::{FitSource, PlotArgs, SweepArgs};
 use anyhow::{Context, Result, bail};
 use asero_flutter::{ClosedLoop, Direction, FlutterPoint, LocusSettings, Sweep, SystemFamily, flutter_search};
 use asero_model::Model;
@@ -204,7 +204,7 @@ impl Inputs {
         }
         let (asm, quality) = assembler(&model, &regular_fit, &label)?;
         crate::acquire::warn_left_out(&model);
-        let rest = sweep_start(&sweep)?;
+        let rest = sweep.flight(sweep.bounds().0)?;
         let default_gains = args.model.is_none().then(asero_wing::Samples::fighter_wing_gains);
         let gain_list = args.gains.clone().or(default_gains);
         let gains = match &gain_list {
@@ -307,7 +307,7 @@ impl Cases {
 fn timing(inp: &Inputs, full: &Flutter, repetitions: usize) -> Result<Timing> {
     let at = match full.open {
         Some(p) => FlightCondition::new(p.q, p.velocity)?,
-        None => sweep_end(&inp.sweep)?,
+        None => inp.sweep.flight(inp.sweep.bounds().1)?,
     };
     let full_sys = inp.asm.assemble(at)?;
     let mut models = vec![TimedModel {
