@@ -5,6 +5,7 @@
 //! assembled open-loop system of a command ([`prepare`]) and its `--gains` ([`gains_for`]).
 
 use crate::args::{FitMethodArg, FitOptions, FitSource};
+use crate::labels::Unresolved;
 use anyhow::{Context, Result, bail};
 use asero_model::{Format, Model};
 use asero_rfa::{
@@ -86,21 +87,16 @@ pub fn parse_constraints(text: &str, model: &Model) -> Result<ConstraintSet> {
             if tok.is_empty() {
                 bail!("--constraints {text}: empty mode in the list");
             }
-            let index = match model.mode_index(tok) {
-                Some(i) => i,
-                None => tok.parse::<usize>().map_err(|_| {
-                    anyhow::anyhow!(
-                        "--constraints {text}: '{tok}' is neither a mode name nor a 0-based mode index (modes: {})",
-                        model.modes.join(", ")
-                    )
-                })?,
-            };
-            if index >= model.n_modes() {
-                bail!(
+            let index = crate::labels::name_or_index(tok, &model.modes).map_err(|e| match e {
+                Unresolved::Neither => anyhow::anyhow!(
+                    "--constraints {text}: '{tok}' is neither a mode name nor a 0-based mode index (modes: {})",
+                    model.modes.join(", ")
+                ),
+                Unresolved::OutOfRange(index) => anyhow::anyhow!(
                     "--constraints {text}: mode index {index} is out of range: the model has {} modes",
                     model.n_modes()
-                );
-            }
+                ),
+            })?;
             eliminated.push(index);
         }
         return Ok(ConstraintSet::Special { eliminated });

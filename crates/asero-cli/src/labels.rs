@@ -17,3 +17,23 @@ pub fn column_names(model: &Model) -> Vec<String> {
 pub fn damping_ratio(l: faer::c64) -> f64 {
     if l.norm() == 0.0 { 1.0 } else { -l.re / l.norm() }
 }
+
+/// Why a token of a mode or column list names no entry ([`name_or_index`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Unresolved {
+    /// Neither one of the names nor a non-negative integer.
+    Neither,
+    /// An index past the end of the list.
+    OutOfRange(usize),
+}
+
+/// The entry of `names` that `token` names: a token that is one of the names is that
+/// entry, otherwise it must be a 0-based index (the rule of `--eliminate`,
+/// `--constraints special:<modes>` and `--plot-terms`). Each caller words its own error.
+pub fn name_or_index(token: &str, names: &[String]) -> Result<usize, Unresolved> {
+    if let Some(i) = names.iter().position(|n| n == token) {
+        return Ok(i);
+    }
+    let i: usize = token.parse().map_err(|_| Unresolved::Neither)?;
+    if i < names.len() { Ok(i) } else { Err(Unresolved::OutOfRange(i)) }
+}

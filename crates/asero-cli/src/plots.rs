@@ -163,28 +163,23 @@ pub fn flutter_frequency_domain(
 /// mode, control or gust; a row or column may also be a name.
 pub fn parse_terms(text: &str, model: &Model) -> Result<Vec<(usize, usize)>> {
     let columns = crate::labels::column_names(model);
-    let index = |tok: &str, names: &[String], what: &str, n: usize| -> Result<usize> {
+    let index = |tok: &str, names: &[String], what: &str| -> Result<usize> {
         let tok = tok.trim();
-        if let Some(i) = names.iter().position(|x| x == tok) {
-            return Ok(i);
-        }
-        let i: usize = tok.parse().map_err(|_| {
-            anyhow::anyhow!("--plot-terms {text}: '{tok}' is neither a {what} name nor a 0-based index")
-        })?;
-        if i >= n {
-            bail!("--plot-terms {text}: {what} index {i} is out of range: there are {n}");
-        }
-        Ok(i)
+        crate::labels::name_or_index(tok, names).map_err(|e| match e {
+            crate::labels::Unresolved::Neither => {
+                anyhow::anyhow!("--plot-terms {text}: '{tok}' is neither a {what} name nor a 0-based index")
+            }
+            crate::labels::Unresolved::OutOfRange(i) => {
+                anyhow::anyhow!("--plot-terms {text}: {what} index {i} is out of range: there are {}", names.len())
+            }
+        })
     };
     let mut out = Vec::new();
     for (n, pair) in text.split(';').enumerate() {
         let Some((r, c)) = pair.split_once(',') else {
             bail!("--plot-terms {text}: term {n} ('{pair}') is not 'row,column'");
         };
-        out.push((
-            index(r, &model.modes, "row (mode)", model.n_modes())?,
-            index(c, &columns, "column", columns.len())?,
-        ));
+        out.push((index(r, &model.modes, "row (mode)")?, index(c, &columns, "column")?));
     }
     Ok(out)
 }

@@ -3,6 +3,7 @@
 
 use crate::acquire::{gains_for, prepare};
 use crate::args::{FitSource, FlightArgs};
+use crate::labels::Unresolved;
 use anyhow::{Result, bail};
 use asero_model::Model;
 use asero_reduce::{Method, ReductionSpec, Selection};
@@ -83,18 +84,15 @@ pub fn selection(eliminate: Option<&[String]>, highest: Option<usize>, model: &M
     }
     let mut ix = Vec::new();
     for tok in list.iter().map(|t| t.trim()) {
-        let i = match model.mode_index(tok) {
-            Some(i) => i,
-            None => tok.parse::<usize>().map_err(|_| {
-                anyhow::anyhow!(
-                    "--eliminate: unknown mode '{tok}': neither a mode name nor a 0-based index (modes: {})",
-                    model.modes.join(", ")
-                )
-            })?,
-        };
-        if i >= model.n_modes() {
-            bail!("--eliminate: mode index {i} is out of range: the model has {} modes", model.n_modes());
-        }
+        let i = crate::labels::name_or_index(tok, &model.modes).map_err(|e| match e {
+            Unresolved::Neither => anyhow::anyhow!(
+                "--eliminate: unknown mode '{tok}': neither a mode name nor a 0-based index (modes: {})",
+                model.modes.join(", ")
+            ),
+            Unresolved::OutOfRange(i) => {
+                anyhow::anyhow!("--eliminate: mode index {i} is out of range: the model has {} modes", model.n_modes())
+            }
+        })?;
         if !ix.contains(&i) {
             ix.push(i);
         }
