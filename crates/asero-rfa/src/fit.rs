@@ -29,9 +29,10 @@ use crate::approximation::{Method, RationalApproximation};
 use crate::constraints::{Rule, TermConstraint, TermConstraints};
 use crate::data::AeroData;
 use crate::error::{FitError, settings};
+use crate::lm;
 use crate::lstsq;
 use crate::report::{ErrorReport, FitLimit, FitReport};
-use crate::settings::{FitSettings, NelderMead, RootOptimization, Start};
+use crate::settings::{FitSettings, NelderMead, RootOptimization, Solver, Start};
 use crate::weights::ResolvedWeights;
 use asero_model::Status;
 use asero_model::{Model, Rows};
@@ -118,31 +119,12 @@ pub fn fit_with_progress(
         _ => None,
     };
     let mut counters = Counters::default();
-    let (gamma, roots_converged, warm, roots_at_bound) = match &settings.root_optimization {
-        RootOptimization::Off => (gamma0.clone(), true, d_start, Vec::new()),
-        RootOptimization::NelderMead(nm) => {
-            let found = search_roots(&problem, &gamma0, d_start, settings, nm, data.k_max(), &mut counters, progress);
-            (found.gamma, found.converged, found.d, found.at_bound)
-        }
+    let solved = match settings.method {
+        Method::Roger => solve_roger(&problem, &gamma0, settings, &mut counters, progress),
+        Method::MinimumState => solve_minimum_state(&problem, &gamma0, d_start, settings, &mut counters, progress),
     };
-    let (approximation, iterations, history, alternation_converged) = match settings.method {
-        Method::Roger => {
-            let proj = problem.project(&gamma);
-            let (c, _) = problem.roger(&proj);
-            (problem.roger_approximation(&gamma, &c, &settings.constraints), 0, Vec::new(), true)
-        }
-        Method::MinimumState => {
-            let proj = problem.project(&gamma);
-            let alt = problem.minimum_state(&proj, warm, settings.max_iterations, settings.tolerance);
-            counters.iterations += alt.iterations;
-            let c = problem.products(&alt.D, &alt.E);
-            let mut a = problem.approximation(Method::MinimumState, &gamma, &c, &settings.constraints);
-            a.D = alt.D.clone();
-            a.E = alt.E.clone();
-            a.R = gamma.iter().map(|g| -g).collect();
-            (a, alt.iterations, alt.history, alt.converged)
-        }
-    };
+    let Solved { approximation, iterations, history, alternation_converged, roots_converged, roots_at_bound, gamma } =
+        solved;
     let errors = ErrorReport::with_weights(&approximation, data, &problem.w);
     let limit = if !alternation_converged {
         Some(FitLimit::MaxIterations)
@@ -172,6 +154,169 @@ pub fn fit_with_progress(
     Ok(Fit { approximation, report })
 }
 
+/// What a method's solve gives [`fit_with_progress`].
+struct Solved {
+    approximation: RationalApproximation,
+    /// Iterations of the final solve and its cost history.
+    iterations: usize,
+    history: Vec<f64>,
+    alternation_converged: bool,
+    roots_converged: bool,
+    roots_at_bound: Vec<usize>,
+    /// The final roots, sorted increasing when they were optimized.
+    gamma: Vec<f64>,
+}
+
+/// The roots' box of a search from `gamma0`: `bounds` (relative to `k_max`) widened to
+/// include `gamma0`, in `ln γ`.
+fn root_box(gamma0: &[f64], bounds: [f64; 2], min_separation: f64, k_max: f64) -> lm::RootBox {
+    let lo = (bounds[0] * k_max).min(gamma0.iter().cloned().fold(f64::INFINITY, f64::min)).ln();
+    let hi = (bounds[1] * k_max).max(gamma0.iter().cloned().fold(0.0, f64::max)).ln();
+    lm::RootBox { lo, hi, sep: (1.0 + min_separation).ln().max(crate::settings::REPEATED_ROOT) }
+}
+
+/// The error a progress report shows for cost `f`.
+fn normalized(problem: &Problem<'_>, f: f64) -> f64 {
+    if problem.total > 0.0 { (f / problem.total).sqrt() } else { f.sqrt() }
+}
+
+fn solve_roger(
+    problem: &Problem<'_>,
+    gamma0: &[f64],
+    settings: &FitSettings,
+    counters: &mut Counters,
+    progress: &mut dyn FnMut(RootProgress),
+) -> Solved {
+    let k_max = problem.data.k_max();
+    let (gamma, roots_converged, roots_at_bound) = match &settings.root_optimization {
+        RootOptimization::Off => (gamma0.to_vec(), true, Vec::new()),
+        RootOptimization::NelderMead(nm) => {
+            let found = search_roots(problem, gamma0, None, settings, nm, k_max, counters, progress);
+            (found.gamma, found.converged, found.at_bound)
+        }
+        RootOptimization::Gradient(gs) => {
+            let rb = root_box(gamma0, gs.bounds, gs.min_separation, k_max);
+            let ctl = lm::Control {
+                max_iterations: gs.max_iterations,
+                tolerance: gs.tolerance,
+                floor: ROUNDOFF * problem.total,
+            };
+            let (gamma, out, at_bound) = lm::roger_roots(problem, gamma0, rb, ctl, &mut |it, f| {
+                progress(RootProgress {
+                    evaluations: it,
+                    max_evaluations: gs.max_iterations,
+                    best_error: normalized(problem, f),
+                })
+            });
+            counters.evaluations += out.evaluations;
+            counters.iterations += out.iterations;
+            (gamma, out.converged, at_bound)
+        }
+    };
+    let proj = problem.project(&gamma);
+    let (c, _) = problem.roger(&proj);
+    Solved {
+        approximation: problem.roger_approximation(&gamma, &c, &settings.constraints),
+        iterations: 0,
+        history: Vec::new(),
+        alternation_converged: true,
+        roots_converged,
+        roots_at_bound,
+        gamma,
+    }
+}
+
+fn solve_minimum_state(
+    problem: &Problem<'_>,
+    gamma0: &[f64],
+    d_start: Option<Rows>,
+    settings: &FitSettings,
+    counters: &mut Counters,
+    progress: &mut dyn FnMut(RootProgress),
+) -> Solved {
+    let k_max = problem.data.k_max();
+    let floor = ROUNDOFF * problem.total;
+    // The roots of the fixed-roots solve and its start.
+    let (gamma, warm, nm_result) = match &settings.root_optimization {
+        RootOptimization::NelderMead(nm) => {
+            let found = search_roots(problem, gamma0, d_start, settings, nm, k_max, counters, progress);
+            (found.gamma.clone(), found.d.clone(), Some(found))
+        }
+        _ => (gamma0.to_vec(), d_start, None),
+    };
+    let proj = problem.project(&gamma);
+    let alt = match settings.solver {
+        Solver::Alternation => problem.minimum_state(&proj, warm, settings.max_iterations, settings.tolerance),
+        Solver::LevenbergMarquardt => {
+            let ctl = lm::Control { max_iterations: settings.max_iterations, tolerance: settings.tolerance, floor };
+            let solve = |D: Rows, E: Rows| {
+                let s = lm::minimum_state(problem, &gamma, &D, &E, None, ctl, &mut |_, _| {});
+                Alternation {
+                    D: s.D,
+                    E: s.E,
+                    cost: s.outcome.cost,
+                    iterations: s.outcome.iterations,
+                    converged: s.outcome.converged,
+                    history: s.outcome.history,
+                }
+            };
+            match warm {
+                Some(d) => {
+                    let mut e = vec![vec![0.0; problem.data.n_columns()]; gamma.len()];
+                    let mut ws = lstsq::Workspace::new(problem.data.n_modes() * gamma.len(), gamma.len());
+                    problem.e_step(&proj, &d, &mut e, &mut ws);
+                    solve(d, e)
+                }
+                None => {
+                    // Two starts, the better kept: the bilinear problem has several local
+                    // minima, and Roger's rank-1 start and a few sweeps of the alternation
+                    // lead into different ones (on HA145B with 4 lags the first is 14 %
+                    // lower, with 6 lags the second 0.4 %; benches/README.md).
+                    let (d, e) = problem.roger_start(&proj);
+                    let first = solve(d, e);
+                    let a = problem.minimum_state(&proj, None, PRESWEEPS, settings.tolerance);
+                    let mut second = solve(a.D, a.E);
+                    second.iterations += first.iterations + a.iterations;
+                    if first.cost <= second.cost {
+                        Alternation { iterations: second.iterations, ..first }
+                    } else {
+                        second
+                    }
+                }
+            }
+        }
+    };
+    counters.iterations += alt.iterations;
+    let (gamma, D, E, iterations, history, alternation_converged, roots_converged, roots_at_bound) =
+        match (&settings.root_optimization, nm_result) {
+            (RootOptimization::Gradient(gs), _) => {
+                let rb = root_box(gamma0, gs.bounds, gs.min_separation, k_max);
+                let ctl = lm::Control { max_iterations: gs.max_iterations, tolerance: gs.tolerance, floor };
+                let s = lm::minimum_state(problem, &gamma, &alt.D, &alt.E, Some(rb), ctl, &mut |it, f| {
+                    progress(RootProgress {
+                        evaluations: it,
+                        max_evaluations: gs.max_iterations,
+                        best_error: normalized(problem, f),
+                    })
+                });
+                counters.evaluations += s.outcome.evaluations;
+                counters.iterations += s.outcome.iterations;
+                let (it, conv) = (s.outcome.iterations, s.outcome.converged);
+                (s.gamma, s.D, s.E, it, s.outcome.history, true, conv, s.at_bound)
+            }
+            (_, Some(found)) => {
+                (gamma, alt.D, alt.E, alt.iterations, alt.history, alt.converged, found.converged, found.at_bound)
+            }
+            _ => (gamma, alt.D, alt.E, alt.iterations, alt.history, alt.converged, true, Vec::new()),
+        };
+    let c = problem.products(&D, &E);
+    let mut a = problem.approximation(Method::MinimumState, &gamma, &c, &settings.constraints);
+    a.D = D;
+    a.E = E;
+    a.R = gamma.iter().map(|g| -g).collect();
+    Solved { approximation: a, iterations, history, alternation_converged, roots_converged, roots_at_bound, gamma }
+}
+
 fn check_start(d: &Rows, ns: usize, nl: usize) -> Result<Rows, FitError> {
     if d.len() != ns {
         return Err(settings("start.given", format!("D has {} rows, expected n_s = {ns}", d.len())));
@@ -199,16 +344,22 @@ fn lag(k: f64, g: f64) -> Complex64 {
     Complex64::new(k * k / d, g * k / d)
 }
 
+/// `γ ∂L/∂γ = −ik γ / (ik + γ)²`, the derivative of [`lag`] in `ln γ`.
+fn lag_derivative(k: f64, g: f64) -> Complex64 {
+    let d = k * k + g * g;
+    Complex64::new(-2.0 * g * g * k * k / (d * d), g * k * (k * k - g * g) / (d * d))
+}
+
 /// The problem at fixed data, constraints and weights.
 pub(crate) struct Problem<'a> {
-    data: &'a AeroData,
+    pub(crate) data: &'a AeroData,
     terms: TermConstraints,
     pub(crate) w: ResolvedWeights,
     /// Distinct constraint patterns and the pattern of each term (row-major).
-    patterns: Vec<TermConstraint>,
-    pattern_of: Vec<usize>,
+    pub(crate) patterns: Vec<TermConstraint>,
+    pub(crate) pattern_of: Vec<usize>,
     /// `Σ w² |Q|²`: the scale below which a cost is round-off.
-    total: f64,
+    pub(crate) total: f64,
 }
 
 /// The projected problem at one set of roots.
@@ -237,6 +388,9 @@ pub(crate) struct Alternation {
 /// Costs below `ROUNDOFF · Σ w²|Q|²` are round-off (normalized error below 1e-14): an
 /// exact fit; the alternation stops there.
 const ROUNDOFF: f64 = 1e-28;
+
+/// Sweeps of the alternation before the second Levenberg–Marquardt start at fixed roots.
+const PRESWEEPS: usize = 5;
 
 /// Largest extrapolation factor `β` of the alternation's line search.
 const MAX_EXTRAPOLATION: f64 = 64.0;
@@ -293,56 +447,82 @@ impl<'a> Problem<'a> {
         Ok(())
     }
 
+    /// Row `row` of `diag(w_l) B_p` (real part of table `row / 2` when `row` is even,
+    /// imaginary part when odd) in the column of root `g`, and its derivative in `ln g`.
+    pub(crate) fn basis_entry(&self, p: usize, row: usize, g: f64) -> (f64, f64) {
+        let pat = &self.patterns[p];
+        let l = row / 2;
+        let kl = self.data.k()[l];
+        let (v, d) = if row % 2 == 0 {
+            let (mut v, mut d) = (lag(kl, g).re, lag_derivative(kl, g).re);
+            if let Rule::Match { k: kf, .. } = pat.a2 {
+                let s = (kl / kf).powi(2);
+                v -= s * lag(kf, g).re;
+                d -= s * lag_derivative(kf, g).re;
+            }
+            (v, d)
+        } else {
+            let (mut v, mut d) = (lag(kl, g).im, lag_derivative(kl, g).im);
+            if let Rule::Match { k: kg, .. } = pat.a1 {
+                let s = kl / kg;
+                v -= s * lag(kg, g).im;
+                d -= s * lag_derivative(kg, g).im;
+            }
+            (v, d)
+        };
+        (self.w.per_k[l] * v, self.w.per_k[l] * d)
+    }
+
+    /// Row `row` of `diag(w_l) b_ij` for term `(i, j)` under pattern `p`.
+    fn rhs_entry(&self, p: usize, row: usize, i: usize, j: usize) -> f64 {
+        let pat = &self.patterns[p];
+        let l = row / 2;
+        let kl = self.data.k()[l];
+        let q = self.data.value(l, i, j);
+        let a0 = self.data.value(0, i, j).re;
+        let v = if row % 2 == 0 {
+            let mut v = a0 - q.re;
+            if let Rule::Match { table, k: kf } = pat.a2 {
+                v -= (kl / kf).powi(2) * (a0 - self.data.value(table, i, j).re);
+            }
+            v
+        } else {
+            let mut v = -q.im;
+            if let Rule::Match { table, k: kg } = pat.a1 {
+                v += (kl / kg) * self.data.value(table, i, j).im;
+            }
+            v
+        };
+        self.w.per_k[l] * v
+    }
+
+    /// `β_ij = diag(w_l) b_ij` of every term (row-major over terms, `2 n_k` each): the
+    /// residual of term `(i, j)` is `w_ij (β_ij + B_p c_ij)`.
+    pub(crate) fn beta(&self) -> Vec<f64> {
+        let (nq, rows) = (self.nq(), 2 * self.data.n_tables());
+        let mut out = Vec::with_capacity(self.ns() * nq * rows);
+        for n in 0..self.ns() * nq {
+            for row in 0..rows {
+                out.push(self.rhs_entry(self.pattern_of[n], row, n / nq, n % nq));
+            }
+        }
+        out
+    }
+
     /// Projects every term on its pattern's lag basis at roots `gamma` (module docs).
     pub(crate) fn project(&self, gamma: &[f64]) -> Projected {
         let (ns, nq, nk, nl) = (self.ns(), self.nq(), self.data.n_tables(), gamma.len());
-        let k = self.data.k();
         assert!(2 * nk >= nl, "check_equations guarantees 2 n_k >= n_L");
         let mut t_pattern = Vec::with_capacity(self.patterns.len());
         let mut t = vec![0.0; ns * nq * nl];
         let mut rest = 0.0;
-        for (p, pat) in self.patterns.iter().enumerate() {
+        for p in 0..self.patterns.len() {
             // diag(w_l) B_p.
-            let b = Mat::<f64>::from_fn(2 * nk, nl, |row, m| {
-                let l = row / 2;
-                let kl = k[l];
-                let v = if row % 2 == 0 {
-                    let mut v = lag(kl, gamma[m]).re;
-                    if let Rule::Match { k: kf, .. } = pat.a2 {
-                        v -= (kl / kf).powi(2) * lag(kf, gamma[m]).re;
-                    }
-                    v
-                } else {
-                    let mut v = lag(kl, gamma[m]).im;
-                    if let Rule::Match { k: kg, .. } = pat.a1 {
-                        v -= (kl / kg) * lag(kg, gamma[m]).im;
-                    }
-                    v
-                };
-                self.w.per_k[l] * v
-            });
+            let b = Mat::<f64>::from_fn(2 * nk, nl, |row, m| self.basis_entry(p, row, gamma[m]).0);
             let members: Vec<usize> = (0..ns * nq).filter(|&n| self.pattern_of[n] == p).collect();
             // diag(w_l) b_ij for every member term, one column each.
             let mut rhs = Mat::<f64>::from_fn(2 * nk, members.len(), |row, c| {
-                let (i, j) = (members[c] / nq, members[c] % nq);
-                let l = row / 2;
-                let kl = k[l];
-                let q = self.data.value(l, i, j);
-                let a0 = self.data.value(0, i, j).re;
-                let v = if row % 2 == 0 {
-                    let mut v = a0 - q.re;
-                    if let Rule::Match { table, k: kf } = pat.a2 {
-                        v -= (kl / kf).powi(2) * (a0 - self.data.value(table, i, j).re);
-                    }
-                    v
-                } else {
-                    let mut v = -q.im;
-                    if let Rule::Match { table, k: kg } = pat.a1 {
-                        v += (kl / kg) * self.data.value(table, i, j).im;
-                    }
-                    v
-                };
-                self.w.per_k[l] * v
+                self.rhs_entry(p, row, members[c] / nq, members[c] % nq)
             });
             let qr = b.qr();
             lstsq::apply_qt(qr.Q_basis(), qr.Q_coeff(), &mut rhs);
@@ -417,7 +597,7 @@ impl<'a> Problem<'a> {
 
     /// The start of the alternation from Roger's fit: the best rank-1 approximation of
     /// each lag matrix `C_m = [c_ij,m]`.
-    fn roger_start(&self, proj: &Projected) -> (Rows, Rows) {
+    pub(crate) fn roger_start(&self, proj: &Projected) -> (Rows, Rows) {
         let (ns, nq, nl) = (self.ns(), self.nq(), proj.nl);
         let (c, _) = self.roger(proj);
         let mut D = vec![vec![0.0; nl]; ns];
@@ -541,7 +721,7 @@ impl<'a> Problem<'a> {
     }
 
     /// The `E` step: every column's least squares for `D` fixed. Returns the cost.
-    fn e_step(&self, proj: &Projected, D: &Rows, E: &mut Rows, ws: &mut lstsq::Workspace) -> f64 {
+    pub(crate) fn e_step(&self, proj: &Projected, D: &Rows, E: &mut Rows, ws: &mut lstsq::Workspace) -> f64 {
         let (ns, nq, nl) = (self.ns(), self.nq(), proj.nl);
         let m_rows = ns * nl;
         let mut cost = proj.rest;
@@ -686,13 +866,9 @@ fn search_roots(
     progress: &mut dyn FnMut(RootProgress),
 ) -> FoundRoots {
     let n = gamma0.len();
-    let lo = (nm.bounds[0] * k_max).min(gamma0.iter().cloned().fold(f64::INFINITY, f64::min)).ln();
-    let hi = (nm.bounds[1] * k_max).max(gamma0.iter().cloned().fold(0.0, f64::max)).ln();
-    let sep = (1.0 + nm.min_separation).ln();
-    let feasible = |x: &[f64]| {
-        x.iter().all(|&v| v >= lo && v <= hi)
-            && (0..n).all(|b| (0..b).all(|a| (x[a] - x[b]).abs() >= sep.max(crate::settings::REPEATED_ROOT)))
-    };
+    let lm::RootBox { lo, hi, sep } = root_box(gamma0, nm.bounds, nm.min_separation, k_max);
+    let feasible =
+        |x: &[f64]| x.iter().all(|&v| v >= lo && v <= hi) && (0..n).all(|b| (0..b).all(|a| (x[a] - x[b]).abs() >= sep));
     // The best warm start so far (MS only).
     let mut best_d: Option<Rows> = d_start;
     let mut best_f = f64::INFINITY;

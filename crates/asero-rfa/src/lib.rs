@@ -52,6 +52,7 @@ mod constraints;
 mod data;
 mod error;
 mod fit;
+mod lm;
 mod lstsq;
 mod report;
 mod settings;
@@ -66,5 +67,7 @@ pub use data::AeroData;
 pub use error::FitError;
 pub use fit::{Fit, RootProgress, fit, fit_model, fit_with_progress};
 pub use report::{ErrorReport, FitLimit, FitReport, TermError};
-pub use settings::{FitSettings, NelderMead, RootOptimization, Roots, Start, check_roots, default_roots};
+pub use settings::{
+    FitSettings, GradientSearch, NelderMead, RootOptimization, Roots, Solver, Start, check_roots, default_roots,
+};
 pub use weights::{TermWeights, Weighting};

@@ -49,15 +49,75 @@ pub enum Start {
     Given(Rows),
 }
 
-/// Optimization of the lag roots around the alternation.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+/// Optimization of the lag roots.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum RootOptimization {
     /// Keep the roots as given.
-    #[default]
     Off,
-    /// Nelder–Mead over `ln γ` of the converged cost (the alternation is the inner solve).
+    /// Levenberg–Marquardt on the roots (`ln γ`) together with `D` and `E` (minimum
+    /// state), or on the roots alone by variable projection (Roger), from the given or
+    /// default roots: the default, see [`GradientSearch`].
+    Gradient(GradientSearch),
+    /// Nelder–Mead over `ln γ` of the converged cost (the alternation is the inner solve):
+    /// derivative-free and about 50–300 times slower than [`RootOptimization::Gradient`]
+    /// (`benches/README.md`); kept as an independent second method.
     NelderMead(NelderMead),
+}
+
+impl Default for RootOptimization {
+    /// [`RootOptimization::Gradient`] with its defaults: on the Theodorsen sections,
+    /// Goland's wing and HA145B, the optimized roots lower the normalized error 1.5–10
+    /// times from ZAERO's formula, and they are what brings the state-space flutter point
+    /// to within 0.2 % of the exact one (issue #13; `benches/README.md` has the figures).
+    fn default() -> RootOptimization {
+        RootOptimization::Gradient(GradientSearch::default())
+    }
+}
+
+/// Settings of the gradient root search ([`RootOptimization::Gradient`]): Levenberg–Marquardt
+/// with Nielsen's damping update on the weighted residuals, the Jacobian in `ln γ`
+/// analytic (`src/lm.rs` explains the structure).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct GradientSearch {
+    /// Most iterations (each one a Cholesky solve of the `n_L (n_s + n_q + 1)` normal
+    /// equations, minimum state). Default 500: on the fixtures and samples the search
+    /// meets its tolerance in 10–200.
+    pub max_iterations: usize,
+    /// Stop when an accepted step lowers the cost by at most `tolerance` times the cost
+    /// (with the damping small, or twice in a row). Default `1e-10`: Levenberg–Marquardt
+    /// converges fast near the minimum, so this costs a few iterations and leaves the
+    /// normalized error converged to about 10 digits.
+    pub tolerance: f64,
+    /// Smallest relative separation of two roots, `γ_b ≥ (1 + min_separation) γ_a`; a
+    /// step that would bring two roots closer is shortened, and roots that end at this
+    /// separation are reported ([`crate::FitReport::roots_at_bound`]). Default 0.1, as
+    /// [`NelderMead::min_separation`] (the reason is given there).
+    pub min_separation: f64,
+    /// Bounds on `γ / k_max`, widened to include the initial roots. Default `[1e-3, 10]`,
+    /// as [`NelderMead::bounds`].
+    pub bounds: [f64; 2],
+}
+
+impl Default for GradientSearch {
+    fn default() -> GradientSearch {
+        GradientSearch { max_iterations: 500, tolerance: 1e-10, min_separation: 0.1, bounds: [1e-3, 10.0] }
+    }
+}
+
+/// How the minimum-state fit solves for `D` and `E` at fixed roots.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Solver {
+    /// Levenberg–Marquardt on `D` and `E` together (the default): it converges in tens of
+    /// iterations where the alternation crawls for thousands (HA145B with six lags: 1,597
+    /// sweeps); `benches/README.md` has the measurement.
+    #[default]
+    LevenbergMarquardt,
+    /// The alternation of exact least squares for `E` and `D` ([`crate::fit()`]), with its
+    /// line search: the cost never increases, but it converges linearly.
+    Alternation,
 }
 
 /// Settings of the Nelder–Mead search over `x = ln γ`. The coefficients are the
@@ -150,8 +210,12 @@ pub struct FitSettings {
     pub tolerance: f64,
     /// Where the alternation starts (default from Roger's fit).
     pub start: Start,
-    /// Whether and how to optimize the roots (default off).
+    /// Whether and how to optimize the roots (default [`RootOptimization::Gradient`]).
     pub root_optimization: RootOptimization,
+    /// The minimum-state solver at fixed roots (default Levenberg–Marquardt). The gradient
+    /// root search always uses Levenberg–Marquardt; this chooses the solve at fixed roots
+    /// (before it, or alone) and the inner solve of the Nelder–Mead search's final roots.
+    pub solver: Solver,
 }
 
 impl Default for FitSettings {
@@ -164,7 +228,8 @@ impl Default for FitSettings {
             max_iterations: 2000,
             tolerance: 1e-8,
             start: Start::Roger,
-            root_optimization: RootOptimization::Off,
+            root_optimization: RootOptimization::default(),
+            solver: Solver::default(),
         }
     }
 }
@@ -216,6 +281,19 @@ impl FitSettings {
         if !(self.tolerance.is_finite() && self.tolerance > 0.0) {
             return Err(settings("tolerance", format!("value {} must be positive and finite", self.tolerance)));
         }
+        if let RootOptimization::Gradient(gs) = &self.root_optimization {
+            let f = "root_optimization.gradient";
+            if gs.max_iterations == 0 {
+                return Err(settings(format!("{f}.max_iterations"), "must be at least 1"));
+            }
+            if !(gs.tolerance.is_finite() && gs.tolerance > 0.0) {
+                return Err(settings(
+                    format!("{f}.tolerance"),
+                    format!("value {} must be positive and finite", gs.tolerance),
+                ));
+            }
+            check_box(f, gs.min_separation, gs.bounds)?;
+        }
         if let RootOptimization::NelderMead(nm) = &self.root_optimization {
             let f = "root_optimization.nelder_mead";
             if nm.max_evaluations == 0 {
@@ -234,17 +312,23 @@ impl FitSettings {
                     return Err(settings(format!("{f}.{name}"), format!("value {v} must be positive and finite")));
                 }
             }
-            if !(nm.min_separation.is_finite() && nm.min_separation >= 0.0) {
-                return Err(settings(
-                    format!("{f}.min_separation"),
-                    format!("value {} must be finite and non-negative", nm.min_separation),
-                ));
-            }
-            let [lo, hi] = nm.bounds;
-            if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && hi > lo) {
-                return Err(settings(format!("{f}.bounds"), format!("[{lo}, {hi}] must satisfy 0 < lower < upper")));
-            }
+            check_box(f, nm.min_separation, nm.bounds)?;
         }
         Ok(())
     }
+}
+
+/// Checks a root search's separation and bounds.
+fn check_box(f: &str, min_separation: f64, bounds: [f64; 2]) -> Result<(), FitError> {
+    if !(min_separation.is_finite() && min_separation >= 0.0) {
+        return Err(settings(
+            format!("{f}.min_separation"),
+            format!("value {min_separation} must be finite and non-negative"),
+        ));
+    }
+    let [lo, hi] = bounds;
+    if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && hi > lo) {
+        return Err(settings(format!("{f}.bounds"), format!("[{lo}, {hi}] must satisfy 0 < lower < upper")));
+    }
+    Ok(())
 }

@@ -5,10 +5,15 @@ mod common;
 
 use asero_rfa::{
     AeroData, ConstraintSet, ErrorReport, FitLimit, FitSettings, Method, NelderMead, RootOptimization, RootProgress,
-    Roots, Start, Status, TermWeights, Weighting, fit, fit_with_progress,
+    Roots, Solver, Start, Status, TermWeights, Weighting, fit, fit_with_progress,
 };
 use common::*;
 use proptest::prelude::*;
+
+/// The alternation at fixed roots (not the default solver).
+fn alternation() -> FitSettings {
+    FitSettings { solver: Solver::Alternation, root_optimization: RootOptimization::Off, ..FitSettings::default() }
+}
 
 /// The fixed problem of the pinned counters: a 4-mode, 2-control, 1-gust "strip" wing
 /// with two strips at 10 k from 0 to 1.
@@ -36,7 +41,7 @@ proptest! {
         let constraints = if special { ConstraintSet::Special { eliminated: vec![ns - 1] } } else { ConstraintSet::Regular };
         let start = if given_start { Start::Given(rng.matrix(ns, nl)) } else { Start::Roger };
         // A tolerance no sweep meets, so that all 40 sweeps run.
-        let s = FitSettings { roots: Roots::Default { lags: nl }, constraints, start, max_iterations: 40, tolerance: 1e-300, ..FitSettings::default() };
+        let s = FitSettings { roots: Roots::Default { lags: nl }, constraints, start, max_iterations: 40, tolerance: 1e-300, ..alternation() };
         let f = fit(&data, &s).unwrap();
         let h = &f.report.cost_history;
         prop_assert!(h.len() >= 2);
@@ -60,7 +65,7 @@ fn work_counters_of_a_fixed_problem_are_pinned() {
     // rule) shows up here. The values were produced by this implementation; the test
     // fails when they change, which is its purpose.
     let data = fixed_problem();
-    let f = fit(&data, &FitSettings { roots: Roots::Default { lags: 3 }, ..FitSettings::default() }).unwrap();
+    let f = fit(&data, &FitSettings { roots: Roots::Default { lags: 3 }, ..alternation() }).unwrap();
     assert_eq!(f.report.status, Status::Converged);
     assert_eq!(f.report.iterations, 161);
     assert_eq!(f.report.total_iterations, 161);
@@ -71,7 +76,7 @@ fn work_counters_of_a_fixed_problem_are_pinned() {
         &FitSettings {
             roots: Roots::Default { lags: 2 },
             root_optimization: RootOptimization::NelderMead(NelderMead::default()),
-            ..FitSettings::default()
+            ..alternation()
         },
     )
     .unwrap();
@@ -83,8 +88,7 @@ fn work_counters_of_a_fixed_problem_are_pinned() {
 #[test]
 fn a_fit_stopped_by_its_iteration_limit_says_so() {
     let data = fixed_problem();
-    let f = fit(&data, &FitSettings { roots: Roots::Default { lags: 3 }, max_iterations: 3, ..FitSettings::default() })
-        .unwrap();
+    let f = fit(&data, &FitSettings { roots: Roots::Default { lags: 3 }, max_iterations: 3, ..alternation() }).unwrap();
     assert_eq!(f.report.status, Status::NotConverged);
     assert_eq!(f.report.limit, Some(FitLimit::MaxIterations));
     assert_eq!(f.report.limit.unwrap().as_str(), "max_iterations");
@@ -92,7 +96,7 @@ fn a_fit_stopped_by_its_iteration_limit_says_so() {
     assert_eq!(f.report.cost_history.len(), 1 + 2 * 3);
     // Still a usable fit: better than where it started.
     assert!(f.report.errors.cost < f.report.cost_history[0]);
-    let full = fit(&data, &FitSettings { roots: Roots::Default { lags: 3 }, ..FitSettings::default() }).unwrap();
+    let full = fit(&data, &FitSettings { roots: Roots::Default { lags: 3 }, ..alternation() }).unwrap();
     assert!(full.report.errors.cost <= f.report.errors.cost);
 }
 
@@ -100,14 +104,13 @@ fn a_fit_stopped_by_its_iteration_limit_says_so() {
 fn root_search_improves_the_fit_and_keeps_roots_distinct_and_positive() {
     let data = fixed_problem();
     for method in [Method::MinimumState, Method::Roger] {
-        let plain =
-            fit(&data, &FitSettings { method, roots: Roots::Default { lags: 3 }, ..FitSettings::default() }).unwrap();
+        let plain = fit(&data, &FitSettings { method, roots: Roots::Default { lags: 3 }, ..alternation() }).unwrap();
         let nm = NelderMead::default();
         let s = FitSettings {
             method,
             roots: Roots::Default { lags: 3 },
             root_optimization: RootOptimization::NelderMead(nm.clone()),
-            ..FitSettings::default()
+            ..alternation()
         };
         let o = fit(&data, &s).unwrap();
         // The alternation at the final roots converged (the search itself may end on a
@@ -134,7 +137,7 @@ fn root_search_improves_the_fit_and_keeps_roots_distinct_and_positive() {
     let short = FitSettings {
         roots: Roots::Default { lags: 3 },
         root_optimization: RootOptimization::NelderMead(NelderMead { max_evaluations: 5, ..NelderMead::default() }),
-        ..FitSettings::default()
+        ..alternation()
     };
     let r = fit(&data, &short).unwrap().report;
     assert_eq!(r.status, Status::NotConverged);
@@ -148,7 +151,7 @@ fn progress_reports_every_root_evaluation_and_changes_nothing() {
     let s = FitSettings {
         roots: Roots::Default { lags: 3 },
         root_optimization: RootOptimization::NelderMead(nm.clone()),
-        ..FitSettings::default()
+        ..alternation()
     };
     let mut seen: Vec<RootProgress> = Vec::new();
     let with = fit_with_progress(&data, &s, &mut |p| seen.push(p)).unwrap();
@@ -169,7 +172,7 @@ fn progress_reports_every_root_evaluation_and_changes_nothing() {
     );
     // No root search, no reports.
     let mut calls = 0;
-    fit_with_progress(&data, &FitSettings::default(), &mut |_| calls += 1).unwrap();
+    fit_with_progress(&data, &alternation(), &mut |_| calls += 1).unwrap();
     assert_eq!(calls, 0);
 }
 
@@ -191,7 +194,7 @@ fn a_zero_weight_at_one_k_removes_that_table_from_the_fit() {
     let s = FitSettings {
         roots: Roots::Default { lags: 3 },
         weighting: Weighting { terms: TermWeights::Uniform, per_k: Some(per_k) },
-        ..FitSettings::default()
+        ..alternation()
     };
     let (a, b) = (fit(&data, &s).unwrap(), fit(&corrupted, &s).unwrap());
     assert_eq!(a.report.iterations, b.report.iterations);
@@ -205,7 +208,7 @@ fn a_zero_weight_at_one_k_removes_that_table_from_the_fit() {
 #[test]
 fn the_error_report_of_a_reloaded_fit_is_the_fits_own() {
     let data = fixed_problem();
-    let s = FitSettings { roots: Roots::Default { lags: 3 }, ..FitSettings::default() };
+    let s = FitSettings { roots: Roots::Default { lags: 3 }, ..alternation() };
     let f = fit(&data, &s).unwrap();
     let text = asero_model::parse::to_string(&f.approximation, asero_model::Format::Json);
     let back = asero_model::parse::from_str(&text, asero_model::Format::Json).unwrap();
@@ -224,13 +227,13 @@ fn the_error_report_of_a_reloaded_fit_is_the_fits_own() {
 fn root_search_with_a_single_root() {
     // One root: the classic Nelder–Mead coefficients (Gao–Han's shrink factor is 0 at n = 1).
     let data = fixed_problem();
-    let plain = fit(&data, &FitSettings { roots: Roots::Default { lags: 1 }, ..FitSettings::default() }).unwrap();
+    let plain = fit(&data, &FitSettings { roots: Roots::Default { lags: 1 }, ..alternation() }).unwrap();
     let o = fit(
         &data,
         &FitSettings {
             roots: Roots::Default { lags: 1 },
             root_optimization: RootOptimization::NelderMead(NelderMead::default()),
-            ..FitSettings::default()
+            ..alternation()
         },
     )
     .unwrap();
@@ -251,7 +254,7 @@ fn a_root_held_at_its_bound_is_reported_at_bound() {
     let s = FitSettings {
         roots: Roots::Given(vec![0.05 * k_max]),
         root_optimization: RootOptimization::NelderMead(nm.clone()),
-        ..FitSettings::default()
+        ..alternation()
     };
     let r = fit(&data, &s).unwrap().report;
     assert_eq!(r.status, Status::AtBound, "roots {:?}", r.roots);

@@ -111,7 +111,15 @@ fn ms_error_falls_as_the_number_of_lags_grows() {
     let errors: Vec<f64> = [2, 4, 6, 8]
         .iter()
         .map(|&lags| {
-            let f = fit(&data, &FitSettings { roots: Roots::Default { lags }, ..FitSettings::default() }).unwrap();
+            let f = fit(
+                &data,
+                &FitSettings {
+                    roots: Roots::Default { lags },
+                    root_optimization: asero_rfa::RootOptimization::Off,
+                    ..FitSettings::default()
+                },
+            )
+            .unwrap();
             assert_eq!(f.report.status, Status::Converged);
             f.report.errors.normalized_error
         })
