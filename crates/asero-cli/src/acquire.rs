@@ -4,7 +4,7 @@
 //! the model ([`load_fit`]); [`obtain_fit_with_errors`] chooses between them. Also the
 //! assembled open-loop system of a command ([`prepare`]) and its `--gains` ([`gains_for`]).
 
-use crate::args::{FitMethodArg, FitOptions, FitSource};
+use crate::args::{FitMethodArg, FitOptions, FitSource, Lags, RootSearchArg};
 use crate::labels::Unresolved;
 use anyhow::{Context, Result, bail};
 use asero_model::{Format, Model};
@@ -15,17 +15,14 @@ use asero_rfa::{
 use asero_statespace::{Assembler, StateSpace};
 use std::path::Path;
 
-/// Number of lags when neither `--lags` nor `--roots` is given: four, as in the seed's
-/// example (11 modes, 4 lag states).
-pub const DEFAULT_LAGS: usize = 4;
-
 /// Runs the fit, with a progress report of the root search when it is on.
 pub fn fit_reporting(data: &AeroData, settings: &FitSettings, label: &str) -> Result<Fit, asero_rfa::FitError> {
+    // The gradient search takes milliseconds to a few tenths of a second: no report.
     let reporter = match &settings.root_optimization {
         RootOptimization::NelderMead(nm) => {
             Some(crate::progress::Reporter::new(format!("{label}: root search"), nm.max_evaluations as u64))
         }
-        RootOptimization::Off => None,
+        RootOptimization::Off | RootOptimization::Gradient(_) => None,
     };
     let fit = asero_rfa::fit_with_progress(data, settings, &mut |p| {
         if let Some(r) = &reporter {
@@ -51,21 +48,38 @@ pub fn fit_settings_from(options: &FitOptions, method: Option<FitMethodArg>, mod
         FitMethodArg::Ms => Method::MinimumState,
         FitMethodArg::Roger => Method::Roger,
     };
-    let roots = match (&options.roots, options.lags) {
+    let lags = match options.lags {
+        None => None,
+        Some(Lags::One(n)) => Some(n),
+        Some(Lags::Range(a, b)) => bail!("--lags {a}..{b}: a range of lags is for `asero fit` only; give one number"),
+    };
+    let roots = match (&options.roots, lags) {
         (Some(g), Some(n)) if g.len() != n => {
             bail!("--lags {n} but --roots gives {} lag coefficients", g.len())
         }
         (Some(g), _) => Roots::Given(g.clone()),
-        (None, n) => Roots::Default { lags: n.unwrap_or(DEFAULT_LAGS) },
+        (None, Some(n)) => Roots::Default { lags: n },
+        // asero_rfa::automatic_lags: min(7, n_k), chosen by measurement (its docs).
+        (None, None) => Roots::Automatic,
     };
+    let n_lags = options.roots.as_ref().map(Vec::len).or(lags);
+    let n_k = model.aero.tables.len();
+    if let Some(n) = n_lags.filter(|&n| n > n_k) {
+        eprintln!(
+            "warning: {n} lags for {n_k} tabulated reduced frequencies: more lag roots than tables, so the data \
+             hardly determine them (each term has at most {} real equations); the fit nears interpolation and \
+             its lag states may mean little between the tabulated k",
+            2 * n_k.saturating_sub(1)
+        );
+    }
     let constraints = match &options.constraints {
         None => ConstraintSet::Regular,
         Some(text) => parse_constraints(text, model)?,
     };
-    let root_optimization = if options.optimize_roots {
-        RootOptimization::NelderMead(NelderMead::default())
-    } else {
-        RootOptimization::Off
+    let root_optimization = match (options.fixed_roots, options.optimize_roots) {
+        (true, _) => RootOptimization::Off,
+        (false, Some(RootSearchArg::NelderMead)) => RootOptimization::NelderMead(NelderMead::default()),
+        (false, _) => RootOptimization::default(),
     };
     Ok(FitSettings { method, roots, constraints, root_optimization, ..FitSettings::default() })
 }
@@ -151,13 +165,31 @@ pub fn obtain_fit_with_errors(src: &FitSource, model: &Model) -> Result<Obtained
     let settings = fit_settings_from(&src.options, src.method, model)?;
     let data = AeroData::from_model(model).with_context(|| format!("model '{}'", model.name))?;
     let fit = fit_reporting(&data, &settings, &model.name).with_context(|| format!("model '{}': fit", model.name))?;
-    if !fit.report.status.is_converged() {
-        eprintln!(
-            "warning: the fit of '{}' stopped with status {} after {} iterations (normalized error {:.4e}); using it",
-            model.name, fit.report.status, fit.report.iterations, fit.report.errors.normalized_error
-        );
-    }
+    warn_status(&model.name, &fit);
     Ok(ObtainedFit { approximation: fit.approximation, errors: fit.report.errors, status: Some(fit.report.status) })
+}
+
+/// Tells on stderr how a fit that did not simply converge ended: a note for roots at the
+/// bounds of the root search (a usable fit: the least squares would move them further),
+/// a warning for a fit stopped on a limit.
+pub fn warn_status(name: &str, fit: &Fit) {
+    let r = &fit.report;
+    match r.status {
+        asero_rfa::Status::Converged => {}
+        asero_rfa::Status::AtBound => {
+            let roots: Vec<String> = r.roots_at_bound.iter().map(|&m| format!("{:.4}", r.roots[m])).collect();
+            eprintln!(
+                "note: the fit of '{name}' has lag roots gamma = {} at a bound of the root search (10 % apart, or \
+                 1e-3 k_max..10 k_max): status at_bound, normalized error {:.4e}; using it",
+                roots.join(", "),
+                r.errors.normalized_error
+            );
+        }
+        _ => eprintln!(
+            "warning: the fit of '{name}' stopped with status {} after {} iterations (normalized error {:.4e}); using it",
+            r.status, r.iterations, r.errors.normalized_error
+        ),
+    }
 }
 
 /// Warns on stderr about control surfaces without actuators and gusts without filters,

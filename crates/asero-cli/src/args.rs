@@ -20,24 +20,76 @@ pub enum FitMethodArg {
     Roger,
 }
 
+/// How the fit places its lag roots (`--optimize-roots` values).
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RootSearchArg {
+    /// Levenberg-Marquardt on the roots with D and E (the default).
+    Gradient,
+    /// Nelder-Mead over ln gamma (derivative free; 50-300 times slower).
+    NelderMead,
+}
+
 /// How to make a fit: the options shared by `asero fit` and the commands that need one.
 #[derive(clap::Args, Clone, Debug, Default)]
 pub struct FitOptions {
-    /// Number of lag roots n_L (default 4, or the number of --roots).
-    #[arg(long, value_name = "N")]
-    pub lags: Option<usize>,
-    /// Lag coefficients gamma_i > 0, comma-separated, for the lag terms s/(s + gamma)
-    /// (R = -diag(gamma)). Default: gamma_i = 1.7 k_max (i/(n_L+1))^2 (ZAERO's default).
+    /// Number of lag roots n_L (default 6, or the number of --roots); `asero fit` also
+    /// takes a range A..B (inclusive) and fits each n_L in it.
+    #[arg(long, value_name = "N|A..B", value_parser = parse_lags)]
+    pub lags: Option<Lags>,
+    /// Starting lag coefficients gamma_i > 0, comma-separated, for the lag terms
+    /// s/(s + gamma) (R = -diag(gamma)); optimized from there unless --fixed-roots.
+    /// Default: gamma_i = 1.7 k_max (i/(n_L+1))^2 (ZAERO's default).
     #[arg(long, value_name = "G1,G2,..", value_delimiter = ',', allow_hyphen_values = true)]
     pub roots: Option<Vec<f64>>,
-    /// Optimize the lag roots (Nelder-Mead over ln gamma, the alternation inside).
-    #[arg(long)]
-    pub optimize_roots: bool,
+    /// How to optimize the lag roots: gradient (the default, also without this flag) or
+    /// nelder-mead.
+    #[arg(long, value_name = "METHOD", value_enum, num_args = 0..=1, default_missing_value = "gradient")]
+    pub optimize_roots: Option<RootSearchArg>,
+    /// Keep the lag roots where they start (ZAERO's formula, or --roots) instead of
+    /// optimizing them.
+    #[arg(long, conflicts_with = "optimize_roots")]
+    pub fixed_roots: bool,
     /// Constraints of Eqs. (26)-(28): `regular` (default), `special:<modes>` (modes to be
     /// eliminated, comma-separated, by name or 0-based index), or a constraint-set file
     /// (.ron or .json).
     #[arg(long, value_name = "regular|special:<modes>|FILE")]
     pub constraints: Option<String>,
+}
+
+/// `--lags`: one number of lags or an inclusive range of them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Lags {
+    /// `N`.
+    One(usize),
+    /// `A..B`, `1 <= A <= B`.
+    Range(usize, usize),
+}
+
+/// Most lags a fit takes: far beyond any tabulation (the lags need `2 (n_k - 1)`
+/// equations per term), and a bound on the memory a typo can ask for.
+pub const MAX_LAGS: usize = 100;
+
+fn parse_lags(text: &str) -> Result<Lags, String> {
+    let number = |t: &str| -> Result<usize, String> {
+        let n: usize = t.trim().parse().map_err(|_| format!("'{t}' is not a whole number of lags"))?;
+        if n == 0 {
+            return Err("the number of lags must be at least 1".into());
+        }
+        if n > MAX_LAGS {
+            return Err(format!("{n} lags is more than the limit of {MAX_LAGS}"));
+        }
+        Ok(n)
+    };
+    match text.split_once("..") {
+        None => number(text).map(Lags::One),
+        Some((a, b)) => {
+            let (a, b) = (number(a)?, number(b)?);
+            if a > b {
+                return Err(format!("the range {text} is empty: write the smaller number first ({b}..{a})"));
+            }
+            Ok(Lags::Range(a, b))
+        }
+    }
 }
 
 /// Where a command gets its rational approximation: a fit file, or a fit made now from
@@ -46,7 +98,7 @@ pub struct FitOptions {
 pub struct FitSource {
     /// A fit file written by `asero fit --out` (.ron or .json), instead of fitting; it must
     /// match the model (sizes and k list).
-    #[arg(long, value_name = "FILE", conflicts_with_all = ["fit_method", "lags", "roots", "optimize_roots", "constraints"])]
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["fit_method", "lags", "roots", "optimize_roots", "fixed_roots", "constraints"])]
     pub fit: Option<PathBuf>,
     /// Fit method when fitting now (default ms); `--fit-method` because `--method` of
     /// `asero flutter` chooses the flutter method.

@@ -250,7 +250,7 @@ impl FitReport {
                 "not_converged (the root search stopped at its evaluation limit, max_evaluations)".to_string()
             }
             (Status::AtBound, _) => format!(
-                "at_bound (root(s) {} held at a bound of the root search, 1e-3 or 10 k_max: the best roots may lie beyond)",
+                "at_bound (root(s) {} held at a bound of the root search: 10 % from the next root, or at 1e-3 or 10 k_max; the best roots may lie beyond)",
                 self.roots_at_bound.iter().map(|&i| format!("{:.6}", self.roots[i])).collect::<Vec<_>>().join(", ")
             ),
             (status, _) => status.to_string(),

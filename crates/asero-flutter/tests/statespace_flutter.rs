@@ -6,6 +6,17 @@ use asero_rfa::{FitSettings, Roots, fit_model};
 use asero_statespace::{Assembler, FlightCondition};
 use faer::Mat;
 
+/// The fit these tracker tests were written on (the default before issue #13): 4 lags at
+/// ZAERO's roots, the alternation. The tests are about the tracker on that system.
+fn earlier_default() -> FitSettings {
+    FitSettings {
+        roots: Roots::Default { lags: 4 },
+        root_optimization: asero_rfa::RootOptimization::Off,
+        solver: asero_rfa::Solver::Alternation,
+        ..FitSettings::default()
+    }
+}
+
 /// The Hodges & Pierce 2-DOF section, exact Theodorsen aerodynamics fitted with 6 MS lags.
 fn section_2dof() -> (asero_model::Model, Assembler, f64) {
     let model = Samples::typical_section_2dof();
@@ -70,7 +81,13 @@ fn refined_flutter_point_is_on_the_imaginary_axis() {
     let by_v =
         flutter_search(&asm, Sweep::Velocity { density: rho, v_min: 1.0, v_max: 3.0 }, &LocusSettings::default())
             .unwrap();
-    let g = by_v.flutter.iter().find(|p| p.branch == f.branch).unwrap();
+    // (The same crossing: the one of this branch nearest V; the fit may add others.)
+    let g = by_v
+        .flutter
+        .iter()
+        .filter(|p| p.branch == f.branch)
+        .min_by(|a, b| (a.velocity - v).abs().total_cmp(&(b.velocity - v).abs()))
+        .unwrap();
     assert!((g.velocity / v - 1.0).abs() < 1e-10, "{} vs {v}", g.velocity);
 }
 
@@ -98,7 +115,7 @@ fn branches_are_labelled_by_their_origin() {
 #[test]
 fn zero_gain_changes_nothing_and_a_stabilizing_gain_raises_the_flutter_pressure() {
     let model = Samples::typical_section_ase();
-    let fit = fit_model(&model, &FitSettings::default()).unwrap();
+    let fit = fit_model(&model, &earlier_default()).unwrap();
     let asm = Assembler::new(&model, &fit.approximation).unwrap();
     let sweep = Sweep::Velocity { density: 1.225, v_min: 20.0, v_max: 600.0 };
     let settings = LocusSettings::default();
@@ -209,7 +226,7 @@ fn real_lag_roots_meeting_on_the_axis_do_not_stall_the_tracker() {
     // real-axis-pair rule the tracker halved its step to the minimum there (3 forced
     // steps, 106 points, 226 solves).
     let model = asero_aero::Samples::goland_wing();
-    let fit = fit_model(&model, &FitSettings::default()).unwrap();
+    let fit = fit_model(&model, &earlier_default()).unwrap();
     let asm = Assembler::new(&model, &fit.approximation).unwrap();
     let r = flutter_search(
         &asm,

@@ -54,6 +54,7 @@ mod error;
 mod fit;
 mod lm;
 mod lstsq;
+mod problem;
 mod report;
 mod settings;
 mod weights;
@@ -68,6 +69,7 @@ pub use error::FitError;
 pub use fit::{Fit, RootProgress, fit, fit_model, fit_with_progress};
 pub use report::{ErrorReport, FitLimit, FitReport, TermError};
 pub use settings::{
-    FitSettings, GradientSearch, NelderMead, RootOptimization, Roots, Solver, Start, check_roots, default_roots,
+    DEFAULT_LAGS, FitSettings, GradientSearch, NelderMead, RootOptimization, Roots, Solver, Start, automatic_lags,
+    check_roots, default_roots,
 };
 pub use weights::{TermWeights, Weighting};

@@ -25,7 +25,7 @@
 //! (a step that would bring two closer is shortened). After every accepted minimum-state
 //! step the scaling freedom `D → D S`, `E → S⁻¹ E` is fixed by unit rows of `E`.
 
-use crate::fit::{Problem, Projected};
+use crate::problem::{Problem, Projected};
 use faer::linalg::solvers::Solve;
 use faer::{Mat, Side};
 
@@ -116,7 +116,13 @@ pub(crate) struct Control {
     pub tolerance: f64,
     /// Costs at or below this are round-off: stop.
     pub floor: f64,
+    /// Also stop when the last [`WINDOW`] accepted steps together lowered the cost by at
+    /// most this fraction of it (a search crawling along a flat valley); 0 for never.
+    pub stall: f64,
 }
+
+/// The number of accepted steps [`Control::stall`] looks back over.
+pub(crate) const WINDOW: usize = 25;
 
 /// How a run ended.
 pub(crate) struct Outcome {
@@ -136,8 +142,11 @@ trait Objective {
     fn cost(&mut self, p: &[f64]) -> f64;
     /// `JᵀJ` into `n` and `Jᵀr` into `g` at `p`; returns the cost.
     fn normal(&mut self, p: &[f64], n: &mut Mat<f64>, g: &mut [f64]) -> f64;
-    /// Fix a gauge freedom after an accepted step (same cost).
-    fn normalize(&self, _p: &mut [f64]) {}
+    /// After an accepted step: fix a gauge freedom (same cost), and optionally solve for
+    /// the parameters that enter linearly; returns the new cost if that lowered it.
+    fn after_step(&self, _p: &mut [f64], _cost: f64) -> Option<f64> {
+        None
+    }
 }
 
 /// Largest damping before the run gives up on finding a lower cost: the point is
@@ -188,7 +197,7 @@ fn run(obj: &mut dyn Objective, p: &mut Vec<f64>, ctl: Control, progress: &mut d
                 lambda *= (1.0 / 3.0f64).max(1.0 - (2.0 * rho - 1.0).powi(3));
                 nu = 2.0;
                 let rel = (f - f_new) / f_new.max(f64::MIN_POSITIVE);
-                obj.normalize(&mut trial);
+                let f_new = obj.after_step(&mut trial, f_new).unwrap_or(f_new);
                 std::mem::swap(p, &mut trial);
                 f = f_new;
                 history.push(f);
@@ -201,6 +210,10 @@ fn run(obj: &mut dyn Objective, p: &mut Vec<f64>, ctl: Control, progress: &mut d
                     converged = lambda < 1.0 || small >= 2;
                 } else {
                     small = 0;
+                }
+                let h = history.len();
+                if h > WINDOW && history[h - 1 - WINDOW] - f <= ctl.stall * f {
+                    converged = true;
                 }
                 break;
             }
@@ -451,6 +464,13 @@ impl Objective for MinimumState<'_, '_> {
         })
     }
 
+    fn after_step(&self, p: &mut [f64], _cost: f64) -> Option<f64> {
+        self.normalize(p);
+        None
+    }
+}
+
+impl MinimumState<'_, '_> {
     fn normalize(&self, p: &mut [f64]) {
         let (ns, nq, nl) = (self.problem.data.n_modes(), self.problem.data.n_columns(), self.nl);
         let (eo, _) = self.offsets();

@@ -11,6 +11,8 @@ use serde::{Deserialize, Serialize};
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum Roots {
+    /// [`automatic_lags`] roots by [`default_roots`] (the default).
+    Automatic,
     /// `lags` roots by [`default_roots`]: `γ_i = 1.7 k_max (i / (n_L + 1))²`.
     Default {
         /// `n_L`, the number of lag roots (for Roger's method, per column).
@@ -22,10 +24,28 @@ pub enum Roots {
 }
 
 impl Default for Roots {
-    /// Four roots by the default formula: the seed's example uses four (its Table 1).
+    /// [`Roots::Automatic`].
     fn default() -> Roots {
-        Roots::Default { lags: 4 }
+        Roots::Automatic
     }
+}
+
+/// The most lags [`Roots::Automatic`] takes.
+pub const DEFAULT_LAGS: usize = 7;
+
+/// The number of lags of [`Roots::Automatic`] for `n_tables` tabulated reduced
+/// frequencies: `min(DEFAULT_LAGS, n_tables)`, seven for every table of seven or more `k`.
+///
+/// Chosen by measurement (issue #13), with the default gradient root search: on
+/// Nastran's HA145B (7 tables) the state-space flutter point is +0.72 % / +0.33 % / −0.14 %
+/// / −0.16 % in speed from the p-k point on the same tables with 4 / 6 / 7 / 8 lags, and
+/// −0.40 % / −0.21 % / +0.01 % / −0.01 % in frequency: seven is the fewest within 0.3 %.
+/// On random Theodorsen typical sections (8 tables, `tests/default_accuracy.rs` in
+/// `asero-flutter`) four lags already give 0.03 % and seven 0.006 %. At most one lag per
+/// table, so that the roots stay determined by the data (a term has `2 (n_k − 1)` real
+/// equations less its data matches; beyond `n_L = n_k` the CLI warns).
+pub fn automatic_lags(n_tables: usize) -> usize {
+    DEFAULT_LAGS.min(n_tables).max(1)
 }
 
 /// The default lag coefficients `γ_i = 1.7 k_max (i / (n_L + 1))²`, `i = 1..n_L`: the
@@ -90,6 +110,20 @@ pub struct GradientSearch {
     /// converges fast near the minimum, so this costs a few iterations and leaves the
     /// normalized error converged to about 10 digits.
     pub tolerance: f64,
+    /// … or when 25 accepted steps together lowered the cost by at most
+    /// `stall_tolerance` of it. Default `1e-3` (the normalized error then moves by 2e-5
+    /// relative per step): where the least squares would push roots beyond the table
+    /// (towards the upper bound, where a lag acts like a polynomial term) Gauss–Newton
+    /// crawls along a flat valley, on HA145B with 8 lags by 0.15 % of the cost in 100
+    /// steps; the flutter point moves by less than 0.01 % over such a crawl.
+    pub stall_tolerance: f64,
+    /// … or when the normalized error is at most `target_error`. Default `1e-5`: tabulated
+    /// aerodynamics (doublet lattice, Nastran's `QHHL`) carry four or five significant
+    /// digits, and on the Theodorsen sections a fit at `1e-5` puts the state-space flutter
+    /// point within `1e-5` relative of the exact one; below it the search only chases the
+    /// data's round-off (with as many lags as tables it would crawl towards
+    /// interpolation).
+    pub target_error: f64,
     /// Smallest relative separation of two roots, `γ_b ≥ (1 + min_separation) γ_a`; a
     /// step that would bring two roots closer is shortened, and roots that end at this
     /// separation are reported ([`crate::FitReport::roots_at_bound`]). Default 0.1, as
@@ -102,7 +136,14 @@ pub struct GradientSearch {
 
 impl Default for GradientSearch {
     fn default() -> GradientSearch {
-        GradientSearch { max_iterations: 500, tolerance: 1e-10, min_separation: 0.1, bounds: [1e-3, 10.0] }
+        GradientSearch {
+            max_iterations: 1000,
+            tolerance: 1e-10,
+            stall_tolerance: 1e-3,
+            target_error: 1e-5,
+            min_separation: 0.1,
+            bounds: [1e-3, 10.0],
+        }
     }
 }
 
@@ -187,7 +228,7 @@ impl Default for NelderMead {
 pub struct FitSettings {
     /// Minimum-state (default) or Roger's method.
     pub method: Method,
-    /// The lag roots (default four by [`default_roots`]).
+    /// The lag roots (default [`Roots::Automatic`]).
     pub roots: Roots,
     /// The constraints of Eqs. (26)–(28) (default [`ConstraintSet::Regular`], the seed's
     /// first choice in its example).
@@ -258,10 +299,11 @@ pub fn check_roots(gamma: &[f64]) -> Result<(), FitError> {
 }
 
 impl FitSettings {
-    /// The lag coefficients `γ` these settings give for data with largest `k` `k_max`,
-    /// checked.
-    pub fn gammas(&self, k_max: f64) -> Result<Vec<f64>, FitError> {
+    /// The lag coefficients `γ` these settings give for data with largest `k` `k_max` and
+    /// `n_tables` tables, checked.
+    pub fn gammas(&self, k_max: f64, n_tables: usize) -> Result<Vec<f64>, FitError> {
         let g = match &self.roots {
+            Roots::Automatic => default_roots(automatic_lags(n_tables), k_max),
             Roots::Default { lags } => {
                 if *lags == 0 {
                     return Err(settings("roots.default.lags", "at least one lag root is needed"));

@@ -215,7 +215,11 @@ fn bad_weights_settings_and_start() {
     );
     check(
         &d,
-        FitSettings { start: Start::Given(vec![vec![0.0; 3]; 4]), ..FitSettings::default() },
+        FitSettings {
+            roots: asero_rfa::Roots::Default { lags: 4 },
+            start: Start::Given(vec![vec![0.0; 3]; 4]),
+            ..FitSettings::default()
+        },
         |e| matches!(e, FitError::Settings { .. }),
         &["start.given[0]", "n_L = 4"],
     );

@@ -120,7 +120,13 @@ fn exact_minimum_state_data_are_recovered_from_wrong_roots() {
     let k = k_list(11, 1.0);
     let truth = random_ms(&mut rng, 4, 2, 1, &gamma, &ConstraintSet::Regular, &k);
     let data = data_of(&truth, &k);
-    let s = FitSettings { roots: Roots::Default { lags: 3 }, ..FitSettings::default() };
+    // No target error: the search must go to the bottom (round-off), not stop at 1e-5.
+    let gs = GradientSearch { target_error: 0.0, ..GradientSearch::default() };
+    let s = FitSettings {
+        roots: Roots::Default { lags: 3 },
+        root_optimization: RootOptimization::Gradient(gs),
+        ..FitSettings::default()
+    };
     let o = fit(&data, &s).unwrap();
     assert_eq!(o.report.status, Status::Converged, "{:?}", o.report);
     assert!(o.report.errors.normalized_error < 1e-8, "error {:e}", o.report.errors.normalized_error);
