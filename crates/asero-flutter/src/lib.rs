@@ -23,10 +23,16 @@
 //!   flight condition.
 //! - [`pk`] and [`kmethod`]: Nastran-style p-k and the k (V-g) method on the *tabulated*
 //!   `Q(ik)` (cubic-spline interpolation in `k`), with the same kind of tracking.
+//! - [`pk_check`](mod@pk_check) ([`pk_check()`] and its types, re-exported here): the p-k
+//!   check of one state-space [`Crossing`] (a flutter or divergence point): the p-k
+//!   method's per-speed solve started at the crossing, followed outward a step at a time
+//!   to the p-k sign change and refined by Brent's method (a few solves, no sweep), with
+//!   the differences in per cent ([`PkCheck`]): whether the rational approximation is
+//!   adequate where it matters.
 //!
-//! Inside, one file per job: `locus` (the state-space search), `pk`, `kmethod`, and what
-//! they share: `sweep` ([`Sweep`], its one set of validation rules and the flight condition
-//! at each parameter value, an [`asero_statespace::FlightCondition`]), `error`
+//! Inside, one file per job: `locus` (the state-space search), `pk`, `kmethod`, `pk_check`,
+//! and what they share: `sweep` ([`Sweep`], its one set of validation rules and the flight
+//! condition at each parameter value, an [`asero_statespace::FlightCondition`]), `error`
 //! ([`SearchError`], [`pk::FlutterError`] and the input checks), `root1d` (the one bracketed
 //! root finder, Brent's method), `interp` (the tabulated `Q(ik)`), `tracking` (the p-k and
 //! k branch continuation), `modes` (structural matrices and mode labels), `crossing`
@@ -36,7 +42,8 @@
 //! Every method ends with a [`Status`] (`asero_model`'s verdict, re-exported here) and the
 //! counters behind it: [`FlutterSearch::status`] and [`SearchDiagnostics`],
 //! [`pk::PkResult::status`] and [`pk::PkDiagnostics`], [`kmethod::KResult::status`] and
-//! [`kmethod::KDiagnostics`]; each counters type's `status()` documents its rule.
+//! [`kmethod::KDiagnostics`], [`PkCheck::status`] (its rule documented there) and
+//! [`PkCheckDiagnostics`]; each counters type's `status()` documents its rule.
 //!
 //! ```
 //! use asero_flutter::{LocusSettings, Sweep, flutter_search};
@@ -57,6 +64,7 @@ pub mod kmethod;
 mod locus;
 mod modes;
 pub mod pk;
+pub mod pk_check;
 mod root1d;
 mod sweep;
 mod tracking;
@@ -68,6 +76,9 @@ pub use error::SearchError;
 pub use locus::{
     Branch, FlutterSearch, Locus, LocusPoint, LocusSettings, Origin, SearchDiagnostics, SweepProgress, flutter_search,
     flutter_search_with_progress, label_roots, roots_at,
+};
+pub use pk_check::{
+    CheckNote, Crossing, CrossingKind, PkCheck, PkCheckDiagnostics, PkCheckPoint, PkCheckSettings, pk_check,
 };
 pub use sweep::Sweep;
 pub use types::{Direction, DivergencePoint, FlutterPoint};

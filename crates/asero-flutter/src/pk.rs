@@ -271,7 +271,7 @@ pub struct PkResult {
 const K_FLOOR: f64 = 1e-3;
 
 impl PkSettings {
-    fn check(&self) -> Result<(), FlutterError> {
+    pub(crate) fn check(&self) -> Result<(), FlutterError> {
         check_count("settings.steps", self.steps)?;
         check_count("settings.max_iterations", self.max_iterations)?;
         check_count("settings.lead_in_steps", self.lead_in_steps)?;
@@ -284,13 +284,17 @@ impl PkSettings {
 /// What a p-k root carries besides its value and vector.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct PkExtra {
-    k: f64,
-    status: PointStatus,
-    iterations: usize,
+    /// The reduced frequency at which `Q` was evaluated.
+    pub k: f64,
+    /// How the `k` iteration ended.
+    pub status: PointStatus,
+    /// Iterations of `k` spent.
+    pub iterations: usize,
 }
 
-/// The p-k equations of one model.
-struct PkSystem<'m> {
+/// The p-k equations of one model: the per-speed solve ([`PkSystem::converge`]) that
+/// [`pk_flutter`] sweeps and `pk_check` (module `pk_check`) runs near one crossing.
+pub(crate) struct PkSystem<'m> {
     model: &'m Model,
     n: usize,
     b: f64,
@@ -302,7 +306,7 @@ struct PkSystem<'m> {
 }
 
 impl<'m> PkSystem<'m> {
-    fn new(model: &'m Model, interpolation: Interpolation) -> PkSystem<'m> {
+    pub(crate) fn new(model: &'m Model, interpolation: Interpolation) -> PkSystem<'m> {
         let n = model.n_modes();
         let m = mat(&model.mass);
         let minv = m.partial_piv_lu().solve(Mat::<f64>::identity(n, n));
@@ -369,7 +373,7 @@ impl<'m> PkSystem<'m> {
     }
 
     /// The in-vacuo roots (`q = 0`), one per mode in the model's order, at speed `v`.
-    fn in_vacuo(&mut self, v: f64, solves: &mut usize) -> Vec<Root<PkExtra>> {
+    pub(crate) fn in_vacuo(&mut self, v: f64, solves: &mut usize) -> Vec<Root<PkExtra>> {
         let n = self.n;
         let a = self.state(FlightCondition { q: 0.0, velocity: v, density: 0.0 }, None);
         let mut cands = self.candidates(&a, solves);
@@ -395,8 +399,10 @@ impl<'m> PkSystem<'m> {
         out
     }
 
-    /// Converges branch `b` at `cond`.
-    fn converge(
+    /// Converges branch `b` at `cond`: the `k` iteration of one root, each trial's roots
+    /// assigned to all the branches' predictions `preds` (a single prediction, `b = 0`,
+    /// takes the root nearest it in the assignment cost).
+    pub(crate) fn converge(
         &self,
         cond: FlightCondition,
         b: usize,
@@ -502,7 +508,7 @@ impl<'m> PkSystem<'m> {
 }
 
 /// Whether a root is real, to round-off.
-fn kind_of(p: Complex64) -> RootKind {
+pub(crate) fn kind_of(p: Complex64) -> RootKind {
     if p.im.abs() <= 8.0 * f64::EPSILON * p.norm() { RootKind::Real } else { RootKind::Oscillatory }
 }
 
