@@ -180,6 +180,12 @@ impl Assembler {
         self.k_max
     }
 
+    /// Number of aerodynamic (lag) states `n_a` of the fit (`n_L` for the minimum-state
+    /// method).
+    pub fn aero_states(&self) -> usize {
+        self.R.len()
+    }
+
     /// Names of the inputs: the actuated control surfaces (`u`) and the filtered gusts
     /// (`w`). Surfaces without an actuator are locked and gusts without a filter are not
     /// inputs (see `docs/model-format.md`).
