@@ -7,6 +7,7 @@
 use crate::acquire::{gains_for, prepare};
 use crate::args::{FitSource, PlotArgs, SweepArgs};
 use crate::labels::damping_ratio;
+use crate::pk_check::PkCheckReport;
 use anyhow::{Result, bail};
 use asero_flutter::kmethod::KDiagnostics;
 use asero_flutter::pk::{ExcludedCrossing, PkDiagnostics};
@@ -51,6 +52,12 @@ pub struct FlutterArgs {
     /// method).
     #[command(flatten)]
     pub plots: PlotArgs,
+    /// Skip the p-k check of the state-space points. By default each flutter and
+    /// divergence point of an open-loop state-space search is checked by the p-k method on
+    /// the tabulated Q(ik) near it (a few solves, not a sweep): the difference is printed,
+    /// written to --json as `pk_check`, and above 0.5 % warned about with its likely cause.
+    #[arg(long)]
+    pub no_pk_check: bool,
 }
 
 /// The `--method` values.
@@ -122,6 +129,25 @@ pub enum Counters {
     K(KDiagnostics),
 }
 
+/// A flutter or divergence point of the report, with its p-k check.
+#[derive(Serialize, Clone, Debug)]
+pub struct Checked<P> {
+    /// The point (its fields at the top level of the entry).
+    #[serde(flatten)]
+    pub point: P,
+    /// State space: the p-k check of the point (docs/flutter-format.md); absent with
+    /// `--no-pk-check` and for the p-k and k methods, `null` where it cannot be done (a
+    /// closed loop).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pk_check: Option<Option<PkCheckReport>>,
+}
+
+impl<P: Clone> Checked<P> {
+    fn unchecked(points: &[P]) -> Vec<Checked<P>> {
+        points.iter().map(|p| Checked { point: p.clone(), pk_check: None }).collect()
+    }
+}
+
 /// The report of `asero flutter`, every method: `--json` is this value
 /// (docs/flutter-format.md), the text is [`FlutterReport::text`].
 #[derive(Serialize, Clone, Debug)]
@@ -131,9 +157,9 @@ pub struct FlutterReport {
     /// The swept range.
     pub sweep: Sweep,
     /// Flutter crossings (onsets and ends) in the range.
-    pub flutter: Vec<FlutterPoint>,
+    pub flutter: Vec<Checked<FlutterPoint>>,
     /// Divergence crossings (empty for the k method).
-    pub divergence: Vec<DivergencePoint>,
+    pub divergence: Vec<Checked<DivergencePoint>>,
     /// State space: crossings above the tabulated `k` (the fit extrapolates there).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub beyond_range: Option<Vec<FlutterPoint>>,
@@ -156,8 +182,8 @@ impl FlutterReport {
         FlutterReport {
             method: "statespace",
             sweep: r.locus.sweep,
-            flutter: r.flutter.clone(),
-            divergence: r.divergence.clone(),
+            flutter: Checked::unchecked(&r.flutter),
+            divergence: Checked::unchecked(&r.divergence),
             beyond_range: Some(r.beyond_range.clone()),
             excluded: None,
             status: r.status,
@@ -171,8 +197,8 @@ impl FlutterReport {
         FlutterReport {
             method: "pk",
             sweep: r.sweep,
-            flutter: r.flutter.clone(),
-            divergence: r.divergence.clone(),
+            flutter: Checked::unchecked(&r.flutter),
+            divergence: Checked::unchecked(&r.divergence),
             beyond_range: None,
             excluded: Some(r.excluded.clone()),
             status: r.status,
@@ -186,7 +212,7 @@ impl FlutterReport {
         FlutterReport {
             method: "k",
             sweep: r.sweep,
-            flutter: r.flutter.clone(),
+            flutter: Checked::unchecked(&r.flutter),
             divergence: Vec::new(),
             beyond_range: None,
             excluded: Some(r.excluded.clone()),
@@ -204,7 +230,7 @@ impl FlutterReport {
             writeln!(s, "{} method on the tabulated Q(ik)", self.method).unwrap();
         }
         self.flutter_table(&mut s);
-        for d in &self.divergence {
+        for Checked { point: d, .. } in &self.divergence {
             writeln!(
                 s,
                 "divergence: branch {} at q = {:.8e} (V = {:.6}), {:?}",
@@ -212,6 +238,7 @@ impl FlutterReport {
             )
             .unwrap();
         }
+        self.pk_check_lines(&mut s);
         for f in self.beyond_range.iter().flatten() {
             writeln!(s, "beyond the tabulated k (not flutter: the fit extrapolates): branch {} crosses at q = {:.6e}, omega = {:.4} rad/s, k = {:.4}", f.branch, f.q, f.omega, f.k).unwrap();
         }
@@ -258,7 +285,7 @@ impl FlutterReport {
             "branch", "q", "omega rad/s", "V", "density", "k"
         )
         .unwrap();
-        for f in &self.flutter {
+        for Checked { point: f, .. } in &self.flutter {
             let dir = match f.direction {
                 Direction::Destabilizing => match f.restabilizes_at_q {
                     Some(q) => format!("onset (hump: stable again at q = {q:.6e})"),
@@ -273,6 +300,63 @@ impl FlutterReport {
             )
             .unwrap();
         }
+    }
+}
+
+/// What each checked point is called in the text and the warnings.
+fn flutter_name(f: &FlutterPoint) -> String {
+    let what = if f.direction == Direction::Destabilizing { "onset" } else { "end" };
+    format!("flutter {what} of branch {}", f.branch)
+}
+
+fn divergence_name(d: &DivergencePoint) -> String {
+    let what = if d.direction == Direction::Destabilizing { "" } else { " end" };
+    format!("divergence{what} of branch {}", d.branch)
+}
+
+impl FlutterReport {
+    /// The checks of the report, each with the name of its point.
+    fn checks(&self) -> impl Iterator<Item = (String, &Option<PkCheckReport>)> {
+        let f = self.flutter.iter().filter_map(|c| Some((flutter_name(&c.point), c.pk_check.as_ref()?)));
+        let d = self.divergence.iter().filter_map(|c| Some((divergence_name(&c.point), c.pk_check.as_ref()?)));
+        f.chain(d)
+    }
+
+    /// The p-k check lines of the text, after the points.
+    fn pk_check_lines(&self, s: &mut String) {
+        let mut checks = self.checks().peekable();
+        if checks.peek().is_none() {
+            return;
+        }
+        writeln!(s, "p-k check on the tabulated Q(ik) (differences: p-k relative to state space):").unwrap();
+        for (name, check) in checks {
+            match check {
+                Some(c) => writeln!(s, "  {name}: {}", c.text()).unwrap(),
+                None => writeln!(s, "  {name}: not done (closed loop: the p-k method here is open loop)").unwrap(),
+            }
+        }
+    }
+
+    /// Checks every flutter and divergence point of a state-space report of `model`: the
+    /// open loop by the p-k method, a closed loop (`closed`) not (`null`).
+    pub fn add_pk_checks(&mut self, model: &asero_model::Model, closed: bool) -> Result<()> {
+        let sweep = self.sweep;
+        let check = |c: asero_flutter::Crossing| -> Result<Option<PkCheckReport>> {
+            if closed { Ok(None) } else { Ok(Some(crate::pk_check::check(model, sweep, c)?)) }
+        };
+        for f in &mut self.flutter {
+            f.pk_check = Some(check((&f.point).into())?);
+        }
+        for d in &mut self.divergence {
+            d.pk_check = Some(check((&d.point).into())?);
+        }
+        Ok(())
+    }
+
+    /// The warnings of the p-k checks (stderr): differences above 0.5 % with their likely
+    /// cause, flagged checks and checks without a p-k point.
+    pub fn pk_warnings(&self, k_max: f64, aero_states: usize) -> Vec<String> {
+        self.checks().filter_map(|(name, c)| c.as_ref()?.warning(&name, k_max, aero_states)).collect()
     }
 }
 
@@ -353,6 +437,13 @@ pub fn run(args: &FlutterArgs) -> Result<()> {
             plotted.extend(crate::plots::write(dir, args.plots.plot_format, stem, &figure)?);
         }
     }
-    print_report(&FlutterReport::statespace(&r), args.json, &plotted);
+    let mut report = FlutterReport::statespace(&r);
+    if !args.no_pk_check {
+        report.add_pk_checks(&model, args.gains.is_some())?;
+        for w in report.pk_warnings(model.k_max(), asm.aero_states()) {
+            eprintln!("{w}");
+        }
+    }
+    print_report(&report, args.json, &plotted);
     Ok(())
 }

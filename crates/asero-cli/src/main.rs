@@ -13,6 +13,7 @@ mod fit;
 mod flutter_cmd;
 mod import_op4;
 mod labels;
+mod pk_check;
 mod plots;
 mod progress;
 mod reduce_cmd;

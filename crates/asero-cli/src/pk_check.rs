@@ -1,0 +1,167 @@
+//! The p-k check of state-space crossings (`asero flutter`, `asero study`): the p-k method
+//! on the tabulated `Q(ik)` near each flutter and divergence point
+//! (`asero_flutter::pk_check`), its report entry ([`PkCheckReport`], the `pk_check` of
+//! docs/flutter-format.md and docs/study-format.md), its text line, and the warning when the
+//! two methods differ by more than [`WARN_PCT`] with the likely cause.
+
+use anyhow::{Context, Result};
+use asero_flutter::pk::RootKind;
+use asero_flutter::{CheckNote, Crossing, CrossingKind, PkCheck, PkCheckSettings, Status, Sweep, pk_check};
+use asero_model::Model;
+use serde::Serialize;
+
+/// Differences above this (per cent, in the swept parameter or in the frequency) are
+/// warned about: the rational approximation is then the largest error of the state-space
+/// flutter point (the p-k iterations agree to `1e-9`; a fit worth using moves the point
+/// by a few tenths of a per cent, as the default 4-lag fit of the 2-DOF sample does).
+pub const WARN_PCT: f64 = 0.5;
+
+/// The p-k check of one crossing in a report: the p-k point (`null`s when none was found)
+/// and its differences from the state-space point, `100 (pk − ss) / ss`.
+#[derive(Serialize, Clone, Debug, PartialEq)]
+pub struct PkCheckReport {
+    /// Dynamic pressure of the p-k crossing.
+    pub q: Option<f64>,
+    /// True air speed.
+    pub velocity: Option<f64>,
+    /// Frequency, rad/s (0 for divergence).
+    pub omega: Option<f64>,
+    /// Reduced frequency `ω b / V` of the p-k root.
+    pub k: Option<f64>,
+    /// `q` difference, %.
+    pub q_diff_pct: Option<f64>,
+    /// `V` difference, % (0 for a `q` sweep: the speed is fixed).
+    pub velocity_diff_pct: Option<f64>,
+    /// `ω` difference, % (0 for divergence).
+    pub omega_diff_pct: Option<f64>,
+    /// `converged`, `flagged` (a point, with a note) or `not_converged` (no point).
+    pub status: Status,
+    /// Why the status is not `converged` (`null` when it is).
+    pub note: Option<CheckNote>,
+    /// Whether the sweep is in speed (else in `q`): which difference is the parameter's.
+    #[serde(skip)]
+    speed_sweep: bool,
+    /// The state-space crossing's reduced frequency `ω b / V` (warnings only).
+    #[serde(skip)]
+    state_space_k: f64,
+}
+
+impl PkCheckReport {
+    fn of(c: &PkCheck, sweep: &Sweep, state_space_k: f64) -> PkCheckReport {
+        let p = c.point;
+        let speed_sweep = matches!(sweep, Sweep::Velocity { .. });
+        PkCheckReport {
+            q: p.map(|p| p.q),
+            velocity: p.map(|p| p.velocity),
+            omega: p.map(|p| p.omega),
+            k: p.map(|p| p.k),
+            q_diff_pct: p.map(|p| p.q_diff_pct),
+            velocity_diff_pct: p.map(|p| p.velocity_diff_pct),
+            omega_diff_pct: p.map(|p| p.omega_diff_pct),
+            status: c.status,
+            note: c.note,
+            speed_sweep,
+            state_space_k,
+        }
+    }
+
+    /// The larger difference of the swept parameter (`V` for a speed sweep, `q` for a `q`
+    /// sweep) and the frequency, in absolute value.
+    fn largest_diff(&self) -> Option<f64> {
+        let parameter = if self.speed_sweep { self.velocity_diff_pct } else { self.q_diff_pct };
+        Some(parameter?.abs().max(self.omega_diff_pct?.abs()))
+    }
+
+    /// The printed line (without the point's name).
+    pub fn text(&self) -> String {
+        let tail = || {
+            format!("{}{}", self.status, self.note.map(|n| format!(" ({})", self.note_text(&n))).unwrap_or_default())
+        };
+        match (self.q, self.velocity, self.omega, self.k) {
+            // A real root (divergence): no frequency to compare.
+            (Some(q), Some(v), Some(0.0), Some(_)) => format!(
+                "q = {q:.6e} ({:+.3} %), V = {v:.6} ({:+.3} %), a real root: {}",
+                self.q_diff_pct.unwrap_or(0.0),
+                self.velocity_diff_pct.unwrap_or(0.0),
+                tail()
+            ),
+            (Some(q), Some(v), Some(w), Some(k)) => format!(
+                "q = {q:.6e} ({:+.3} %), V = {v:.6} ({:+.3} %), omega = {w:.6} rad/s ({:+.3} %), k = {k:.5}: {}",
+                self.q_diff_pct.unwrap_or(0.0),
+                self.velocity_diff_pct.unwrap_or(0.0),
+                self.omega_diff_pct.unwrap_or(0.0),
+                tail()
+            ),
+            _ => format!(
+                "no p-k point: {} ({})",
+                self.status,
+                self.note.map(|n| self.note_text(&n)).unwrap_or_else(|| "no reason given".into())
+            ),
+        }
+    }
+
+    /// The warning about this check of `what` (e.g. `flutter onset of branch alpha`), if it
+    /// needs one: a difference above [`WARN_PCT`], a flagged point or no p-k point, with
+    /// the likely cause: a p-k crossing beyond the tabulated `k_max`, a state-space crossing
+    /// beyond it (the fit extrapolates there), or else too few lags for a fit of
+    /// `aero_states` lag states.
+    pub fn warning(&self, what: &str, k_max: f64, aero_states: usize) -> Option<String> {
+        let problem = match (self.note, self.largest_diff()) {
+            (Some(n), _) => self.note_text(&n),
+            (None, Some(d)) if d > WARN_PCT => {
+                format!("it differs from the state space by {d:.3} % (more than {WARN_PCT} %)")
+            }
+            _ => return None,
+        };
+        let states = if aero_states == 1 { "state" } else { "states" };
+        let cause = match self.note {
+            Some(CheckNote::BeyondTable { k_wanted }) => {
+                format!(
+                    "the p-k crossing's k = {k_wanted:.4} lies beyond the tabulated k_max = {k_max}: the tables do not cover it"
+                )
+            }
+            Some(CheckNote::NotConverged | CheckNote::RefinementFailed | CheckNote::OtherKind { .. }) => {
+                return Some(format!("warning: p-k check of the {what}: {problem}"));
+            }
+            _ if self.state_space_k > k_max => format!(
+                "the state-space crossing's k = {:.4} lies beyond the tabulated k_max = {k_max}: the fit extrapolates there, the tables do not cover it",
+                self.state_space_k
+            ),
+            _ => format!(
+                "too few lags: the rational approximation ({aero_states} aerodynamic {states}) is not accurate enough there; refit with more (--lags)"
+            ),
+        };
+        Some(format!("warning: p-k check of the {what}: {problem}; likely cause: {cause}"))
+    }
+
+    /// A note in words.
+    fn note_text(&self, n: &CheckNote) -> String {
+        match *n {
+            CheckNote::BeyondTable { k_wanted } => format!("the p-k root asks for k = {k_wanted:.4}, beyond the table"),
+            CheckNote::OtherKind { kind: RootKind::Real } => "the p-k root at the crossing is real".into(),
+            CheckNote::OtherKind { kind: RootKind::Oscillatory } => {
+                "the p-k root at the crossing is oscillatory".into()
+            }
+            CheckNote::NoCrossing { min, max } => {
+                let (what, a, b) = if self.speed_sweep {
+                    ("V", format!("{min:.6}"), format!("{max:.6}"))
+                } else {
+                    ("q", format!("{min:.6e}"), format!("{max:.6e}"))
+                };
+                format!("no p-k crossing of the tabulated Q(ik) for {what} from {a} to {b}")
+            }
+            CheckNote::NotConverged => "the p-k k iteration did not converge at the crossing".into(),
+            CheckNote::RefinementFailed => "the refinement of the p-k crossing failed".into(),
+        }
+    }
+}
+
+/// The p-k check of `crossing` (a point of a state-space search of `model` over `sweep`).
+pub fn check(model: &Model, sweep: Sweep, crossing: Crossing) -> Result<PkCheckReport> {
+    let c = pk_check(model, sweep, crossing, &PkCheckSettings::default()).context("p-k check")?;
+    let state_space_k = match crossing.kind {
+        CrossingKind::Flutter => crossing.omega * model.semichord / crossing.velocity,
+        CrossingKind::Divergence => 0.0,
+    };
+    Ok(PkCheckReport::of(&c, &sweep, state_space_k))
+}

@@ -1,0 +1,95 @@
+//! The p-k check of `asero flutter`: `pk_check` in `--json` per point,
+//! its text line, `--no-pk-check`, the warning of a poor fit, and no check of a closed loop.
+
+use std::path::Path;
+use std::process::Command;
+
+fn fixture(name: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures").join(name).to_string_lossy().into()
+}
+
+fn asero(args: &[&str]) -> (String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_asero")).args(args).output().expect("asero runs");
+    let (stdout, stderr) = (String::from_utf8_lossy(&out.stdout).into(), String::from_utf8_lossy(&out.stderr).into());
+    assert!(out.status.success(), "{args:?}: {stderr}");
+    (stdout, stderr)
+}
+
+const SWEEP: [&str; 6] = ["--density", "1", "--v-min", "0.5", "--v-max", "4"];
+
+fn flutter(extra: &[&str]) -> (String, String) {
+    let model = fixture("typical-section-2dof.ron");
+    asero(&[&["flutter", model.as_str()], &SWEEP[..], extra].concat())
+}
+
+fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs()
+}
+
+#[test]
+fn json_carries_a_pk_check_per_point_and_no_pk_check_removes_it() {
+    let (out, err) = flutter(&["--json"]);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let f = &v["flutter"][0];
+    let c = &f["pk_check"];
+    for key in ["q", "velocity", "omega", "k", "q_diff_pct", "velocity_diff_pct", "omega_diff_pct", "status", "note"] {
+        assert!(c.get(key).is_some(), "pk_check lacks {key}: {c}");
+    }
+    assert_eq!(c["status"], "converged");
+    assert!(c["note"].is_null());
+    // The p-k point of the sample's tables (docs/validation.md: 2.18391 on dense tables;
+    // asero-flutter's pk_check test: the check is the p-k sweep's point to 1e-9).
+    let (vf, vpk) = (f["velocity"].as_f64().unwrap(), c["velocity"].as_f64().unwrap());
+    assert!(rel(vpk, 2.183_94) < 1e-5, "{vpk}");
+    // The difference is the p-k point's from the state-space one, in per cent.
+    let d = c["velocity_diff_pct"].as_f64().unwrap();
+    assert!((d - 100.0 * (vpk - vf) / vf).abs() < 1e-9, "{d}");
+    // The default 4-lag fit is within the 0.5 % of the warning here: no warning.
+    assert!(d.abs() < 0.5 && !err.contains("warning"), "{err}");
+    // Divergence too (the static divergence at √8, which the fit reproduces exactly at k = 0).
+    assert_eq!(v["divergence"][0]["pk_check"]["status"], "converged", "{v}");
+    let (off, _) = flutter(&["--json", "--no-pk-check"]);
+    assert!(!off.contains("pk_check"), "{off}");
+    let off: serde_json::Value = serde_json::from_str(&off).unwrap();
+    assert_eq!(off["flutter"][0]["velocity"], f["velocity"]);
+    // The text has the line, and not with --no-pk-check.
+    let (text, _) = flutter(&[]);
+    let line = text.lines().find(|l| l.contains("flutter onset of branch alpha:")).expect("a p-k check line");
+    assert!(line.contains("V = 2.183937") && line.contains("converged"), "{line}");
+    assert!(!flutter(&["--no-pk-check"]).0.contains("p-k check"));
+    // The p-k and k methods have no check.
+    assert!(!flutter(&["--json", "--method", "pk"]).0.contains("pk_check"));
+}
+
+#[test]
+fn a_poor_fit_is_warned_about_with_its_cause() {
+    // One lag at a fixed root γ = 1: the state-space flutter speed is 1.978, the p-k one on
+    // the same tables 2.184, 10 % apart.
+    let (out, err) = flutter(&["--lags", "1", "--roots", "1", "--json"]);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let d = v["flutter"][0]["pk_check"]["velocity_diff_pct"].as_f64().unwrap();
+    assert!(d > 5.0, "{d}");
+    let warning = err.lines().find(|l| l.starts_with("warning: p-k check")).expect("a warning");
+    assert!(warning.contains("flutter onset of branch alpha") && warning.contains("too few lags"), "{warning}");
+    assert!(warning.contains("--lags"), "{warning}");
+    // With --omega-max above the table the extrapolated fit's crossing at k = 1.5 is
+    // reported as flutter; the tables have no p-k crossing near it, and the cause named is
+    // the crossing beyond the tabulated k.
+    let (_, err) = flutter(&["--lags", "1", "--roots", "5", "--omega-max", "100"]);
+    assert!(
+        err.lines().any(|l| l.contains("no p-k crossing") && l.contains("beyond the tabulated k_max = 1")),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_closed_loop_is_not_checked() {
+    let model = fixture("typical-section-ase.ron");
+    let args = ["flutter", &model, "--density", "1.225", "--v-min", "20", "--v-max", "600", "--gains=-0.002,0"];
+    let (out, _) = asero(&[&args[..], &["--json"]].concat());
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let f = &v["flutter"][0];
+    assert!(f.get("pk_check").is_some_and(|c| c.is_null()), "{f}");
+    let (text, _) = asero(&args);
+    assert!(text.contains("not done (closed loop"), "{text}");
+}
