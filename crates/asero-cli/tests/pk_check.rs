@@ -1,4 +1,4 @@
-//! The p-k check of `asero flutter`: `pk_check` in `--json` per point,
+//! The p-k check of `asero flutter` and `asero study`: `pk_check` in `--json` per point,
 //! its text line, `--no-pk-check`, the warning of a poor fit, and no check of a closed loop.
 
 use std::path::Path;
@@ -92,4 +92,22 @@ fn a_closed_loop_is_not_checked() {
     assert!(f.get("pk_check").is_some_and(|c| c.is_null()), "{f}");
     let (text, _) = asero(&args);
     assert!(text.contains("not done (closed loop"), "{text}");
+}
+
+#[test]
+fn the_study_checks_the_full_models_point() {
+    let model = fixture("typical-section-2dof.ron");
+    let study = ["study", &model, "--density", "1", "--v-min", "0.5", "--v-max", "4", "--eliminate-up-to", "1"];
+    let (out, _) = asero(&[&study[..], &["--repetitions", "1", "--json"]].concat());
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let c = &v["pk_check"];
+    assert_eq!(c["status"], "converged", "{v}");
+    let (vf, vpk) = (v["full"]["open_loop"]["velocity"].as_f64().unwrap(), c["velocity"].as_f64().unwrap());
+    assert!(
+        rel(vpk, 2.183_94) < 1e-5 && (c["velocity_diff_pct"].as_f64().unwrap() - 100.0 * (vpk - vf) / vf).abs() < 1e-9
+    );
+    let (text, _) = asero(&[&study[..], &["--repetitions", "1"]].concat());
+    assert!(text.lines().any(|l| l.contains("p-k check") && l.contains("V = 2.183937")), "{text}");
+    let (off, _) = asero(&[&study[..], &["--repetitions", "1", "--json", "--no-pk-check"]].concat());
+    assert!(!off.contains("pk_check"));
 }

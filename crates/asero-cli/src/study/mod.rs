@@ -13,8 +13,11 @@ mod report;
 
 use crate::acquire::gains_for;
 use crate::args::{FitSource, PlotArgs, SweepArgs};
+use crate::pk_check::PkCheckReport;
 use anyhow::{Context, Result, bail};
-use asero_flutter::{ClosedLoop, Direction, FlutterPoint, LocusSettings, Sweep, SystemFamily, flutter_search};
+use asero_flutter::{
+    ClosedLoop, Crossing, CrossingKind, Direction, FlutterPoint, LocusSettings, Sweep, SystemFamily, flutter_search,
+};
 use asero_model::Model;
 use asero_reduce::{Method, ReducedFamily, ReductionSpec, Selection};
 use asero_statespace::{Assembler, FlightCondition, StateSpace};
@@ -72,6 +75,11 @@ pub struct StudyArgs {
     /// q_f and omega_f errors of the three reductions against the number of eliminated modes.
     #[command(flatten)]
     pub plots: PlotArgs,
+    /// Skip the p-k check of the full model's open-loop flutter point (by default it is
+    /// checked by the p-k method on the tabulated Q(ik) near it, reported as `pk_check`,
+    /// and a difference above 0.5 % is warned about with its likely cause).
+    #[arg(long)]
+    pub no_pk_check: bool,
 }
 
 /// Open- and closed-loop flutter points of one model (before they are reported).
@@ -361,8 +369,27 @@ fn plots(inp: &Inputs, cases: &Cases, plots: &PlotArgs) -> Result<Vec<PathBuf>> 
     Ok(plotted)
 }
 
+/// The p-k check of the full model's open-loop flutter point (`None` without one), with
+/// its warning on stderr.
+fn full_pk_check(inp: &Inputs, full: &Flutter) -> Result<Option<PkCheckReport>> {
+    let Some(p) = full.open else { return Ok(None) };
+    let crossing = Crossing {
+        q: p.q,
+        velocity: p.velocity,
+        omega: p.omega,
+        kind: CrossingKind::Flutter,
+        direction: Direction::Destabilizing,
+    };
+    let check = crate::pk_check::check(&inp.model, inp.sweep, crossing)?;
+    let what = "full model's open-loop flutter point";
+    if let Some(w) = check.warning(what, inp.model.k_max(), inp.quality.aero_states) {
+        eprintln!("{w}");
+    }
+    Ok(Some(check))
+}
+
 /// The report of the study.
-fn report(inp: Inputs, cases: &Cases, timing: Timing) -> StudyReport {
+fn report(inp: Inputs, cases: &Cases, timing: Timing, pk_check: Option<Option<PkCheckReport>>) -> StudyReport {
     let closed = inp.gains.is_some();
     let full = &cases.full;
     let reductions = cases
@@ -388,6 +415,7 @@ fn report(inp: Inputs, cases: &Cases, timing: Timing) -> StudyReport {
         n_modes: inp.model.n_modes(),
         eliminate_up_to: inp.n_max,
         full: full.report(None, closed),
+        pk_check,
         fit: inp.quality,
         reductions,
         timing,
@@ -403,7 +431,8 @@ pub fn run(args: &StudyArgs) -> Result<()> {
     let cases = Cases::run(&inputs, args)?;
     let plotted = plots(&inputs, &cases, &args.plots)?;
     let timing = timing(&inputs, &cases.full, args.repetitions)?;
-    let report = report(inputs, &cases, timing);
+    let pk_check = if args.no_pk_check { None } else { Some(full_pk_check(&inputs, &cases.full)?) };
+    let report = report(inputs, &cases, timing, pk_check);
     if args.json {
         println!("{}", serde_json::to_string_pretty(&report).expect("a study report serializes"));
         return Ok(());

@@ -2,6 +2,7 @@
 //! docs/study-format.md, checked by the compiler and by `cargo xtask validate`) and printed
 //! by [`StudyReport::text`] (Tables 1–3 of the seed and the error ratios).
 
+use crate::pk_check::PkCheckReport;
 use asero_flutter::Sweep;
 use asero_statespace::FlightCondition;
 use serde::Serialize;
@@ -171,6 +172,10 @@ pub struct StudyReport {
     pub eliminate_up_to: usize,
     /// The full model's flutter.
     pub full: Pair,
+    /// The p-k check of the full model's open-loop flutter point on the tabulated `Q(ik)`
+    /// (`null` without one; absent with `--no-pk-check`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pk_check: Option<Option<PkCheckReport>>,
     /// The (regular) fit's quality.
     pub fit: FitQuality,
     /// Table 1: every `N` and method, in that order.
@@ -205,6 +210,9 @@ impl StudyReport {
         )
         .unwrap();
         writeln!(s, "full model, open loop:   {}", fmt_pt(self.full.open_loop)).unwrap();
+        if let Some(Some(c)) = &self.pk_check {
+            writeln!(s, "  p-k check (tabulated Q(ik), p-k relative to state space): {}", c.text()).unwrap();
+        }
         if let Some(c) = self.full.closed_loop {
             writeln!(s, "full model, closed loop: {}", fmt_pt(c)).unwrap();
         }
