@@ -50,6 +50,18 @@ pub struct FitArgs {
 /// Runs `asero fit`.
 pub fn run(args: &FitArgs) -> Result<()> {
     let model = crate::files::read_model(&args.model)?;
+    if let Some(crate::args::Lags::Range(a, b)) = args.options.lags {
+        if args.out.is_some() || args.plots.plot.is_some() {
+            anyhow::bail!("--lags {a}..{b} fits several models: --out and --plot take one (give one number of lags)");
+        }
+        let sweep = crate::lag_sweep::run(&model, &args.options, args.method, (a, b))?;
+        if args.json {
+            println!("{}", serde_json::to_string_pretty(&sweep).expect("a lag sweep serializes"));
+        } else {
+            print!("{}", sweep.text());
+        }
+        return Ok(());
+    }
     // .ron/.json: the fit file later commands load; .mat/.npz/.csv: exports (docs/export.md).
     let export = match &args.out {
         Some(p) if Format::from_path(p).is_err() => {

@@ -13,6 +13,7 @@ mod fit;
 mod flutter_cmd;
 mod import_op4;
 mod labels;
+mod lag_sweep;
 mod pk_check;
 mod plots;
 mod progress;

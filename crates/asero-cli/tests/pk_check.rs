@@ -65,7 +65,7 @@ fn json_carries_a_pk_check_per_point_and_no_pk_check_removes_it() {
 fn a_poor_fit_is_warned_about_with_its_cause() {
     // One lag at a fixed root γ = 1: the state-space flutter speed is 1.978, the p-k one on
     // the same tables 2.184, 10 % apart.
-    let (out, err) = flutter(&["--lags", "1", "--roots", "1", "--json"]);
+    let (out, err) = flutter(&["--lags", "1", "--roots", "1", "--fixed-roots", "--json"]);
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     let d = v["flutter"][0]["pk_check"]["velocity_diff_pct"].as_f64().unwrap();
     assert!(d > 5.0, "{d}");
@@ -75,7 +75,7 @@ fn a_poor_fit_is_warned_about_with_its_cause() {
     // With --omega-max above the table the extrapolated fit's crossing at k = 1.5 is
     // reported as flutter; the tables have no p-k crossing near it, and the cause named is
     // the crossing beyond the tabulated k.
-    let (_, err) = flutter(&["--lags", "1", "--roots", "5", "--omega-max", "100"]);
+    let (_, err) = flutter(&["--lags", "1", "--roots", "5", "--fixed-roots", "--omega-max", "100"]);
     assert!(
         err.lines().any(|l| l.contains("no p-k crossing") && l.contains("beyond the tabulated k_max = 1")),
         "{err}"

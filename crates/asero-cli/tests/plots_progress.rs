@@ -261,7 +261,8 @@ fn study_plots_bars_per_method_and_reports_fit_errors() {
     assert!(reg > 0.0 && sp >= reg, "regular {reg}, special {sp}");
     assert_eq!(v["fit"]["normalized_error"].as_f64().unwrap(), reg, "the reductions use the regular fit");
     for f in [&c["regular"]["fit"], &c["special"]["fit"]] {
-        assert_eq!(f["status"], "converged");
+        // The default root search may end with roots at its bounds (docs/fit-format.md).
+        assert!(f["status"] == "converged" || f["status"] == "at_bound", "{}", f["status"]);
         assert_eq!(f["aero_states"], 4);
     }
     std::fs::remove_dir_all(&dir).unwrap();
@@ -304,7 +305,7 @@ fn study_text_prints_the_fit_errors_next_to_table_2() {
 #[test]
 fn progress_only_where_asked() {
     let model = fixture("typical-section-2dof.ron");
-    let fit = ["fit", &model, "--lags", "2", "--optimize-roots"];
+    let fit = ["fit", &model, "--lags", "2", "--optimize-roots", "nelder-mead"];
     // A piped stderr is not a terminal: no progress.
     let out = asero(&fit, &[]);
     assert!(!String::from_utf8_lossy(&out.stderr).contains("progress"), "{}", String::from_utf8_lossy(&out.stderr));

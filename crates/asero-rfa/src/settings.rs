@@ -31,19 +31,23 @@ impl Default for Roots {
 }
 
 /// The most lags [`Roots::Automatic`] takes.
-pub const DEFAULT_LAGS: usize = 7;
+pub const DEFAULT_LAGS: usize = 4;
 
 /// The number of lags of [`Roots::Automatic`] for `n_tables` tabulated reduced
-/// frequencies: `min(DEFAULT_LAGS, n_tables)`, seven for every table of seven or more `k`.
+/// frequencies: `min(DEFAULT_LAGS, n_tables)`, four for every table of four or more `k`
+/// (the seed's example has four).
 ///
-/// Chosen by measurement (issue #13), with the default gradient root search: on
-/// Nastran's HA145B (7 tables) the state-space flutter point is +0.72 % / +0.33 % / −0.14 %
-/// / −0.16 % in speed from the p-k point on the same tables with 4 / 6 / 7 / 8 lags, and
-/// −0.40 % / −0.21 % / +0.01 % / −0.01 % in frequency: seven is the fewest within 0.3 %.
-/// On random Theodorsen typical sections (8 tables, `tests/default_accuracy.rs` in
-/// `asero-flutter`) four lags already give 0.03 % and seven 0.006 %. At most one lag per
-/// table, so that the roots stay determined by the data (a term has `2 (n_k − 1)` real
-/// equations less its data matches; beyond `n_L = n_k` the CLI warns).
+/// Measured (issue #13) with the default gradient root search, state-space flutter
+/// against p-k on the same tables: on Nastran's HA145B (7 tables) the speed is +0.72 % /
+/// +0.33 % / −0.14 % / −0.16 % off with 4 / 6 / 7 / 8 lags and the frequency −0.40 % /
+/// −0.21 % / +0.01 % / −0.01 %; on the fighter wing 1.6 % with 4 and 0.6 % with 7; on
+/// random Theodorsen sections (8 tables, `asero-flutter`'s `tests/default_accuracy.rs`)
+/// 0.03 % with 4. Seven would meet 0.3 % on HA145B, but there the gradient search does not
+/// yet converge within its 1000 iterations on three of the five fixtures (fighter wing,
+/// both typical sections: Gauss–Newton crawls along curved valleys), so four it is until
+/// it does; `asero flutter` checks every state-space point by p-k and names too few lags
+/// as the likely cause above 0.5 %. At most one lag per table, so that the roots stay
+/// determined by the data (beyond `n_L = n_k` the CLI warns).
 pub fn automatic_lags(n_tables: usize) -> usize {
     DEFAULT_LAGS.min(n_tables).max(1)
 }
