@@ -306,15 +306,31 @@ fn solve_minimum_state(
                     floor: floor.max(gs.target_error.powi(2) * problem.total),
                     stall: gs.stall_tolerance,
                 };
-                let s = lm::minimum_state(problem, &gamma, &alt.D, &alt.E, Some(rb), ctl, &mut |it, f| {
+                // Two searches from the same start, the lower cost kept: variable
+                // projection (E eliminated) and Levenberg–Marquardt in (D, E, ln γ)
+                // together end in different local minima, each the lower one on some of
+                // the fixtures (benches/README.md).
+                let mut done = 0;
+                let mut report = |it: usize, f: f64| {
                     progress(RootProgress {
-                        evaluations: it,
-                        max_evaluations: gs.max_iterations,
+                        evaluations: done + it,
+                        max_evaluations: 2 * gs.max_iterations,
                         best_error: normalized(problem, f),
                     })
-                });
-                counters.evaluations += s.outcome.evaluations;
-                counters.iterations += s.outcome.iterations;
+                };
+                let first = lm::minimum_state_projected(problem, &gamma, &alt.D, rb, ctl, &mut report);
+                done = first.outcome.iterations;
+                let mut report = |it: usize, f: f64| {
+                    progress(RootProgress {
+                        evaluations: done + it,
+                        max_evaluations: 2 * gs.max_iterations,
+                        best_error: normalized(problem, f),
+                    })
+                };
+                let second = lm::minimum_state(problem, &gamma, &alt.D, &alt.E, Some(rb), ctl, &mut report);
+                counters.evaluations += first.outcome.evaluations + second.outcome.evaluations;
+                counters.iterations += first.outcome.iterations + second.outcome.iterations;
+                let s = if first.outcome.cost <= second.outcome.cost { first } else { second };
                 let (it, conv) = (s.outcome.iterations, s.outcome.converged);
                 (s.gamma, s.D, s.E, it, s.outcome.history, true, conv, s.at_bound)
             }

@@ -657,3 +657,176 @@ pub(crate) fn roger_roots(
     let x: Vec<f64> = roots.iter().map(|r| r.0).collect();
     (roots.iter().map(|r| r.1).collect(), outcome, bounds.at_bound(&x))
 }
+
+/// The minimum-state problem with `E` eliminated (variable projection): parameters
+/// `p = [D (row-major) | x]`, each column `E_:j` the exact least squares at `(D, x)`.
+///
+/// Column `j`'s residual is `r_j = β_j + A_j E_j` with `A_j` the `n_s 2 n_k × n_L` matrix
+/// whose block `i` is `w_ij B_p diag(D_i:)`; Kaufman's Jacobian is `P⊥_j (∂A_j/∂θ) E_j`, so
+/// `JᵀJ = Σ_j (∂A_j E_j)ᵀ(∂A_j E_j) − Y_jᵀ Y_j` with `Y_j = Q_jᵀ ∂A_j E_j` (`Q_j` an
+/// orthonormal basis of `A_j`): the first part from the Gram matrices as in the joint
+/// problem, the second `n_L` rows per column. The gradient is `(∂A E)ᵀ r` (`r ⊥ A_j`).
+struct ProjectedMs<'p, 'a> {
+    problem: &'p Problem<'a>,
+    beta: &'p [f64],
+    nl: usize,
+    bounds: RootBox,
+}
+
+impl ProjectedMs<'_, '_> {
+    fn split(&self, p: &[f64]) -> (Vec<Vec<f64>>, Vec<f64>) {
+        let (ns, nl) = (self.problem.data.n_modes(), self.nl);
+        let D = (0..ns).map(|i| p[i * nl..(i + 1) * nl].to_vec()).collect();
+        let gamma = p[ns * nl..].iter().map(|x| x.exp()).collect();
+        (D, gamma)
+    }
+
+    /// Every column's `E` at `p`, and the cost.
+    fn solve_e(&self, p: &[f64]) -> (Vec<Vec<f64>>, f64) {
+        let (ns, nq, nl) = (self.problem.data.n_modes(), self.problem.data.n_columns(), self.nl);
+        let (D, gamma) = self.split(p);
+        let proj = self.problem.project(&gamma);
+        let mut E = vec![vec![0.0; nq]; nl];
+        let mut ws = crate::lstsq::Workspace::new(ns * nl, nl);
+        let cost = self.problem.e_step(&proj, &D, &mut E, &mut ws);
+        (E, cost)
+    }
+}
+
+impl Objective for ProjectedMs<'_, '_> {
+    fn n_params(&self) -> usize {
+        (self.problem.data.n_modes() + 1) * self.nl
+    }
+
+    fn roots(&self) -> Option<(usize, RootBox)> {
+        Some((self.problem.data.n_modes() * self.nl, self.bounds))
+    }
+
+    fn cost(&mut self, p: &[f64]) -> f64 {
+        self.solve_e(p).1
+    }
+
+    fn normal(&mut self, p: &[f64], n: &mut Mat<f64>, g: &mut [f64]) -> f64 {
+        let (ns, nq, nl) = (self.problem.data.n_modes(), self.problem.data.n_columns(), self.nl);
+        let (D, gamma) = self.split(p);
+        let (E, cost) = self.solve_e(p);
+        let basis = Basis::new(self.problem, &gamma);
+        let rows = basis.rows;
+        let xo = ns * nl;
+        let np = self.n_params();
+        n.fill(0.0);
+        g.iter_mut().for_each(|v| *v = 0.0);
+        let mut r = vec![0.0; rows];
+        let mut y = Mat::<f64>::zeros(nl, np);
+        for j in 0..nq {
+            let a = Mat::<f64>::from_fn(ns * rows, nl, |row, m| {
+                let i = row / rows;
+                let t = i * nq + j;
+                self.problem.w.term(nq, i, j) * basis.b[self.problem.pattern_of[t]][m * rows + row % rows] * D[i][m]
+            });
+            let q = a.qr().compute_thin_Q();
+            y.fill(0.0);
+            for i in 0..ns {
+                let t = i * nq + j;
+                let pat = self.problem.pattern_of[t];
+                let w = self.problem.w.term(nq, i, j);
+                let (bp, dbp) = (&basis.b[pat], &basis.db[pat]);
+                let c: Vec<f64> = (0..nl).map(|m| D[i][m] * E[m][j]).collect();
+                let beta = &self.beta[t * rows..(t + 1) * rows];
+                for row in 0..rows {
+                    r[row] = w * (beta[row] + (0..nl).map(|m| bp[m * rows + row] * c[m]).sum::<f64>());
+                }
+                let (gp, hp, kp) = (&basis.g[pat], &basis.h[pat], &basis.k[pat]);
+                let w2 = w * w;
+                for a in 0..nl {
+                    let ua = dot(&bp[a * rows..(a + 1) * rows], &r);
+                    let va = dot(&dbp[a * rows..(a + 1) * rows], &r);
+                    g[i * nl + a] += w * E[a][j] * ua;
+                    g[xo + a] += w * c[a] * va;
+                    for b in 0..nl {
+                        let dd = w2 * E[a][j] * gp[a * nl + b] * E[b][j];
+                        n[(i * nl + a, i * nl + b)] += dd;
+                        let dx = w2 * E[a][j] * hp[a * nl + b] * c[b];
+                        n[(i * nl + a, xo + b)] += dx;
+                        n[(xo + b, i * nl + a)] += dx;
+                        n[(xo + a, xo + b)] += w2 * c[a] * kp[a * nl + b] * c[b];
+                    }
+                    // Y = Qᵀ ∂A E, block i of Q against B_a and B'_a.
+                    for k in 0..nl {
+                        let (mut sb, mut sd) = (0.0, 0.0);
+                        for row in 0..rows {
+                            let qv = q[(i * rows + row, k)];
+                            sb += qv * bp[a * rows + row];
+                            sd += qv * dbp[a * rows + row];
+                        }
+                        y[(k, i * nl + a)] += w * E[a][j] * sb;
+                        y[(k, xo + a)] += w * c[a] * sd;
+                    }
+                }
+            }
+            for c1 in 0..np {
+                for c2 in 0..np {
+                    let s: f64 = (0..nl).map(|k| y[(k, c1)] * y[(k, c2)]).sum();
+                    n[(c1, c2)] -= s;
+                }
+            }
+        }
+        cost
+    }
+
+    fn after_step(&self, p: &mut [f64], _cost: f64) -> Option<f64> {
+        // The scale of each column of D is free (E takes the inverse): unit columns.
+        let (ns, nl) = (self.problem.data.n_modes(), self.nl);
+        for m in 0..nl {
+            let s = (0..ns).map(|i| p[i * nl + m].powi(2)).sum::<f64>().sqrt();
+            if s > 0.0 && s.is_finite() {
+                (0..ns).for_each(|i| p[i * nl + m] /= s);
+            }
+        }
+        None
+    }
+}
+
+/// The root search by variable projection ([`ProjectedMs`]) from `(gamma, D)`.
+pub(crate) fn minimum_state_projected(
+    problem: &Problem<'_>,
+    gamma: &[f64],
+    D: &[Vec<f64>],
+    bounds: RootBox,
+    ctl: Control,
+    progress: &mut dyn FnMut(usize, f64),
+) -> MsSolution {
+    let (ns, nl) = (problem.data.n_modes(), gamma.len());
+    let beta = problem.beta();
+    let mut obj = ProjectedMs { problem, beta: &beta, nl, bounds };
+    let mut p = vec![0.0; obj.n_params()];
+    for i in 0..ns {
+        p[i * nl..(i + 1) * nl].copy_from_slice(&D[i]);
+    }
+    for m in 0..nl {
+        p[ns * nl + m] = gamma[m].ln();
+    }
+    obj.after_step(&mut p, 0.0);
+    let outcome = run(&mut obj, &mut p, ctl, progress);
+    let (E, _) = obj.solve_e(&p);
+    let x: Vec<f64> = p[ns * nl..].to_vec();
+    let mut order: Vec<usize> = (0..nl).collect();
+    order.sort_by(|&a, &b| x[a].total_cmp(&x[b]));
+    let root = |m: usize| if x[m] == gamma[m].ln() { gamma[m] } else { x[m].exp() };
+    let gamma_sorted: Vec<f64> = order.iter().map(|&m| root(m)).collect();
+    let D = (0..ns).map(|i| order.iter().map(|&m| p[i * nl + m]).collect()).collect();
+    let nq = problem.data.n_columns();
+    let mut E: Vec<Vec<f64>> = order.iter().map(|&m| E[m].clone()).collect();
+    // Unit rows of E, as every other path returns (D takes the scale).
+    let mut D: Vec<Vec<f64>> = D;
+    for m in 0..nl {
+        let s = (0..nq).map(|j| E[m][j].powi(2)).sum::<f64>().sqrt();
+        if s > 0.0 && s.is_finite() {
+            E[m].iter_mut().for_each(|v| *v /= s);
+            D.iter_mut().for_each(|row| row[m] *= s);
+        }
+    }
+    let xs: Vec<f64> = gamma_sorted.iter().map(|g| g.ln()).collect();
+    let at_bound = bounds.at_bound(&xs);
+    MsSolution { gamma: gamma_sorted, D, E, outcome, at_bound }
+}
