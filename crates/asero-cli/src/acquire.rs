@@ -59,15 +59,15 @@ pub fn fit_settings_from(options: &FitOptions, method: Option<FitMethodArg>, mod
         }
         (Some(g), _) => Roots::Given(g.clone()),
         (None, Some(n)) => Roots::Default { lags: n },
-        // asero_rfa::automatic_lags: min(4, n_k), chosen by measurement (its docs).
+        // asero_rfa::automatic_lags: min(4, n_k - 1), chosen by measurement (its docs).
         (None, None) => Roots::Automatic,
     };
     let n_lags = options.roots.as_ref().map(Vec::len).or(lags);
     let n_k = model.aero.tables.len();
-    if let Some(n) = n_lags.filter(|&n| n > n_k) {
+    if let Some(n) = n_lags.filter(|&n| n >= n_k) {
         eprintln!(
-            "warning: {n} lags for {n_k} tabulated reduced frequencies: more lag roots than tables, so the data \
-             hardly determine them (each term has at most {} real equations); the fit nears interpolation and \
+            "warning: {n} lags for {n_k} tabulated reduced frequencies: as many lag roots as tables or more, so \
+             the data hardly determine them (each term has at most {} real equations); the fit nears interpolation and \
              its lag states may mean little between the tabulated k",
             2 * n_k.saturating_sub(1)
         );

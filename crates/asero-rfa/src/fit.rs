@@ -248,18 +248,70 @@ fn solve_minimum_state(
         }
         _ => (gamma0.to_vec(), d_start, None),
     };
-    let proj = problem.project(&gamma);
-    let alt = match settings.solver {
+    let alt = fixed_roots_solve(problem, &gamma, warm, settings);
+    counters.iterations += alt.iterations;
+    let (gamma, D, E, iterations, history, alternation_converged, roots_converged, roots_at_bound) =
+        match (&settings.root_optimization, nm_result) {
+            (RootOptimization::Gradient(gs), _) => {
+                let rb = root_box(gamma0, gs.bounds, gs.min_separation, k_max);
+                let ctl = lm::Control {
+                    max_iterations: gs.max_iterations,
+                    tolerance: gs.tolerance,
+                    floor: floor.max(gs.target_error.powi(2) * problem.total),
+                    stall: gs.stall_tolerance,
+                };
+                let mut done = 0;
+                let mut best = gradient_searches(problem, &gamma, &alt, rb, ctl, gs, counters, &mut done, progress);
+                // A second start where the roots were not given: log-spaced roots from
+                // 0.03 k_max to k_max (the fixed-roots solve there first). On HA145B with
+                // 6 lags it finds 4.151e-3 where ZAERO's start ends at 4.190e-3 (and
+                // Nelder–Mead at 4.178e-3); the lower cost is kept.
+                if !matches!(settings.roots, crate::Roots::Given(_)) && gamma.len() > 1 {
+                    let n = gamma.len();
+                    let start: Vec<f64> =
+                        (0..n).map(|i| k_max * LOG_START.powf(1.0 - i as f64 / (n - 1) as f64)).collect();
+                    let alt2 = fixed_roots_solve(problem, &start, None, settings);
+                    counters.iterations += alt2.iterations;
+                    let other = gradient_searches(problem, &start, &alt2, rb, ctl, gs, counters, &mut done, progress);
+                    if other.outcome.cost < best.outcome.cost {
+                        best = other;
+                    }
+                }
+                let s = best;
+                let (it, conv) = (s.outcome.iterations, s.outcome.converged);
+                (s.gamma, s.D, s.E, it, s.outcome.history, true, conv, s.at_bound)
+            }
+            (_, Some(found)) => {
+                (gamma, alt.D, alt.E, alt.iterations, alt.history, alt.converged, found.converged, found.at_bound)
+            }
+            _ => (gamma, alt.D, alt.E, alt.iterations, alt.history, alt.converged, true, Vec::new()),
+        };
+    let c = problem.products(&D, &E);
+    let mut a = problem.approximation(Method::MinimumState, &gamma, &c, &settings.constraints);
+    a.D = D;
+    a.E = E;
+    a.R = gamma.iter().map(|g| -g).collect();
+    Solved { approximation: a, iterations, history, alternation_converged, roots_converged, roots_at_bound, gamma }
+}
+
+/// The lowest root of the second, log-spaced start of the gradient search, over `k_max`.
+const LOG_START: f64 = 0.03;
+
+/// The fixed-roots minimum-state solve at `gamma` by the settings' solver, from `warm`
+/// (a `D`) or, with Levenberg–Marquardt, from two starts.
+fn fixed_roots_solve(problem: &Problem<'_>, gamma: &[f64], warm: Option<Rows>, settings: &FitSettings) -> Alternation {
+    let proj = problem.project(gamma);
+    match settings.solver {
         Solver::Alternation => problem.minimum_state(&proj, warm, settings.max_iterations, settings.tolerance),
         Solver::LevenbergMarquardt => {
             let ctl = lm::Control {
                 max_iterations: settings.max_iterations,
                 tolerance: settings.tolerance,
-                floor,
+                floor: ROUNDOFF * problem.total,
                 stall: 0.0,
             };
             let solve = |D: Rows, E: Rows| {
-                let s = lm::minimum_state(problem, &gamma, &D, &E, None, ctl, &mut |_, _| {});
+                let s = lm::minimum_state(problem, gamma, &D, &E, None, ctl, &mut |_, _| {});
                 Alternation {
                     D: s.D,
                     E: s.E,
@@ -294,57 +346,47 @@ fn solve_minimum_state(
                 }
             }
         }
+    }
+}
+
+/// The two gradient searches from one start, the lower cost kept: variable projection
+/// (`E` eliminated) and Levenberg–Marquardt in `(D, E, ln γ)` together end in different
+/// local minima, each the lower one on some of the fixtures (benches/README.md).
+/// `done` counts the iterations reported to `progress` so far.
+#[allow(clippy::too_many_arguments)]
+fn gradient_searches(
+    problem: &Problem<'_>,
+    gamma: &[f64],
+    start: &Alternation,
+    rb: lm::RootBox,
+    ctl: lm::Control,
+    gs: &crate::GradientSearch,
+    counters: &mut Counters,
+    done: &mut usize,
+    progress: &mut dyn FnMut(RootProgress),
+) -> lm::MsSolution {
+    let offset = *done;
+    let mut report = |it: usize, f: f64| {
+        progress(RootProgress {
+            evaluations: offset + it,
+            max_evaluations: 4 * gs.max_iterations,
+            best_error: normalized(problem, f),
+        })
     };
-    counters.iterations += alt.iterations;
-    let (gamma, D, E, iterations, history, alternation_converged, roots_converged, roots_at_bound) =
-        match (&settings.root_optimization, nm_result) {
-            (RootOptimization::Gradient(gs), _) => {
-                let rb = root_box(gamma0, gs.bounds, gs.min_separation, k_max);
-                let ctl = lm::Control {
-                    max_iterations: gs.max_iterations,
-                    tolerance: gs.tolerance,
-                    floor: floor.max(gs.target_error.powi(2) * problem.total),
-                    stall: gs.stall_tolerance,
-                };
-                // Two searches from the same start, the lower cost kept: variable
-                // projection (E eliminated) and Levenberg–Marquardt in (D, E, ln γ)
-                // together end in different local minima, each the lower one on some of
-                // the fixtures (benches/README.md).
-                let mut done = 0;
-                let mut report = |it: usize, f: f64| {
-                    progress(RootProgress {
-                        evaluations: done + it,
-                        max_evaluations: 2 * gs.max_iterations,
-                        best_error: normalized(problem, f),
-                    })
-                };
-                let first = lm::minimum_state_projected(problem, &gamma, &alt.D, rb, ctl, &mut report);
-                done = first.outcome.iterations;
-                let mut report = |it: usize, f: f64| {
-                    progress(RootProgress {
-                        evaluations: done + it,
-                        max_evaluations: 2 * gs.max_iterations,
-                        best_error: normalized(problem, f),
-                    })
-                };
-                let second = lm::minimum_state(problem, &gamma, &alt.D, &alt.E, Some(rb), ctl, &mut report);
-                counters.evaluations += first.outcome.evaluations + second.outcome.evaluations;
-                counters.iterations += first.outcome.iterations + second.outcome.iterations;
-                let s = if first.outcome.cost <= second.outcome.cost { first } else { second };
-                let (it, conv) = (s.outcome.iterations, s.outcome.converged);
-                (s.gamma, s.D, s.E, it, s.outcome.history, true, conv, s.at_bound)
-            }
-            (_, Some(found)) => {
-                (gamma, alt.D, alt.E, alt.iterations, alt.history, alt.converged, found.converged, found.at_bound)
-            }
-            _ => (gamma, alt.D, alt.E, alt.iterations, alt.history, alt.converged, true, Vec::new()),
-        };
-    let c = problem.products(&D, &E);
-    let mut a = problem.approximation(Method::MinimumState, &gamma, &c, &settings.constraints);
-    a.D = D;
-    a.E = E;
-    a.R = gamma.iter().map(|g| -g).collect();
-    Solved { approximation: a, iterations, history, alternation_converged, roots_converged, roots_at_bound, gamma }
+    let first = lm::minimum_state_projected(problem, gamma, &start.D, rb, ctl, &mut report);
+    let offset = offset + first.outcome.iterations;
+    let mut report = |it: usize, f: f64| {
+        progress(RootProgress {
+            evaluations: offset + it,
+            max_evaluations: 4 * gs.max_iterations,
+            best_error: normalized(problem, f),
+        })
+    };
+    let second = lm::minimum_state(problem, gamma, &start.D, &start.E, Some(rb), ctl, &mut report);
+    *done = offset + second.outcome.iterations;
+    counters.evaluations += first.outcome.evaluations + second.outcome.evaluations;
+    counters.iterations += first.outcome.iterations + second.outcome.iterations;
+    if first.outcome.cost <= second.outcome.cost { first } else { second }
 }
 
 fn check_start(d: &Rows, ns: usize, nl: usize) -> Result<Rows, FitError> {

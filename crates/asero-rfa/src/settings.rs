@@ -34,8 +34,8 @@ impl Default for Roots {
 pub const DEFAULT_LAGS: usize = 4;
 
 /// The number of lags of [`Roots::Automatic`] for `n_tables` tabulated reduced
-/// frequencies: `min(DEFAULT_LAGS, n_tables)`, four for every table of four or more `k`
-/// (the seed's example has four).
+/// frequencies: `min(DEFAULT_LAGS, n_tables − 1)`, four for every table of five or more
+/// `k` (the seed's example has four lags).
 ///
 /// Measured (issue #13) with the default gradient root search, state-space flutter
 /// against p-k on the same tables: on Nastran's HA145B (7 tables) the speed is +0.72 % /
@@ -46,10 +46,13 @@ pub const DEFAULT_LAGS: usize = 4;
 /// yet converge within its 1000 iterations on three of the five fixtures (fighter wing,
 /// both typical sections: Gauss–Newton crawls along curved valleys), so four it is until
 /// it does; `asero flutter` checks every state-space point by p-k and names too few lags
-/// as the likely cause above 0.5 %. At most one lag per table, so that the roots stay
-/// determined by the data (beyond `n_L = n_k` the CLI warns).
+/// as the likely cause above 0.5 %. At most one lag per table with `k > 0`, so that the
+/// fit stays a least squares (the CLI warns from `n_L = n_k` on): with four lags on the
+/// four tables of `fixtures/two-mode-example.ron` the optimized fit nears interpolation,
+/// puts roots at `10⁻³ k_max` and makes `M_s + (q b²/V²) A_s2` singular inside the study's
+/// sweep.
 pub fn automatic_lags(n_tables: usize) -> usize {
-    DEFAULT_LAGS.min(n_tables).max(1)
+    DEFAULT_LAGS.min(n_tables.saturating_sub(1)).max(1)
 }
 
 /// The default lag coefficients `γ_i = 1.7 k_max (i / (n_L + 1))²`, `i = 1..n_L`: the
