@@ -1,5 +1,6 @@
-//! The fit: constraint substitution, Roger's method, the minimum-state alternation and
-//! the root search.
+//! The fit: which solver, which starts, which root search, and the report. The
+//! mathematics below is carried out in `problem.rs` (substitution, projection, the
+//! alternation) and `lm.rs` (Levenberg–Marquardt and variable projection).
 //!
 //! **Substitution.** Write `L_m(k) = ik / (ik + γ_m)` and, for term `(i, j)`, the lag
 //! coefficients `c_m = D_im E_mj` (minimum state) or free `c_m` (Roger). Then
@@ -62,19 +63,26 @@ pub fn fit_model(model: &Model, settings: &FitSettings) -> Result<Fit, FitError>
 /// **Projection.** Per constraint pattern and set of roots, one QR (faer) of the lag
 /// basis reduces each term to `n_L` equations plus a constant that no `c` can reduce.
 ///
-/// **Roger**: one least squares per term. **Minimum state**: from Roger's fit (best
-/// rank-1 approximation of each lag matrix, [`crate::Start::Roger`]) alternate exact
-/// least squares for each column of `E` (`D` fixed) and each row of `D` (`E` fixed),
-/// with an extrapolation line search on `D` that is kept only when it lowers the cost;
-/// after each sweep the rows of `E` are scaled to unit length (the `D S`, `S⁻¹ E`
-/// freedom). The cost never increases; the alternation stops when a sweep lowers it by
-/// at most [`FitSettings::tolerance`] of itself (or it reaches round-off), or at
-/// [`FitSettings::max_iterations`] ([`FitLimit::MaxIterations`]).
+/// **Roger**: one least squares per term. **Minimum state** at fixed roots
+/// ([`Solver::LevenbergMarquardt`], the default): Levenberg–Marquardt on `D` and `E`
+/// together from two starts — Roger's fit (best rank-1 approximation of each lag matrix,
+/// [`crate::Start::Roger`]) and five sweeps of the alternation — the lower cost kept; it
+/// stops when an accepted step lowers the cost by at most [`FitSettings::tolerance`] of
+/// itself, or at [`FitSettings::max_iterations`] ([`FitLimit::MaxIterations`]).
+/// [`Solver::Alternation`]: exact least squares for each column of `E` (`D` fixed) and
+/// each row of `D` (`E` fixed) in turn, with an extrapolation line search on `D`; the
+/// cost never increases, but it converges linearly. The rows of `E` end at unit length
+/// (the `D S`, `S⁻¹ E` freedom).
 ///
-/// **Roots** ([`RootOptimization::NelderMead`]): a derivative-free Nelder–Mead search over
-/// `ln γ` (no gradients, so none to verify), each evaluation an alternation warm-started
-/// from the best `D` so far; the final alternation at the best roots (sorted increasing)
-/// uses the full tolerance.
+/// **Roots** ([`RootOptimization::Gradient`], the default): from the fixed-roots solution,
+/// variable projection (`E` eliminated) and Levenberg–Marquardt in `(D, E, ln γ)`, from
+/// the given or ZAERO's roots and (unless the roots were given) from log-spaced ones, the
+/// lowest cost kept; roots stay in their bounds and apart by an active set, and those
+/// left on a bound or at the separation make the status [`Status::AtBound`]
+/// ([`crate::GradientSearch`] has the stopping rules). For Roger, variable projection on
+/// the roots alone. [`RootOptimization::NelderMead`]: a derivative-free Nelder–Mead
+/// search over `ln γ`, each evaluation an alternation warm-started from the best `D` so
+/// far, then the fixed-roots solve at the best roots (sorted increasing).
 ///
 /// Errors are bad input only: bad roots, constraints that name untabulated `k` or
 /// indices out of range, too few tables for the lags, bad weights or settings. A fit that
@@ -83,14 +91,16 @@ pub fn fit(data: &AeroData, settings: &FitSettings) -> Result<Fit, FitError> {
     fit_with_progress(data, settings, &mut |_| {})
 }
 
-/// How far a fit's root search ([`RootOptimization::NelderMead`]) has come: reported to
-/// [`fit_with_progress`]'s callback after every cost evaluation.
+/// How far a fit's root search has come: reported to [`fit_with_progress`]'s callback
+/// after every cost evaluation (Nelder–Mead) or iteration (the gradient search, counted
+/// over its successive searches).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RootProgress {
-    /// Cost evaluations so far (1, 2, …).
+    /// Cost evaluations (Nelder–Mead) or iterations (gradient) so far (1, 2, …).
     pub evaluations: usize,
-    /// The search's limit, [`NelderMead::max_evaluations`] (it usually stops earlier, on
-    /// its tolerance).
+    /// The search's limit: [`NelderMead::max_evaluations`], or four times
+    /// [`crate::GradientSearch::max_iterations`] (its up to four searches); it usually
+    /// stops earlier, on its tolerance.
     pub max_evaluations: usize,
     /// The normalized error ([`crate::ErrorReport::normalized_error`]) of the best roots
     /// so far, at the search's inner tolerance; never increasing.

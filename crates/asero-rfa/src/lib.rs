@@ -21,9 +21,11 @@
 //!   [`FitReport`] with its [`Status`] (asero's one vocabulary, re-exported from
 //!   `asero-model`), the [`FitLimit`] it stopped on, work counters and [`ErrorReport`].
 //!
-//! How the fit works (substitution of the constraints, projection, the alternation of
-//! exact least squares for `E` and `D`, the root search) is documented at [`fit()`] and,
-//! for users of the CLI, in `docs/fit-format.md` (which also specifies the fit file).
+//! How the fit works (substitution of the constraints, projection, Levenberg–Marquardt on
+//! `D` and `E`, the gradient root search with its analytic derivatives in `ln γ`, and the
+//! older alternation and Nelder–Mead search kept as options) is documented at [`fit()`]
+//! and, for users of the CLI, in `docs/fit-format.md` (which also specifies the fit file).
+//! By default the roots are optimized and the number of lags is [`automatic_lags`].
 //! No file I/O here: the fit file is the serde form of [`RationalApproximation`], read
 //! and written by the caller (e.g. with `asero_model::parse`).
 //!

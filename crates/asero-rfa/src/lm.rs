@@ -1,5 +1,6 @@
 //! Levenberg–Marquardt for the fit: the minimum-state problem in `(D, E)` at fixed roots,
-//! or in `(D, E, ln γ)` together, and Roger's problem in `ln γ` by variable projection.
+//! in `(D, E, ln γ)` together, or in `(D, ln γ)` with `E` eliminated (variable projection,
+//! [`ProjectedMs`]), and Roger's problem in `ln γ` by variable projection.
 //!
 //! **The residuals.** Term `(i, j)` with constraint pattern `p` has the weighted residual
 //! `r_ij = w_ij (β_ij + B_p(γ) c_ij)` over the `2 n_k` real and imaginary parts of the
