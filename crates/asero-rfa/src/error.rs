@@ -108,6 +108,15 @@ pub enum FitError {
         /// What is wrong.
         message: String,
     },
+    /// The fit came out non-finite (the data or the roots overflow the arithmetic): no
+    /// approximation is returned rather than one of NaN.
+    #[error("the fit is not finite ({what}); the tables or the lag roots (gamma = {roots}) are too extreme for it")]
+    NonFinite {
+        /// What was found non-finite, e.g. `normalized error NaN`.
+        what: String,
+        /// The final roots.
+        roots: String,
+    },
     /// A rational approximation that is malformed or does not belong to the data it is
     /// used with (sizes, `k` list).
     #[error("{field}: {message}")]

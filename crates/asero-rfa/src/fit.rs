@@ -133,6 +133,21 @@ pub fn fit_with_progress(
     let Solved { approximation, iterations, history, alternation_converged, roots_converged, roots_at_bound, gamma } =
         solved;
     let errors = ErrorReport::with_weights(&approximation, data, &problem.w);
+    let finite = |m: &Rows| m.iter().flatten().all(|v| v.is_finite());
+    let a = &approximation;
+    if !(errors.normalized_error.is_finite()
+        && finite(&a.A0)
+        && finite(&a.A1)
+        && finite(&a.A2)
+        && finite(&a.D)
+        && finite(&a.E)
+        && a.R.iter().all(|v| v.is_finite()))
+    {
+        return Err(FitError::NonFinite {
+            what: format!("normalized error {}", errors.normalized_error),
+            roots: gamma.iter().map(|g| format!("{g:e}")).collect::<Vec<_>>().join(", "),
+        });
+    }
     let limit = if !alternation_converged {
         Some(FitLimit::MaxIterations)
     } else if !roots_converged {

@@ -15,14 +15,36 @@ use num_complex::Complex64;
 
 /// `L(k) = ik / (ik + γ)`.
 fn lag(k: f64, g: f64) -> Complex64 {
-    let d = k * k + g * g;
-    Complex64::new(k * k / d, g * k / d)
+    // In the ratio of the smaller to the larger of k and γ: no overflow or 0/0 for any
+    // positive γ (a root of 1e300 or 1e-300 gives the limits 0 and 1, not NaN).
+    if k == 0.0 {
+        return Complex64::new(0.0, 0.0);
+    }
+    if g >= k {
+        let t = k / g;
+        let den = 1.0 + t * t;
+        Complex64::new(t * t / den, t / den)
+    } else {
+        let s = g / k;
+        let den = 1.0 + s * s;
+        Complex64::new(1.0 / den, s / den)
+    }
 }
 
-/// `γ ∂L/∂γ = −ik γ / (ik + γ)²`, the derivative of [`lag`] in `ln γ`.
+/// `γ ∂L/∂γ = −ik γ / (ik + γ)²`, the derivative of [`lag`] in `ln γ` (scaled as there).
 fn lag_derivative(k: f64, g: f64) -> Complex64 {
-    let d = k * k + g * g;
-    Complex64::new(-2.0 * g * g * k * k / (d * d), g * k * (k * k - g * g) / (d * d))
+    if k == 0.0 {
+        return Complex64::new(0.0, 0.0);
+    }
+    if g >= k {
+        let t = k / g;
+        let den = (1.0 + t * t).powi(2);
+        Complex64::new(-2.0 * t * t / den, t * (t * t - 1.0) / den)
+    } else {
+        let s = g / k;
+        let den = (1.0 + s * s).powi(2);
+        Complex64::new(-2.0 * s * s / den, s * (1.0 - s * s) / den)
+    }
 }
 
 /// The problem at fixed data, constraints and weights.
@@ -512,5 +534,32 @@ impl<'a> Problem<'a> {
         a.E = (0..nl * nq).map(|row| (0..nq).map(|j| if row % nq == j { 1.0 } else { 0.0 }).collect()).collect();
         a.D = (0..ns).map(|i| (0..nl * nq).map(|col| c[(i * nq + col % nq) * nl + col / nq]).collect()).collect();
         a
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_lag_and_its_derivative_match_the_formula_a_difference_quotient_and_the_limits() {
+        for &k in &[0.05, 0.3, 1.0, 4.0] {
+            for &g in &[1e-3, 0.02, 0.3, 1.0, 7.0, 300.0] {
+                // The closed form ik/(ik + γ), to round-off.
+                let s = Complex64::new(0.0, k);
+                let exact = s / (s + g);
+                assert!((lag(k, g) - exact).norm() < 1e-15, "L({k}, {g})");
+                // Central difference in ln γ: error O(h²) ~ 1e-8 relative to O(1) values.
+                let h: f64 = 1e-4;
+                let fd = (lag(k, g * h.exp()) - lag(k, g * (-h).exp())) / (2.0 * h);
+                assert!((lag_derivative(k, g) - fd).norm() < 1e-7, "dL({k}, {g}): {} vs {fd}", lag_derivative(k, g));
+            }
+        }
+        // Extreme roots give the limits, never NaN: L → 0 as γ → ∞, L → 1 as γ → 0, L(0) = 0.
+        for &(k, g, re) in &[(0.5, 1e300, 0.0), (0.5, 1e-300, 1.0), (0.0, 1e-300, 0.0), (0.0, 1e300, 0.0)] {
+            let (l, d) = (lag(k, g), lag_derivative(k, g));
+            assert!(l.re.is_finite() && l.im.is_finite() && d.re.is_finite() && d.im.is_finite());
+            assert!((l.re - re).abs() < 1e-12, "L({k}, {g}) = {l}");
+        }
     }
 }
