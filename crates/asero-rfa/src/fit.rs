@@ -572,6 +572,14 @@ fn search_roots(
     order.sort_by(|&a, &b| xb[a].total_cmp(&xb[b]));
     let gamma: Vec<f64> = order.iter().map(|&m| xb[m].exp()).collect();
     let d = best_d.map(|d| d.iter().map(|row| order.iter().map(|&m| row[m]).collect()).collect());
-    let at_bound = (0..n).filter(|&i| xb[order[i]] - lo <= x_tolerance || hi - xb[order[i]] <= x_tolerance).collect();
+    // At a bound, or at the minimum separation from another root (as the gradient search).
+    let at_bound = (0..n)
+        .filter(|&i| {
+            let x = xb[order[i]];
+            x - lo <= x_tolerance
+                || hi - x <= x_tolerance
+                || (0..n).any(|o| o != order[i] && (x - xb[o]).abs() - sep <= x_tolerance)
+        })
+        .collect();
     FoundRoots { gamma, d, converged, at_bound }
 }
