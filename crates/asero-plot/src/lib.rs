@@ -190,6 +190,16 @@ pub enum Legend {
     Hidden,
 }
 
+/// Where a line panel labels its x axis.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum XTicks {
+    /// At round numbers of plotters' choosing (default).
+    #[default]
+    Auto,
+    /// At whole numbers only: for an x that counts something (a number of lags, of modes).
+    Integers,
+}
+
 /// One chart: axes, series, legend.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Panel {
@@ -203,6 +213,8 @@ pub struct Panel {
     pub content: Content,
     /// Where the legend goes (default upper right).
     pub legend: Legend,
+    /// Where the x axis is labelled (line panels; bars label their categories).
+    pub x_ticks: XTicks,
 }
 
 impl Panel {
@@ -219,6 +231,7 @@ impl Panel {
             y_label: y_label.into(),
             content,
             legend: Legend::default(),
+            x_ticks: XTicks::default(),
         }
     }
 }
@@ -459,20 +472,29 @@ where
     };
     let fmt_x = |v: &f64| tick(*v, x1 - x0);
     let fmt_y = |v: &f64| tick(*v, y1 - y0);
+    // Whole numbers named, the key points between them left blank.
+    let fmt_integer = |v: &f64| if (v - v.round()).abs() < 1e-9 { tick(v.round(), x1 - x0) } else { String::new() };
     match &panel.content {
         Content::Lines(series) => {
             let mut chart = builder.build_cartesian_2d(x0..x1, y0..y1).map_err(backend)?;
-            chart
-                .configure_mesh()
-                .x_desc(panel.x_label.as_str())
+            let mut mesh = chart.configure_mesh();
+            mesh.x_desc(panel.x_label.as_str())
                 .y_desc(panel.y_label.as_str())
-                .x_label_formatter(&fmt_x)
                 .y_label_formatter(&fmt_y)
                 .label_style((FAMILY, 13))
                 .axis_desc_style((FAMILY, 15))
-                .light_line_style(RGBColor(235, 235, 235))
-                .draw()
-                .map_err(backend)?;
+                .light_line_style(RGBColor(235, 235, 235));
+            match panel.x_ticks {
+                XTicks::Auto => mesh.x_label_formatter(&fmt_x),
+                // As for bars: with at most (whole numbers in range) + 2 key points, plotters
+                // puts them on the whole numbers (or halves, for a narrow range), and at most
+                // 20 keep the labels apart.
+                XTicks::Integers => {
+                    let whole = (x1.floor() - x0.ceil()).max(0.0) as usize + 1;
+                    mesh.x_labels((whole + 2).min(20)).x_label_formatter(&fmt_integer)
+                }
+            };
+            mesh.draw().map_err(backend)?;
             for (i, s) in series.iter().enumerate() {
                 let c = color(i);
                 // One legend entry per labelled series (an unlabelled one gets none).
@@ -558,6 +580,20 @@ mod tests {
         assert_eq!(tick(2.5, 1.0), "2.5");
         assert_eq!(tick(-0.00001, 1e-4), "-1.00e-5");
         assert_eq!(tick(1000.0, 1.0), "1000");
+    }
+
+    /// Integer ticks name whole numbers only (plotters writes a text's content on a line of
+    /// its own).
+    #[test]
+    fn integer_ticks_name_whole_numbers() {
+        let s = Series::new("", (3..=8).map(|n| (n as f64, 1.0 / n as f64)).collect(), Style::Line);
+        let panel = Panel { x_ticks: XTicks::Integers, ..Panel::new("", "n", "y", Content::Lines(vec![s])) };
+        let svg = to_svg(&Figure::new("", vec![panel])).unwrap();
+        let texts: Vec<&str> = svg.lines().map(str::trim).collect();
+        for n in 3..=8 {
+            assert!(texts.contains(&n.to_string().as_str()), "no tick {n}");
+        }
+        assert!(!texts.iter().any(|t| ["3.5", "4.5", "7.5"].contains(t)), "a half-integer tick");
     }
 
     #[test]
