@@ -188,6 +188,12 @@ impl SweepArgs {
         })
     }
 
+    /// Whether any option of the group was given (`--q-min` counts when it is not its
+    /// default 0).
+    pub fn given(&self) -> bool {
+        !self.is_empty() || self.v_min.is_some() || self.q_min != 0.0
+    }
+
     /// Whether no range option was given at all (the study's default model then uses its
     /// own sweep).
     pub fn is_empty(&self) -> bool {

@@ -6,8 +6,8 @@
 //! How other commands get a fit is [`crate::acquire`]'s job.
 
 use crate::acquire::fit_reporting;
-use crate::args::{FitMethodArg, FitOptions, PlotArgs};
-use anyhow::{Context, Result};
+use crate::args::{FitMethodArg, FitOptions, Lags, PlotArgs, SweepArgs};
+use anyhow::{Context, Result, bail};
 use asero_model::{Format, Model};
 use asero_rfa::{AeroData, ConstraintSet, Fit, FitLimit, Method, Status, TermError};
 use serde::Serialize;
@@ -45,22 +45,24 @@ pub struct FitArgs {
     /// (default: the diagonal terms of the structural block).
     #[arg(long, value_name = "I,J;..", requires = "plot")]
     pub plot_terms: Option<String>,
+    /// With --lags A..B only: the range of a state-space flutter search of each fit, whose
+    /// first onset and its p-k check on the tables are added to the table (as `asero
+    /// flutter --lags N` finds them).
+    #[command(flatten, next_help_heading = "Flutter of each fit (--lags A..B)")]
+    pub sweep: SweepArgs,
 }
 
 /// Runs `asero fit`.
 pub fn run(args: &FitArgs) -> Result<()> {
     let model = crate::files::read_model(&args.model)?;
-    if let Some(crate::args::Lags::Range(a, b)) = args.options.lags {
-        if args.out.is_some() || args.plots.plot.is_some() {
-            anyhow::bail!("--lags {a}..{b} fits several models: --out and --plot take one (give one number of lags)");
-        }
-        let sweep = crate::lag_sweep::run(&model, &args.options, args.method, (a, b))?;
-        if args.json {
-            println!("{}", serde_json::to_string_pretty(&sweep).expect("a lag sweep serializes"));
-        } else {
-            print!("{}", sweep.text());
-        }
-        return Ok(());
+    if let Some(Lags::Range(a, b)) = args.options.lags {
+        return run_range(args, &model, (a, b));
+    }
+    if args.sweep.given() {
+        bail!(
+            "the sweep options of `asero fit` (--velocity V --q-max Q, or --density RHO --v-max V) add each fit's \
+             flutter point to a range of lags: give --lags A..B; for the flutter of one fit use `asero flutter`"
+        );
     }
     // .ron/.json: the fit file later commands load; .mat/.npz/.csv: exports (docs/export.md).
     let export = match &args.out {
@@ -106,6 +108,33 @@ pub fn run(args: &FitArgs) -> Result<()> {
         if !plotted.is_empty() {
             println!("{}", crate::plots::written(&plotted));
         }
+    }
+    Ok(())
+}
+
+/// `asero fit --lags A..B`: the table or JSON of [`crate::lag_sweep`].
+fn run_range(args: &FitArgs, model: &Model, range: (usize, usize)) -> Result<()> {
+    let (a, b) = range;
+    if args.out.is_some() {
+        bail!("--lags {a}..{b} fits several models: --out takes one (give one number of lags)");
+    }
+    if args.plots.plot.is_some() {
+        bail!("--lags {a}..{b} fits several models: --plot draws the terms of one (give one number of lags)");
+    }
+    let sweep = match args.sweep.given() {
+        true => {
+            let s = args.sweep.sweep()?;
+            s.validate()?;
+            crate::acquire::warn_left_out(model);
+            Some(s)
+        }
+        false => None,
+    };
+    let report = crate::lag_sweep::run(model, &args.options, args.method, range, sweep)?;
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&report).expect("a lag sweep serializes"));
+    } else {
+        print!("{}", report.text());
     }
     Ok(())
 }

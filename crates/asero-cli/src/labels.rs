@@ -1,5 +1,6 @@
 //! Names and derived quantities that the reports and the plots share.
 
+use asero_flutter::Sweep;
 use asero_model::Model;
 
 /// The names of the columns of `Q`: modes, controls, gusts.
@@ -36,4 +37,19 @@ pub fn name_or_index(token: &str, names: &[String]) -> Result<usize, Unresolved>
     }
     let i: usize = token.parse().map_err(|_| Unresolved::Neither)?;
     if i < names.len() { Ok(i) } else { Err(Unresolved::OutOfRange(i)) }
+}
+
+/// A swept range in words (`V from 0.5 to 4 at density 1`, `… at density 1.1468e-7`), for
+/// titles and reports.
+pub fn sweep_text(s: &Sweep) -> String {
+    // Shortest round-trip digits; exponential where plain notation would be long.
+    let n = |v: f64| if v == 0.0 || (1e-3..1e6).contains(&v.abs()) { format!("{v}") } else { format!("{v:e}") };
+    match *s {
+        Sweep::DynamicPressure { velocity, q_min, q_max } => {
+            format!("q from {} to {} at V = {}", n(q_min), n(q_max), n(velocity))
+        }
+        Sweep::Velocity { density, v_min, v_max } => {
+            format!("V from {} to {} at density {}", n(v_min), n(v_max), n(density))
+        }
+    }
 }

@@ -1,14 +1,54 @@
 //! `asero fit --lags A..B`: the fit error against the number of lags (cf. Tiffany and
-//! Adams, NASA TP-2776), one fit per `n_L`, with the same options otherwise; a table, or
-//! with `--json` a [`LagSweep`] (docs/fit-format.md, "Lag sweep").
+//! Adams, NASA TP-2776), one fit per `n_L`, with the same options otherwise; with a swept
+//! range also each fit's state-space flutter point and its p-k check on the tables. A
+//! table, or with `--json` a [`LagSweep`] (docs/fit-format.md, "The lag sweep").
 
-use crate::args::{FitMethodArg, FitOptions, Lags};
+use crate::args::{FitMethodArg, FitOptions, Lags, RootSearchArg};
 use anyhow::{Context, Result};
+use asero_flutter::{CheckNote, Direction, LocusSettings, Sweep, flutter_search};
 use asero_model::Model;
-use asero_rfa::{AeroData, FitLimit, Status};
+use asero_rfa::{AeroData, Fit, FitLimit, Status};
+use asero_statespace::Assembler;
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::time::Instant;
+
+/// The first destabilizing state-space flutter point of one fit, with its p-k check.
+#[derive(Serialize, Clone, Debug, PartialEq)]
+pub struct LagFlutter {
+    /// The branch that goes unstable (its `q = 0` origin).
+    pub branch: String,
+    /// Dynamic pressure `q_f`.
+    pub q: f64,
+    /// True air speed `V_f`.
+    pub velocity: f64,
+    /// Frequency `ω_f`, rad/s.
+    pub omega: f64,
+    /// Reduced frequency `ω_f b / V_f`.
+    pub k: f64,
+    /// p-k relative to state space, `100 (pk − ss) / ss`: `q` (`null` without a p-k point).
+    pub pk_q_diff_pct: Option<f64>,
+    /// The same for `V` (0 for a `q` sweep, where the speed is fixed).
+    pub pk_velocity_diff_pct: Option<f64>,
+    /// The same for `ω`.
+    pub pk_omega_diff_pct: Option<f64>,
+    /// How the p-k check ended: `converged`, `flagged` or `not_converged` (no p-k point).
+    pub pk_status: Status,
+    /// Why `pk_status` is not `converged` (the `note` of docs/flutter-format.md's
+    /// `pk_check`; `null` when it is).
+    pub pk_note: Option<CheckNote>,
+}
+
+/// The first destabilizing divergence point of one fit (state space).
+#[derive(Serialize, Clone, Debug, PartialEq)]
+pub struct LagDivergence {
+    /// The branch (a real root crossing zero).
+    pub branch: String,
+    /// Dynamic pressure `q_d`.
+    pub q: f64,
+    /// True air speed.
+    pub velocity: f64,
+}
 
 /// One fit of the sweep.
 #[derive(Serialize, Clone, Debug)]
@@ -27,8 +67,16 @@ pub struct LagFit {
     pub limit: Option<FitLimit>,
     /// The final lag roots.
     pub roots: Vec<f64>,
-    /// Wall-clock time of the fit, seconds (this machine, this run).
+    /// Wall-clock time of the fit, seconds (this machine, this run; the flutter search
+    /// is not counted).
     pub seconds: f64,
+    /// With a swept range: the first flutter onset in it (`null` without one, or
+    /// without a range).
+    pub flutter: Option<LagFlutter>,
+    /// With a swept range: the first divergence onset in it (`null` likewise).
+    pub divergence: Option<LagDivergence>,
+    /// With a swept range: how the state-space search ended (`null` without a range).
+    pub search_status: Option<Status>,
 }
 
 /// The report of `asero fit --lags A..B`.
@@ -42,18 +90,29 @@ pub struct LagSweep {
     pub model: String,
     /// `gradient`, `nelder_mead` or `fixed`.
     pub roots: &'static str,
+    /// The swept range of the flutter searches (`null`: no flutter searched).
+    pub sweep: Option<Sweep>,
     /// One entry per `n_L`, increasing.
     pub fits: Vec<LagFit>,
 }
 
-/// Fits `model` once per `n_L` of `range` with `options` otherwise.
+/// Fits `model` once per `n_L` of `range` with `options` otherwise; with `sweep`, also
+/// searches each fit's state-space model for flutter over it and checks the first onset by
+/// p-k.
 pub fn run(
     model: &Model,
     options: &FitOptions,
     method: Option<FitMethodArg>,
     range: (usize, usize),
+    sweep: Option<Sweep>,
 ) -> Result<LagSweep> {
     let data = AeroData::from_model(model).with_context(|| format!("model '{}'", model.name))?;
+    let roots = match (options.fixed_roots, options.optimize_roots) {
+        (true, _) => "fixed",
+        (false, Some(RootSearchArg::NelderMead)) => "nelder_mead",
+        _ => "gradient",
+    };
+    let reporter = crate::progress::Reporter::new(format!("lag sweep ({roots} roots)"), (range.1 - range.0 + 1) as u64);
     let mut fits = Vec::new();
     for lags in range.0..=range.1 {
         let one = FitOptions { lags: Some(Lags::One(lags)), ..options.clone() };
@@ -62,24 +121,80 @@ pub fn run(
         let fit = asero_rfa::fit(&data, &settings)
             .with_context(|| format!("model '{}': fit with {lags} lags", model.name))?;
         let seconds = start.elapsed().as_secs_f64();
-        let r = &fit.report;
-        fits.push(LagFit {
-            lags,
-            aero_states: r.errors.aero_states,
-            normalized_error: r.errors.normalized_error,
-            max_term_error: r.errors.max_term_error,
-            status: r.status,
-            limit: r.limit,
-            roots: r.roots.clone(),
-            seconds,
-        });
+        let mut entry = entry(lags, &fit, seconds);
+        if let Some(sweep) = sweep {
+            flutter_of(model, &fit, sweep, &mut entry).with_context(|| format!("{lags} lags"))?;
+        }
+        fits.push(entry);
+        reporter.tick(fits.len() as u64, &format!("n_L = {lags}"));
     }
-    let roots = match (options.fixed_roots, options.optimize_roots) {
-        (true, _) => "fixed",
-        (false, Some(crate::args::RootSearchArg::NelderMead)) => "nelder_mead",
-        _ => "gradient",
-    };
-    Ok(LagSweep { format: "asero-fit-lag-sweep", version: 1, model: model.name.clone(), roots, fits })
+    reporter.finish(&format!("{} fits", fits.len()));
+    Ok(LagSweep { format: "asero-fit-lag-sweep", version: 1, model: model.name.clone(), roots, sweep, fits })
+}
+
+/// The entry of one fit, without flutter.
+fn entry(lags: usize, fit: &Fit, seconds: f64) -> LagFit {
+    let r = &fit.report;
+    LagFit {
+        lags,
+        aero_states: r.errors.aero_states,
+        normalized_error: r.errors.normalized_error,
+        max_term_error: r.errors.max_term_error,
+        status: r.status,
+        limit: r.limit,
+        roots: r.roots.clone(),
+        seconds,
+        flutter: None,
+        divergence: None,
+        search_status: None,
+    }
+}
+
+/// The state-space flutter search of `fit` over `sweep` (the open loop, default locus
+/// settings: what `asero flutter --lags N` does) and the p-k check of its first onset.
+fn flutter_of(model: &Model, fit: &Fit, sweep: Sweep, entry: &mut LagFit) -> Result<()> {
+    let asm = Assembler::new(model, &fit.approximation)?;
+    let r = flutter_search(&asm, sweep, &LocusSettings::default())?;
+    entry.search_status = Some(r.status);
+    entry.divergence = r.divergence.iter().find(|d| d.direction == Direction::Destabilizing).map(|d| LagDivergence {
+        branch: d.branch.clone(),
+        q: d.q,
+        velocity: d.velocity,
+    });
+    let Some(f) = r.flutter.iter().find(|f| f.direction == Direction::Destabilizing) else { return Ok(()) };
+    let check = crate::pk_check::check(model, sweep, f.into())?;
+    entry.flutter = Some(LagFlutter {
+        branch: f.branch.clone(),
+        q: f.q,
+        velocity: f.velocity,
+        omega: f.omega,
+        k: f.k,
+        pk_q_diff_pct: check.q_diff_pct,
+        pk_velocity_diff_pct: check.velocity_diff_pct,
+        pk_omega_diff_pct: check.omega_diff_pct,
+        pk_status: check.status,
+        pk_note: check.note,
+    });
+    Ok(())
+}
+
+impl LagFlutter {
+    /// The p-k difference of the swept parameter, % (`V` for a speed sweep, `q` for a `q`
+    /// sweep, whose speed is fixed).
+    pub fn parameter_diff_pct(&self, sweep: &Sweep) -> Option<f64> {
+        match sweep {
+            Sweep::Velocity { .. } => self.pk_velocity_diff_pct,
+            Sweep::DynamicPressure { .. } => self.pk_q_diff_pct,
+        }
+    }
+}
+
+/// A number in a column of width `w`, or `-` for none.
+fn cell(v: Option<f64>, w: usize, precision: usize) -> String {
+    match v {
+        Some(v) => format!("{v:>w$.precision$}"),
+        None => format!("{:>w$}", "-"),
+    }
 }
 
 impl LagSweep {
@@ -88,25 +203,77 @@ impl LagSweep {
         let mut s = String::new();
         writeln!(s, "model             {}", self.model).unwrap();
         writeln!(s, "lag roots         {}", self.roots.replace('_', "-")).unwrap();
-        writeln!(
+        // The flutter parameter: V_f in a speed sweep, q_f in a q sweep (the speed is fixed).
+        let speed = matches!(self.sweep, Some(Sweep::Velocity { .. }));
+        let (param, dparam) = if speed { ("V_f", "pk dV_f %") } else { ("q_f", "pk dq_f %") };
+        if let Some(sweep) = &self.sweep {
+            writeln!(
+                s,
+                "flutter           first onset in {}; p-k differences: 100 (pk - ss) / ss",
+                crate::labels::sweep_text(sweep)
+            )
+            .unwrap();
+        }
+        write!(
             s,
-            "{:>4} {:>11} {:>16} {:>14} {:>10}  status",
+            "{:>4} {:>11} {:>16} {:>14} {:>10}",
             "n_L", "aero states", "normalized error", "max term error", "time ms"
         )
         .unwrap();
+        if self.sweep.is_some() {
+            write!(s, " {param:>13} {:>13} {:>10} {dparam:>10} {:>12}", "omega_f rad/s", "f_f Hz", "pk domega_f %")
+                .unwrap();
+        }
+        writeln!(s, "  status").unwrap();
         for f in &self.fits {
-            writeln!(
+            write!(
                 s,
-                "{:>4} {:>11} {:>16.4e} {:>14.4e} {:>10.1}  {}",
+                "{:>4} {:>11} {:>16.4e} {:>14.4e} {:>10.1}",
                 f.lags,
                 f.aero_states,
                 f.normalized_error,
                 f.max_term_error,
-                1e3 * f.seconds,
-                f.status
+                1e3 * f.seconds
             )
             .unwrap();
+            if let Some(sweep) = &self.sweep {
+                let fl = f.flutter.as_ref();
+                let p = match fl {
+                    Some(x) if speed => format!("{:>13.5}", x.velocity),
+                    Some(x) => format!("{:>13.6e}", x.q),
+                    None => format!("{:>13}", "-"),
+                };
+                let (w, hz) = (fl.map(|x| x.omega), fl.map(|x| x.omega / std::f64::consts::TAU));
+                let dp = fl.and_then(|x| x.parameter_diff_pct(sweep));
+                let dw = fl.and_then(|x| x.pk_omega_diff_pct);
+                write!(s, " {p} {} {} {} {}", cell(w, 13, 5), cell(hz, 10, 5), cell(dp, 10, 3), cell(dw, 12, 3))
+                    .unwrap();
+            }
+            writeln!(s, "  {}", self.status_text(f)).unwrap();
+        }
+        if self.sweep.is_some() && self.fits.iter().any(|f| f.flutter.is_none()) {
+            writeln!(s, "-: no flutter onset in the range (or, in the p-k columns, no p-k point)").unwrap();
         }
         s
+    }
+
+    /// The status column: the fit's, then what the flutter search and the p-k check add.
+    fn status_text(&self, f: &LagFit) -> String {
+        let mut parts = vec![f.status.to_string()];
+        if let Some(st) = f.search_status.filter(|&st| st != Status::Converged) {
+            parts.push(format!("search {st}"));
+        }
+        if let Some(st) = f.flutter.as_ref().map(|x| x.pk_status).filter(|&st| st != Status::Converged) {
+            parts.push(format!("p-k {st}"));
+        }
+        if let Some(d) = &f.divergence {
+            let at = if matches!(self.sweep, Some(Sweep::Velocity { .. })) {
+                format!("V = {:.5}", d.velocity)
+            } else {
+                format!("q = {:.6e}", d.q)
+            };
+            parts.push(format!("divergence at {at} ({})", d.branch));
+        }
+        parts.join(", ")
     }
 }

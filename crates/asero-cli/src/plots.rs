@@ -83,7 +83,7 @@ pub fn flutter_statespace(model: &str, r: &FlutterSearch) -> Result<Vec<(&'stati
         format!("{model}: root locus"),
         vec![Panel {
             legend: Legend::UpperLeft,
-            ..Panel::new(sweep_text(&r.locus.sweep), "Re λ, 1/s", "Im λ, rad/s", Content::Lines(locus))
+            ..Panel::new(crate::labels::sweep_text(&r.locus.sweep), "Re λ, 1/s", "Im λ, rad/s", Content::Lines(locus))
         }],
     );
     let vg = Figure::new(
@@ -100,13 +100,6 @@ pub fn flutter_statespace(model: &str, r: &FlutterSearch) -> Result<Vec<(&'stati
         ],
     );
     Ok(vec![("root-locus", locus), ("damping-frequency", vg)])
-}
-
-fn sweep_text(s: &Sweep) -> String {
-    match s {
-        Sweep::DynamicPressure { velocity, q_min, q_max } => format!("q from {q_min} to {q_max} at V = {velocity}"),
-        Sweep::Velocity { density, v_min, v_max } => format!("V from {v_min} to {v_max} at density {density}"),
-    }
 }
 
 /// One branch of a p-k or k solution: its label and `(q, V, g, ω)` per point.
