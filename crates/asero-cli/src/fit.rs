@@ -112,14 +112,16 @@ pub fn run(args: &FitArgs) -> Result<()> {
     Ok(())
 }
 
-/// `asero fit --lags A..B`: the table or JSON of [`crate::lag_sweep`].
+/// `asero fit --lags A..B`: the table or JSON of [`crate::lag_sweep`]; with `--plot`, the
+/// other root mode's sweep too (fixed roots beside optimized ones, or the gradient search
+/// beside `--fixed-roots`), for the figures.
 fn run_range(args: &FitArgs, model: &Model, range: (usize, usize)) -> Result<()> {
     let (a, b) = range;
     if args.out.is_some() {
         bail!("--lags {a}..{b} fits several models: --out takes one (give one number of lags)");
     }
-    if args.plots.plot.is_some() {
-        bail!("--lags {a}..{b} fits several models: --plot draws the terms of one (give one number of lags)");
+    if args.plot_terms.is_some() {
+        bail!("--plot-terms: with --lags {a}..{b} the plots are the errors against n_L, not terms of Q");
     }
     let sweep = match args.sweep.given() {
         true => {
@@ -131,10 +133,31 @@ fn run_range(args: &FitArgs, model: &Model, range: (usize, usize)) -> Result<()>
         false => None,
     };
     let report = crate::lag_sweep::run(model, &args.options, args.method, range, sweep)?;
+    let mut plotted = Vec::new();
+    if let Some(dir) = &args.plots.plot {
+        let other_roots =
+            FitOptions { fixed_roots: !args.options.fixed_roots, optimize_roots: None, ..args.options.clone() };
+        let other = crate::lag_sweep::run(model, &other_roots, args.method, range, sweep)?;
+        let (optimized, fixed) = if args.options.fixed_roots { (&other, &report) } else { (&report, &other) };
+        let (error, flutter) = crate::plots::fit_lags(optimized, fixed)?;
+        plotted = crate::plots::write(dir, args.plots.plot_format, "fit-lags-error", &error)?;
+        match flutter {
+            Some(figure) => {
+                plotted.extend(crate::plots::write(dir, args.plots.plot_format, "fit-lags-flutter", &figure)?)
+            }
+            None if sweep.is_some() => {
+                eprintln!("note: no fit has a flutter onset with a p-k point in the range: no fit-lags-flutter plot")
+            }
+            None => {}
+        }
+    }
     if args.json {
         println!("{}", serde_json::to_string_pretty(&report).expect("a lag sweep serializes"));
     } else {
         print!("{}", report.text());
+        if !plotted.is_empty() {
+            println!("{}", crate::plots::written(&plotted));
+        }
     }
     Ok(())
 }

@@ -3,10 +3,11 @@
 //! atomic writes of [`crate::files`]. File names and contents: docs/plots.md.
 
 use crate::args::PlotFormat;
+use crate::lag_sweep::{LagFit, LagSweep};
 use anyhow::{Context, Result, bail};
 use asero_flutter::{FlutterSearch, Sweep};
 use asero_model::Model;
-use asero_plot::{BarSeries, Bars, Content, Figure, Legend, Panel, Series, Style};
+use asero_plot::{BarSeries, Bars, Content, Figure, Legend, Panel, Series, Style, XTicks};
 use asero_rfa::{AeroData, RationalApproximation};
 use std::path::{Path, PathBuf};
 
@@ -253,4 +254,117 @@ pub fn study(model: &str, loop_name: &str, errors: &StudyErrors) -> Option<Figur
             ),
         ],
     ))
+}
+
+/// `fit-lags-error` (log10 of the normalized and of the largest term error against `n_L`)
+/// and, when the sweeps searched for flutter and found an onset with a p-k point,
+/// `fit-lags-flutter` (the p-k differences of the flutter parameter and frequency against
+/// `n_L`), each with one series per root mode: the optimized roots and the fixed ones (the
+/// same `n_L` range, model and options otherwise).
+pub fn fit_lags(optimized: &LagSweep, fixed: &LagSweep) -> Result<(Figure, Option<Figure>)> {
+    let names = [format!("optimized roots ({})", optimized.roots.replace('_', "-")), "fixed roots".to_string()];
+    let sweeps = [optimized, fixed];
+    let lines = |value: &dyn Fn(&LagFit) -> Option<f64>| -> Vec<Series> {
+        sweeps
+            .iter()
+            .zip(&names)
+            .map(|(s, name)| {
+                let points = s.fits.iter().filter_map(|f| Some((f.lags as f64, value(f)?))).collect();
+                Series::new(name.as_str(), points, Style::LineAndMarkers)
+            })
+            .filter(|s| !s.points.is_empty())
+            .collect()
+    };
+    let log10 = |v: f64| (v > 0.0).then(|| v.log10());
+    let x_title = "number of lags n_L";
+    let error = Figure::new(
+        format!("{}: fit error against the number of lags", optimized.model),
+        vec![
+            panel_aside(
+                "normalized error",
+                x_title,
+                "log10 of the normalized error (−2 = 1 %)",
+                lines(&|f| log10(f.normalized_error)),
+            ),
+            panel_aside(
+                "largest term error",
+                x_title,
+                "log10 of the max term error (−2 = 1 %)",
+                lines(&|f| log10(f.max_term_error)),
+            ),
+        ],
+    );
+    let Some(sweep) = optimized.sweep else { return Ok((error, None)) };
+    let (p, unit) = match sweep {
+        Sweep::Velocity { .. } => ("V_f", "flutter speed"),
+        Sweep::DynamicPressure { .. } => ("q_f", "flutter dynamic pressure"),
+    };
+    let parameter = lines(&|f| f.flutter.as_ref()?.parameter_diff_pct(&sweep));
+    let frequency = lines(&|f| f.flutter.as_ref()?.pk_omega_diff_pct);
+    if parameter.is_empty() || frequency.is_empty() {
+        return Ok((error, None));
+    }
+    let flutter = Figure::new(
+        format!(
+            "{}: state-space flutter against p-k on the tables, {}",
+            optimized.model,
+            crate::labels::sweep_text(&sweep)
+        ),
+        vec![
+            panel_aside(unit, x_title, format!("{p}: p-k − state space, % of state space"), parameter),
+            panel_aside("flutter frequency", x_title, "ω_f: p-k − state space, % of state space", frequency),
+        ],
+    );
+    Ok((error, Some(flutter)))
+}
+
+/// A line panel against a count (ticks at whole numbers), with its legend in a corner that
+/// the lines leave free ([`free_corner`]).
+fn panel_aside(title: &str, x_label: &str, y_label: impl Into<String>, series: Vec<Series>) -> Panel {
+    Panel {
+        legend: free_corner(&series),
+        x_ticks: XTicks::Integers,
+        ..Panel::new(title, x_label, y_label, Content::Lines(series))
+    }
+}
+
+/// The first of the legend corners of asero-plot (upper right, upper left, lower right)
+/// that no line or marker of `series` enters, for a legend of a few short entries; upper
+/// right if none is free. The legend's box is taken as the outer 40 % of the width and 20 %
+/// of the height of the axes (asero-plot pads the data range by 5 % on each side; a
+/// two-entry legend of 13-pixel text takes about 30 % of an 800 × 600 panel's axes in
+/// width and 10 % in height).
+fn free_corner(series: &[Series]) -> Legend {
+    let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+    for (x, y) in series.iter().flat_map(|s| s.points.iter().copied()) {
+        (x0, x1, y0, y1) = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
+    }
+    let (w, h) = ((x1 - x0).max(f64::MIN_POSITIVE), (y1 - y0).max(f64::MIN_POSITIVE));
+    // Fractions of the padded range (1.1 times the data range, offset by 5 %).
+    let frac = |(x, y): (f64, f64)| ((x - x0 + 0.05 * w) / (1.1 * w), (y - y0 + 0.05 * h) / (1.1 * h));
+    // Each line sampled between its points, so a segment through a corner counts.
+    let samples: Vec<(f64, f64)> = series
+        .iter()
+        .flat_map(|s| {
+            let line = !matches!(s.style, Style::Markers);
+            let pts = &s.points;
+            let between = pts.windows(2).filter(move |_| line).flat_map(|p| {
+                (1..10).map(move |i| {
+                    let t = i as f64 / 10.0;
+                    (p[0].0 + t * (p[1].0 - p[0].0), p[0].1 + t * (p[1].1 - p[0].1))
+                })
+            });
+            pts.iter().copied().chain(between)
+        })
+        .map(frac)
+        .collect();
+    let free = |right: bool, upper: bool| {
+        !samples
+            .iter()
+            .any(|&(fx, fy)| (if right { fx > 0.6 } else { fx < 0.4 }) && (if upper { fy > 0.8 } else { fy < 0.2 }))
+    };
+    [(true, true, Legend::UpperRight), (false, true, Legend::UpperLeft), (true, false, Legend::LowerRight)]
+        .into_iter()
+        .find(|&(r, u, _)| free(r, u))
+        .map_or(Legend::UpperRight, |c| c.2)
 }

@@ -150,6 +150,7 @@ fn bad_lag_ranges_are_clear_errors() {
         (vec!["--lags", "2..3", "--out", "/tmp/unused-asero-lag-sweep.ron"], "--out takes one"),
         (vec!["--lags", "2..3", "--density", "1", "--v-max", "4", "--v-min", "5"], "empty or reversed"),
         (vec!["--lags", "2..3", "--v-min", "1"], "give either --velocity V --q-max Q"),
+        (vec!["--lags", "2..3", "--plot", "/tmp/unused-asero-lag-plot", "--plot-terms", "0,0"], "--plot-terms"),
     ];
     for (extra, needle) in cases {
         let mut args = vec!["fit", model.as_str()];

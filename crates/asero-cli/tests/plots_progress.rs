@@ -203,6 +203,52 @@ fn fit_plots_the_chosen_terms_with_points_and_curve() {
 }
 
 #[test]
+fn fit_lag_sweep_plots_errors_and_flutter_for_both_root_modes() {
+    let model = fixture("typical-section-2dof.ron");
+    let dir = temp_dir("fit-lags");
+    let d = dir.to_str().unwrap();
+    let files = |dir: &Path| -> Vec<String> {
+        let mut f: Vec<String> =
+            std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into()).collect();
+        f.sort();
+        f
+    };
+    // Without a swept range: the error figure only.
+    let out = asero(&["fit", &model, "--lags", "1..4", "--plot", d, "--plot-format", "svg"], &[]);
+    assert!(String::from_utf8_lossy(&out.stdout).contains("plots written"));
+    assert_eq!(files(&dir), ["fit-lags-error.svg"]);
+    std::fs::remove_dir_all(&dir).unwrap();
+    // With one, and --fixed-roots: the report is the fixed roots', the figures show both.
+    for roots in [&[][..], &["--fixed-roots"][..]] {
+        let mut args = vec!["fit", model.as_str(), "--lags", "1..4", "--density", "1", "--v-max", "4", "--plot", d];
+        args.extend_from_slice(roots);
+        args.push("--json");
+        let v = json(&asero(&args, &[]));
+        assert_eq!(v["format"], "asero-fit-lag-sweep", "--json stdout stays JSON");
+        assert_eq!(v["roots"], if roots.is_empty() { "gradient" } else { "fixed" });
+        // Every fit of this section has a flutter onset with a p-k point in the range (the
+        // figures' marker count below depends on it).
+        assert!(v["fits"].as_array().unwrap().iter().all(|f| f["flutter"]["pk_omega_diff_pct"].is_f64()), "{v}");
+        assert_eq!(
+            files(&dir),
+            ["fit-lags-error.png", "fit-lags-error.svg", "fit-lags-flutter.png", "fit-lags-flutter.svg"]
+        );
+        for f in ["fit-lags-error.svg", "fit-lags-flutter.svg"] {
+            let svg = read_svg(&dir.join(f));
+            // Two panels, each a line with a marker per n_L for optimized and fixed roots,
+            // and their two legend entries.
+            assert_eq!((svg.lines, svg.circles), (4, 2 * 2 * 4), "{f}");
+            assert_eq!((svg.rects_of[0], svg.rects_of[1]), (2, 2), "{f}");
+            assert_eq!((svg.width, svg.height), (1600, 600), "{f}");
+            let text = std::fs::read_to_string(dir.join(f)).unwrap();
+            assert!(text.contains("optimized roots (gradient)") && text.contains("fixed roots"), "{f}");
+        }
+        assert_eq!(png_size(&dir.join("fit-lags-flutter.png")), (1600, 600));
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
+
+#[test]
 fn fit_plot_terms_errors_name_the_term() {
     let model = fixture("typical-section-ase.ron");
     let out = Command::new(env!("CARGO_BIN_EXE_asero"))
