@@ -6,8 +6,8 @@
 //! How other commands get a fit is [`crate::acquire`]'s job.
 
 use crate::acquire::fit_reporting;
-use crate::args::{FitMethodArg, FitOptions, PlotArgs};
-use anyhow::{Context, Result};
+use crate::args::{FitMethodArg, FitOptions, Lags, PlotArgs, SweepArgs};
+use anyhow::{Context, Result, bail};
 use asero_model::{Format, Model};
 use asero_rfa::{AeroData, ConstraintSet, Fit, FitLimit, Method, Status, TermError};
 use serde::Serialize;
@@ -45,22 +45,24 @@ pub struct FitArgs {
     /// (default: the diagonal terms of the structural block).
     #[arg(long, value_name = "I,J;..", requires = "plot")]
     pub plot_terms: Option<String>,
+    /// With --lags A..B only: the range of a state-space flutter search of each fit, whose
+    /// first onset and its p-k check on the tables are added to the table (as `asero
+    /// flutter --lags N` finds them).
+    #[command(flatten, next_help_heading = "Flutter of each fit (--lags A..B)")]
+    pub sweep: SweepArgs,
 }
 
 /// Runs `asero fit`.
 pub fn run(args: &FitArgs) -> Result<()> {
     let model = crate::files::read_model(&args.model)?;
-    if let Some(crate::args::Lags::Range(a, b)) = args.options.lags {
-        if args.out.is_some() || args.plots.plot.is_some() {
-            anyhow::bail!("--lags {a}..{b} fits several models: --out and --plot take one (give one number of lags)");
-        }
-        let sweep = crate::lag_sweep::run(&model, &args.options, args.method, (a, b))?;
-        if args.json {
-            println!("{}", serde_json::to_string_pretty(&sweep).expect("a lag sweep serializes"));
-        } else {
-            print!("{}", sweep.text());
-        }
-        return Ok(());
+    if let Some(Lags::Range(a, b)) = args.options.lags {
+        return run_range(args, &model, (a, b));
+    }
+    if args.sweep.given() {
+        bail!(
+            "the sweep options of `asero fit` (--velocity V --q-max Q, or --density RHO --v-max V) add each fit's \
+             flutter point to a range of lags: give --lags A..B; for the flutter of one fit use `asero flutter`"
+        );
     }
     // .ron/.json: the fit file later commands load; .mat/.npz/.csv: exports (docs/export.md).
     let export = match &args.out {
@@ -103,6 +105,56 @@ pub fn run(args: &FitArgs) -> Result<()> {
         if let Some(p) = &args.out {
             println!("fit written to {}", p.display());
         }
+        if !plotted.is_empty() {
+            println!("{}", crate::plots::written(&plotted));
+        }
+    }
+    Ok(())
+}
+
+/// `asero fit --lags A..B`: the table or JSON of [`crate::lag_sweep`]; with `--plot`, the
+/// other root mode's sweep too (fixed roots beside optimized ones, or the gradient search
+/// beside `--fixed-roots`), for the figures.
+fn run_range(args: &FitArgs, model: &Model, range: (usize, usize)) -> Result<()> {
+    let (a, b) = range;
+    if args.out.is_some() {
+        bail!("--lags {a}..{b} fits several models: --out takes one (give one number of lags)");
+    }
+    if args.plot_terms.is_some() {
+        bail!("--plot-terms: with --lags {a}..{b} the plots are the errors against n_L, not terms of Q");
+    }
+    let sweep = match args.sweep.given() {
+        true => {
+            let s = args.sweep.sweep()?;
+            s.validate()?;
+            crate::acquire::warn_left_out(model);
+            Some(s)
+        }
+        false => None,
+    };
+    let report = crate::lag_sweep::run(model, &args.options, args.method, range, sweep)?;
+    let mut plotted = Vec::new();
+    if let Some(dir) = &args.plots.plot {
+        let other_roots =
+            FitOptions { fixed_roots: !args.options.fixed_roots, optimize_roots: None, ..args.options.clone() };
+        let other = crate::lag_sweep::run(model, &other_roots, args.method, range, sweep)?;
+        let (optimized, fixed) = if args.options.fixed_roots { (&other, &report) } else { (&report, &other) };
+        let (error, flutter) = crate::plots::fit_lags(optimized, fixed)?;
+        plotted = crate::plots::write(dir, args.plots.plot_format, "fit-lags-error", &error)?;
+        match flutter {
+            Some(figure) => {
+                plotted.extend(crate::plots::write(dir, args.plots.plot_format, "fit-lags-flutter", &figure)?)
+            }
+            None if sweep.is_some() => {
+                eprintln!("note: no fit has a flutter onset with a p-k point in the range: no fit-lags-flutter plot")
+            }
+            None => {}
+        }
+    }
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&report).expect("a lag sweep serializes"));
+    } else {
+        print!("{}", report.text());
         if !plotted.is_empty() {
             println!("{}", crate::plots::written(&plotted));
         }
