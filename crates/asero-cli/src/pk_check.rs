@@ -120,7 +120,12 @@ impl PkCheckReport {
                     "the p-k crossing's k = {k_wanted:.4} lies beyond the tabulated k_max = {k_max}: the tables do not cover it"
                 )
             }
-            Some(CheckNote::NotConverged | CheckNote::RefinementFailed | CheckNote::OtherKind { .. }) => {
+            Some(
+                CheckNote::NotConverged
+                | CheckNote::RefinementFailed
+                | CheckNote::OtherKind { .. }
+                | CheckNote::ZeroPressure,
+            ) => {
                 return Some(format!("warning: p-k check of the {what}: {problem}"));
             }
             _ if self.state_space_k > k_max => format!(
@@ -152,6 +157,9 @@ impl PkCheckReport {
             }
             CheckNote::NotConverged => "the p-k k iteration did not converge at the crossing".into(),
             CheckNote::RefinementFailed => "the refinement of the p-k crossing failed".into(),
+            CheckNote::ZeroPressure => {
+                "not checked: the crossing is at q = 0, the start of the sweep (no aerodynamics there)".into()
+            }
         }
     }
 }

@@ -182,6 +182,9 @@ pub enum CheckNote {
     NotConverged,
     /// Brent's method met a non-finite damping or did not reach its tolerance.
     RefinementFailed,
+    /// The crossing is at zero dynamic pressure (the start of a sweep from `q = 0`, where
+    /// the system is already unstable or restabilizes): there is no aerodynamics to check.
+    ZeroPressure,
 }
 
 /// The p-k crossing found, and its differences from the state-space one.
@@ -223,7 +226,7 @@ pub struct PkCheck {
     /// [`Status::Converged`]: a point, no note; [`Status::Flagged`]: a point with a note
     /// ([`CheckNote::BeyondTable`], [`CheckNote::OtherKind`]); [`Status::NotConverged`]:
     /// no point ([`CheckNote::NoCrossing`], [`CheckNote::NotConverged`],
-    /// [`CheckNote::RefinementFailed`]).
+    /// [`CheckNote::RefinementFailed`], [`CheckNote::ZeroPressure`]).
     pub status: Status,
     /// Why the status is not `converged`.
     pub note: Option<CheckNote>,
@@ -291,6 +294,14 @@ pub fn pk_check(
     settings: &PkCheckSettings,
 ) -> Result<PkCheck, FlutterError> {
     sweep.range()?;
+    if crossing.q == 0.0 {
+        return Ok(PkCheck {
+            point: None,
+            status: Status::NotConverged,
+            note: Some(CheckNote::ZeroPressure),
+            diagnostics: PkCheckDiagnostics::default(),
+        });
+    }
     let (s0, omega0) = crossing.parameter(&sweep)?;
     settings.check()?;
     model.validate()?;

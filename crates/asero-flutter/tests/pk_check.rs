@@ -185,7 +185,8 @@ fn bad_input_names_the_field() {
         err(flutter_at(1.0, 2.0, 0.6), &PkCheckSettings { step: f64::NAN, ..ok.clone() }).contains("settings.step")
     );
     let q_sweep = Sweep::DynamicPressure { velocity: 2.0, q_min: 0.0, q_max: 3.0 };
-    let c = Crossing { q: 0.0, ..flutter_at(1.0, 2.0, 0.6) };
+    // (q = 0 is a crossing the search can report: a status, tested below; q < 0 is bad.)
+    let c = Crossing { q: -1.0, ..flutter_at(1.0, 2.0, 0.6) };
     let e = pk_check(&model, q_sweep, c, &ok).unwrap_err();
     assert!(matches!(&e, FlutterError::Field(FieldError::OutOfRange { field, .. }) if field == "crossing.q"), "{e}");
     let bad_sweep = Sweep::Velocity { density: 0.0, v_min: 1.0, v_max: 3.0 };
@@ -193,4 +194,17 @@ fn bad_input_names_the_field() {
     // A divergence crossing needs no frequency.
     let d = Crossing { omega: f64::NAN, kind: CrossingKind::Divergence, ..flutter_at(1.0, 2.0, 0.6) };
     assert!(pk_check(&model, sweep, d, &ok).is_ok());
+}
+
+#[test]
+fn a_crossing_at_zero_pressure_is_not_checked_and_says_why() {
+    // A crossing at q = 0 (a q sweep that starts unstable): no aerodynamics to check, a
+    // status with its note, not an error.
+    let model = asero_aero::Samples::typical_section_2dof();
+    let sweep = Sweep::DynamicPressure { velocity: 2.0, q_min: 0.0, q_max: 4.0 };
+    let c = Crossing { q: 0.0, velocity: 2.0, omega: 0.5, ..flutter_at(1.0, 2.0, 0.5) };
+    let r = pk_check(&model, sweep, c, &PkCheckSettings::default()).unwrap();
+    assert_eq!(r.status, Status::NotConverged);
+    assert_eq!(r.note, Some(CheckNote::ZeroPressure));
+    assert!(r.point.is_none());
 }

@@ -43,9 +43,9 @@ pub const DEFAULT_LAGS: usize = 4;
 /// −0.21 % / +0.01 % / −0.01 %; on the fighter wing 1.6 % with 4 and 0.6 % with 7; on
 /// random Theodorsen sections (8 tables, `asero-flutter`'s `tests/default_accuracy.rs`)
 /// 0.03 % with 4. Seven would meet 0.3 % on HA145B, but there the gradient search does not
-/// yet converge within its 1000 iterations on three of the five fixtures (fighter wing,
-/// both typical sections: Gauss–Newton crawls along curved valleys), so four it is until
-/// it does; `asero flutter` checks every state-space point by p-k and names too few lags
+/// yet converge within its 1000 iterations on the fighter wing, the default model
+/// (Gauss–Newton crawls through the interior; 4.5 s and `not_converged`), so four it is
+/// until it does; `asero flutter` checks every state-space point by p-k and names too few lags
 /// as the likely cause above 0.5 %. At most one lag per table with `k > 0`, so that the
 /// fit stays a least squares (the CLI warns from `n_L = n_k` on): with four lags on the
 /// four tables of `fixtures/two-mode-example.ron` the optimized fit nears interpolation,
