@@ -59,7 +59,7 @@ pub fn fit_settings_from(options: &FitOptions, method: Option<FitMethodArg>, mod
         }
         (Some(g), _) => Roots::Given(g.clone()),
         (None, Some(n)) => Roots::Default { lags: n },
-        // asero_rfa::automatic_lags: min(4, n_k - 1), chosen by measurement (its docs).
+        // asero_rfa::automatic_lags: min(6, n_k - 1), chosen by measurement (its docs).
         (None, None) => Roots::Automatic,
     };
     let n_lags = options.roots.as_ref().map(Vec::len).or(lags);

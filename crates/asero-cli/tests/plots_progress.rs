@@ -309,7 +309,8 @@ fn study_plots_bars_per_method_and_reports_fit_errors() {
     for f in [&c["regular"]["fit"], &c["special"]["fit"]] {
         // The default root search may end with roots at its bounds (docs/fit-format.md).
         assert!(f["status"] == "converged" || f["status"] == "at_bound", "{}", f["status"]);
-        assert_eq!(f["aero_states"], 4);
+        // The default number of lags, min(6, n_k - 1), on the section's 8 tables.
+        assert_eq!(f["aero_states"], 6);
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }

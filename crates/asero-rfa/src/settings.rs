@@ -31,21 +31,22 @@ impl Default for Roots {
 }
 
 /// The most lags [`Roots::Automatic`] takes.
-pub const DEFAULT_LAGS: usize = 4;
+pub const DEFAULT_LAGS: usize = 6;
 
 /// The number of lags of [`Roots::Automatic`] for `n_tables` tabulated reduced
-/// frequencies: `min(DEFAULT_LAGS, n_tables − 1)`, four for every table of five or more
-/// `k` (the seed's example has four lags).
+/// frequencies: `min(DEFAULT_LAGS, n_tables − 1)`, six for every table of seven or more
+/// `k`.
 ///
 /// Measured (issue #13) with the default gradient root search, state-space flutter
-/// against p-k on the same tables: on Nastran's HA145B (7 tables) the speed is +0.72 % /
-/// +0.33 % / −0.14 % / −0.16 % off with 4 / 6 / 7 / 8 lags and the frequency −0.40 % /
-/// −0.21 % / +0.01 % / −0.01 %; on the fighter wing 1.6 % with 4 and 0.6 % with 7; on
-/// random Theodorsen sections (8 tables, `asero-flutter`'s `tests/default_accuracy.rs`)
-/// 0.03 % with 4. Seven would meet 0.3 % on HA145B, but there the gradient search does not
-/// yet converge within its 1000 iterations on the fighter wing, the default model
-/// (Gauss–Newton crawls through the interior; 4.5 s and `not_converged`), so four it is
-/// until it does; `asero flutter` checks every state-space point by p-k and names too few lags
+/// against p-k on the same tables (`asero fit --lags 2..8` with a speed range prints the
+/// curve): on Nastran's HA145B (7 tables) the speed is +0.72 % / +0.43 % / +0.08 % /
+/// −0.28 % off with 4 / 5 / 6 / 7 lags and the frequency −0.40 % / −0.37 % / −0.13 % /
+/// +0.05 %, the fit and flutter search 0.18 s with six: six is the fewest within 0.3 %.
+/// On random Theodorsen typical sections (8 tables, `asero-flutter`'s
+/// `tests/default_accuracy.rs`) four lags already give 0.03 %, six 0.005 %. The fighter
+/// wing (10 tables, Mach 0.9) stays 0.5–0.8 % off with 4 to 6 lags and takes 1.3 s with six
+/// (0.24 s with four); with seven the search does not converge in its 1000 iterations there.
+/// `asero flutter` checks every state-space point by p-k and names too few lags
 /// as the likely cause above 0.5 %. At most one lag per table with `k > 0`, so that the
 /// fit stays a least squares (the CLI warns from `n_L = n_k` on): with four lags on the
 /// four tables of `fixtures/two-mode-example.ron` the optimized fit nears interpolation,
