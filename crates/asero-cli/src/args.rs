@@ -32,8 +32,8 @@ pub enum RootSearchArg {
 /// How to make a fit: the options shared by `asero fit` and the commands that need one.
 #[derive(clap::Args, Clone, Debug, Default)]
 pub struct FitOptions {
-    /// Number of lag roots n_L (default 6, or the number of --roots); `asero fit` also
-    /// takes a range A..B (inclusive) and fits each n_L in it.
+    /// Number of lag roots n_L (default min(6, n_k - 1) for n_k tables, or the number of
+    /// --roots); `asero fit` also takes a range A..B (inclusive) and fits each n_L in it.
     #[arg(long, value_name = "N|A..B", value_parser = parse_lags)]
     pub lags: Option<Lags>,
     /// Starting lag coefficients gamma_i > 0, comma-separated, for the lag terms
