@@ -155,3 +155,18 @@ fn a_root_pushed_against_its_bound_is_reported_at_bound() {
     let free = fit(&data, &FitSettings { root_optimization: RootOptimization::default(), ..s }).unwrap().report;
     assert!(free.roots[0] > 0.06 * k_max && free.roots_at_bound.is_empty(), "roots {:?}", free.roots);
 }
+
+#[test]
+fn the_recorded_cost_falls_strictly_where_renormalization_moves_it_by_round_off() {
+    // The case CI's proptest found: the cost recomputed at an accepted, renormalized point
+    // came out an ulp above the accepted one, and the next step was accepted against it
+    // with an equal cost. Every recorded cost must be strictly below the previous one.
+    let data = strip_data(&mut Rng(3911689665085143590), 1, 2, 1, 4, &k_list(6, 1.0));
+    let s = FitSettings {
+        roots: Roots::Default { lags: 1 },
+        constraints: ConstraintSet::Special { eliminated: vec![0] },
+        ..FitSettings::default()
+    };
+    let h = fit(&data, &s).unwrap().report.cost_history;
+    assert!(h.windows(2).all(|w| w[1] < w[0]), "{h:?}");
+}
