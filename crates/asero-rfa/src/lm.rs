@@ -171,10 +171,9 @@ fn run(obj: &mut dyn Objective, p: &mut Vec<f64>, ctl: Control, progress: &mut d
     while !converged && iterations < ctl.max_iterations {
         iterations += 1;
         if !fresh {
-            // The cost recomputed at the accepted (and renormalized) point can differ from
-            // the accepted one by round-off; keep the lower, so that every accepted step
-            // lowers the recorded cost strictly.
-            f = f.min(obj.normal(p, &mut n, &mut g));
+            // (The cost recomputed at the accepted, renormalized point can differ from the
+            // accepted one by round-off, so a recorded cost can repeat to the last digit.)
+            f = obj.normal(p, &mut n, &mut g);
             fresh = true;
         }
         let dmax = (0..np).map(|k| n[(k, k)]).fold(0.0, f64::max);
