@@ -224,12 +224,7 @@ fn solve_roger(
         }
         RootOptimization::Gradient(gs) => {
             let rb = root_box(gamma0, gs.bounds, gs.min_separation, k_max);
-            let ctl = lm::Control {
-                max_iterations: gs.max_iterations,
-                tolerance: gs.tolerance,
-                floor: ROUNDOFF.max(gs.target_error.powi(2)) * problem.total,
-                stall: gs.stall_tolerance,
-            };
+            let ctl = search_control(problem, gs);
             let (gamma, out, at_bound) = lm::roger_roots(problem, gamma0, rb, ctl, &mut |it, f| {
                 progress(RootProgress {
                     evaluations: it,
@@ -264,7 +259,6 @@ fn solve_minimum_state(
     progress: &mut dyn FnMut(RootProgress),
 ) -> Solved {
     let k_max = problem.data.k_max();
-    let floor = ROUNDOFF * problem.total;
     // The roots of the fixed-roots solve and its start.
     let (gamma, warm, nm_result) = match &settings.root_optimization {
         RootOptimization::NelderMead(nm) => {
@@ -279,12 +273,7 @@ fn solve_minimum_state(
         match (&settings.root_optimization, nm_result) {
             (RootOptimization::Gradient(gs), _) => {
                 let rb = root_box(gamma0, gs.bounds, gs.min_separation, k_max);
-                let ctl = lm::Control {
-                    max_iterations: gs.max_iterations,
-                    tolerance: gs.tolerance,
-                    floor: floor.max(gs.target_error.powi(2) * problem.total),
-                    stall: gs.stall_tolerance,
-                };
+                let ctl = search_control(problem, gs);
                 let mut done = 0;
                 let mut best = gradient_searches(problem, &gamma, &alt, rb, ctl, gs, counters, &mut done, progress);
                 // A second start where the roots were not given: log-spaced roots from
@@ -317,6 +306,17 @@ fn solve_minimum_state(
     a.E = E;
     a.R = gamma.iter().map(|g| -g).collect();
     Solved { approximation: a, iterations, history, alternation_converged, roots_converged, roots_at_bound, gamma }
+}
+
+/// The limits of one gradient search: its settings, and a floor at its target error (or
+/// round-off).
+fn search_control(problem: &Problem<'_>, gs: &crate::GradientSearch) -> lm::Control {
+    lm::Control {
+        max_iterations: gs.max_iterations,
+        tolerance: gs.tolerance,
+        floor: ROUNDOFF.max(gs.target_error.powi(2)) * problem.total,
+        stall: gs.stall_tolerance,
+    }
 }
 
 /// The lowest root of the second, log-spaced start of the gradient search, over `k_max`.
@@ -390,24 +390,19 @@ fn gradient_searches(
     done: &mut usize,
     progress: &mut dyn FnMut(RootProgress),
 ) -> lm::MsSolution {
+    // Iterations counted over every search of the fit, against their total limit.
+    let mut report = |offset: usize, it: usize, f: f64| {
+        progress(RootProgress {
+            evaluations: offset + it,
+            max_evaluations: 4 * gs.max_iterations,
+            best_error: normalized(problem, f),
+        })
+    };
     let offset = *done;
-    let mut report = |it: usize, f: f64| {
-        progress(RootProgress {
-            evaluations: offset + it,
-            max_evaluations: 4 * gs.max_iterations,
-            best_error: normalized(problem, f),
-        })
-    };
-    let first = lm::minimum_state_projected(problem, gamma, &start.D, rb, ctl, &mut report);
+    let first = lm::minimum_state_projected(problem, gamma, &start.D, rb, ctl, &mut |it, f| report(offset, it, f));
     let offset = offset + first.outcome.iterations;
-    let mut report = |it: usize, f: f64| {
-        progress(RootProgress {
-            evaluations: offset + it,
-            max_evaluations: 4 * gs.max_iterations,
-            best_error: normalized(problem, f),
-        })
-    };
-    let second = lm::minimum_state(problem, gamma, &start.D, &start.E, Some(rb), ctl, &mut report);
+    let second =
+        lm::minimum_state(problem, gamma, &start.D, &start.E, Some(rb), ctl, &mut |it, f| report(offset, it, f));
     *done = offset + second.outcome.iterations;
     counters.evaluations += first.outcome.evaluations + second.outcome.evaluations;
     counters.iterations += first.outcome.iterations + second.outcome.iterations;

@@ -143,11 +143,8 @@ trait Objective {
     fn cost(&mut self, p: &[f64]) -> f64;
     /// `JᵀJ` into `n` and `Jᵀr` into `g` at `p`; returns the cost.
     fn normal(&mut self, p: &[f64], n: &mut Mat<f64>, g: &mut [f64]) -> f64;
-    /// After an accepted step: fix a gauge freedom (same cost), and optionally solve for
-    /// the parameters that enter linearly; returns the new cost if that lowered it.
-    fn after_step(&self, _p: &mut [f64], _cost: f64) -> Option<f64> {
-        None
-    }
+    /// After an accepted step: fix a gauge freedom (same cost).
+    fn after_step(&self, _p: &mut [f64]) {}
 }
 
 /// Largest damping before the run gives up on finding a lower cost: the point is
@@ -200,7 +197,7 @@ fn run(obj: &mut dyn Objective, p: &mut Vec<f64>, ctl: Control, progress: &mut d
                 lambda *= (1.0 / 3.0f64).max(1.0 - (2.0 * rho - 1.0).powi(3));
                 nu = 2.0;
                 let rel = (f - f_new) / f_new.max(f64::MIN_POSITIVE);
-                let f_new = obj.after_step(&mut trial, f_new).unwrap_or(f_new);
+                obj.after_step(&mut trial);
                 std::mem::swap(p, &mut trial);
                 f = f_new;
                 history.push(f);
@@ -467,9 +464,8 @@ impl Objective for MinimumState<'_, '_> {
         })
     }
 
-    fn after_step(&self, p: &mut [f64], _cost: f64) -> Option<f64> {
+    fn after_step(&self, p: &mut [f64]) {
         self.normalize(p);
-        None
     }
 }
 
@@ -485,6 +481,17 @@ impl MinimumState<'_, '_> {
             }
         }
     }
+}
+
+/// The roots a search ended at (`x = ln γ`, from the `given` γ), in increasing order: the
+/// permutation, the roots and their `ln γ`. A root the search did not move keeps its given
+/// value (`exp(ln γ)` can differ from it by an ulp).
+fn sorted_roots(x: &[f64], given: &[f64]) -> (Vec<usize>, Vec<f64>, Vec<f64>) {
+    let mut order: Vec<usize> = (0..x.len()).collect();
+    order.sort_by(|&a, &b| x[a].total_cmp(&x[b]));
+    let gamma = order.iter().map(|&m| if x[m] == given[m].ln() { given[m] } else { x[m].exp() }).collect();
+    let xs = order.iter().map(|&m| x[m]).collect();
+    (order, gamma, xs)
 }
 
 /// A minimum-state solution.
@@ -539,25 +546,15 @@ pub(crate) fn minimum_state(
     }
     obj.normalize(&mut p);
     let outcome = run(&mut obj, &mut p, ctl, progress);
-    let x: Vec<f64> = if bounds.is_some() { p[xo..xo + nl].to_vec() } else { gamma.iter().map(|g| g.ln()).collect() };
-    let mut order: Vec<usize> = (0..nl).collect();
-    order.sort_by(|&a, &b| x[a].total_cmp(&x[b]));
-    // A root the search did not move keeps its given value (exp(ln γ) can differ by an ulp).
-    let root = |m: usize| if x[m] == gamma[m].ln() { gamma[m] } else { x[m].exp() };
-    let gamma_sorted: Vec<f64> =
-        if bounds.is_some() { order.iter().map(|&m| root(m)).collect() } else { gamma.to_vec() };
-    if bounds.is_none() {
-        order = (0..nl).collect();
-    }
+    let (order, gamma_sorted, at_bound) = match bounds {
+        Some(rb) => {
+            let (order, g, xs) = sorted_roots(&p[xo..xo + nl], gamma);
+            (order, g, rb.at_bound(&xs))
+        }
+        None => ((0..nl).collect(), gamma.to_vec(), Vec::new()),
+    };
     let D = (0..ns).map(|i| order.iter().map(|&m| p[i * nl + m]).collect()).collect();
     let E = order.iter().map(|&m| (0..nq).map(|j| p[eo + j * nl + m]).collect()).collect();
-    let at_bound = match bounds {
-        Some(rb) => {
-            let xs: Vec<f64> = gamma_sorted.iter().map(|g| g.ln()).collect();
-            rb.at_bound(&xs)
-        }
-        None => Vec::new(),
-    };
     MsSolution { gamma: gamma_sorted, D, E, outcome, at_bound }
 }
 
@@ -653,12 +650,8 @@ pub(crate) fn roger_roots(
     let mut obj = Roger { problem, beta: &beta, bounds, nl: gamma.len() };
     let mut p: Vec<f64> = gamma.iter().map(|g| g.ln()).collect();
     let outcome = run(&mut obj, &mut p, ctl, progress);
-    // A root the search did not move keeps its given value (exp(ln γ) can differ by an ulp).
-    let mut roots: Vec<(f64, f64)> =
-        p.iter().zip(gamma).map(|(&x, &g)| (x, if x == g.ln() { g } else { x.exp() })).collect();
-    roots.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let x: Vec<f64> = roots.iter().map(|r| r.0).collect();
-    (roots.iter().map(|r| r.1).collect(), outcome, bounds.at_bound(&x))
+    let (_, roots, xs) = sorted_roots(&p, gamma);
+    (roots, outcome, bounds.at_bound(&xs))
 }
 
 /// The minimum-state problem with `E` eliminated (variable projection): parameters
@@ -777,7 +770,7 @@ impl Objective for ProjectedMs<'_, '_> {
         cost
     }
 
-    fn after_step(&self, p: &mut [f64], _cost: f64) -> Option<f64> {
+    fn after_step(&self, p: &mut [f64]) {
         // The scale of each column of D is free (E takes the inverse): unit columns.
         let (ns, nl) = (self.problem.data.n_modes(), self.nl);
         for m in 0..nl {
@@ -786,7 +779,6 @@ impl Objective for ProjectedMs<'_, '_> {
                 (0..ns).for_each(|i| p[i * nl + m] /= s);
             }
         }
-        None
     }
 }
 
@@ -809,14 +801,10 @@ pub(crate) fn minimum_state_projected(
     for m in 0..nl {
         p[ns * nl + m] = gamma[m].ln();
     }
-    obj.after_step(&mut p, 0.0);
+    obj.after_step(&mut p);
     let outcome = run(&mut obj, &mut p, ctl, progress);
     let (E, _) = obj.solve_e(&p);
-    let x: Vec<f64> = p[ns * nl..].to_vec();
-    let mut order: Vec<usize> = (0..nl).collect();
-    order.sort_by(|&a, &b| x[a].total_cmp(&x[b]));
-    let root = |m: usize| if x[m] == gamma[m].ln() { gamma[m] } else { x[m].exp() };
-    let gamma_sorted: Vec<f64> = order.iter().map(|&m| root(m)).collect();
+    let (order, gamma_sorted, xs) = sorted_roots(&p[ns * nl..], gamma);
     let D = (0..ns).map(|i| order.iter().map(|&m| p[i * nl + m]).collect()).collect();
     let nq = problem.data.n_columns();
     let mut E: Vec<Vec<f64>> = order.iter().map(|&m| E[m].clone()).collect();
@@ -829,7 +817,6 @@ pub(crate) fn minimum_state_projected(
             D.iter_mut().for_each(|row| row[m] *= s);
         }
     }
-    let xs: Vec<f64> = gamma_sorted.iter().map(|g| g.ln()).collect();
     let at_bound = bounds.at_bound(&xs);
     MsSolution { gamma: gamma_sorted, D, E, outcome, at_bound }
 }
