@@ -160,6 +160,14 @@ pub fn obtain_fit_with_errors(src: &FitSource, model: &Model) -> Result<Obtained
         let data = AeroData::from_model(model).with_context(|| format!("model '{}'", model.name))?;
         let errors = ErrorReport::compute(&approximation, &data, &Weighting::default())
             .with_context(|| format!("{}: errors against the model '{}'", path.display(), model.name))?;
+        if !(errors.normalized_error.is_finite() && errors.max_term_error.is_finite()) {
+            bail!(
+                "{}: the fit's error against the model '{}' is not finite (normalized error {}): the fit file is unusable",
+                path.display(),
+                model.name,
+                errors.normalized_error
+            );
+        }
         return Ok(ObtainedFit { approximation, errors, status: None });
     }
     let settings = fit_settings_from(&src.options, src.method, model)?;

@@ -13,7 +13,7 @@ use asero_flutter::kmethod::KDiagnostics;
 use asero_flutter::pk::{ExcludedCrossing, PkDiagnostics};
 use asero_flutter::{
     Direction, DivergencePoint, FlutterPoint, FlutterSearch, LocusSettings, SearchDiagnostics, SearchError, Status,
-    Sweep, SweepProgress, flutter_search_with_progress,
+    Sweep, SweepProgress, UnstableRoot, flutter_search_with_progress,
 };
 use asero_statespace::Assembler;
 use serde::Serialize;
@@ -166,6 +166,9 @@ pub struct FlutterReport {
     /// p-k and k: crossings not reported, with the reason.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub excluded: Option<Vec<ExcludedCrossing>>,
+    /// Roots already unstable at the first point of the sweep (`branch`, `re` in 1/s,
+    /// `omega` in rad/s, `hz`): an instability the range does not show as a crossing.
+    pub unstable_at_start: Vec<UnstableRoot>,
     /// How the method ended: `converged`, `flagged` or `not_converged`
     /// (docs/flutter-format.md).
     pub status: Status,
@@ -186,6 +189,7 @@ impl FlutterReport {
             divergence: Checked::unchecked(&r.divergence),
             beyond_range: Some(r.beyond_range.clone()),
             excluded: None,
+            unstable_at_start: r.unstable_at_start.clone(),
             status: r.status,
             diagnostics: Counters::StateSpace(r.diagnostics.clone()),
             points: r.locus.points.len(),
@@ -201,6 +205,7 @@ impl FlutterReport {
             divergence: Checked::unchecked(&r.divergence),
             beyond_range: None,
             excluded: Some(r.excluded.clone()),
+            unstable_at_start: r.unstable_at_start.clone(),
             status: r.status,
             diagnostics: Counters::Pk(r.diagnostics),
             points: 0,
@@ -216,6 +221,7 @@ impl FlutterReport {
             divergence: Vec::new(),
             beyond_range: None,
             excluded: Some(r.excluded.clone()),
+            unstable_at_start: r.unstable_at_start.clone(),
             status: r.status,
             diagnostics: Counters::K(r.diagnostics),
             points: 0,
@@ -228,6 +234,9 @@ impl FlutterReport {
         let mut s = String::new();
         if self.method != "statespace" {
             writeln!(s, "{} method on the tabulated Q(ik)", self.method).unwrap();
+        }
+        for line in unstable_lines(&self.unstable_at_start) {
+            writeln!(s, "{line}").unwrap();
         }
         self.flutter_table(&mut s);
         for Checked { point: d, .. } in &self.divergence {
@@ -276,7 +285,12 @@ impl FlutterReport {
 
     fn flutter_table(&self, s: &mut String) {
         if self.flutter.is_empty() {
-            writeln!(s, "no flutter in range").unwrap();
+            if self.unstable_at_start.iter().all(|u| u.beyond_table) {
+                writeln!(s, "no flutter in range").unwrap();
+            } else {
+                writeln!(s, "no flutter crossing in range: the system is already unstable at its start (above)")
+                    .unwrap();
+            }
             return;
         }
         writeln!(
@@ -301,6 +315,51 @@ impl FlutterReport {
             .unwrap();
         }
     }
+}
+
+/// One line per root unstable at the start of a sweep (the report's text, the study's).
+pub fn unstable_lines(roots: &[UnstableRoot]) -> Vec<String> {
+    roots
+        .iter()
+        .map(|u| {
+            format!(
+                "unstable at the start of the sweep: branch {}, Re p = {:.6e} 1/s, omega = {:.6} rad/s ({:.6} Hz), k = {:.4}{}",
+                u.branch,
+                u.re,
+                u.omega,
+                u.hz,
+                u.k,
+                if u.beyond_table { " (beyond the tabulated k: the fit extrapolates there; not flutter)" } else { "" }
+            )
+        })
+        .collect()
+}
+
+/// The stderr warning for roots unstable at the start of a sweep within the tabulated `k`
+/// (printed with `--json` too): the sweep cannot show this instability as a crossing.
+/// Roots beyond the table get a note instead (the fit's extrapolation, like a crossing
+/// beyond the table).
+pub fn unstable_warning(roots: &[UnstableRoot], what: &str) -> Option<String> {
+    let (inside, beyond): (Vec<&UnstableRoot>, Vec<&UnstableRoot>) = roots.iter().partition(|u| !u.beyond_table);
+    if inside.is_empty() {
+        return (!beyond.is_empty()).then(|| {
+            let names: Vec<&str> = beyond.iter().map(|u| u.branch.as_str()).collect();
+            format!(
+                "note: {what} has root(s) unstable at the start of the sweep beyond the tabulated k (the fit extrapolates there; not flutter): {}",
+                names.join(", ")
+            )
+        });
+    }
+    let roots = inside;
+    (!roots.is_empty()).then(|| {
+        let names: Vec<&str> = roots.iter().map(|u| u.branch.as_str()).collect();
+        format!(
+            "warning: {what} is unstable at the start of the sweep ({} root(s) with Re p > 0: {}); \
+             this is not a crossing in the range: check the damping, the stiffness and the gains, or start the sweep lower",
+            roots.len(),
+            names.join(", ")
+        )
+    })
 }
 
 /// What each checked point is called in the text and the warnings.
@@ -400,7 +459,13 @@ fn frequency_domain(args: &FlutterArgs) -> Result<()> {
     };
     let mut plotted = Vec::new();
     if let Some(dir) = &args.plots.plot {
-        let figure = crate::plots::flutter_frequency_domain(&model.name, report.method, &sweep, &branches)?;
+        let figure = crate::plots::flutter_frequency_domain(
+            &model.name,
+            report.method,
+            &sweep,
+            &branches,
+            &report.unstable_at_start,
+        )?;
         plotted = crate::plots::write(dir, args.plots.plot_format, "damping-frequency", &figure)?;
     }
     print_report(&report, args.json, &plotted);
@@ -408,6 +473,9 @@ fn frequency_domain(args: &FlutterArgs) -> Result<()> {
 }
 
 fn print_report(report: &FlutterReport, json: bool, plotted: &[PathBuf]) {
+    if let Some(w) = unstable_warning(&report.unstable_at_start, "the system") {
+        eprintln!("{w}");
+    }
     if json {
         println!("{}", serde_json::to_string_pretty(report).expect("a flutter report serializes"));
         return;

@@ -47,6 +47,16 @@ fn swept(sweep: &Sweep) -> (&'static str, fn(f64, f64) -> f64) {
     }
 }
 
+/// The suffix of a figure title when roots are unstable at the start of the sweep (the
+/// figure then shows no crossing for them: the title says so).
+pub fn unstable_note(roots: &[asero_flutter::UnstableRoot]) -> String {
+    let names: Vec<&str> = roots.iter().filter(|u| !u.beyond_table).map(|u| u.branch.as_str()).collect();
+    if names.is_empty() {
+        return String::new();
+    }
+    format!(" — UNSTABLE AT THE START: {}", names.join(", "))
+}
+
 /// `root-locus` (Im λ against Re λ, one series per branch, conjugate twins left out) and
 /// `damping-frequency` (damping ratio and frequency of each branch against q or V) of a
 /// state-space search.
@@ -81,14 +91,14 @@ pub fn flutter_statespace(model: &str, r: &FlutterSearch) -> Result<Vec<(&'stati
         bail!("--plot: the sweep has no points to plot");
     }
     let locus = Figure::new(
-        format!("{model}: root locus"),
+        format!("{model}: root locus{}", unstable_note(&r.unstable_at_start)),
         vec![Panel {
             legend: Legend::UpperLeft,
             ..Panel::new(crate::labels::sweep_text(&r.locus.sweep), "Re λ, 1/s", "Im λ, rad/s", Content::Lines(locus))
         }],
     );
     let vg = Figure::new(
-        format!("{model}: damping and frequency (state space)"),
+        format!("{model}: damping and frequency (state space){}", unstable_note(&r.unstable_at_start)),
         vec![
             Panel {
                 legend: Legend::LowerRight,
@@ -119,6 +129,7 @@ pub fn flutter_frequency_domain(
     method: &str,
     sweep: &Sweep,
     branches: &[FrequencyBranch],
+    unstable: &[asero_flutter::UnstableRoot],
 ) -> Result<Figure> {
     let (x_title, x_of) = swept(sweep);
     let mut damping = Vec::new();
@@ -139,7 +150,7 @@ pub fn flutter_frequency_domain(
         bail!("--plot: the {method} solution has no finite points to plot");
     }
     Ok(Figure::new(
-        format!("{model}: damping and frequency ({method} method)"),
+        format!("{model}: damping and frequency ({method} method){}", unstable_note(unstable)),
         vec![
             Panel {
                 legend: Legend::LowerRight,
@@ -225,7 +236,7 @@ pub type StudyErrors = Vec<[Option<(f64, f64)>; 3]>;
 /// `study-<loop>`: the q_f and ω_f errors (%) of the three reductions against the number
 /// of eliminated modes, as grouped bars (the seed's Figs. 3-8). `None` if no error exists
 /// (the full model has no flutter in the range).
-pub fn study(model: &str, loop_name: &str, errors: &StudyErrors) -> Option<Figure> {
+pub fn study(model: &str, loop_name: &str, errors: &StudyErrors, unstable_cases: usize) -> Option<Figure> {
     let categories: Vec<String> = (1..=errors.len()).map(|n| n.to_string()).collect();
     let names = ["truncation", "static residualization", "dynamic residualization"];
     let bars = |pick: fn((f64, f64)) -> f64| Bars {
@@ -238,7 +249,14 @@ pub fn study(model: &str, loop_name: &str, errors: &StudyErrors) -> Option<Figur
         return None;
     }
     Some(Figure::new(
-        format!("{model}: flutter errors of the reduced models, {loop_name}"),
+        format!(
+            "{model}: flutter errors of the reduced models, {loop_name}{}",
+            if unstable_cases > 0 {
+                format!(" — {unstable_cases} case(s) UNSTABLE AT THE START of the sweep")
+            } else {
+                String::new()
+            }
+        ),
         vec![
             Panel::new(
                 "flutter dynamic pressure",

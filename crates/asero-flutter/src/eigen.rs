@@ -25,6 +25,44 @@
 
 use faer::linalg::solvers::Solve;
 use faer::{Mat, c64};
+use thiserror::Error;
+
+/// Why the roots of a matrix could not be computed. Callers that assemble the matrix from
+/// user input (a flight condition, a fit) say which input; this names the entry.
+#[derive(Clone, Debug, PartialEq, Error)]
+#[non_exhaustive]
+pub enum EigenError {
+    /// An entry is NaN or infinite (an overflow upstream: the matrix has no roots to find).
+    #[error("the state matrix has a non-finite entry ({value} at row {row}, column {col})")]
+    NonFinite {
+        /// Row (0-based).
+        row: usize,
+        /// Column (0-based).
+        col: usize,
+        /// The entry.
+        value: f64,
+    },
+    /// The eigensolver did not converge (faer's QR iteration limit) on a finite matrix of
+    /// this size.
+    #[error("the eigensolver did not converge on the {n} x {n} state matrix")]
+    NotConverged {
+        /// The matrix size.
+        n: usize,
+    },
+}
+
+/// The first non-finite entry of `a`, column by column, as an [`EigenError::NonFinite`].
+pub fn check_finite(a: &Mat<f64>) -> Result<(), EigenError> {
+    for col in 0..a.ncols() {
+        for row in 0..a.nrows() {
+            let value = a[(row, col)];
+            if !value.is_finite() {
+                return Err(EigenError::NonFinite { row, col, value });
+            }
+        }
+    }
+    Ok(())
+}
 
 /// Whether to compute eigenvectors (enum, not a boolean: call sites read as data).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -80,6 +118,11 @@ pub fn state_matrix(z: &Mat<f64>, a: &Mat<f64>) -> Mat<f64> {
 
 /// LAPACK `gebal` scaling (job 'S'): returns the balanced matrix `D⁻¹ A D` and `diag(D)`
 /// (powers of two). Rows/columns with zero off-diagonal norm are left alone.
+///
+/// Bounded like LAPACK's (`dgebal` stops scaling where a factor or a norm would leave
+/// `[SFMIN, SFMAX]`): a row or column whose norm is not finite is left alone, and the
+/// factor of one step stays within `2^±`[`MAX_SCALE_EXPONENT`], so the loop ends on any
+/// input, infinities included (it did not before: an overflowing norm doubled for ever).
 pub fn balance(a: &Mat<f64>) -> (Mat<f64>, Vec<f64>) {
     const RADIX: f64 = 2.0;
     let n = a.nrows();
@@ -95,23 +138,26 @@ pub fn balance(a: &Mat<f64>) -> (Mat<f64>, Vec<f64>) {
                     r += b[(i, j)].abs();
                 }
             }
-            if c == 0.0 || r == 0.0 {
+            let s = c + r;
+            if c == 0.0 || r == 0.0 || !s.is_finite() {
                 continue;
             }
-            let s = c + r;
             let mut f = 1.0;
             let (mut cc, mut rr) = (c, r);
-            while cc < rr / RADIX {
+            let mut steps = 0;
+            while cc < rr / RADIX && steps < MAX_SCALE_EXPONENT {
                 cc *= RADIX;
                 rr /= RADIX;
                 f *= RADIX;
+                steps += 1;
             }
-            while cc >= rr * RADIX {
+            while cc >= rr * RADIX && steps > -MAX_SCALE_EXPONENT {
                 cc /= RADIX;
                 rr *= RADIX;
                 f /= RADIX;
+                steps -= 1;
             }
-            if cc + rr < 0.95 * s {
+            if cc + rr < 0.95 * s && (d[i] * f).is_normal() {
                 converged = false;
                 d[i] *= f;
                 for j in 0..n {
@@ -129,19 +175,24 @@ pub fn balance(a: &Mat<f64>) -> (Mat<f64>, Vec<f64>) {
     (b, d)
 }
 
+/// The largest power of two by which one balancing step scales a row (LAPACK's bound is
+/// the safe range of `f64`, `2^±1022`; half of it keeps every product of two factors
+/// finite).
+pub const MAX_SCALE_EXPONENT: i32 = 511;
+
 /// Eigenvalues (and eigenvectors) of a real square matrix `a`, balanced first.
 ///
-/// # Panics
-/// If faer's eigensolver reports non-convergence (it does not, in practice, on finite
-/// matrices; a non-finite matrix is an internal bug of the caller).
-pub fn eigen(a: &Mat<f64>, vectors: Vectors) -> Roots {
+/// A non-finite entry is an [`EigenError::NonFinite`] (it comes from an overflow
+/// upstream; the caller names the flight condition), faer's non-convergence an
+/// [`EigenError::NotConverged`]; neither panics.
+pub fn eigen(a: &Mat<f64>, vectors: Vectors) -> Result<Roots, EigenError> {
     let n = a.nrows();
-    assert!((0..n).all(|i| (0..n).all(|j| a[(i, j)].is_finite())), "eigen: non-finite matrix");
+    check_finite(a)?;
     let (b, d) = balance(a);
     if vectors == Vectors::None {
-        return Roots { values: balanced_eigenvalues(&b), right: None, left: None, residual: None };
+        return Ok(Roots { values: balanced_eigenvalues(&b)?, right: None, left: None, residual: None });
     }
-    let evd = b.eigen().expect("eigensolver converges on a finite matrix");
+    let evd = b.eigen().map_err(|_| EigenError::NotConverged { n })?;
     let values: Vec<c64> = (0..n).map(|i| evd.S()[i]).collect();
     let u = evd.U();
     // Back-transform v = D u and normalize.
@@ -166,7 +217,7 @@ pub fn eigen(a: &Mat<f64>, vectors: Vectors) -> Roots {
         let vinv = v.partial_piv_lu().solve(Mat::<c64>::identity(n, n));
         Mat::<c64>::from_fn(n, n, |i, j| vinv[(j, i)].conj())
     });
-    Roots { values, right: Some(v), left, residual: Some(residual) }
+    Ok(Roots { values, right: Some(v), left, residual: Some(residual) })
 }
 
 /// The largest `n` whose eigenvalues-only solve goes to nalgebra (`benches/solvers.rs`).
@@ -180,17 +231,18 @@ pub const NALGEBRA_MAX_N: usize = 64;
 /// nalgebra's `Schur::complex_eigenvalues`, which returns `NaN` imaginary parts for a 2×2
 /// block whose discriminant rounds to a tiny negative number (met on the typical section
 /// with an actuator: a pair of nearly equal real roots).
-fn balanced_eigenvalues(b: &Mat<f64>) -> Vec<c64> {
+fn balanced_eigenvalues(b: &Mat<f64>) -> Result<Vec<c64>, EigenError> {
     let n = b.nrows();
+    let faer_values = || b.eigenvalues().map_err(|_| EigenError::NotConverged { n });
     // nalgebra's unblocked QR sweeps lose to faer's blocked ones beyond about 80 states
     // (measured: 3.4 ms against 2.9 ms at n = 100, 107 ms against 55 ms at 300).
     if n > NALGEBRA_MAX_N {
-        return b.eigenvalues().expect("eigensolver converges on a finite matrix");
+        return faer_values();
     }
     let m = nalgebra::DMatrix::from_fn(n, n, |i, j| b[(i, j)]);
     // 30 QR sweeps per eigenvalue is LAPACK's `dhseqr` budget (ITMAX = 30 · max(10, n)).
     let Some(schur) = nalgebra::linalg::Schur::try_new(m, f64::EPSILON, 30 * n.max(10)) else {
-        return b.eigenvalues().expect("eigensolver converges on a finite matrix");
+        return faer_values();
     };
     let (_, t) = schur.unpack();
     let mut values = Vec::with_capacity(n);
@@ -204,7 +256,7 @@ fn balanced_eigenvalues(b: &Mat<f64>) -> Vec<c64> {
             i += 1;
         }
     }
-    values
+    Ok(values)
 }
 
 /// The eigenvalues of `[a b; c d]`: `m ± √(p² + bc)` with `m = (a+d)/2`, `p = (a−d)/2`;
@@ -225,7 +277,7 @@ fn block_eigenvalues(a: f64, b: f64, c: f64, d: f64) -> [c64; 2] {
 }
 
 /// The roots of `Z ẋ = A x`.
-pub fn system_roots(z: &Mat<f64>, a: &Mat<f64>, vectors: Vectors) -> Roots {
+pub fn system_roots(z: &Mat<f64>, a: &Mat<f64>, vectors: Vectors) -> Result<Roots, EigenError> {
     eigen(&state_matrix(z, a), vectors)
 }
 

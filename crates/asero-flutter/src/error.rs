@@ -50,6 +50,29 @@ pub enum FlutterError {
         /// Why, and what to use instead.
         reason: &'static str,
     },
+    /// The model and the range would put entries beyond the eigen-solve's safe range
+    /// ([`crate::pk`]'s `MAX_ENTRY`, 10¹⁵⁰) into the matrices: an overflow, reported
+    /// instead of a non-finite matrix.
+    #[error(
+        "the model and the sweep overflow the eigen-solve: the largest entry of {term} over the range is {value:e} (the limit is {limit:e}); check the model's units and the range"
+    )]
+    Overflow {
+        /// The term of the matrix that overflows.
+        term: &'static str,
+        /// Its bound over the range.
+        value: f64,
+        /// The limit.
+        limit: f64,
+    },
+    /// The k-method's eigenproblem at a reduced frequency has no finite matrix (a singular
+    /// `M + c Q(ik)` or `K − ω² M`, or an overflow) or no converged eigen-solve.
+    #[error("k-method at k = {k}: {what}; check the model's mass, stiffness and aerodynamic matrices and the range")]
+    Singular {
+        /// The reduced frequency.
+        k: f64,
+        /// What failed.
+        what: &'static str,
+    },
     /// The model fails [`asero_model::Model::validate`].
     #[error("invalid model: {0}")]
     Model(#[from] ModelError),
@@ -75,9 +98,30 @@ pub enum SearchError {
     /// error's.
     #[error(transparent)]
     System(Box<dyn std::error::Error + Send + Sync + 'static>),
+    /// The roots at a flight condition of the sweep could not be computed: a non-finite
+    /// state matrix `Z⁻¹A` (an overflow in the model, the fit or the flight condition, or a
+    /// singular `M̄_s`), or the eigensolver's non-convergence.
+    #[error(
+        "no roots at q = {q:.6e}, V = {velocity:.6e}: {error}; check the model, the fit and the range for values that overflow"
+    )]
+    Eigen {
+        /// Dynamic pressure of the flight condition.
+        q: f64,
+        /// Its speed.
+        velocity: f64,
+        /// What the eigen solve found.
+        error: crate::eigen::EigenError,
+    },
 }
 
 impl SearchError {
+    /// An eigen-solve failure at `flight`.
+    pub(crate) fn eigen(
+        flight: asero_statespace::FlightCondition,
+    ) -> impl FnOnce(crate::eigen::EigenError) -> SearchError {
+        move |error| SearchError::Eigen { q: flight.q, velocity: flight.velocity, error }
+    }
+
     /// Wraps a family's error.
     pub(crate) fn system<E: std::error::Error + Send + Sync + 'static>(error: E) -> SearchError {
         SearchError::System(Box::new(error))

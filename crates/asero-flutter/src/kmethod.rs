@@ -67,7 +67,7 @@ use crate::sweep::Sweep;
 use crate::tracking::{
     self, Candidate, Pred, Root, Step, Tracking, TrackingSettings, continuation, interpolate, linspace,
 };
-use crate::types::{Direction, FlutterPoint};
+use crate::types::{Direction, FlutterPoint, UnstableRoot, unstable};
 use asero_model::FieldError;
 use asero_model::{Model, Status};
 use faer::linalg::solvers::Solve;
@@ -217,6 +217,9 @@ pub struct KResult {
     pub flutter: Vec<FlutterPoint>,
     /// Crossings not reported, with the reason.
     pub excluded: Vec<ExcludedCrossing>,
+    /// Branches already unstable (`g > 0`) at their first physical point in the range (the
+    /// lowest speed, or the lowest `q` at fixed speed).
+    pub unstable_at_start: Vec<UnstableRoot>,
     /// The verdict, from the counters by [`KDiagnostics::status`]: `flagged` if steps were
     /// ambiguous, else `converged`.
     pub status: Status,
@@ -232,6 +235,8 @@ struct KSystem<'m> {
     m: Mat<c64>,
     k: Mat<c64>,
     q: TabulatedQ,
+    /// The first failed eigen-solve of the scan (see [`KSystem::eig`]).
+    failure: std::cell::RefCell<Option<FlutterError>>,
 }
 
 fn complex(a: &Mat<f64>) -> Mat<c64> {
@@ -245,11 +250,34 @@ impl<'m> KSystem<'m> {
         Mat::from_fn(self.n, self.n, |i, j| c64::new(qa.re[(i, j)], qa.im[(i, j)]))
     }
 
-    /// Eigenpairs of `X` (unit-norm vectors).
-    fn eig(&self, x: &Mat<c64>, solves: &mut usize) -> Vec<Candidate> {
+    /// Records the first failure of the scan and returns placeholder pairs (distinct real
+    /// values, unit vectors) so that the tracking ends without a panic.
+    fn fail(&self, k: f64, what: &'static str) -> Vec<Candidate> {
+        self.failure.borrow_mut().get_or_insert(FlutterError::Singular { k, what });
+        let n = self.n;
+        (0..n)
+            .map(|j| Candidate {
+                value: Complex64::new(1.0 + j as f64, 0.0),
+                vector: (0..n).map(|i| Complex64::new(f64::from(u8::from(i == j)), 0.0)).collect(),
+            })
+            .collect()
+    }
+
+    /// Eigenpairs of `X` (unit-norm vectors). A non-finite `X` (an overflow or a singular
+    /// solve at this `k`) or faer's non-convergence is recorded in `failure` (the first
+    /// one, which [`k_method`] returns as a [`FlutterError::Singular`]) and answered with
+    /// placeholder pairs, so that the scan ends without a panic.
+    fn eig(&self, x: &Mat<c64>, k: f64, solves: &mut usize) -> Vec<Candidate> {
         *solves += 1;
         let n = self.n;
-        let evd = x.eigen().expect("complex eigensolver converges on a finite matrix");
+        let finite = (0..n).all(|i| (0..n).all(|j| x[(i, j)].re.is_finite() && x[(i, j)].im.is_finite()));
+        let evd = if finite { x.eigen().ok() } else { None };
+        let Some(evd) = evd else {
+            return self.fail(
+                k,
+                if finite { "the eigensolver did not converge" } else { "the k-method matrix is not finite" },
+            );
+        };
         (0..n)
             .map(|j| {
                 let mut v: Vec<Complex64> = (0..n).map(|i| evd.U()[(i, j)]).collect();
@@ -272,7 +300,7 @@ impl<'m> KSystem<'m> {
             Mat::from_fn(self.n, self.n, |i, j| self.m[(i, j)] + q[(i, j)] * c)
         };
         let x = a.partial_piv_lu().solve(&self.k);
-        self.eig(&x, solves)
+        self.eig(&x, k, solves)
     }
 
     /// Fixed speed: the eigenvalues `μ` of `(K − ω² M)⁻¹ Q(ik)`, `ω = k V / b`, returned as
@@ -287,7 +315,7 @@ impl<'m> KSystem<'m> {
             let a = Mat::from_fn(self.n, self.n, |i, j| self.k[(i, j)] - self.m[(i, j)] * w2);
             let x = a.partial_piv_lu().solve(self.q_at(kk.min(self.q.k_max())));
             if (0..self.n).all(|i| (0..self.n).all(|j| x[(i, j)].re.is_finite() && x[(i, j)].im.is_finite())) {
-                let mut c = self.eig(&x, solves);
+                let mut c = self.eig(&x, kk, solves);
                 for ci in &mut c {
                     ci.value =
                         if ci.value == Complex64::new(0.0, 0.0) { Complex64::new(1e300, 0.0) } else { 1.0 / ci.value };
@@ -296,7 +324,7 @@ impl<'m> KSystem<'m> {
             }
             kk *= 1.0 - 1e-9;
         }
-        panic!("K - omega^2 M singular at four shifted k: the model's structure is degenerate");
+        self.fail(k, "K - omega^2 M is singular at four shifted k (a degenerate structure)")
     }
 }
 
@@ -491,6 +519,7 @@ pub fn k_method(model: &Model, sweep: Sweep, settings: &KSettings) -> Result<KRe
         m: complex(&mat(&model.mass)),
         k: complex(&mat(&model.stiffness)),
         q: TabulatedQ::new(model, settings.interpolation),
+        failure: std::cell::RefCell::new(None),
     };
     let t = &settings.tracking;
     let mut solves = 0usize;
@@ -536,6 +565,9 @@ pub fn k_method(model: &Model, sweep: Sweep, settings: &KSettings) -> Result<KRe
         }
     };
 
+    if let Some(e) = sys.failure.borrow_mut().take() {
+        return Err(e);
+    }
     let point = |value: Complex64, k: f64| match sweep {
         Sweep::Velocity { density, .. } => density_point(value, k, density, sys.b),
         Sweep::DynamicPressure { velocity, .. } => velocity_point(value, k, velocity, sys.b),
@@ -640,7 +672,40 @@ pub fn k_method(model: &Model, sweep: Sweep, settings: &KSettings) -> Result<KRe
     mark_restabilization(&mut flutter, |f| f.q);
     let ambiguous_steps = steps.iter().filter(|s: &&Step<()>| s.ambiguous()).count();
     let diagnostics = KDiagnostics { ambiguous_steps, eigen_solves: solves };
-    Ok(KResult { sweep, formulation, branches, flutter, excluded, status: diagnostics.status(), diagnostics })
+    let unstable_at_start = unstable_at_start(&sweep, &branches);
+    Ok(KResult {
+        sweep,
+        formulation,
+        branches,
+        flutter,
+        excluded,
+        unstable_at_start,
+        status: diagnostics.status(),
+        diagnostics,
+    })
+}
+
+/// The branches whose first physical point in the range (lowest speed, or lowest `q` at
+/// fixed speed) needs positive structural damping, `g > 2·`[`crate::START_TOLERANCE`]:
+/// unstable where they enter the range, with `Re p ≈ g ω / 2`.
+fn unstable_at_start(sweep: &Sweep, branches: &[KBranch]) -> Vec<UnstableRoot> {
+    let (s_min, s_max) = sweep.bounds();
+    let param = |p: &KPoint| match sweep {
+        Sweep::Velocity { .. } => p.velocity,
+        Sweep::DynamicPressure { .. } => p.q,
+    };
+    branches
+        .iter()
+        .filter_map(|br| {
+            let first = br
+                .points
+                .iter()
+                .filter(|p| p.kind == KRootKind::Oscillatory && (s_min..=s_max).contains(&param(p)))
+                .min_by(|a, b| param(a).total_cmp(&param(b)))?;
+            unstable(0.5 * first.damping_g, 1.0, 1.0)
+                .then(|| UnstableRoot::new(&br.label, 0.5 * first.damping_g * first.omega, first.omega, first.k, false))
+        })
+        .collect()
 }
 
 /// Direction of a fixed-speed neutral point `(k_f, q_f)`: the fixed-density k-method's `g`

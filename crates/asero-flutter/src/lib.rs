@@ -81,4 +81,4 @@ pub use pk_check::{
     CheckNote, Crossing, CrossingKind, PkCheck, PkCheckDiagnostics, PkCheckPoint, PkCheckSettings, pk_check,
 };
 pub use sweep::Sweep;
-pub use types::{Direction, DivergencePoint, FlutterPoint};
+pub use types::{Direction, DivergencePoint, FlutterPoint, START_TOLERANCE, UnstableRoot};

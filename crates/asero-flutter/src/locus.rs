@@ -36,7 +36,7 @@ use crate::eigen::{Roots, Vectors, eigen, state_matrix};
 use crate::error::SearchError;
 use crate::root1d::{Solution, brent};
 use crate::sweep::Sweep;
-use crate::types::{Direction, DivergencePoint, FlutterPoint};
+use crate::types::{Direction, DivergencePoint, FlutterPoint, UnstableRoot, unstable};
 use asero_model::Status;
 use asero_statespace::{BlockKind, FlightCondition, StateSpace, SystemFamily};
 use faer::linalg::solvers::Solve;
@@ -178,6 +178,10 @@ pub struct FlutterSearch {
     pub divergence: Vec<DivergencePoint>,
     /// Crossings above the frequency range of interest (not flutter: the fit extrapolates).
     pub beyond_range: Vec<FlutterPoint>,
+    /// Roots already unstable at the first point of the sweep (one per complex pair, the
+    /// upper root; [`crate::START_TOLERANCE`]): they cross nothing in the range, so they are
+    /// not in `flutter` or `divergence`.
+    pub unstable_at_start: Vec<UnstableRoot>,
     /// The verdict, from the counters by [`SearchDiagnostics::status`]: `not_converged` if a
     /// refinement hit its limit, `flagged` if steps were forced or the sweep truncated, else
     /// `converged`.
@@ -291,6 +295,10 @@ fn correlation(a: &Mat<c64>, i: usize, b: &Mat<c64>, j: usize) -> f64 {
     dot.norm()
 }
 
+/// An ambiguous step decided by the eigenvectors: the permutation, the roots and the
+/// eigenvectors in branch order.
+type Resolved = (Vec<usize>, Vec<c64>, Mat<c64>);
+
 /// The verdict on a match of roots between two points.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Match {
@@ -306,11 +314,11 @@ enum Match {
 
 impl<F: SystemFamily + ?Sized> Tracker<'_, F> {
     /// `Z⁻¹A` of a system and its eigenvalues (no eigenvectors: the cheap solve).
-    fn values(&mut self, sys: &StateSpace) -> (Mat<f64>, Vec<c64>) {
+    fn values(&mut self, sys: &StateSpace) -> Result<(Mat<f64>, Vec<c64>), SearchError> {
         self.eigen_solves += 1;
         let s = state_matrix(&sys.Z, &sys.A);
-        let values = eigen(&s, Vectors::None).values;
-        (s, values)
+        let values = eigen(&s, Vectors::None).map_err(SearchError::eigen(sys.flight))?.values;
+        Ok((s, values))
     }
 
     fn scale(&self, lambda: c64) -> f64 {
@@ -383,9 +391,9 @@ impl<F: SystemFamily + ?Sized> Tracker<'_, F> {
     }
 
     /// Right eigenvectors of `state.matrix` in the branch order of `state.values`.
-    fn branch_vectors(&mut self, state: &State) -> Mat<c64> {
+    fn branch_vectors(&mut self, state: &State) -> Result<Mat<c64>, SearchError> {
         self.eigen_solves += 1;
-        let roots = eigen(&state.matrix, Vectors::Right);
+        let roots = eigen(&state.matrix, Vectors::Right).map_err(SearchError::eigen(state.flight))?;
         let n = state.values.len();
         // Same matrix, another solver: each branch's value is matched to within round-off.
         let cost: Vec<f64> = (0..n)
@@ -394,7 +402,7 @@ impl<F: SystemFamily + ?Sized> Tracker<'_, F> {
             .collect();
         let (_, cols) = lsap::solve(n, n, &cost, false).expect("a square finite cost matrix has an assignment");
         let v = roots.right.expect("requested");
-        Mat::from_fn(n, n, |r, c| v[(r, cols[c])])
+        Ok(Mat::from_fn(n, n, |r, c| v[(r, cols[c])]))
     }
 
     /// An ambiguous match, decided by eigenvector correlation where it can be: the
@@ -407,13 +415,14 @@ impl<F: SystemFamily + ?Sized> Tracker<'_, F> {
         state: &mut State,
         predicted: &[c64],
         new_matrix: &Mat<f64>,
-    ) -> Option<(Vec<usize>, Vec<c64>, Mat<c64>)> {
+        new_flight: FlightCondition,
+    ) -> Result<Option<Resolved>, SearchError> {
         if state.vectors.is_none() {
-            state.vectors = Some(self.branch_vectors(state));
+            state.vectors = Some(self.branch_vectors(state)?);
         }
         let prev = state.vectors.as_ref().expect("just computed");
         self.eigen_solves += 1;
-        let roots = eigen(new_matrix, Vectors::Right);
+        let roots = eigen(new_matrix, Vectors::Right).map_err(SearchError::eigen(new_flight))?;
         let nv = roots.right.as_ref().expect("requested");
         let n = predicted.len();
         let mut cost = vec![0.0; n * n];
@@ -429,7 +438,7 @@ impl<F: SystemFamily + ?Sized> Tracker<'_, F> {
             let j = cols[i];
             let scale = self.scale(state.values[i]);
             if (predicted[i] - roots.values[j]).norm() > self.settings.max_relative_change * scale {
-                return None;
+                return Ok(None);
             }
             let d1 = (predicted[i] - roots.values[j]).norm();
             let same = |k: usize| (roots.values[k] - roots.values[j]).norm() <= 1e-7 * scale;
@@ -439,16 +448,16 @@ impl<F: SystemFamily + ?Sized> Tracker<'_, F> {
             for k in competitors {
                 has = true;
                 if correlation(prev, i, nv, k) > 0.5 {
-                    return None;
+                    return Ok(None);
                 }
             }
             if has && d1 > 1e-6 * scale && correlation(prev, i, nv, j) < 0.9 {
-                return None;
+                return Ok(None);
             }
         }
         let values = cols.iter().map(|&j| roots.values[j]).collect();
         let vectors = Mat::from_fn(n, n, |r, c| nv[(r, cols[c])]);
-        Some((cols, values, vectors))
+        Ok(Some((cols, values, vectors)))
     }
 }
 
@@ -505,7 +514,7 @@ pub fn flutter_search_with_progress<F: SystemFamily + ?Sized>(
     let sys0 = family.system_with_gain_fraction(f0, 0.0).map_err(SearchError::system)?;
     let matrix0 = state_matrix(&sys0.Z, &sys0.A);
     tracker.eigen_solves += 1;
-    let roots0 = eigen(&matrix0, Vectors::Right);
+    let roots0 = eigen(&matrix0, Vectors::Right).map_err(SearchError::eigen(f0))?;
     let mut labels = label_roots(&sys0, &roots0, settings.real_tolerance);
     uniquify(&mut labels);
     let structural_max = roots0
@@ -541,6 +550,16 @@ pub fn flutter_search_with_progress<F: SystemFamily + ?Sized>(
     let n = state.values.len();
     let mut branches: Vec<Branch> =
         labels.iter().map(|(l, o)| Branch { label: l.clone(), origin: o.clone(), roots: Vec::new() }).collect();
+    let (b0, v_start) = (family.semichord(), state.flight.velocity);
+    let omega_max_start = settings.omega_max.unwrap_or(family.k_max() * v_start / b0);
+    let unstable_at_start: Vec<UnstableRoot> = (0..n)
+        .filter(|&i| unstable(state.values[i].re, state.values[i].norm(), tracker.omega_ref))
+        .filter(|&i| state.values[i].im >= 0.0)
+        .map(|i| {
+            let (re, omega) = (state.values[i].re, state.values[i].im);
+            UnstableRoot::new(&branches[i].label, re, omega, omega * b0 / v_start, omega > omega_max_start)
+        })
+        .collect();
     let mut points = Vec::new();
     let mut history: Vec<(f64, FlightCondition, Vec<c64>)> = Vec::new();
     let mut record = |s: &State| {
@@ -635,6 +654,7 @@ pub fn flutter_search_with_progress<F: SystemFamily + ?Sized>(
         flutter,
         divergence,
         beyond_range: beyond,
+        unstable_at_start,
         status: diagnostics.status(),
         diagnostics,
     })
@@ -676,7 +696,7 @@ fn advance<F: SystemFamily + ?Sized>(
         let step = h.min(end - state.p);
         let p_new = if end - state.p - step < 1e-12 * range { end } else { state.p + step };
         let (flight, sys) = path(p_new)?;
-        let (matrix, new_values) = tracker.values(&sys);
+        let (matrix, new_values) = tracker.values(&sys)?;
         let predicted: Vec<c64> = match slope {
             Some(sl) => state.values.iter().zip(sl.iter()).map(|(v, d)| v + d * (p_new - state.p)).collect(),
             None => state.values.clone(),
@@ -684,7 +704,7 @@ fn advance<F: SystemFamily + ?Sized>(
         let (perm, verdict) = tracker.assign(&state.values, &predicted, &new_values);
         let (ok, values, vectors) = match verdict {
             Match::Clear => (true, perm.iter().map(|&j| new_values[j]).collect::<Vec<_>>(), None),
-            Match::Ambiguous => match tracker.resolve(state, &predicted, &matrix) {
+            Match::Ambiguous => match tracker.resolve(state, &predicted, &matrix, flight)? {
                 Some((_, values, vectors)) => (true, values, Some(vectors)),
                 None => (false, perm.iter().map(|&j| new_values[j]).collect(), None),
             },
@@ -758,7 +778,7 @@ fn refine<F: SystemFamily + ?Sized>(
     let p0 = left.0 + (right.0 - left.0) * (-la.re) / (lb.re - la.re);
     let s0 = matrix_at(p0)?;
     tracker.eigen_solves += 1;
-    let roots = eigen(&s0, Vectors::Right);
+    let roots = eigen(&s0, Vectors::Right).map_err(SearchError::eigen(sweep.flight(p0)?))?;
     let j0 = pick(&roots.values, interpolate(p0));
     let n = s0.nrows();
     let mut lambda = roots.values[j0];
@@ -819,7 +839,7 @@ fn refine<F: SystemFamily + ?Sized>(
     }
     if newton_converged {
         tracker.eigen_solves += 1;
-        let values = eigen(&s, Vectors::None).values;
+        let values = eigen(&s, Vectors::None).map_err(SearchError::eigen(sweep.flight(p)?))?.values;
         let j = pick(&values, lambda);
         if (values[j] - lambda).norm() <= 1e-6 * tracker.scale(lambda) {
             return Ok((p, values[j], true));
@@ -860,7 +880,13 @@ fn fallback<F: SystemFamily + ?Sized>(
                 return f64::NAN;
             }
         };
-        let (_, values) = tracker.values(&sys);
+        let values = match tracker.values(&sys) {
+            Ok((_, values)) => values,
+            Err(e) => {
+                failure = Some(e);
+                return f64::NAN;
+            }
+        };
         let lambda = values[pick(&values, pred)];
         seen.push((p, lambda));
         lambda.re
@@ -948,7 +974,7 @@ mod tests {
     fn root_at(q: f64) -> (f64, FlightCondition, Vec<c64>) {
         let f = FlightCondition::new(q, 1.0).unwrap();
         let sys = Negative.system(f).unwrap();
-        let mut v = eigen(&state_matrix(&sys.Z, &sys.A), Vectors::None).values;
+        let mut v = eigen(&state_matrix(&sys.Z, &sys.A), Vectors::None).unwrap().values;
         v.sort_by(|a, b| b.im.total_cmp(&a.im));
         (q, f, v)
     }

@@ -97,7 +97,7 @@ use crate::modes::{label_modes, mat};
 use crate::root1d::{MAX_BRENT, brent};
 use crate::sweep::Sweep;
 use crate::tracking::{self, Pred, Root, continuation, interpolate, linspace};
-use crate::types::{Direction, DivergencePoint, FlutterPoint};
+use crate::types::{Direction, DivergencePoint, FlutterPoint, UnstableRoot, unstable};
 use asero_model::{Model, Status};
 use asero_statespace::FlightCondition;
 use faer::Mat;
@@ -259,6 +259,9 @@ pub struct PkResult {
     pub divergence: Vec<DivergencePoint>,
     /// Crossings not reported as flutter or divergence, with the reason.
     pub excluded: Vec<ExcludedCrossing>,
+    /// Roots already unstable at the first speed of the sweep ([`crate::START_TOLERANCE`]
+    /// against the in-vacuo roots' scale): they cross nothing in the range.
+    pub unstable_at_start: Vec<UnstableRoot>,
     /// The verdict, from the counters by [`PkDiagnostics::status`]: `not_converged` if a
     /// point's `k` iteration hit its limit, `flagged` if points lie beyond the table or steps
     /// were ambiguous, else `converged`.
@@ -324,6 +327,39 @@ impl<'m> PkSystem<'m> {
         }
     }
 
+    /// The overflow guard of the p-k and k methods: a bound on every entry of the p-k state
+    /// matrix over the sweep (`q ≤ q_max`, `V ≥ v_min`), from `M⁻¹K`, `M⁻¹B` and `M⁻¹Q(ik)`
+    /// at the tabulated `k` and between them (with a margin of 4 for the spline's
+    /// overshoot). Beyond [`MAX_ENTRY`] the eigen-solves would overflow: a typed error
+    /// naming the terms, instead of a non-finite matrix reaching the eigensolver.
+    pub(crate) fn check_magnitude(&self, q_max: f64, v_min: f64) -> Result<(), FlutterError> {
+        let max_abs = |m: &Mat<f64>| {
+            (0..m.nrows())
+                .flat_map(|i| (0..m.ncols()).map(move |j| (i, j)))
+                .fold(0.0f64, |a, (i, j)| a.max(m[(i, j)].abs()))
+        };
+        let ks = self.model.k_values();
+        let (mut re, mut iok) = (0.0f64, 0.0f64);
+        for w in ks.windows(2) {
+            for k in [w[0], 0.5 * (w[0] + w[1]), w[1]] {
+                if let Some(qa) = self.q.eval(k) {
+                    re = re.max(max_abs(&(&self.minv * &qa.re)));
+                    iok = iok.max(max_abs(&(&self.minv * &qa.im_over_k)));
+                }
+            }
+        }
+        let terms = [
+            ("M^-1 K", max_abs(&self.minv_k)),
+            ("M^-1 B", max_abs(&self.minv_b)),
+            ("q_max M^-1 Re Q", 4.0 * q_max * re),
+            ("(q_max b / V_min) M^-1 Im Q / k", 4.0 * q_max * self.b / v_min * iok),
+        ];
+        match terms.iter().find(|(_, x)| !(x.is_finite() && *x <= MAX_ENTRY)) {
+            Some(&(term, value)) => Err(FlutterError::Overflow { term, value, limit: MAX_ENTRY }),
+            None => Ok(()),
+        }
+    }
+
     /// `A(k)` at the condition; `qat = None` is the aerodynamics-free matrix (`q = 0`).
     fn state(&self, cond: FlightCondition, qat: Option<&QAt>) -> Mat<f64> {
         let n = self.n;
@@ -357,7 +393,8 @@ impl<'m> PkSystem<'m> {
     fn candidates(&self, a: &Mat<f64>, solves: &mut usize) -> Vec<tracking::Candidate> {
         *solves += 1;
         let n = self.n;
-        let roots = eigen(a, Vectors::Right);
+        let roots = eigen(a, Vectors::Right)
+            .expect("the p-k matrix is finite (check_magnitude) and faer's QR converges on finite matrices");
         let right = roots.right.as_ref().expect("right eigenvectors were requested");
         (0..2 * n)
             .filter(|&j| roots.values[j].im >= 0.0)
@@ -507,6 +544,11 @@ impl<'m> PkSystem<'m> {
     }
 }
 
+/// The largest entry the p-k and k methods let into an eigen-solve: `√(f64::MAX)` / 10⁴,
+/// so that squares and sums over a few thousand entries (norms in balancing and
+/// Householder steps) stay finite.
+pub(crate) const MAX_ENTRY: f64 = 1e150;
+
 /// Whether a root is real, to round-off.
 pub(crate) fn kind_of(p: Complex64) -> RootKind {
     if p.im.abs() <= 8.0 * f64::EPSILON * p.norm() { RootKind::Real } else { RootKind::Oscillatory }
@@ -538,6 +580,8 @@ pub fn pk_flutter(model: &Model, sweep: Sweep, settings: &PkSettings) -> Result<
     settings.check()?;
     model.validate()?;
     let mut sys = PkSystem::new(model, settings.interpolation);
+    let (v_lo, _) = sweep.velocity_range(s_min, s_max);
+    sys.check_magnitude(sweep.condition(s_max).q, v_lo)?;
     let mut solves = 0usize;
     let start = sweep.condition(s_min);
     let mut roots = sys.in_vacuo(start.velocity, &mut solves);
@@ -567,6 +611,16 @@ pub fn pk_flutter(model: &Model, sweep: Sweep, settings: &PkSettings) -> Result<
     };
 
     let n = sys.n;
+    let unstable_at_start: Vec<UnstableRoot> = steps[0]
+        .roots
+        .iter()
+        .enumerate()
+        .filter(|(_, r)| unstable(r.value.re, r.value.norm(), floor))
+        .map(|(b, r)| {
+            let beyond = matches!(r.extra.status, PointStatus::BeyondTable { .. });
+            UnstableRoot::new(&model.modes[b], r.value.re, r.value.im.abs(), r.extra.k, beyond)
+        })
+        .collect();
     let mut diagnostics = PkDiagnostics::default();
     let branches: Vec<PkBranch> = (0..n)
         .map(|b| PkBranch {
@@ -678,5 +732,5 @@ pub fn pk_flutter(model: &Model, sweep: Sweep, settings: &PkSettings) -> Result<
     mark_restabilization(&mut flutter, |f| f.q);
     diagnostics.eigen_solves = solves;
     let status = diagnostics.status();
-    Ok(PkResult { sweep, branches, flutter, divergence, excluded, status, diagnostics })
+    Ok(PkResult { sweep, branches, flutter, divergence, excluded, unstable_at_start, status, diagnostics })
 }

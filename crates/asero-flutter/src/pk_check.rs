@@ -293,7 +293,7 @@ pub fn pk_check(
     crossing: Crossing,
     settings: &PkCheckSettings,
 ) -> Result<PkCheck, FlutterError> {
-    sweep.range()?;
+    let (s_min, s_max) = sweep.range()?;
     if crossing.q == 0.0 {
         return Ok(PkCheck {
             point: None,
@@ -306,6 +306,10 @@ pub fn pk_check(
     settings.check()?;
     model.validate()?;
     let mut sys = PkSystem::new(model, settings.pk.interpolation);
+    // The walk stays within s₀ (1 ± max_offset).
+    let (walk_lo, walk_hi) = (s0 * (1.0 - settings.max_offset).max(0.0), s0 * (1.0 + settings.max_offset));
+    let (v_lo, _) = sweep.velocity_range(walk_lo.min(s_min), walk_hi.max(s_max));
+    sys.check_magnitude(sweep.condition(walk_hi.max(s_max)).q, v_lo.max(f64::MIN_POSITIVE))?;
     let mut eigen_solves = 0usize;
     // The in-vacuo roots set the floor of the assignment cost (their size), as in a sweep.
     sys.in_vacuo(sweep.condition(s0).velocity, &mut eigen_solves);

@@ -176,6 +176,14 @@ impl Sweep {
 
     /// The flight condition of the p-k and k methods at parameter `s` of a valid sweep:
     /// `q = ½ ρ s²` at the sweep's density exactly, or `ρ = 2 s / V²` at its speed.
+    /// The lowest and highest speed over the parameter range `s_min .. s_max`.
+    pub(crate) fn velocity_range(&self, s_min: f64, s_max: f64) -> (f64, f64) {
+        match *self {
+            Sweep::Velocity { .. } => (s_min, s_max),
+            Sweep::DynamicPressure { velocity, .. } => (velocity, velocity),
+        }
+    }
+
     pub(crate) fn condition(&self, s: f64) -> FlightCondition {
         match *self {
             Sweep::Velocity { density, .. } => FlightCondition { q: 0.5 * density * s * s, velocity: s, density },

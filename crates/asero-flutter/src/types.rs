@@ -49,3 +49,52 @@ pub struct DivergencePoint {
     /// Onset or end.
     pub direction: Direction,
 }
+
+/// A root already unstable at the first point of a sweep. A sweep reports crossings of the
+/// stability boundary; a root that starts on the unstable side never crosses it, so every
+/// method lists these apart: the system is unstable before the range begins (negative
+/// damping or stiffness, strong feedback gains), which is not "no flutter in range".
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct UnstableRoot {
+    /// Label of the branch.
+    pub branch: String,
+    /// Its real part `Re p` in 1/s (the k-method: `g ω / 2`, the same to first order in `g`).
+    pub re: f64,
+    /// Its frequency `|Im p|` in rad/s (0 for a real root).
+    pub omega: f64,
+    /// The same in Hz.
+    pub hz: f64,
+    /// Its reduced frequency `k = ω b / V` at the start.
+    pub k: f64,
+    /// Whether `k` lies above the tabulated range (state space: `ω` above the frequency
+    /// range of interest, where the fit extrapolates; p-k: the point is beyond the table).
+    /// Such a root is reported like a crossing beyond the table: not flutter, but the
+    /// model is unstable there.
+    pub beyond_table: bool,
+}
+
+impl UnstableRoot {
+    /// The entry for a root of branch `branch` with real part `re`, frequency `omega`
+    /// (rad/s) and reduced frequency `k`.
+    pub fn new(branch: &str, re: f64, omega: f64, k: f64, beyond_table: bool) -> UnstableRoot {
+        UnstableRoot {
+            branch: branch.to_string(),
+            re,
+            omega,
+            hz: omega / (2.0 * std::f64::consts::PI),
+            k,
+            beyond_table,
+        }
+    }
+}
+
+/// A root `p` is unstable at the start of a sweep when `Re p > START_TOLERANCE · max(|p|,
+/// floor)` (`floor`: each method's scale of the structural roots). Round-off puts the roots
+/// of an undamped structure and of rigid-body modes at `|Re p| ≈ 10⁻¹⁵ |A|`; a damping
+/// ratio of −10⁻⁹ is six orders above that and far below any physical instability.
+pub const START_TOLERANCE: f64 = 1e-9;
+
+/// Whether `re` is unstable for a root of size `norm` with the method's `floor`.
+pub(crate) fn unstable(re: f64, norm: f64, floor: f64) -> bool {
+    re > START_TOLERANCE * norm.max(floor)
+}

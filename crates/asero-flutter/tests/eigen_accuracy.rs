@@ -68,17 +68,17 @@ fn worst_error(got: &[c64], reference: &[c64]) -> f64 {
 #[test]
 fn balanced_eigenvalues_match_the_high_precision_reference() {
     for (name, a, reference) in cases() {
-        let roots = eigen(&a, Vectors::Right);
+        let roots = eigen(&a, Vectors::Right).expect("finite matrix");
         // The eigenvalues-only path uses another solver (nalgebra's Schur form): it must
         // meet the same bound.
-        let values_only = eigen(&a, Vectors::None).values;
+        let values_only = eigen(&a, Vectors::None).expect("finite matrix").values;
         let err = worst_error(&roots.values, &reference).max(worst_error(&values_only, &reference));
         let unbalanced = worst_error(&a.eigenvalues().unwrap(), &reference);
         let (b, _) = balance(&a);
         // First-order perturbation theory: a backward-stable solver on the balanced matrix
         // B errs by |Δλᵢ| ≲ κᵢ ‖E‖ with ‖E‖ ≈ n ε ‖B‖_F and κᵢ = ‖wᵢ‖‖vᵢ‖/|wᵢᴴvᵢ| the
         // eigenvalue's condition number (computed here from B's own eigenvectors).
-        let rb = eigen(&b, Vectors::Both);
+        let rb = eigen(&b, Vectors::Both).expect("finite matrix");
         let (v, w) = (rb.right.unwrap(), rb.left.unwrap());
         let n = a.nrows();
         let mut worst_ratio: f64 = 0.0;
@@ -121,7 +121,7 @@ fn balancing_is_an_exact_similarity() {
 #[test]
 fn left_and_right_eigenvectors_are_biorthonormal() {
     let (_, a, _) = cases().remove(0);
-    let r = eigen(&a, Vectors::Both);
+    let r = eigen(&a, Vectors::Both).expect("finite matrix");
     let (v, w) = (r.right.unwrap(), r.left.unwrap());
     let n = a.nrows();
     let ac = Mat::<c64>::from_fn(n, n, |i, j| c64::new(a[(i, j)], 0.0));

@@ -78,7 +78,7 @@ fn refined_flutter_point_is_on_the_imaginary_axis() {
     assert_eq!(result.diagnostics.unconverged_refinements, 0);
     let f = &result.flutter[0];
     let sys = asm.assemble(FlightCondition::new(f.q, v).unwrap()).unwrap();
-    let roots = eigen::system_roots(&sys.Z, &sys.A, eigen::Vectors::None);
+    let roots = eigen::system_roots(&sys.Z, &sys.A, eigen::Vectors::None).expect("finite system");
     let root = roots.values.iter().min_by(|a, b| (a.im - f.omega).abs().total_cmp(&(b.im - f.omega).abs())).unwrap();
     assert!(root.re.abs() < 1e-10 * root.norm(), "Re = {:e}, |λ| = {}", root.re, root.norm());
     // The same crossing from a velocity sweep at the flutter density agrees to 1e-10.

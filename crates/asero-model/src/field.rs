@@ -63,6 +63,46 @@ pub fn check_finite(field: &str, x: f64) -> Result<f64, FieldError> {
     if x.is_finite() { Ok(x) } else { Err(FieldError::NonFinite { field: field.into(), value: x }) }
 }
 
+/// The largest magnitude a model entry may have, and the reciprocal of the smallest a
+/// positive physical scalar (semichord, actuator coefficient, gust σ and scale length) may
+/// have. The assembly multiplies up to four such numbers with a flight condition
+/// (`q b² / V² · A2`, `R V / b`, `a0` of an actuator in the state matrix); within `10^±100`
+/// those products stay far inside `f64` (`10^±308`), and every unit system users model in
+/// (SI, ft-slug, in-slinch: stiffnesses to `10^14`, actuator `a0 = ω³` to `10^12`) is
+/// many orders inside. Beyond it, the products overflow to `inf` or lose every digit.
+pub const MAX_MAGNITUDE: f64 = 1e100;
+
+/// `x` if it is finite and `|x| ≤` [`MAX_MAGNITUDE`], else [`FieldError::NonFinite`] or
+/// [`FieldError::OutOfRange`].
+pub fn check_magnitude(field: &str, x: f64) -> Result<f64, FieldError> {
+    check_finite(field, x)?;
+    if x.abs() <= MAX_MAGNITUDE {
+        Ok(x)
+    } else {
+        Err(FieldError::OutOfRange {
+            field: field.into(),
+            value: x,
+            reason: "its magnitude exceeds 1e100 (the products of the state-space assembly would overflow); rescale the model's units".into(),
+        })
+    }
+}
+
+/// A positive physical scalar: finite, `> 0`, within `[1/MAX_MAGNITUDE, MAX_MAGNITUDE]`
+/// ([`MAX_MAGNITUDE`]: its reciprocal enters the assembly too, e.g. `V / L` of a gust
+/// filter, `1 / b`).
+pub fn check_physical(field: &str, x: f64) -> Result<f64, FieldError> {
+    check_positive(field, x)?;
+    if (1.0 / MAX_MAGNITUDE..=MAX_MAGNITUDE).contains(&x) {
+        Ok(x)
+    } else {
+        Err(FieldError::OutOfRange {
+            field: field.into(),
+            value: x,
+            reason: "must lie within 1e-100 .. 1e100 (its products and reciprocal enter the state-space assembly); rescale the model's units".into(),
+        })
+    }
+}
+
 /// `x` if it is finite and `> 0`, else [`FieldError::NonFinite`] or
 /// [`FieldError::OutOfRange`] (`must be positive`).
 pub fn check_positive(field: &str, x: f64) -> Result<f64, FieldError> {

@@ -1,7 +1,7 @@
 //! Validation of a [`Model`]: every failure is a [`ModelError`] that names the field (as a
 //! path such as `aero.tables[3].re[2]`) and says what is wrong.
 
-use crate::field::{FieldError, check_non_negative, check_positive, check_reduced_frequency};
+use crate::field::{FieldError, check_magnitude, check_non_negative, check_physical, check_reduced_frequency};
 use crate::model::{Actuator, GustFilter, Model, Rows};
 use thiserror::Error;
 
@@ -16,9 +16,12 @@ pub const K_ZERO_THRESHOLD: f64 = 1e-3;
 /// data beyond the constraints of Eqs. (26)–(28).
 pub const MIN_TABLES: usize = 3;
 
-/// Relative tolerance of the symmetry check of `M_s`: `|M_ij − M_ji| ≤ tol · max|M_ii|`.
-/// Matrices printed with 9–10 significant digits (Nastran's `1P,5E16.9`) pass; a
-/// transcription error does not.
+/// Relative tolerance of the symmetry check of `M_s`, `K_s` and `B_s`:
+/// `|M_ij − M_ji| ≤ tol · max|M_kl|`. Matrices printed with 9–10 significant digits
+/// (Nastran's `1P,5E16.9`) pass; a transcription error does not. (A structure's mass,
+/// stiffness and viscous damping are symmetric; asero's reports, e.g. the natural
+/// frequencies of `asero check`, assume it. Gyroscopic or circulatory terms belong in
+/// `Q`, which may be anything.)
 pub const SYMMETRY_TOLERANCE: f64 = 1e-8;
 
 /// What is wrong with a model or its file. Each variant names the field.
@@ -90,7 +93,7 @@ pub enum ModelError {
     /// semichord, an unstable actuator, a negative `k`), naming the entry.
     #[error(transparent)]
     Field(#[from] FieldError),
-    /// The mass matrix is not symmetric.
+    /// The mass, stiffness or damping matrix is not symmetric (beyond [`SYMMETRY_TOLERANCE`]).
     #[error("{field}: not symmetric: entry [{row}][{col}] = {a} but [{col}][{row}] = {b}")]
     NotSymmetric {
         /// The matrix.
@@ -162,8 +165,8 @@ pub(crate) fn check_vector(field: &str, v: &[f64], len: usize) -> Result<(), Mod
         return Err(ModelError::Length { field: field.into(), expected: len, found: v.len() });
     }
     for (j, &x) in v.iter().enumerate() {
-        if !x.is_finite() {
-            return Err(FieldError::NonFinite { field: format!("{field}[{j}]"), value: x }.into());
+        if !x.is_finite() || x.abs() > crate::field::MAX_MAGNITUDE {
+            check_magnitude(&format!("{field}[{j}]"), x)?;
         }
     }
     Ok(())
@@ -182,9 +185,10 @@ fn check_names<'a>(field: &str, names: impl Iterator<Item = &'a str>) -> Result<
     Ok(())
 }
 
-fn check_symmetric_positive_definite(field: &str, m: &Rows) -> Result<(), ModelError> {
+/// `|m_ij − m_ji| ≤` [`SYMMETRY_TOLERANCE`] `· max|m_kl|`, else the first pair.
+fn check_symmetric(field: &str, m: &Rows) -> Result<(), ModelError> {
     let n = m.len();
-    let scale = (0..n).map(|i| m[i][i].abs()).fold(0.0, f64::max);
+    let scale = m.iter().flatten().fold(0.0f64, |a, x| a.max(x.abs()));
     for i in 0..n {
         for j in 0..i {
             if (m[i][j] - m[j][i]).abs() > SYMMETRY_TOLERANCE * scale {
@@ -192,6 +196,12 @@ fn check_symmetric_positive_definite(field: &str, m: &Rows) -> Result<(), ModelE
             }
         }
     }
+    Ok(())
+}
+
+fn check_symmetric_positive_definite(field: &str, m: &Rows) -> Result<(), ModelError> {
+    let n = m.len();
+    check_symmetric(field, m)?;
     let a = faer::Mat::<f64>::from_fn(n, n, |i, j| 0.5 * (m[i][j] + m[j][i]));
     if a.llt(faer::Side::Lower).is_err() {
         return Err(ModelError::NotPositiveDefinite { field: field.into() });
@@ -207,7 +217,7 @@ impl Model {
         if self.name.trim().is_empty() {
             return Err(ModelError::Empty { field: "name".into() });
         }
-        check_positive("semichord", self.semichord)?;
+        check_physical("semichord", self.semichord)?;
         if ns == 0 {
             return Err(ModelError::Empty { field: "modes".into() });
         }
@@ -215,8 +225,10 @@ impl Model {
         check_matrix("mass", &self.mass, ns, ns)?;
         check_symmetric_positive_definite("mass", &self.mass)?;
         check_matrix("stiffness", &self.stiffness, ns, ns)?;
+        check_symmetric("stiffness", &self.stiffness)?;
         if let Some(d) = &self.damping {
             check_matrix("damping", d, ns, ns)?;
+            check_symmetric("damping", d)?;
         }
         check_names("controls", self.controls.iter().map(|c| c.name.as_str()))?;
         for (j, c) in self.controls.iter().enumerate() {
@@ -225,10 +237,11 @@ impl Model {
             }
             if let Some(Actuator::ThirdOrder { a0, a1, a2 }) = c.actuator {
                 let f = format!("controls[{j}].actuator.third_order");
-                check_positive(&format!("{f}.a0"), a0)?;
-                check_positive(&format!("{f}.a1"), a1)?;
-                check_positive(&format!("{f}.a2"), a2)?;
-                // Routh–Hurwitz for s³ + a2 s² + a1 s + a0: all positive and a2 a1 > a0.
+                check_physical(&format!("{f}.a0"), a0)?;
+                check_physical(&format!("{f}.a1"), a1)?;
+                check_physical(&format!("{f}.a2"), a2)?;
+                // Routh–Hurwitz for s³ + a2 s² + a1 s + a0: all positive and a2 a1 > a0
+                // (within 10^±100 each, the product cannot overflow).
                 if a2 * a1 <= a0 {
                     return Err(FieldError::OutOfRange {
                         field: format!("{f}.a0"),
@@ -246,21 +259,21 @@ impl Model {
                 Some(GustFilter::VonKarman { sigma, scale_length }) => ("von_karman", sigma, scale_length),
                 None => continue,
             };
-            check_positive(&format!("gusts[{j}].filter.{kind}.sigma"), sigma)?;
-            check_positive(&format!("gusts[{j}].filter.{kind}.scale_length"), scale_length)?;
+            check_physical(&format!("gusts[{j}].filter.{kind}.sigma"), sigma)?;
+            check_physical(&format!("gusts[{j}].filter.{kind}.scale_length"), scale_length)?;
         }
         check_names("sensors", self.sensors.iter().map(|s| s.name.as_str()))?;
         for (j, s) in self.sensors.iter().enumerate() {
             check_vector(&format!("sensors[{j}].modal"), &s.modal, ns)?;
         }
-        check_non_negative("aero.mach", self.aero.mach)?;
+        check_non_negative("aero.mach", check_magnitude("aero.mach", self.aero.mach)?)?;
         let tables = &self.aero.tables;
         if tables.len() < MIN_TABLES {
             return Err(ModelError::TooFewTables { found: tables.len(), minimum: MIN_TABLES });
         }
         for (l, t) in tables.iter().enumerate() {
             let f = format!("aero.tables[{l}]");
-            check_reduced_frequency(&format!("{f}.k"), t.k)?;
+            check_reduced_frequency(&format!("{f}.k"), check_magnitude(&format!("{f}.k"), t.k)?)?;
             if l > 0 && t.k <= tables[l - 1].k {
                 return Err(ModelError::UnsortedK { index: l, k: t.k, previous: tables[l - 1].k });
             }

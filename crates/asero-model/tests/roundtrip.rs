@@ -4,7 +4,8 @@ use asero_model::*;
 use proptest::prelude::*;
 
 fn finite() -> impl Strategy<Value = f64> {
-    prop_oneof![-1e6..1e6f64, -1.0..1.0f64, Just(0.0), (-300i32..300).prop_map(|e| 10f64.powi(e))]
+    // Magnitudes across the whole range `Model::validate` accepts (asero_model::field::MAX_MAGNITUDE, 1e100).
+    prop_oneof![-1e6..1e6f64, -1.0..1.0f64, Just(0.0), (-300i32..=100).prop_map(|e| 10f64.powi(e))]
 }
 
 fn matrix(rows: usize, cols: usize) -> impl Strategy<Value = Rows> {
@@ -33,6 +34,9 @@ prop_compose! {
             let s: f64 = (0..n).map(|p| l[i][p] * l[j][p]).sum();
             s + if i == j { 1.0 } else { 0.0 }
         }).collect()).collect::<Rows>();
+        // K and B symmetric (validation requires it): the symmetric part of the draws.
+        let sym = |m: Rows| -> Rows { (0..n).map(|i| (0..n).map(|j| 0.5 * m[i][j] + 0.5 * m[j][i]).collect()).collect() };
+        let (stiffness, damping) = (sym(stiffness), damping.map(sym));
         let mut k = 0.0;
         let tables = tables.into_iter().zip(dk).enumerate().map(|(i, ((re, im), d))| {
             if i > 0 { k += d; }

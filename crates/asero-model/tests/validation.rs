@@ -286,3 +286,38 @@ fn natural_frequencies_solve_the_generalized_eigenproblem() {
     }
     assert!(w2[0] < w2[1]);
 }
+
+/// `asero check` printed the frequencies of K's symmetric part while the state space used
+/// the whole matrix: an asymmetric K (or B) is now an error naming the pair.
+#[test]
+fn asymmetric_stiffness_and_damping_are_refused() {
+    let mut m = valid();
+    m.stiffness[0][1] = 1.0;
+    check(m, |e| matches!(e, ModelError::NotSymmetric { row: 1, col: 0, .. }), &["stiffness", "not symmetric"]);
+    let mut m = valid();
+    m.damping.as_mut().unwrap()[1][0] = 0.005;
+    check(m, |e| matches!(e, ModelError::NotSymmetric { row: 1, col: 0, .. }), &["damping", "not symmetric"]);
+    // Round-off below the tolerance (9 printed digits) passes.
+    let mut m = valid();
+    m.stiffness[0][1] = 1e-9;
+    m.stiffness[1][0] = 1.05e-9;
+    m.validate().unwrap();
+}
+
+/// The actuator's stability check a2·a1 > a0 passed by overflow at 1e300 (then the state
+/// matrix overflowed); magnitudes beyond 1e100 are refused, naming the field.
+#[test]
+fn overflowing_magnitudes_are_refused() {
+    let mut m = valid();
+    m.controls[0].actuator = Some(Actuator::ThirdOrder { a0: 1e300, a1: 1e300, a2: 1e300 });
+    check(m, |e| matches!(e, ModelError::Field(FieldError::OutOfRange { .. })), &["actuator.third_order.a0", "1e100"]);
+    let mut m = valid();
+    m.gusts[0].filter = Some(GustFilter::Dryden { sigma: 1.0, scale_length: 1e-300 });
+    check(m, |e| matches!(e, ModelError::Field(FieldError::OutOfRange { .. })), &["scale_length", "1e-100"]);
+    let mut m = valid();
+    m.aero.tables[1].im[1][2] = 1e308;
+    check(m, |e| matches!(e, ModelError::Field(FieldError::OutOfRange { .. })), &["aero.tables[1].im[1][2]", "1e100"]);
+    let mut m = valid();
+    m.semichord = 1e-300;
+    check(m, |e| matches!(e, ModelError::Field(FieldError::OutOfRange { .. })), &["semichord"]);
+}

@@ -16,7 +16,7 @@ use faer::c64;
 const GAINS: [f64; 4] = [0.0, -0.005, 0.005, 0.0025];
 
 fn roots(sys: &StateSpace) -> Vec<c64> {
-    system_roots(&sys.Z, &sys.A, Vectors::None).values
+    system_roots(&sys.Z, &sys.A, Vectors::None).expect("finite system").values
 }
 
 /// The worst relative distance from each reference root to the nearest root of `sys`.

@@ -136,7 +136,7 @@ fn decoupled_eliminated_modes_leave_the_retained_subsystem_exact() {
 }
 
 fn sorted_roots(sys: &StateSpace) -> Vec<c64> {
-    let mut v = system_roots(&sys.Z, &sys.A, Vectors::None).values;
+    let mut v = system_roots(&sys.Z, &sys.A, Vectors::None).expect("finite system").values;
     v.sort_by(|a, b| a.im.total_cmp(&b.im).then(a.re.total_cmp(&b.re)));
     v
 }

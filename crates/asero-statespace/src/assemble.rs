@@ -122,6 +122,22 @@ impl Assembler {
         if !shape_ok {
             return Err(StateSpaceError::FitMismatch { what: "coefficient matrices have inconsistent sizes".into() });
         }
+        let coefficients = [("A0", &fit.A0), ("A1", &fit.A1), ("A2", &fit.A2), ("D", &fit.D), ("E", &fit.E)];
+        for (name, m) in coefficients {
+            let bad = m.iter().enumerate().find_map(|(i, row)| {
+                row.iter()
+                    .position(|x| !(x.is_finite() && x.abs() <= asero_model::field::MAX_MAGNITUDE))
+                    .map(|j| (i, j))
+            });
+            if let Some((i, j)) = bad {
+                return Err(StateSpaceError::FitMismatch {
+                    what: format!(
+                        "coefficient {name}[{i}][{j}] = {} is not finite or beyond 1e100 (the assembly would overflow)",
+                        m[i][j]
+                    ),
+                });
+            }
+        }
         if let Some(&r) = fit.R.iter().find(|r| !(r.is_finite() && **r < 0.0)) {
             return Err(StateSpaceError::FitMismatch { what: format!("lag root R = {r} is not negative") });
         }
@@ -268,7 +284,7 @@ impl Assembler {
                 }
             }
         }
-        Ok(StateSpace {
+        let system = StateSpace {
             Z,
             A,
             B,
@@ -282,7 +298,9 @@ impl Assembler {
             outputs: self.sensors.iter().map(|s| s.0.clone()).collect(),
             flight,
             loop_: Loop::Open,
-        })
+        };
+        system.check_finite()?;
+        Ok(system)
     }
 }
 

@@ -67,6 +67,26 @@ pub enum StateSpaceError {
         /// The value.
         value: f64,
     },
+    /// The system at a flight condition has a non-finite entry: the model, the fit, the
+    /// gains or the flight condition overflow (e.g. a speed of 1e-300 puts `q b / V` and
+    /// `R V / b` out of range).
+    #[error(
+        "the state-space system at q = {q:.6e}, V = {velocity:.6e} has {matrix}[{row}][{col}] = {value}: the model, the fit, the gains or the flight condition overflow"
+    )]
+    NonFinite {
+        /// `Z`, `A`, `B`, `Bw`, `C`, `D` or `Dw`.
+        matrix: &'static str,
+        /// Row (0-based).
+        row: usize,
+        /// Column (0-based).
+        col: usize,
+        /// The entry.
+        value: f64,
+        /// Dynamic pressure.
+        q: f64,
+        /// Speed.
+        velocity: f64,
+    },
     /// `I − D G_c` is singular (Eq. 25).
     #[error("the closed loop is ill-posed: I - D Gc is singular (Eq. 25)")]
     SingularFeedthroughLoop,

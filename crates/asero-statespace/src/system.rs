@@ -244,7 +244,42 @@ impl StateSpace {
         cl.D = &w * &self.D;
         cl.Dw = &w * &self.Dw;
         cl.loop_ = Loop::Closed { gains: (0..nu).map(|i| (0..ny).map(|j| gains[(i, j)]).collect()).collect() };
+        cl.check_finite()?;
         Ok(cl)
+    }
+
+    /// `Ok` when every entry of `Z, A, B, B_w, C, D, D_w` is finite; else
+    /// [`StateSpaceError::NonFinite`] naming the first matrix and entry (an overflow of
+    /// the model, the fit, the gains or the flight condition). The assembler and the
+    /// closed loop call it, so no non-finite system leaves this layer.
+    pub fn check_finite(&self) -> Result<(), StateSpaceError> {
+        let named = [
+            ("Z", &self.Z),
+            ("A", &self.A),
+            ("B", &self.B),
+            ("Bw", &self.Bw),
+            ("C", &self.C),
+            ("D", &self.D),
+            ("Dw", &self.Dw),
+        ];
+        for (matrix, m) in named {
+            for col in 0..m.ncols() {
+                for row in 0..m.nrows() {
+                    let value = m[(row, col)];
+                    if !value.is_finite() {
+                        return Err(StateSpaceError::NonFinite {
+                            matrix,
+                            row,
+                            col,
+                            value,
+                            q: self.flight.q,
+                            velocity: self.flight.velocity,
+                        });
+                    }
+                }
+            }
+        }
+        Ok(())
     }
 
     /// The transfer function at complex `s` (rad/s): `H(s) = C_o (s Z − A)⁻¹ B_i + D_oi`,

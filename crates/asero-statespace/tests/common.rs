@@ -47,7 +47,11 @@ pub fn model(rng: &mut Rng) -> Model {
         modes: vec!["m1".into(), "m2".into(), "m3".into()],
         mass,
         stiffness,
-        damping: Some(rng.mat(ns, ns, 0.05)),
+        // Symmetric, as `Model::validate` requires of a structure's damping.
+        damping: Some({
+            let d = rng.mat(ns, ns, 0.05);
+            (0..ns).map(|i| (0..ns).map(|j| 0.5 * d[i][j] + 0.5 * d[j][i]).collect()).collect()
+        }),
         controls: vec![
             Control {
                 name: "c1".into(),

@@ -16,7 +16,8 @@ use crate::args::{FitSource, PlotArgs, SweepArgs};
 use crate::pk_check::PkCheckReport;
 use anyhow::{Context, Result, bail};
 use asero_flutter::{
-    ClosedLoop, Crossing, CrossingKind, Direction, FlutterPoint, LocusSettings, Sweep, SystemFamily, flutter_search,
+    ClosedLoop, Crossing, CrossingKind, Direction, FlutterPoint, LocusSettings, Sweep, SystemFamily, UnstableRoot,
+    flutter_search,
 };
 use asero_model::Model;
 use asero_reduce::{Method, ReducedFamily, ReductionSpec, Selection};
@@ -24,7 +25,7 @@ use asero_statespace::{Assembler, FlightCondition, StateSpace};
 use faer::Mat;
 use report::{
     ConstrainedFull, Constraints, FitQuality, Pair, Point, PointReport, Ratios, Reduction, StudyReport, Summary,
-    TimedModel, Timing, pct,
+    TimedModel, Timing, UnstableCase, pct,
 };
 use std::path::PathBuf;
 use std::time::Instant;
@@ -99,28 +100,50 @@ impl Flutter {
     }
 }
 
-/// The first destabilizing flutter point in the range.
-fn first_onset<F: SystemFamily>(f: F, sweep: Sweep, gains: Option<&Mat<f64>>) -> Result<Option<Point>> {
+/// The first destabilizing flutter point in the range, and the roots unstable at its start.
+fn first_onset<F: SystemFamily>(
+    f: F,
+    sweep: Sweep,
+    gains: Option<&Mat<f64>>,
+) -> Result<(Option<Point>, Vec<UnstableRoot>)> {
     let settings = LocusSettings::default();
     let r = match gains {
         Some(g) => flutter_search(&ClosedLoop { open: f, gains: g.clone() }, sweep, &settings)?,
         None => flutter_search(&f, sweep, &settings)?,
     };
-    Ok(r.flutter.iter().find(|p| p.direction == Direction::Destabilizing).map(|p: &FlutterPoint| Point {
+    let onset = r.flutter.iter().find(|p| p.direction == Direction::Destabilizing).map(|p: &FlutterPoint| Point {
         q: p.q,
         omega: p.omega,
         velocity: p.velocity,
-    }))
+    });
+    Ok((onset, r.unstable_at_start))
 }
 
-fn pair<F: SystemFamily + Copy>(f: F, sweep: Sweep, gains: Option<&Mat<f64>>) -> Result<Flutter> {
-    Ok(Flutter {
-        open: first_onset(f, sweep, None)?,
-        closed: match gains {
-            Some(g) => first_onset(f, sweep, Some(g))?,
-            None => None,
-        },
-    })
+/// The open- and closed-loop flutter of one case (`case` names it); a loop unstable at the
+/// start of the sweep joins `unstable`.
+fn pair<F: SystemFamily + Copy>(
+    f: F,
+    sweep: Sweep,
+    gains: Option<&Mat<f64>>,
+    case: &str,
+    unstable: &mut Vec<UnstableCase>,
+) -> Result<Flutter> {
+    let mut note = |loop_: &'static str, roots: Vec<UnstableRoot>| {
+        if !roots.is_empty() {
+            unstable.push(UnstableCase { model: case.to_string(), loop_, roots });
+        }
+    };
+    let (open, roots) = first_onset(f, sweep, None)?;
+    note("open", roots);
+    let closed = match gains {
+        Some(g) => {
+            let (closed, roots) = first_onset(f, sweep, Some(g))?;
+            note("closed", roots);
+            closed
+        }
+        None => None,
+    };
+    Ok(Flutter { open, closed })
 }
 
 fn method_name(m: Method) -> &'static str {
@@ -145,7 +168,11 @@ fn time_roots(sys: &StateSpace, reps: usize) -> f64 {
     let reps = reps.max(1);
     let t = Instant::now();
     for _ in 0..reps {
-        std::hint::black_box(asero_flutter::eigen::system_roots(&sys.Z, &sys.A, asero_flutter::eigen::Vectors::None));
+        let _ = std::hint::black_box(asero_flutter::eigen::system_roots(
+            &sys.Z,
+            &sys.A,
+            asero_flutter::eigen::Vectors::None,
+        ));
     }
     t.elapsed().as_secs_f64() / reps as f64
 }
@@ -229,6 +256,8 @@ struct Cases {
     rows: Vec<Row>,
     /// The special fit's modes, flutter and quality (`--constraints special`).
     special: Option<(Vec<String>, Flutter, FitQuality)>,
+    /// The cases unstable at the start of the sweep.
+    unstable: Vec<UnstableCase>,
 }
 
 impl Cases {
@@ -238,7 +267,8 @@ impl Cases {
         let cases = 1 + 3 * n_max + usize::from(inp.special);
         let progress = crate::progress::Reporter::new("study", cases as u64);
         let mut done = 0u64;
-        let full = pair(&inp.asm, sweep, gains)?;
+        let mut unstable = Vec::new();
+        let full = pair(&inp.asm, sweep, gains, "full", &mut unstable)?;
         done += 1;
         progress.tick(done, "full model");
         let mut rows = Vec::new();
@@ -252,7 +282,8 @@ impl Cases {
                 if names.is_empty() {
                     names = fam.eliminated(inp.rest.velocity)?.iter().map(|&i| model.modes[i].clone()).collect();
                 }
-                results[j] = pair(&fam, sweep, gains)?;
+                let case = format!("{} ({n} eliminated)", method_name(*m));
+                results[j] = pair(&fam, sweep, gains, &case, &mut unstable)?;
                 done += 1;
                 progress.tick(done, &format!("{n} eliminated, {}", method_name(*m)));
             }
@@ -270,7 +301,7 @@ impl Cases {
                 Some(g) => Some(gains_for(&sasm.assemble(inp.rest)?, g)?),
                 None => None,
             };
-            let p = pair(&sasm, sweep, sgains.as_ref())?;
+            let p = pair(&sasm, sweep, sgains.as_ref(), "special constraints", &mut unstable)?;
             done += 1;
             progress.tick(done, "special constraints");
             Some((names.clone(), p, special_quality))
@@ -278,7 +309,7 @@ impl Cases {
             None
         };
         progress.finish(&format!("{cases} flutter cases"));
-        Ok(Cases { full, rows, special })
+        Ok(Cases { full, rows, special, unstable })
     }
 
     /// Residualization `|q_f error|` of row `row`, method `j`, as a fraction of truncation's.
@@ -359,7 +390,10 @@ fn plots(inp: &Inputs, cases: &Cases, plots: &PlotArgs) -> Result<Vec<PathBuf>> 
                 })
             })
             .collect();
-        match crate::plots::study(&inp.model.name, title, &errors) {
+        let loop_key = if cl { "closed" } else { "open" };
+        let unstable =
+            cases.unstable.iter().filter(|u| u.loop_ == loop_key && u.roots.iter().any(|r| !r.beyond_table)).count();
+        match crate::plots::study(&inp.model.name, title, &errors, unstable) {
             Some(figure) => plotted.extend(crate::plots::write(dir, plots.plot_format, stem, &figure)?),
             None => eprintln!(
                 "note: no {title} flutter errors to plot (no flutter point of the full model or of any reduced model in the range); {stem} not written"
@@ -421,6 +455,7 @@ fn report(inp: Inputs, cases: &Cases, timing: Timing, pk_check: Option<Option<Pk
         timing,
         summary: cases.summary(),
         constraints,
+        unstable_at_start: cases.unstable.clone(),
         label: inp.label,
     }
 }
@@ -433,6 +468,17 @@ pub fn run(args: &StudyArgs) -> Result<()> {
     let timing = timing(&inputs, &cases.full, args.repetitions)?;
     let pk_check = if args.no_pk_check { None } else { Some(full_pk_check(&inputs, &cases.full)?) };
     let report = report(inputs, &cases, timing, pk_check);
+    let inside = report.unstable_at_start.iter().filter(|u| u.roots.iter().any(|r| !r.beyond_table)).count();
+    if inside > 0 {
+        eprintln!(
+            "warning: {inside} study case(s) unstable at the start of the sweep within the tabulated k (listed in the report): their flutter points are not crossings from a stable start"
+        );
+    } else if !report.unstable_at_start.is_empty() {
+        eprintln!(
+            "note: {} study case(s) have roots unstable at the start of the sweep beyond the tabulated k (the fit extrapolates there; listed in the report)",
+            report.unstable_at_start.len()
+        );
+    }
     if args.json {
         println!("{}", serde_json::to_string_pretty(&report).expect("a study report serializes"));
         return Ok(());

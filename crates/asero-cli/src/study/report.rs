@@ -3,7 +3,7 @@
 //! by [`StudyReport::text`] (Tables 1–3 of the seed and the error ratios).
 
 use crate::pk_check::PkCheckReport;
-use asero_flutter::Sweep;
+use asero_flutter::{Sweep, UnstableRoot};
 use asero_statespace::FlightCondition;
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -17,6 +17,19 @@ pub struct Point {
     pub omega: f64,
     /// True air speed.
     pub velocity: f64,
+}
+
+/// A case of the study whose system is unstable at the start of the sweep (its first
+/// onset, if any, is not a crossing from a stable start).
+#[derive(Serialize, Clone, Debug)]
+pub struct UnstableCase {
+    /// `full`, `<method> (<N> eliminated)` or `special constraints`.
+    pub model: String,
+    /// `open` or `closed`.
+    #[serde(rename = "loop")]
+    pub loop_: &'static str,
+    /// The unstable roots (`branch`, `re` 1/s, `omega` rad/s, `hz`).
+    pub roots: Vec<UnstableRoot>,
 }
 
 /// `100 (x − reference) / reference`.
@@ -187,6 +200,8 @@ pub struct StudyReport {
     /// Table 2 (`--constraints special` only).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub constraints: Option<Constraints>,
+    /// The cases unstable at the start of the sweep (empty when none is).
+    pub unstable_at_start: Vec<UnstableCase>,
     /// What was studied, in words (the model file or the default model; text only).
     #[serde(skip)]
     pub label: String,
@@ -215,6 +230,30 @@ impl StudyReport {
         }
         if let Some(c) = self.full.closed_loop {
             writeln!(s, "full model, closed loop: {}", fmt_pt(c)).unwrap();
+        }
+        // Cases unstable within the table one line each; the reduced models' instabilities
+        // beyond the table (the fit's extrapolation, repeated by every reduction) as a count.
+        let (listed, counted): (Vec<&UnstableCase>, Vec<&UnstableCase>) =
+            self.unstable_at_start.iter().partition(|u| u.model == "full" || u.roots.iter().any(|r| !r.beyond_table));
+        for u in listed {
+            let roots: Vec<String> = u
+                .roots
+                .iter()
+                .map(|r| {
+                    let beyond = if r.beyond_table { ", beyond the tabulated k: the fit extrapolates" } else { "" };
+                    format!("{} (Re p = {:.4e} 1/s, {:.4} Hz, k = {:.3}{beyond})", r.branch, r.re, r.hz, r.k)
+                })
+                .collect();
+            writeln!(s, "unstable at the start of the sweep: {}, {} loop: {}", u.model, u.loop_, roots.join(", "))
+                .unwrap();
+        }
+        if !counted.is_empty() {
+            writeln!(
+                s,
+                "unstable at the start of the sweep beyond the tabulated k (the fit extrapolates): {} reduced-model case(s) more, listed in --json",
+                counted.len()
+            )
+            .unwrap();
         }
         self.table1(&mut s, false);
         if self.closed() {

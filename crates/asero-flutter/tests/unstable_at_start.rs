@@ -1,0 +1,113 @@
+//! A system already unstable at the start of a sweep is a result of every method
+//! (`unstable_at_start`), never "no flutter in range"; and the eigen path gives typed
+//! errors, never a panic or a hang, on non-finite or overflowing input.
+
+use asero_flutter::eigen::{EigenError, Vectors, balance, eigen};
+use asero_flutter::kmethod::{KSettings, k_method};
+use asero_flutter::pk::{PkSettings, pk_flutter};
+use asero_flutter::{LocusSettings, SearchError, Sweep, flutter_search};
+use asero_statespace::Assembler;
+use faer::Mat;
+
+/// The 2-DOF typical section flutters near U/(b ω_α) = 2.18 (Theodorsen): a speed sweep
+/// from 3 to 4 starts above it, so the pitch-plunge flutter branch is unstable at the
+/// first point of every method.
+fn above_flutter() -> (asero_model::Model, Sweep) {
+    (asero_aero::Samples::typical_section_2dof(), Sweep::Velocity { density: 1.0, v_min: 3.0, v_max: 4.0 })
+}
+
+#[test]
+fn state_space_reports_the_instability_at_the_start_of_a_sweep() {
+    let (model, sweep) = above_flutter();
+    let fit = asero_rfa::fit_model(&model, &asero_rfa::FitSettings::default()).unwrap();
+    let asm = Assembler::new(&model, &fit.approximation).unwrap();
+    let r = flutter_search(&asm, sweep, &LocusSettings::default()).unwrap();
+    assert!(r.flutter.iter().all(|f| f.direction != asero_flutter::Direction::Destabilizing));
+    assert!(!r.unstable_at_start.is_empty(), "the flutter branch starts unstable: {:?}", r.flutter);
+    for u in &r.unstable_at_start {
+        assert!(u.re > 0.0 && u.omega >= 0.0);
+        // hz is omega / 2π (to round-off).
+        assert!((u.hz * 2.0 * std::f64::consts::PI - u.omega).abs() <= 1e-12 * u.omega.max(1.0));
+    }
+    // The same search from below the flutter speed starts stable (no false alarm).
+    let below = Sweep::Velocity { density: 1.0, v_min: 0.5, v_max: 4.0 };
+    let r = flutter_search(&asm, below, &LocusSettings::default()).unwrap();
+    assert!(r.unstable_at_start.is_empty(), "{:?}", r.unstable_at_start);
+    assert_eq!(r.flutter.len(), 1);
+}
+
+#[test]
+fn pk_and_k_report_the_instability_at_the_start_of_a_sweep() {
+    let (model, sweep) = above_flutter();
+    let pk = pk_flutter(&model, sweep, &PkSettings::default()).unwrap();
+    assert!(pk.unstable_at_start.iter().any(|u| u.branch == "alpha" && u.omega > 0.0), "{:?}", pk.unstable_at_start);
+    let k = k_method(&model, sweep, &KSettings::default()).unwrap();
+    assert!(k.unstable_at_start.iter().any(|u| u.branch == "alpha"), "{:?}", k.unstable_at_start);
+    // Below the flutter speed, neither flags anything.
+    let below = Sweep::Velocity { density: 1.0, v_min: 0.5, v_max: 4.0 };
+    assert!(pk_flutter(&model, below, &PkSettings::default()).unwrap().unstable_at_start.is_empty());
+    assert!(k_method(&model, below, &KSettings::default()).unwrap().unstable_at_start.is_empty());
+}
+
+/// Negative structural damping: unstable at q = 0 already, so a q sweep from 0 shows no
+/// crossing for that mode; it must be reported, not silence.
+#[test]
+fn negative_damping_is_unstable_at_the_start() {
+    let mut model = asero_aero::Samples::typical_section_2dof();
+    let n = model.n_modes();
+    model.damping = Some((0..n).map(|i| (0..n).map(|j| if i == j { -0.05 } else { 0.0 }).collect()).collect());
+    let sweep = Sweep::DynamicPressure { velocity: 1.0, q_min: 0.0, q_max: 0.01 };
+    let pk = pk_flutter(&model, sweep, &PkSettings::default()).unwrap();
+    assert_eq!(pk.unstable_at_start.len(), n, "{:?}", pk.unstable_at_start);
+    let fit = asero_rfa::fit_model(&model, &asero_rfa::FitSettings::default()).unwrap();
+    let asm = Assembler::new(&model, &fit.approximation).unwrap();
+    let r = flutter_search(&asm, sweep, &LocusSettings::default()).unwrap();
+    let structural: Vec<_> = r.unstable_at_start.iter().filter(|u| model.modes.contains(&u.branch)).collect();
+    assert_eq!(structural.len(), n, "{:?}", r.unstable_at_start);
+}
+
+/// Balancing ended never once a row norm overflowed (the doubling loop met inf); now it is
+/// bounded, and the eigen-solve answers a typed error for a non-finite matrix.
+#[test]
+fn balancing_ends_and_eigen_refuses_non_finite_matrices() {
+    for bad in [f64::INFINITY, f64::NAN, f64::NEG_INFINITY] {
+        let a = Mat::from_fn(4, 4, |i, j| if (i, j) == (1, 2) { bad } else { (i + 2 * j) as f64 });
+        let (_, d) = balance(&a);
+        assert!(d.iter().all(|x| x.is_finite() && *x > 0.0));
+        match eigen(&a, Vectors::Right) {
+            Err(EigenError::NonFinite { row: 1, col: 2, .. }) => {}
+            other => panic!("expected NonFinite at (1, 2), got {other:?}"),
+        }
+    }
+    // Finite entries whose row sums overflow (1e308 twice in a row): balancing ends, the
+    // scaling factors stay finite and positive.
+    let a = Mat::from_fn(3, 3, |i, j| if i == 0 && j > 0 { 1e308 } else { 1.0 });
+    let (_, d) = balance(&a);
+    assert!(d.iter().all(|x| x.is_finite() && *x > 0.0), "{d:?}");
+}
+
+/// A speed of 1e-300 overflows `q b / V`: the assembler names the matrix and the flight
+/// condition; the search returns the error, not a panic in the eigensolver.
+#[test]
+fn an_overflowing_flight_condition_is_a_typed_error() {
+    let model = asero_aero::Samples::typical_section_2dof();
+    let fit = asero_rfa::fit_model(&model, &asero_rfa::FitSettings::default()).unwrap();
+    let asm = Assembler::new(&model, &fit.approximation).unwrap();
+    let sweep = Sweep::DynamicPressure { velocity: 1e-300, q_min: 0.0, q_max: 1.0 };
+    let e = flutter_search(&asm, sweep, &LocusSettings::default()).unwrap_err();
+    let text = e.to_string();
+    assert!(matches!(e, SearchError::System(_)), "{e:?}");
+    assert!(text.contains("non-finite") || text.contains("overflow"), "{text}");
+    // The p-k method's overflow guard: a Q scaled to 1e300 cannot enter an eigen-solve.
+    let mut big = model.clone();
+    for t in &mut big.aero.tables {
+        for row in t.re.iter_mut().chain(t.im.iter_mut()) {
+            for x in row {
+                *x *= 1e300;
+            }
+        }
+    }
+    let e =
+        pk_flutter(&big, Sweep::Velocity { density: 1.0, v_min: 0.5, v_max: 4.0 }, &PkSettings::default()).unwrap_err();
+    assert!(e.to_string().contains("overflow"), "{e}");
+}
