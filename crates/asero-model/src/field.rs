@@ -27,7 +27,7 @@ use thiserror::Error;
 #[non_exhaustive]
 pub enum FieldError {
     /// A NaN or infinite number.
-    #[error("{field}: value {value} is not finite")]
+    #[error("{field}: value {} is not finite", number(*.value))]
     NonFinite {
         /// The field, e.g. `stiffness[1][0]`.
         field: String,
@@ -35,7 +35,7 @@ pub enum FieldError {
         value: f64,
     },
     /// A number outside its allowed range.
-    #[error("{field}: value {value} is out of range: {reason}")]
+    #[error("{field}: value {} is out of range: {reason}", number(*.value))]
     OutOfRange {
         /// The field.
         field: String,
@@ -101,6 +101,14 @@ pub fn check_physical(field: &str, x: f64) -> Result<f64, FieldError> {
             reason: "must lie within 1e-100 .. 1e100 (its products and reciprocal enter the state-space assembly); rescale the model's units".into(),
         })
     }
+}
+
+/// A number as an error message shows it: as written (`0.5`, `-1`, `NaN`) where that is
+/// short, in exponent form (`1e300`, `1e-300`) where Rust's shortest round-trip digits would
+/// run to hundreds of characters.
+pub fn number(x: f64) -> String {
+    let plain = format!("{x}");
+    if plain.len() <= 24 { plain } else { format!("{x:e}") }
 }
 
 /// `x` if it is finite and `> 0`, else [`FieldError::NonFinite`] or
