@@ -290,6 +290,18 @@ struct Tracker<'a, F: SystemFamily + ?Sized> {
     forced_steps: usize,
 }
 
+/// The cost matrix with any non-finite entry (an overflow of roots near `f64::MAX`: the
+/// assembler keeps entries below it, but a prediction can overflow) replaced by a cost far
+/// above any real one, so that the assignment is always defined.
+fn finite_costs(mut cost: Vec<f64>) -> Vec<f64> {
+    for c in &mut cost {
+        if !c.is_finite() {
+            *c = 1e300;
+        }
+    }
+    cost
+}
+
 fn correlation(a: &Mat<c64>, i: usize, b: &Mat<c64>, j: usize) -> f64 {
     let dot: c64 = (0..a.nrows()).map(|k| a[(k, i)].conj() * b[(k, j)]).sum();
     dot.norm()
@@ -336,7 +348,8 @@ impl<F: SystemFamily + ?Sized> Tracker<'_, F> {
                 cost[i * n + j] = (predicted[i] - new[j]).norm() / scale;
             }
         }
-        let (_, cols) = lsap::solve(n, n, &cost, false).expect("a square finite cost matrix has an assignment");
+        let (_, cols) =
+            lsap::solve(n, n, &finite_costs(cost), false).expect("a square finite cost matrix has an assignment");
         let mut verdict = Match::Clear;
         for i in 0..n {
             let j = cols[i];
@@ -400,7 +413,8 @@ impl<F: SystemFamily + ?Sized> Tracker<'_, F> {
             .flat_map(|i| (0..n).map(move |j| (i, j)))
             .map(|(i, j)| (state.values[i] - roots.values[j]).norm())
             .collect();
-        let (_, cols) = lsap::solve(n, n, &cost, false).expect("a square finite cost matrix has an assignment");
+        let (_, cols) =
+            lsap::solve(n, n, &finite_costs(cost), false).expect("a square finite cost matrix has an assignment");
         let v = roots.right.expect("requested");
         Ok(Mat::from_fn(n, n, |r, c| v[(r, cols[c])]))
     }
@@ -433,7 +447,8 @@ impl<F: SystemFamily + ?Sized> Tracker<'_, F> {
                     (predicted[i] - roots.values[j]).norm() / scale + (1.0 - correlation(prev, i, nv, j).min(1.0));
             }
         }
-        let (_, cols) = lsap::solve(n, n, &cost, false).expect("a square finite cost matrix has an assignment");
+        let (_, cols) =
+            lsap::solve(n, n, &finite_costs(cost), false).expect("a square finite cost matrix has an assignment");
         for i in 0..n {
             let j = cols[i];
             let scale = self.scale(state.values[i]);

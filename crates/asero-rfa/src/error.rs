@@ -36,6 +36,23 @@ pub enum FitError {
         /// The `γ` given.
         value: f64,
     },
+    /// A given lag coefficient outside [`crate::GIVEN_ROOT_RANGE`] (relative to `k_max`).
+    #[error(
+        "roots[{index}]: lag coefficient gamma = {} is outside {min:.3e} .. {max:.3e} (1e-6 .. 1e4 times the largest tabulated k = {k_max}): such a lag term is numerically a pure stiffness or apparent-mass term",
+        asero_model::field::number(*.value)
+    )]
+    RootOutOfRange {
+        /// Index of the root.
+        index: usize,
+        /// The `γ` given.
+        value: f64,
+        /// The largest tabulated `k`.
+        k_max: f64,
+        /// The smallest `γ` allowed.
+        min: f64,
+        /// The largest `γ` allowed.
+        max: f64,
+    },
     /// Two lag coefficients are equal (to a relative `1e-8`): the roots of Eq. (2) must be
     /// distinct.
     #[error(

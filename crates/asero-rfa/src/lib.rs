@@ -71,7 +71,7 @@ pub use error::FitError;
 pub use fit::{Fit, RootProgress, fit, fit_model, fit_with_progress};
 pub use report::{ErrorReport, FitLimit, FitReport, TermError};
 pub use settings::{
-    DEFAULT_LAGS, FitSettings, GradientSearch, NelderMead, RootOptimization, Roots, Solver, Start, automatic_lags,
-    check_roots, default_roots,
+    DEFAULT_LAGS, FitSettings, GIVEN_ROOT_RANGE, GradientSearch, NelderMead, RootOptimization, Roots, Solver, Start,
+    automatic_lags, check_roots, default_roots,
 };
 pub use weights::{TermWeights, Weighting};

@@ -283,6 +283,14 @@ impl Default for FitSettings {
     }
 }
 
+/// The range of a given lag coefficient, as multiples of the largest tabulated `k`:
+/// `10⁻⁶ k_max ≤ γ ≤ 10⁴ k_max`. Beyond it a lag term `ik/(ik + γ)` is, to every digit the
+/// tables carry, a pure stiffness (`γ ≫ k`) or a pure apparent mass (`γ ≪ k`) term, and
+/// the state-space root `−γ V / b` is 10⁴ times faster than the fastest tabulated motion or
+/// a near-zero mode of the model; the root search's own bounds are `10⁻³ .. 10 k_max`
+/// ([`GradientSearch::bounds`]). A `γ` of `1e300` lost the flutter point silently.
+pub const GIVEN_ROOT_RANGE: (f64, f64) = (1e-6, 1e4);
+
 /// Relative closeness at which two roots count as repeated.
 pub(crate) const REPEATED_ROOT: f64 = 1e-8;
 
@@ -321,6 +329,10 @@ impl FitSettings {
             Roots::Given(g) => g.clone(),
         };
         check_roots(&g)?;
+        let (min, max) = (GIVEN_ROOT_RANGE.0 * k_max, GIVEN_ROOT_RANGE.1 * k_max);
+        if let Some((index, &value)) = g.iter().enumerate().find(|(_, x)| !(min..=max).contains(*x)) {
+            return Err(FitError::RootOutOfRange { index, value, k_max, min, max });
+        }
         Ok(g)
     }
 

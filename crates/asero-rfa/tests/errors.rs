@@ -86,6 +86,16 @@ fn repeated_or_non_negative_roots() {
             &["roots[1]", text, "must be negative"],
         );
     }
+    // A root far outside the tabulated range lost the flutter point silently (1e300):
+    // beyond 1e4 k_max (or below 1e-6 k_max) it is refused, naming the range.
+    for bad in [1e300, 1e-300] {
+        check(
+            &d,
+            FitSettings { roots: Roots::Given(vec![0.1, bad]), ..FitSettings::default() },
+            |e| matches!(e, FitError::RootOutOfRange { index: 1, .. }),
+            &["roots[1]", "outside", "times the largest tabulated k"],
+        );
+    }
     check(
         &d,
         FitSettings { roots: Roots::Given(vec![]), ..FitSettings::default() },

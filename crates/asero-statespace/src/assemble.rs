@@ -141,6 +141,14 @@ impl Assembler {
         if let Some(&r) = fit.R.iter().find(|r| !(r.is_finite() && **r < 0.0)) {
             return Err(StateSpaceError::FitMismatch { what: format!("lag root R = {r} is not negative") });
         }
+        if let Some(&r) = fit.R.iter().find(|r| r.abs() > asero_model::field::MAX_MAGNITUDE) {
+            return Err(StateSpaceError::FitMismatch {
+                what: format!(
+                    "lag root R = {} is beyond -1e100 (the assembly would overflow)",
+                    asero_model::field::number(r)
+                ),
+            });
+        }
         for i in 0..ns {
             for j in ns + nc..nq {
                 if fit.A2[i][j] != 0.0 {
