@@ -20,9 +20,10 @@
 //!   [`ExportFormat::Json`] only names it.
 //!
 //! The variables, their shapes and their names in each format are listed in
-//! `docs/export.md`. Matrices are checked to be rectangular ([`ExportError::Ragged`]); an
-//! empty matrix (no rows) takes the column count the system implies (`C` with no outputs
-//! is `0 × n`).
+//! `docs/export.md`. Matrices are checked to be rectangular ([`ExportError::Ragged`]) and
+//! every number to be finite ([`ExportError::NonFinite`], in every format: the CLI checks
+//! its JSON and RON writes with [`check_system`] and [`check_fit`]); an empty matrix (no
+//! rows) takes the column count the system implies (`C` with no outputs is `0 × n`).
 //!
 //! ```
 //! use asero_io::export::{self, ExportFormat};
@@ -55,6 +56,21 @@ pub enum ExportError {
         expected: usize,
         /// The length of this row.
         found: usize,
+    },
+    /// A NaN or infinite entry (JSON would write it as `null`, the binary formats would
+    /// carry it without a word): an export holds finite numbers only.
+    #[error(
+        "{matrix}: entry [{row}][{col}] = {value} is not finite; an export holds finite numbers only (JSON has no NaN or infinity)"
+    )]
+    NonFinite {
+        /// The variable's name (`A`, `Z`, `q`, …).
+        matrix: String,
+        /// The entry's row (0-based; 0 for a scalar).
+        row: usize,
+        /// The entry's column (0-based; 0 for a vector or a scalar).
+        col: usize,
+        /// The entry.
+        value: f64,
     },
     /// A variable is too large for the format (over 2³¹ − 1 elements for a `.mat`
     /// dimension, over 4 GiB for a `.mat` element or a zip entry without Zip64).
@@ -169,7 +185,51 @@ fn matrix(name: &'static str, rows: &[Vec<f64>], cols_if_empty: usize) -> Result
     Ok(Var::Matrix { name, rows: rows.len(), cols, data })
 }
 
-/// The variables of a system, in file order.
+/// The first non-finite number of the variables, as [`ExportError::NonFinite`].
+fn check_vars(vars: Vec<Var>) -> Result<Vec<Var>, ExportError> {
+    let bad = |matrix: &str, row: usize, col: usize, value: f64| ExportError::NonFinite {
+        matrix: matrix.to_string(),
+        row,
+        col,
+        value,
+    };
+    for var in &vars {
+        match var {
+            Var::Matrix { name, cols, data, .. } => {
+                if let Some((i, v)) = data.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+                    return Err(bad(name, i / cols, i % cols, *v));
+                }
+            }
+            Var::Vector { name, data } => {
+                if let Some((i, v)) = data.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+                    return Err(bad(name, i, 0, *v));
+                }
+            }
+            Var::Scalar { name, value } if !value.is_finite() => return Err(bad(name, 0, 0, *value)),
+            Var::Scalar { .. } | Var::Text { .. } | Var::TextList { .. } => {}
+        }
+    }
+    Ok(vars)
+}
+
+/// Checks a system for export in any format, JSON included (its serde form would write a
+/// non-finite entry as `null`): rectangular matrices, finite numbers.
+///
+/// # Errors
+/// [`ExportError::Ragged`] or [`ExportError::NonFinite`], naming the matrix and the entry.
+pub fn check_system(system: &SystemFile) -> Result<(), ExportError> {
+    system_vars(system).map(|_| ())
+}
+
+/// Checks a fit for export or for its RON/JSON file, as [`check_system`].
+///
+/// # Errors
+/// [`ExportError::Ragged`], [`ExportError::NonFinite`] or [`ExportError::Constraints`].
+pub fn check_fit(fit: &RationalApproximation) -> Result<(), ExportError> {
+    fit_vars(fit).map(|_| ())
+}
+
+/// The variables of a system, in file order, checked finite.
 fn system_vars(s: &SystemFile) -> Result<Vec<Var>, ExportError> {
     let n = s.A.len();
     let n_u = s.B.first().map_or(s.inputs.len(), Vec::len);
@@ -206,10 +266,10 @@ fn system_vars(s: &SystemFile) -> Result<Vec<Var>, ExportError> {
     if let Loop::Closed { gains } = &s.loop_ {
         vars.push(matrix("Gc", gains, s.outputs.len())?);
     }
-    Ok(vars)
+    check_vars(vars)
 }
 
-/// The variables of a fit, in file order.
+/// The variables of a fit, in file order, checked finite.
 fn fit_vars(f: &RationalApproximation) -> Result<Vec<Var>, ExportError> {
     let n_q = f.n_modes + f.n_controls + f.n_gusts;
     let n_a = f.R.len();
@@ -218,7 +278,7 @@ fn fit_vars(f: &RationalApproximation) -> Result<Vec<Var>, ExportError> {
         Method::Roger => "roger",
     };
     let (a1_k, a2_k) = match_k(f)?;
-    Ok(vec![
+    check_vars(vec![
         Var::Text { name: "method", text: method.to_string() },
         Var::Scalar { name: "n_modes", value: f.n_modes as f64 },
         Var::Scalar { name: "n_controls", value: f.n_controls as f64 },

@@ -399,6 +399,31 @@ fn ragged_matrix_is_an_error_in_every_format() {
 }
 
 #[test]
+fn non_finite_entries_are_refused_in_every_format() {
+    let mut s = system();
+    s.A[1][2] = f64::NAN;
+    let want = ExportError::NonFinite { matrix: "A".into(), row: 1, col: 2, value: f64::NAN };
+    for e in [
+        export::system_to_mat(&s).unwrap_err(),
+        export::system_to_npz(&s).unwrap_err(),
+        export::system_to_csv(&s).unwrap_err(),
+        export::check_system(&s).unwrap_err(),
+    ] {
+        // NaN != NaN: compare the message, which names the matrix, the entry and the value.
+        assert_eq!(e.to_string(), want.to_string());
+        assert!(e.to_string().starts_with("A: entry [1][2] = NaN is not finite"), "{e}");
+    }
+    let s = SystemFile { flight: FlightCondition { density: f64::INFINITY, ..system().flight }, ..system() };
+    assert!(export::check_system(&s).unwrap_err().to_string().starts_with("density: entry [0][0] = inf"));
+    let f = RationalApproximation { R: vec![-0.2, f64::NEG_INFINITY], ..fit() };
+    for e in [export::fit_to_npz(&f).unwrap_err(), export::check_fit(&f).unwrap_err()] {
+        assert!(e.to_string().starts_with("R: entry [1][0] = -inf is not finite"), "{e}");
+    }
+    assert_eq!(export::check_system(&system()), Ok(()));
+    assert_eq!(export::check_fit(&fit()), Ok(()));
+}
+
+#[test]
 fn format_from_extension() {
     let check = |p: &str| ExportFormat::from_path(Path::new(p));
     assert_eq!(check("a/sys.json"), Ok(ExportFormat::Json));
