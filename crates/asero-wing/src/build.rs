@@ -3,7 +3,7 @@
 
 use crate::error::WingError;
 use crate::planform::{BeamSpec, Damping, Edge, ElasticAxis, PanelSpec, Planform, RootSpec, SensorSpec, SymmetrySpec};
-use asero_beam::{Beam, Modes, PointMass, Root, Section};
+use asero_beam::{Beam, BeamError, Modes, PointMass, Root, Section};
 use asero_dlm::{Flow, Lattice, Mat, Symmetry, c64};
 use asero_model::field::{FieldError, check_finite, check_non_negative, check_positive};
 use asero_model::{Aero, AeroTable, Control, Gust, Model, Rows, Sensor, SensorKind};
@@ -188,6 +188,17 @@ pub(crate) fn beam_of(spec: &BeamSpec) -> Result<Beam, WingError> {
         check_positive(&format!("beam.stations[{i}].mass_per_length"), s.mass_per_length)?;
         check_positive(&format!("beam.stations[{i}].torsional_inertia"), s.torsional_inertia)?;
         check_finite(&format!("beam.stations[{i}].cg_offset"), s.cg_offset)?;
+        let minimum = s.mass_per_length * s.cg_offset * s.cg_offset;
+        if s.torsional_inertia <= minimum {
+            return Err(WingError::Inconsistent {
+                field: format!("beam.stations[{i}].torsional_inertia"),
+                reason: format!(
+                    "inertia {} about the elastic axis is not above m x_cg² = {minimum} (mass_per_length times \
+                     cg_offset squared): the inertia about the centre of mass must be positive",
+                    s.torsional_inertia
+                ),
+            });
+        }
     }
     if spec.elements == 0 {
         return Err(WingError::Field(FieldError::CountOutOfRange {
@@ -254,6 +265,27 @@ pub(crate) fn beam_of(spec: &BeamSpec) -> Result<Beam, WingError> {
     Ok(Beam { nodes, sections, point_masses, root })
 }
 
+/// A beam error about an element's section (`sections[e]…`, the beam's own name) in the
+/// planform's words: the stations it lies between. Properties are interpolated linearly,
+/// so `m x_cg²` of an element can exceed its inertia though both stations pass.
+fn element_error(e: BeamError, spec: &BeamSpec, beam: &Beam) -> WingError {
+    let BeamError::InertiaTooSmall { field, inertia, minimum } = &e else { return e.into() };
+    let Some(element) = field.strip_prefix("sections[").and_then(|f| f.split(']').next()?.parse::<usize>().ok()) else {
+        return e.into();
+    };
+    let y = 0.5 * (beam.nodes[element] + beam.nodes[element + 1]);
+    let st = &spec.stations;
+    let j = st.partition_point(|s| s.y <= y).clamp(1, st.len() - 1);
+    WingError::Inconsistent {
+        field: format!("beam.stations[{}..={j}].torsional_inertia", j - 1),
+        reason: format!(
+            "at beam element {element} (midpoint y = {y}) the inertia interpolated between these stations, {inertia}, \
+             is not above m x_cg² = {minimum}: the properties vary linearly, m x_cg² does not; add a station there or \
+             raise torsional_inertia"
+        ),
+    }
+}
+
 impl Wing {
     /// Checks the planform, builds the lattice and the beam's modes and interpolates them
     /// onto the boxes (no aerodynamics yet).
@@ -265,7 +297,10 @@ impl Wing {
     /// span the surface.
     pub fn new(planform: &Planform) -> Result<Wing, WingError> {
         let p = planform;
+        // The sizes first, before anything is allocated by them; then the numbers.
+        p.check_sizes()?;
         check_scalars(p)?;
+        p.check_numbers()?;
         let panels: Vec<asero_dlm::Panel> = p.panels.iter().map(PanelSpec::to_dlm).collect();
         let lattice = Lattice::new(&panels)?;
         let flow = Flow {
@@ -278,7 +313,7 @@ impl Wing {
             reference_semichord: p.reference_semichord,
         };
         let beam = beam_of(&p.beam)?;
-        let modes = beam.modes(p.modes)?;
+        let modes = beam.modes(p.modes).map_err(|e| element_error(e, &p.beam, &beam))?;
         let (root, tip) = (beam.root_station(), beam.tip_station());
         let n_s = modes.n_modes();
         let mode_names: Vec<String> = (0..n_s)

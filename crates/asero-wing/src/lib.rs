@@ -74,7 +74,9 @@ mod samples;
 pub use build::{EDGE_TOLERANCE, Wing, build};
 pub use error::WingError;
 pub use planform::{
-    BeamSpec, ControlSpec, Damping, DivisionSpec, Edge, ElasticAxis, GustSpec, PanelSpec, Planform, PointMassSpec,
-    RootSpec, SensorSpec, Station, SymmetrySpec,
+    BeamSpec, ControlSpec, Damping, DivisionSpec, Edge, ElasticAxis, GUST_SCALE_RANGE_IN_SEMICHORDS, GustSpec,
+    MAGNITUDE_RANGE, MAX_AIC_ENTRIES, MAX_BEAM_ELEMENTS, MAX_BOXES, MAX_DAMPING_RATIO, MAX_LENGTH_IN_SEMICHORDS,
+    MAX_MODES, MAX_REDUCED_FREQUENCIES, MAX_REDUCED_FREQUENCY, PanelSpec, Planform, PointMassSpec, RootSpec,
+    SEMICHORD_RANGE, SensorSpec, Station, SymmetrySpec,
 };
 pub use samples::{FIGHTER_WING_PLANFORM, Flight, Samples};

@@ -305,3 +305,341 @@ impl Planform {
         asero_model::parse::to_string(self, format)
     }
 }
+
+/// Most doublet-lattice boxes of a planform: 4000. Real doublet-lattice models have a few
+/// hundred to a few thousand boxes (MSC Nastran's HA145B wing 200, a full aircraft 2000–
+/// 4000); one `D(k)` is `n_boxes²` complex numbers (256 MB at 4000) and its solve is
+/// `O(n³)`.
+pub const MAX_BOXES: usize = 4000;
+
+/// Most entries of the doublet-lattice matrices `D(k)` of a planform, `n_boxes² · n_k`:
+/// 1.6·10⁸ (4000 boxes at 10 reduced frequencies, 2000 at 40). `asero_dlm::aic_set` holds
+/// the matrices of every `k` together, 16 bytes an entry: 2.6 GB at the limit.
+pub const MAX_AIC_ENTRIES: usize = 160_000_000;
+
+/// Most beam elements: 1000. A wing's beam has 10–50; the beam's matrices are dense over
+/// three dofs per node (3003 at the limit, 72 MB each) and its eigenproblem is `O(n³)`.
+pub const MAX_BEAM_ELEMENTS: usize = 1000;
+
+/// Most modes kept: 1000, five times the largest real models (50–200 modes), and what the
+/// CLI accepts of a model file (`asero-cli`'s `MAX_MODES`).
+pub const MAX_MODES: usize = 1000;
+
+/// Most reduced frequencies: 200 (real tabulations have 6–30; each is one doublet-lattice
+/// solve and one table of the model).
+pub const MAX_REDUCED_FREQUENCIES: usize = 200;
+
+/// The largest reduced frequency: 1000 (`k = ω b / V`; tabulations end at 0.5–5).
+pub const MAX_REDUCED_FREQUENCY: f64 = 1e3;
+
+/// The reference semichord's range `[1e-6, 1e9]`, in model units (m, ft, in, mm): the scale
+/// every length of the planform is checked against.
+pub const SEMICHORD_RANGE: [f64; 2] = [1e-6, 1e9];
+
+/// The largest length, in reference semichords: 10⁶. Coordinates, chords, offsets and
+/// stations beyond a million semichords are typos (a wing spans tens of semichords), and
+/// the box areas and beam matrices built from them overflow.
+pub const MAX_LENGTH_IN_SEMICHORDS: f64 = 1e6;
+
+/// The range of the stiffnesses, masses, inertias, actuator coefficients and mass
+/// couplings: magnitudes up to 10³⁰, and positive ones not below 10⁻³⁰. No unit system puts
+/// a real structure beyond 10^±20; past these the beam's matrices and the actuator's
+/// stability check (`a2 a1 > a0`) overflow.
+pub const MAGNITUDE_RANGE: [f64; 2] = [1e-30, 1e30];
+
+/// The largest damping ratio `ζ` (`damping: modal(ζ)`, `ratios`): 10, ten times critical;
+/// structural damping `g` up to 20, the same `ζ = g/2`.
+pub const MAX_DAMPING_RATIO: f64 = 10.0;
+
+/// The range of a gust filter's scale length, in reference semichords: `[10⁻³, 10⁹]`. The
+/// filter's poles are `V/L`: a scale length of 10⁻³⁰⁰ makes them overflow (the Dryden scale,
+/// 762 m, is about 500 semichords of a fighter wing).
+pub const GUST_SCALE_RANGE_IN_SEMICHORDS: [f64; 2] = [1e-3, 1e9];
+
+/// Where the limits are, for the errors that say how to raise one.
+const LIMITS_FILE: &str = "crates/asero-wing/src/planform.rs";
+
+fn count_error(field: &str, value: usize, max: usize, name: &str, reason: &str) -> WingError {
+    WingError::Field(asero_model::FieldError::CountOutOfRange {
+        field: field.into(),
+        value,
+        reason: format!("more than the limit of {max} ({name}: {reason}; raise the constant in {LIMITS_FILE})").into(),
+    })
+}
+
+fn range_error(field: &str, value: f64, reason: String) -> WingError {
+    WingError::Field(asero_model::FieldError::OutOfRange { field: field.into(), value, reason: reason.into() })
+}
+
+impl DivisionSpec {
+    /// The number of boxes (strips) of the division, without building it.
+    fn count(&self) -> usize {
+        match self {
+            DivisionSpec::Uniform(n) | DivisionSpec::Cosine(n) => *n,
+            DivisionSpec::Fractions(f) => f.len().saturating_sub(1),
+        }
+    }
+}
+
+impl Planform {
+    /// Number of doublet-lattice boxes the panels' divisions make (saturating: a count
+    /// beyond `usize` is simply too many).
+    pub fn box_count(&self) -> usize {
+        self.panels.iter().fold(0usize, |n, p| n.saturating_add(p.spanwise.count().saturating_mul(p.chordwise.count())))
+    }
+
+    /// Checks the sizes against the limits ([`MAX_BOXES`], [`MAX_AIC_ENTRIES`],
+    /// [`MAX_BEAM_ELEMENTS`], [`MAX_MODES`], [`MAX_REDUCED_FREQUENCIES`]) before anything is
+    /// allocated by them; [`crate::Wing::new`] calls it first.
+    ///
+    /// # Errors
+    /// [`WingError::Field`] with a count out of range, naming the field, the limit and
+    /// where to raise it.
+    pub fn check_sizes(&self) -> Result<(), WingError> {
+        let boxes = self.box_count();
+        if boxes > MAX_BOXES {
+            return Err(count_error(
+                "panels",
+                boxes,
+                MAX_BOXES,
+                "MAX_BOXES",
+                "boxes of all panels together (spanwise × chordwise); real doublet-lattice models have up to a few \
+                 thousand",
+            ));
+        }
+        let n_k = self.reduced_frequencies.len();
+        if n_k > MAX_REDUCED_FREQUENCIES {
+            return Err(count_error(
+                "reduced_frequencies",
+                n_k,
+                MAX_REDUCED_FREQUENCIES,
+                "MAX_REDUCED_FREQUENCIES",
+                "real tabulations have 6-30 k",
+            ));
+        }
+        let entries = boxes.saturating_mul(boxes).saturating_mul(n_k);
+        if entries > MAX_AIC_ENTRIES {
+            return Err(count_error(
+                "reduced_frequencies",
+                n_k,
+                MAX_AIC_ENTRIES / (boxes * boxes).max(1),
+                "MAX_AIC_ENTRIES",
+                &format!(
+                    "{boxes} boxes at {n_k} k make {entries} entries of D(k), held together, over the limit of \
+                     {MAX_AIC_ENTRIES} (2.6 GB); use fewer boxes or fewer k"
+                ),
+            ));
+        }
+        if self.beam.elements > MAX_BEAM_ELEMENTS {
+            return Err(count_error(
+                "beam.elements",
+                self.beam.elements,
+                MAX_BEAM_ELEMENTS,
+                "MAX_BEAM_ELEMENTS",
+                "a wing's beam has 10-50 elements; its matrices are dense",
+            ));
+        }
+        if self.modes > MAX_MODES {
+            return Err(count_error(
+                "modes",
+                self.modes,
+                MAX_MODES,
+                "MAX_MODES",
+                "five times the largest real models (50-200 modes)",
+            ));
+        }
+        Ok(())
+    }
+
+    /// The finite-input guard: every number of the planform is finite and of a sane
+    /// magnitude — lengths within [`MAX_LENGTH_IN_SEMICHORDS`] of the origin, the reference
+    /// semichord in [`SEMICHORD_RANGE`], stiffnesses, masses, inertias, actuator
+    /// coefficients and mass couplings in [`MAGNITUDE_RANGE`], damping up to
+    /// [`MAX_DAMPING_RATIO`], `k` up to [`MAX_REDUCED_FREQUENCY`], a gust filter's scale
+    /// length in [`GUST_SCALE_RANGE_IN_SEMICHORDS`]. Signs and orderings are checked by
+    /// [`crate::Wing::new`] itself.
+    ///
+    /// # Errors
+    /// [`WingError::Field`] naming the field, its value and the range.
+    pub fn check_numbers(&self) -> Result<(), WingError> {
+        use asero_model::field::check_finite;
+        let b = check_finite("reference_semichord", self.reference_semichord)?;
+        if !(SEMICHORD_RANGE[0]..=SEMICHORD_RANGE[1]).contains(&b) {
+            return Err(range_error(
+                "reference_semichord",
+                b,
+                format!(
+                    "must lie in [{:e}, {:e}] (model units: m, ft, in or mm)",
+                    SEMICHORD_RANGE[0], SEMICHORD_RANGE[1]
+                ),
+            ));
+        }
+        let max_length = MAX_LENGTH_IN_SEMICHORDS * b;
+        let length = |field: &str, v: f64| -> Result<(), WingError> {
+            check_finite(field, v)?;
+            if v.abs() > max_length {
+                return Err(range_error(
+                    field,
+                    v,
+                    format!(
+                        "beyond {max_length:e} in magnitude, a million reference semichords (reference_semichord = {b}); no wing is that large"
+                    ),
+                ));
+            }
+            Ok(())
+        };
+        let magnitude = |field: &str, v: f64| -> Result<(), WingError> {
+            check_finite(field, v)?;
+            let [lo, hi] = MAGNITUDE_RANGE;
+            if v.abs() > hi || (v != 0.0 && v.abs() < lo) {
+                return Err(range_error(
+                    field,
+                    v,
+                    format!("its magnitude must lie in [{lo:e}, {hi:e}] (or be 0): beyond that the matrices overflow"),
+                ));
+            }
+            Ok(())
+        };
+        for (i, p) in self.panels.iter().enumerate() {
+            for (name, v) in [
+                ("root_leading_edge[0]", p.root_leading_edge[0]),
+                ("root_leading_edge[1]", p.root_leading_edge[1]),
+                ("root_chord", p.root_chord),
+                ("tip_leading_edge[0]", p.tip_leading_edge[0]),
+                ("tip_leading_edge[1]", p.tip_leading_edge[1]),
+                ("tip_chord", p.tip_chord),
+            ] {
+                length(&format!("panels[{i}].{name}"), v)?;
+            }
+        }
+        for (i, &k) in self.reduced_frequencies.iter().enumerate() {
+            let field = format!("reduced_frequencies[{i}]");
+            check_finite(&field, k)?;
+            if k > MAX_REDUCED_FREQUENCY {
+                return Err(range_error(
+                    &field,
+                    k,
+                    format!("above {MAX_REDUCED_FREQUENCY}: k = ω b / V, and tabulations end at 0.5-5"),
+                ));
+            }
+        }
+        self.beam.check_numbers(&length, &magnitude)?;
+        self.check_damping()?;
+        for (i, c) in self.controls.iter().enumerate() {
+            if let Some(asero_model::Actuator::ThirdOrder { a0, a1, a2 }) = &c.actuator {
+                for (name, v) in [("a0", a0), ("a1", a1), ("a2", a2)] {
+                    magnitude(&format!("controls[{i}].actuator.third_order.{name}"), *v)?;
+                }
+            }
+            for (j, v) in c.mass_coupling.iter().flatten().enumerate() {
+                magnitude(&format!("controls[{i}].mass_coupling[{j}]"), *v)?;
+            }
+        }
+        if let Some(g) = &self.gust {
+            length("gust.reference_x", g.reference_x)?;
+            self.check_gust_filter(g.filter.as_ref())?;
+        }
+        for (i, s) in self.sensors.iter().enumerate() {
+            if let SensorSpec::Accelerometer { x, y, .. } = s {
+                length(&format!("sensors[{i}].x"), *x)?;
+                length(&format!("sensors[{i}].y"), *y)?;
+            }
+        }
+        Ok(())
+    }
+
+    fn check_damping(&self) -> Result<(), WingError> {
+        let ratio = |field: &str, z: f64, max: f64| -> Result<(), WingError> {
+            asero_model::field::check_finite(field, z)?;
+            if z > max {
+                return Err(range_error(field, z, format!("above {max}: ζ = 1 is critical damping")));
+            }
+            Ok(())
+        };
+        match &self.damping {
+            None => Ok(()),
+            Some(Damping::Modal(z)) => ratio("damping.modal", *z, MAX_DAMPING_RATIO),
+            Some(Damping::Structural(g)) => ratio("damping.structural", *g, 2.0 * MAX_DAMPING_RATIO),
+            Some(Damping::Ratios(r)) => r
+                .iter()
+                .enumerate()
+                .try_for_each(|(i, z)| ratio(&format!("damping.ratios[{i}]"), *z, MAX_DAMPING_RATIO)),
+        }
+    }
+
+    fn check_gust_filter(&self, filter: Option<&asero_model::GustFilter>) -> Result<(), WingError> {
+        use asero_model::GustFilter;
+        let Some(GustFilter::Dryden { sigma, scale_length } | GustFilter::VonKarman { sigma, scale_length }) = filter
+        else {
+            return Ok(());
+        };
+        let kind = match filter {
+            Some(GustFilter::Dryden { .. }) => "dryden",
+            _ => "von_karman",
+        };
+        asero_model::field::check_finite(&format!("gust.filter.{kind}.sigma"), *sigma)?;
+        let field = format!("gust.filter.{kind}.scale_length");
+        let l = asero_model::field::check_positive(&field, *scale_length)?;
+        let b = self.reference_semichord;
+        let [lo, hi] = GUST_SCALE_RANGE_IN_SEMICHORDS;
+        if !(lo * b..=hi * b).contains(&l) {
+            return Err(range_error(
+                &field,
+                l,
+                format!(
+                    "must lie in [{:e}, {:e}], {lo:e} to {hi:e} reference semichords (reference_semichord = {b}): the filter's poles are V/L",
+                    lo * b,
+                    hi * b
+                ),
+            ));
+        }
+        Ok(())
+    }
+}
+
+impl BeamSpec {
+    fn check_numbers(
+        &self,
+        length: &dyn Fn(&str, f64) -> Result<(), WingError>,
+        magnitude: &dyn Fn(&str, f64) -> Result<(), WingError>,
+    ) -> Result<(), WingError> {
+        match &self.elastic_axis {
+            ElasticAxis::ChordFraction(f) => {
+                let f = asero_model::field::check_finite("beam.elastic_axis.chord_fraction", *f)?;
+                if f.abs() > 1e3 {
+                    return Err(range_error(
+                        "beam.elastic_axis.chord_fraction",
+                        f,
+                        "beyond 1000 chords from the leading edge".into(),
+                    ));
+                }
+            }
+            ElasticAxis::Points(pts) => {
+                for (i, q) in pts.iter().enumerate() {
+                    length(&format!("beam.elastic_axis.points[{i}]"), q[0])?;
+                    length(&format!("beam.elastic_axis.points[{i}]"), q[1])?;
+                }
+            }
+        }
+        for (i, s) in self.stations.iter().enumerate() {
+            let f = |name: &str| format!("beam.stations[{i}].{name}");
+            length(&f("y"), s.y)?;
+            magnitude(&f("bending_stiffness"), s.bending_stiffness)?;
+            magnitude(&f("torsional_stiffness"), s.torsional_stiffness)?;
+            magnitude(&f("mass_per_length"), s.mass_per_length)?;
+            magnitude(&f("torsional_inertia"), s.torsional_inertia)?;
+            length(&f("cg_offset"), s.cg_offset)?;
+        }
+        for (i, m) in self.point_masses.iter().enumerate() {
+            let f = |name: &str| format!("beam.point_masses[{i}].{name}");
+            length(&f("y"), m.y)?;
+            magnitude(&f("mass"), m.mass)?;
+            magnitude(&f("inertia"), m.inertia)?;
+            length(&f("x_offset"), m.x_offset)?;
+        }
+        if let RootSpec::FreeInRoll { roll_inertia } = self.root {
+            magnitude("beam.root.free_in_roll.roll_inertia", roll_inertia)?;
+        }
+        Ok(())
+    }
+}

@@ -277,3 +277,122 @@ fn the_planform_round_trips_through_json() {
     let json = p.to_string_as(Format::Json);
     assert_eq!(Planform::parse(&json, Format::Json).unwrap(), p);
 }
+
+/// The message of a planform's error.
+fn message(p: &Planform) -> String {
+    expect_err(p).to_string()
+}
+
+#[test]
+fn huge_planform_is_refused_before_allocating() {
+    use asero_wing::DivisionSpec;
+    // 10⁶ and 10¹² boxes: the lattice alone would need gigabytes to petabytes; the sizes
+    // are refused first (a test that allocated them would abort, not fail).
+    for n in [1000, 1_000_000, usize::MAX] {
+        let mut p = small_wing();
+        p.panels[0].spanwise = DivisionSpec::Uniform(n);
+        p.panels[0].chordwise = DivisionSpec::Cosine(n);
+        let e = message(&p);
+        assert!(e.starts_with("panels: ") && e.contains("limit of 4000 (MAX_BOXES"), "{e}");
+        assert!(e.contains("crates/asero-wing/src/planform.rs"), "{e}");
+    }
+    let mut p = small_wing();
+    p.beam.elements = 10_000_000;
+    let e = message(&p);
+    assert!(
+        e.starts_with("beam.elements: 10000000 is out of range: more than the limit of 1000 (MAX_BEAM_ELEMENTS"),
+        "{e}"
+    );
+    let mut p = small_wing();
+    p.modes = 1_000_000;
+    assert!(message(&p).contains("limit of 1000 (MAX_MODES"));
+    let mut p = small_wing();
+    p.reduced_frequencies = (0..201).map(|i| i as f64 * 0.01).collect();
+    assert!(message(&p).contains("limit of 200 (MAX_REDUCED_FREQUENCIES"));
+    // 3000 boxes are allowed alone, but not at 20 k (1.8·10⁸ entries of D(k)).
+    let mut p = small_wing();
+    p.panels[0].spanwise = DivisionSpec::Uniform(750);
+    p.panels[0].chordwise = DivisionSpec::Uniform(4);
+    p.reduced_frequencies = (0..20).map(|i| i as f64 * 0.01).collect();
+    let e = message(&p);
+    assert!(e.starts_with("reduced_frequencies: 20 is out of range") && e.contains("MAX_AIC_ENTRIES"), "{e}");
+    assert_eq!(p.box_count(), 3000);
+}
+
+#[test]
+fn absurd_planform_numbers_name_the_field() {
+    let mut p = small_wing();
+    p.panels[0].tip_chord = 1e308;
+    let e = message(&p);
+    // (FieldError prints the value in Rust's plain form, 309 digits for 1e308: the tests
+    // check the field and the range.)
+    assert!(e.starts_with("panels[0].tip_chord: value 1000") && e.contains("is out of range: beyond 4e5"), "{e}");
+    let mut p = small_wing();
+    p.panels[0].root_leading_edge[1] = f64::INFINITY;
+    assert!(message(&p).starts_with("panels[0].root_leading_edge[1]: value inf is not finite"));
+    let mut p = small_wing();
+    p.reference_semichord = 1e300;
+    let e = message(&p);
+    assert!(
+        e.starts_with("reference_semichord: value ") && e.contains("is out of range: must lie in [1e-6, 1e9]"),
+        "{e}"
+    );
+    let mut p = small_wing();
+    p.beam.stations[0].bending_stiffness = 1e300;
+    let e = message(&p);
+    assert!(
+        e.starts_with("beam.stations[0].bending_stiffness: value ") && e.contains("is out of range: its magnitude"),
+        "{e}"
+    );
+    let mut p = small_wing();
+    p.beam.stations[1].mass_per_length = 1e-300;
+    let e = message(&p);
+    assert!(e.starts_with("beam.stations[1].mass_per_length: value ") && e.contains("is out of range"), "{e}");
+    let mut p = small_wing();
+    p.controls[0].actuator = Some(asero_model::Actuator::ThirdOrder { a0: 1e300, a1: 1e300, a2: 1e300 });
+    let e = message(&p);
+    assert!(e.starts_with("controls[0].actuator.third_order.a0: value ") && e.contains("is out of range"), "{e}");
+    let mut p = small_wing();
+    p.reduced_frequencies[2] = 1e300;
+    let e = message(&p);
+    assert!(e.starts_with("reduced_frequencies[2]: value ") && e.contains("is out of range: above 1000"), "{e}");
+    let mut p = small_wing();
+    p.damping = Some(asero_wing::Damping::Modal(1e300));
+    let e = message(&p);
+    assert!(e.starts_with("damping.modal: value ") && e.contains("is out of range"), "{e}");
+    let mut p = small_wing();
+    p.sensors = vec![asero_wing::SensorSpec::Accelerometer { name: "s".into(), x: 1e308, y: 1.0 }];
+    let e = message(&p);
+    assert!(e.starts_with("sensors[0].x: value ") && e.contains("is out of range: beyond"), "{e}");
+    // A gust scale length of 1e-300 would put the filter's poles V/L at infinity.
+    let mut p = small_wing();
+    p.gust.as_mut().unwrap().filter = Some(asero_model::GustFilter::Dryden { sigma: 1.0, scale_length: 1e-300 });
+    let e = message(&p);
+    assert!(
+        e.starts_with("gust.filter.dryden.scale_length: value 0.000") && e.contains("must lie in [4e-4, 4e8]"),
+        "{e}"
+    );
+    p.gust.as_mut().unwrap().filter = Some(asero_model::GustFilter::Dryden { sigma: 1.0, scale_length: 300.0 });
+    assert!(build(&p).is_ok());
+}
+
+#[test]
+fn a_station_inertia_below_m_x_squared_names_the_station() {
+    let mut p = small_wing();
+    p.beam.stations[0].torsional_inertia = 5.0 * 0.05 * 0.05; // exactly m x_cg²
+    let e = message(&p);
+    assert!(e.starts_with("beam.stations[0].torsional_inertia: inertia"), "{e}");
+    assert!(!e.contains("sections"), "{e}");
+    // Both stations pass, but m x_cg² of the interpolated mid-span sections exceeds the
+    // interpolated inertia: the error names the stations around the element.
+    let mut p = small_wing();
+    p.beam.stations[0].mass_per_length = 1.0;
+    p.beam.stations[0].cg_offset = 1.0;
+    p.beam.stations[0].torsional_inertia = 1.01;
+    p.beam.stations[1].mass_per_length = 100.0;
+    p.beam.stations[1].cg_offset = 0.1;
+    p.beam.stations[1].torsional_inertia = 1.01;
+    let e = message(&p);
+    assert!(e.starts_with("beam.stations[0..=1].torsional_inertia: at beam element"), "{e}");
+    assert!(!e.contains("sections"), "{e}");
+}
