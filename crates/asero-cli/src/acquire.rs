@@ -16,7 +16,10 @@ use asero_statespace::{Assembler, StateSpace};
 use std::path::Path;
 
 /// Runs the fit, with a progress report of the root search when it is on.
-pub fn fit_reporting(data: &AeroData, settings: &FitSettings, label: &str) -> Result<Fit, asero_rfa::FitError> {
+///
+/// # Errors
+/// The fit's error, or a failed progress write (a closed stderr).
+pub fn fit_reporting(data: &AeroData, settings: &FitSettings, label: &str) -> Result<Fit> {
     // The gradient search takes milliseconds to a few tenths of a second: no report.
     let reporter = match &settings.root_optimization {
         RootOptimization::NelderMead(nm) => {
@@ -36,9 +39,9 @@ pub fn fit_reporting(data: &AeroData, settings: &FitSettings, label: &str) -> Re
                 f.report.evaluations, f.report.errors.normalized_error
             ),
             Err(_) => "failed".into(),
-        });
+        })?;
     }
-    fit
+    Ok(fit?)
 }
 
 /// The fit settings of the options for this model (the model resolves mode names in
@@ -65,12 +68,12 @@ pub fn fit_settings_from(options: &FitOptions, method: Option<FitMethodArg>, mod
     let n_lags = options.roots.as_ref().map(Vec::len).or(lags);
     let n_k = model.aero.tables.len();
     if let Some(n) = n_lags.filter(|&n| n >= n_k) {
-        eprintln!(
+        crate::terminal::errln(&format!(
             "warning: {n} lags for {n_k} tabulated reduced frequencies: as many lag roots as tables or more, so \
              the data hardly determine them (each term has at most {} real equations); the fit nears interpolation and \
              its lag states may mean little between the tabulated k",
             2 * n_k.saturating_sub(1)
-        );
+        ))?;
     }
     let constraints = match &options.constraints {
         None => ConstraintSet::Regular,
@@ -165,42 +168,49 @@ pub fn obtain_fit_with_errors(src: &FitSource, model: &Model) -> Result<Obtained
     let settings = fit_settings_from(&src.options, src.method, model)?;
     let data = AeroData::from_model(model).with_context(|| format!("model '{}'", model.name))?;
     let fit = fit_reporting(&data, &settings, &model.name).with_context(|| format!("model '{}': fit", model.name))?;
-    warn_status(&model.name, &fit);
+    warn_status(&model.name, &fit)?;
     Ok(ObtainedFit { approximation: fit.approximation, errors: fit.report.errors, status: Some(fit.report.status) })
 }
 
 /// Tells on stderr how a fit that did not simply converge ended: a note for roots at the
 /// bounds of the root search (a usable fit: the least squares would move them further),
 /// a warning for a fit stopped on a limit.
-pub fn warn_status(name: &str, fit: &Fit) {
+pub fn warn_status(name: &str, fit: &Fit) -> std::io::Result<()> {
     let r = &fit.report;
     match r.status {
-        asero_rfa::Status::Converged => {}
+        asero_rfa::Status::Converged => Ok(()),
         asero_rfa::Status::AtBound => {
             let roots: Vec<String> = r.roots_at_bound.iter().map(|&m| format!("{:.4}", r.roots[m])).collect();
-            eprintln!(
+            crate::terminal::errln(&format!(
                 "note: the fit of '{name}' has lag roots gamma = {} at a bound of the root search (10 % apart, or \
                  1e-3 k_max..10 k_max): status at_bound, normalized error {:.4e}; using it",
                 roots.join(", "),
                 r.errors.normalized_error
-            );
+            ))
         }
-        _ => eprintln!(
+        _ => crate::terminal::errln(&format!(
             "warning: the fit of '{name}' stopped with status {} after {} iterations (normalized error {:.4e}); using it",
             r.status, r.iterations, r.errors.normalized_error
-        ),
+        )),
     }
 }
 
 /// Warns on stderr about control surfaces without actuators and gusts without filters,
 /// which the state-space model leaves out.
-pub fn warn_left_out(model: &Model) {
+pub fn warn_left_out(model: &Model) -> std::io::Result<()> {
     for c in model.controls.iter().filter(|c| c.actuator.is_none()) {
-        eprintln!("note: control '{}' has no actuator: it is locked (delta = 0) in the state-space model", c.name);
+        crate::terminal::errln(&format!(
+            "note: control '{}' has no actuator: it is locked (delta = 0) in the state-space model",
+            c.name
+        ))?;
     }
     for g in model.gusts.iter().filter(|g| g.filter.is_none()) {
-        eprintln!("note: gust '{}' has no filter: it is not an input of the state-space model", g.name);
+        crate::terminal::errln(&format!(
+            "note: gust '{}' has no filter: it is not an input of the state-space model",
+            g.name
+        ))?;
     }
+    Ok(())
 }
 
 /// The model, its fit and the assembler.
@@ -208,7 +218,7 @@ pub fn prepare(model_path: &std::path::Path, fit: &FitSource) -> Result<(Model, 
     let model = crate::files::read_model(model_path)?;
     let approximation = obtain_fit(fit, &model)?;
     let asm = Assembler::new(&model, &approximation).with_context(|| format!("{}", model_path.display()))?;
-    warn_left_out(&model);
+    warn_left_out(&model)?;
     Ok((model, asm))
 }
 

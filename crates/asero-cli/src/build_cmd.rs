@@ -36,8 +36,7 @@ pub fn run(args: &BuildArgs) -> Result<()> {
     let model = wing.model().with_context(|| format!("{}", path.display()))?;
     let seconds = start.elapsed().as_secs_f64();
     files::write_model(&args.out, &model)?;
-    print!("{}", summary(&wing, seconds, &args.out));
-    Ok(())
+    Ok(crate::terminal::out(&summary(&wing, seconds, &args.out))?)
 }
 
 fn summary(wing: &Wing, seconds: f64, out: &std::path::Path) -> String {

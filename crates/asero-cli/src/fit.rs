@@ -7,6 +7,7 @@
 
 use crate::acquire::fit_reporting;
 use crate::args::{FitMethodArg, FitOptions, Lags, PlotArgs, SweepArgs};
+use crate::terminal;
 use anyhow::{Context, Result, bail};
 use asero_model::{Format, Model};
 use asero_rfa::{AeroData, ConstraintSet, Fit, FitLimit, Method, Status, TermError};
@@ -99,14 +100,14 @@ pub fn run(args: &FitArgs) -> Result<()> {
     }
     let report = FitReport::new(&model, &fit, args.out.as_deref());
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&report).expect("a fit report serializes"));
+        terminal::outln(&serde_json::to_string_pretty(&report).expect("a fit report serializes"))?;
     } else {
-        print!("{}", report.text());
+        terminal::out(&report.text())?;
         if let Some(p) = &args.out {
-            println!("fit written to {}", p.display());
+            terminal::outln(&format!("fit written to {}", p.display()))?;
         }
         if !plotted.is_empty() {
-            println!("{}", crate::plots::written(&plotted));
+            terminal::outln(&crate::plots::written(&plotted))?;
         }
     }
     Ok(())
@@ -127,7 +128,7 @@ fn run_range(args: &FitArgs, model: &Model, range: (usize, usize)) -> Result<()>
         true => {
             let s = args.sweep.sweep()?;
             s.validate()?;
-            crate::acquire::warn_left_out(model);
+            crate::acquire::warn_left_out(model)?;
             Some(s)
         }
         false => None,
@@ -145,18 +146,18 @@ fn run_range(args: &FitArgs, model: &Model, range: (usize, usize)) -> Result<()>
             Some(figure) => {
                 plotted.extend(crate::plots::write(dir, args.plots.plot_format, "fit-lags-flutter", &figure)?)
             }
-            None if sweep.is_some() => {
-                eprintln!("note: no fit has a flutter onset with a p-k point in the range: no fit-lags-flutter plot")
-            }
+            None if sweep.is_some() => terminal::errln(
+                "note: no fit has a flutter onset with a p-k point in the range: no fit-lags-flutter plot",
+            )?,
             None => {}
         }
     }
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&report).expect("a lag sweep serializes"));
+        terminal::outln(&serde_json::to_string_pretty(&report).expect("a lag sweep serializes"))?;
     } else {
-        print!("{}", report.text());
+        terminal::out(&report.text())?;
         if !plotted.is_empty() {
-            println!("{}", crate::plots::written(&plotted));
+            terminal::outln(&crate::plots::written(&plotted))?;
         }
     }
     Ok(())

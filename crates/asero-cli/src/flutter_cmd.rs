@@ -85,7 +85,7 @@ pub fn search(asm: &Assembler, sweep: Sweep, gains: Option<&[f64]>, settings: &L
         }
         None => flutter_search_with_progress(asm, sweep, settings, &mut report),
     };
-    reporter.finish("sweep done");
+    reporter.finish("sweep done")?;
     Ok(result?)
 }
 
@@ -403,19 +403,19 @@ fn frequency_domain(args: &FlutterArgs) -> Result<()> {
         let figure = crate::plots::flutter_frequency_domain(&model.name, report.method, &sweep, &branches)?;
         plotted = crate::plots::write(dir, args.plots.plot_format, "damping-frequency", &figure)?;
     }
-    print_report(&report, args.json, &plotted);
-    Ok(())
+    Ok(print_report(&report, args.json, &plotted)?)
 }
 
-fn print_report(report: &FlutterReport, json: bool, plotted: &[PathBuf]) {
+fn print_report(report: &FlutterReport, json: bool, plotted: &[PathBuf]) -> std::io::Result<()> {
+    use crate::terminal;
     if json {
-        println!("{}", serde_json::to_string_pretty(report).expect("a flutter report serializes"));
-        return;
+        return terminal::outln(&serde_json::to_string_pretty(report).expect("a flutter report serializes"));
     }
-    print!("{}", report.text());
+    terminal::out(&report.text())?;
     if !plotted.is_empty() {
-        println!("{}", crate::plots::written(plotted));
+        terminal::outln(&crate::plots::written(plotted))?;
     }
+    Ok(())
 }
 
 /// Runs `asero flutter`.
@@ -441,9 +441,8 @@ pub fn run(args: &FlutterArgs) -> Result<()> {
     if !args.no_pk_check {
         report.add_pk_checks(&model, args.gains.is_some())?;
         for w in report.pk_warnings(model.k_max(), asm.aero_states()) {
-            eprintln!("{w}");
+            crate::terminal::errln(&w)?;
         }
     }
-    print_report(&report, args.json, &plotted);
-    Ok(())
+    Ok(print_report(&report, args.json, &plotted)?)
 }

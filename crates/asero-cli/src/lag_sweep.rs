@@ -128,7 +128,7 @@ pub fn run(
         fits.push(entry);
         reporter.tick(fits.len() as u64, &format!("n_L = {lags}"));
     }
-    reporter.finish(&format!("{} fits", fits.len()));
+    reporter.finish(&format!("{} fits", fits.len()))?;
     Ok(LagSweep { format: "asero-fit-lag-sweep", version: 1, model: model.name.clone(), roots, sweep, fits })
 }
 

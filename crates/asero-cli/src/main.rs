@@ -3,7 +3,8 @@
 //! This binary is the top layer: it reads and writes files, parses arguments with clap and
 //! prints reports; the numerical work is done by the library crates it calls. Errors from
 //! any layer are printed once, here, with the file name, and exit with status 1 (2 for
-//! bad command-line syntax, clap's convention).
+//! bad command-line syntax, clap's convention). A closed stdout or stderr ends any command
+//! quietly with status 141, as if killed by `SIGPIPE` (`terminal`).
 
 mod acquire;
 mod args;
@@ -21,6 +22,7 @@ mod reduce_cmd;
 mod study;
 mod system_cmd;
 
+mod terminal;
 use anyhow::{Context, Result};
 use asero_model::Model;
 use clap::{Parser, Subcommand};
@@ -80,14 +82,25 @@ enum Command {
 }
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        // Help, version and syntax errors: clap's text and status (0 or 2), or 141 when
+        // the stream it writes to is closed (`Error::exit` would swallow that).
+        Err(e) => {
+            return match e.print() {
+                Err(io) if io.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::from(terminal::CLOSED_PIPE_STATUS),
+                _ => ExitCode::from(u8::try_from(e.exit_code()).unwrap_or(2)),
+            };
+        }
+    };
     progress::init(cli.quiet);
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("error: {e:#}");
-            ExitCode::FAILURE
-        }
+        Err(e) if terminal::is_closed_pipe(&e) => ExitCode::from(terminal::CLOSED_PIPE_STATUS),
+        Err(e) => match terminal::errln(&format!("error: {e:#}")) {
+            Err(io) if io.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::from(terminal::CLOSED_PIPE_STATUS),
+            _ => ExitCode::FAILURE,
+        },
     }
 }
 
@@ -95,8 +108,7 @@ fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Check { model } => {
             let m = files::read_model(&model)?;
-            print!("{}", summary(&m));
-            Ok(())
+            Ok(terminal::out(&summary(&m))?)
         }
         Command::Fit(args) => fit::run(&args),
         Command::Ss(args) => system_cmd::run_ss(&args),
@@ -109,7 +121,7 @@ fn run(cli: Cli) -> Result<()> {
         Command::Sample { name, out, list } => {
             if list {
                 for n in asero_aero::Samples::NAMES {
-                    println!("{n}");
+                    terminal::outln(n)?;
                 }
                 return Ok(());
             }
@@ -119,10 +131,7 @@ fn run(cli: Cli) -> Result<()> {
             })?;
             match out {
                 Some(path) => files::write_model(&path, &m),
-                None => {
-                    print!("{}", m.to_string_as(asero_model::Format::Ron));
-                    Ok(())
-                }
+                None => Ok(terminal::out(&m.to_string_as(asero_model::Format::Ron))?),
             }
         }
     }

@@ -9,9 +9,14 @@
 //!
 //! A task makes a [`Reporter`] with its total and calls [`Reporter::tick`] as it goes; a
 //! `Reporter` in the "nowhere" mode does nothing.
+//!
+//! Nothing here panics on a closed stderr: plain lines go through `crate::terminal`, and the
+//! first failed write stops the reporter and is returned by [`Reporter::finish`] (a tick
+//! runs inside a library's progress callback, which cannot return an error); the bar's
+//! writes are `indicatif`'s, which ignores their errors.
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use std::cell::Cell;
+use std::cell::{Cell, RefCell};
 use std::io::IsTerminal;
 use std::sync::OnceLock;
 
@@ -60,6 +65,8 @@ pub struct Reporter {
     plain: bool,
     /// Plain mode: the last tenth printed.
     printed: Cell<Option<u64>>,
+    /// Plain mode: the first failed write (nothing is written after it).
+    failed: RefCell<Option<std::io::Error>>,
 }
 
 impl Reporter {
@@ -77,7 +84,7 @@ impl Reporter {
             b.set_prefix(task.clone());
             b
         });
-        Reporter { task, total, bar, plain: mode == Mode::Plain, printed: Cell::new(None) }
+        Reporter { task, total, bar, plain: mode == Mode::Plain, printed: Cell::new(None), failed: RefCell::new(None) }
     }
 
     /// `done` of the total steps are done; `message` says what was just done.
@@ -87,19 +94,30 @@ impl Reporter {
             b.set_message(message.to_string());
         } else if self.plain {
             let tenth = done.min(self.total) * 10 / self.total;
-            if self.printed.get() != Some(tenth) {
+            if self.printed.get() != Some(tenth) && self.failed.borrow().is_none() {
                 self.printed.set(Some(tenth));
-                eprintln!("progress: {}: {done}/{} {message}", self.task, self.total);
+                if let Err(e) =
+                    crate::terminal::errln(&format!("progress: {}: {done}/{} {message}", self.task, self.total))
+                {
+                    *self.failed.borrow_mut() = Some(e);
+                }
             }
         }
     }
 
     /// The task is over: the bar is cleared (plain mode prints a last line).
-    pub fn finish(self, message: &str) {
+    ///
+    /// # Errors
+    /// The first failed write of plain mode (a closed stderr), then or at an earlier tick.
+    pub fn finish(self, message: &str) -> std::io::Result<()> {
+        if let Some(e) = self.failed.take() {
+            return Err(e);
+        }
         if let Some(b) = &self.bar {
             b.finish_and_clear();
         } else if self.plain {
-            eprintln!("progress: {}: done {message}", self.task);
+            crate::terminal::errln(&format!("progress: {}: done {message}", self.task))?;
         }
+        Ok(())
     }
 }

@@ -75,11 +75,7 @@ pub fn write_system(
     };
     match out {
         Some(p) => crate::files::write_atomic(p, &bytes),
-        None => {
-            use std::io::Write;
-            std::io::stdout().write_all(&bytes)?;
-            Ok(())
-        }
+        None => Ok(crate::terminal::out_bytes(&bytes)?),
     }
 }
 
@@ -112,9 +108,9 @@ pub fn run_roots(args: &RootsArgs) -> Result<()> {
             .collect(),
     };
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&report).expect("a roots report serializes"));
+        crate::terminal::outln(&serde_json::to_string_pretty(&report).expect("a roots report serializes"))?;
     } else {
-        print!("{}", report.text());
+        crate::terminal::out(&report.text())?;
     }
     Ok(())
 }

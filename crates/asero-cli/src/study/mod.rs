@@ -211,7 +211,7 @@ impl Inputs {
             regular_fit.options.constraints = Some("regular".into());
         }
         let (asm, quality) = assembler(&model, &regular_fit, &label)?;
-        crate::acquire::warn_left_out(&model);
+        crate::acquire::warn_left_out(&model)?;
         let rest = sweep.flight(sweep.bounds().0)?;
         let default_gains = args.model.is_none().then(asero_wing::Samples::fighter_wing_gains);
         let gain_list = args.gains.clone().or(default_gains);
@@ -277,7 +277,7 @@ impl Cases {
         } else {
             None
         };
-        progress.finish(&format!("{cases} flutter cases"));
+        progress.finish(&format!("{cases} flutter cases"))?;
         Ok(Cases { full, rows, special })
     }
 
@@ -361,9 +361,9 @@ fn plots(inp: &Inputs, cases: &Cases, plots: &PlotArgs) -> Result<Vec<PathBuf>> 
             .collect();
         match crate::plots::study(&inp.model.name, title, &errors) {
             Some(figure) => plotted.extend(crate::plots::write(dir, plots.plot_format, stem, &figure)?),
-            None => eprintln!(
+            None => crate::terminal::errln(&format!(
                 "note: no {title} flutter errors to plot (no flutter point of the full model or of any reduced model in the range); {stem} not written"
-            ),
+            ))?,
         }
     }
     Ok(plotted)
@@ -383,7 +383,7 @@ fn full_pk_check(inp: &Inputs, full: &Flutter) -> Result<Option<PkCheckReport>> 
     let check = crate::pk_check::check(&inp.model, inp.sweep, crossing)?;
     let what = "full model's open-loop flutter point";
     if let Some(w) = check.warning(what, inp.model.k_max(), inp.quality.aero_states) {
-        eprintln!("{w}");
+        crate::terminal::errln(&w)?;
     }
     Ok(Some(check))
 }
@@ -434,12 +434,12 @@ pub fn run(args: &StudyArgs) -> Result<()> {
     let pk_check = if args.no_pk_check { None } else { Some(full_pk_check(&inputs, &cases.full)?) };
     let report = report(inputs, &cases, timing, pk_check);
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&report).expect("a study report serializes"));
+        crate::terminal::outln(&serde_json::to_string_pretty(&report).expect("a study report serializes"))?;
         return Ok(());
     }
-    print!("{}", report.text());
+    crate::terminal::out(&report.text())?;
     if !plotted.is_empty() {
-        println!("{}", crate::plots::written(&plotted));
+        crate::terminal::outln(&crate::plots::written(&plotted))?;
     }
     Ok(())
 }
