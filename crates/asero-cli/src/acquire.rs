@@ -4,8 +4,9 @@
 //! the model ([`load_fit`]); [`obtain_fit_with_errors`] chooses between them. Also the
 //! assembled open-loop system of a command ([`prepare`]) and its `--gains` ([`gains_for`]).
 
-use crate::args::{FitMethodArg, FitOptions, FitSource, Lags, RootSearchArg};
+use crate::args::{FitMethodArg, FitOptions, FitSource, Lags, MAX_LAGS, RootSearchArg};
 use crate::labels::Unresolved;
+use crate::limits::MAX_AERO_STATES;
 use anyhow::{Context, Result, bail};
 use asero_model::{Format, Model};
 use asero_rfa::{
@@ -67,6 +68,10 @@ pub fn fit_settings_from(options: &FitOptions, method: Option<FitMethodArg>, mod
     };
     let n_lags = options.roots.as_ref().map(Vec::len).or(lags);
     let n_k = model.aero.tables.len();
+    check_lag_states(n_lags.unwrap_or_else(|| asero_rfa::automatic_lags(n_k)), method, model)?;
+    if let Some(g) = &options.roots {
+        warn_roots_range(g, model.k_max())?;
+    }
     if let Some(n) = n_lags.filter(|&n| n >= n_k) {
         crate::terminal::errln(&format!(
             "warning: {n} lags for {n_k} tabulated reduced frequencies: as many lag roots as tables or more, so \
@@ -85,6 +90,51 @@ pub fn fit_settings_from(options: &FitOptions, method: Option<FitMethodArg>, mod
         (false, _) => RootOptimization::default(),
     };
     Ok(FitSettings { method, roots, constraints, root_optimization, ..FitSettings::default() })
+}
+
+/// Refuses a fit whose lag states would exceed [`MAX_AERO_STATES`] (`n_L` for the
+/// minimum-state method, `n_L` per column of `Q` for Roger's) or whose `--roots` give more
+/// than [`MAX_LAGS`], before anything is allocated for it.
+fn check_lag_states(n_lags: usize, method: Method, model: &Model) -> Result<()> {
+    if n_lags > MAX_LAGS {
+        bail!(
+            "--roots: {n_lags} lag coefficients is more than the limit of {MAX_LAGS} lags (MAX_LAGS in \
+             crates/asero-cli/src/args.rs: lags need 2 (n_k - 1) equations per term, and real tabulations have 6-30 k)"
+        );
+    }
+    let states = match method {
+        Method::MinimumState => n_lags,
+        Method::Roger => n_lags.saturating_mul(model.n_columns()),
+    };
+    if states > MAX_AERO_STATES {
+        bail!(
+            "{n_lags} lags for {} columns of Q make {states} aerodynamic states, more than the limit of \
+             {MAX_AERO_STATES} (MAX_AERO_STATES in {}: the state matrices are dense); give fewer --lags, or use the \
+             minimum-state method (n_L states in all)",
+            model.n_columns(),
+            crate::limits::FILE
+        );
+    }
+    Ok(())
+}
+
+/// Warns about `--roots` far from this model's tabulated `k`: the root search keeps roots
+/// within `1e-3 k_max .. 10 k_max` (`asero_rfa`'s bounds), and a root far outside that
+/// hardly lags (above) or acts as a constant (below) anywhere in the tables, so the fit and
+/// the flutter points found with it may be poor without any other sign.
+fn warn_roots_range(roots: &[f64], k_max: f64) -> std::io::Result<()> {
+    let (lo, hi) = (1e-3 * k_max, 10.0 * k_max);
+    for &g in roots.iter().filter(|&&g| g < lo || g > hi) {
+        crate::terminal::errln(&format!(
+            "warning: --roots: gamma = {} lies outside 1e-3 k_max .. 10 k_max = {} .. {} of this model's tables \
+             (k_max = {k_max}), where the root search keeps roots; a lag root far above the tabulated k hardly lags \
+             there and one far below acts as a constant, so the fit may be poor where flutter is",
+            crate::limits::number(g),
+            crate::limits::number(lo),
+            crate::limits::number(hi)
+        ))?;
+    }
+    Ok(())
 }
 
 /// Parses `--constraints`: `regular`, `special:<modes>` (names or 0-based indices; a
@@ -122,16 +172,25 @@ pub fn parse_constraints(text: &str, model: &Model) -> Result<ConstraintSet> {
     let format = Format::from_path(path).with_context(|| {
         format!("--constraints {text}: expected regular, special:<modes>, or a constraint-set file (.ron or .json)")
     })?;
-    let body = std::fs::read_to_string(path).with_context(|| format!("{}: cannot read", path.display()))?;
+    let body = crate::files::read_text(path)?;
     asero_model::parse::from_str(&body, format).with_context(|| format!("{}", path.display()))
 }
 
 /// Reads a fit file and checks it against the model (well formed, same sizes and `k`).
 pub fn load_fit(path: &Path, model: &Model) -> Result<RationalApproximation> {
     let format = Format::from_path(path).with_context(|| format!("{}", path.display()))?;
-    let text = std::fs::read_to_string(path).with_context(|| format!("{}: cannot read", path.display()))?;
+    let text = crate::files::read_text(path)?;
     let a: RationalApproximation =
         asero_model::parse::from_str(&text, format).with_context(|| format!("{}", path.display()))?;
+    if a.aero_states() > MAX_AERO_STATES {
+        bail!(
+            "{}: {} aerodynamic states is more than the limit of {MAX_AERO_STATES} (MAX_AERO_STATES in {}: the \
+             state matrices are dense)",
+            path.display(),
+            a.aero_states(),
+            crate::limits::FILE
+        );
+    }
     let data = AeroData::from_model(model).with_context(|| format!("model '{}'", model.name))?;
     a.check_against(&data).with_context(|| format!("{}: does not match the model '{}'", path.display(), model.name))?;
     Ok(a)

@@ -4,8 +4,11 @@
 //! flight condition ([`SystemArgs`]) and the plot options ([`PlotArgs`]).
 //!
 //! This module owns the flags and their parsing into library values; it runs nothing and
-//! depends on no other module of the CLI.
+//! depends on no other module of the CLI but `limits`, whose value parsers range-check
+//! every number as it is parsed (the ranges are stated in the messages and in
+//! docs/limits.md).
 
+use crate::limits;
 use anyhow::{Result, bail};
 use asero_flutter::Sweep;
 use asero_statespace::FlightCondition;
@@ -38,8 +41,9 @@ pub struct FitOptions {
     pub lags: Option<Lags>,
     /// Starting lag coefficients gamma_i > 0, comma-separated, for the lag terms
     /// s/(s + gamma) (R = -diag(gamma)); optimized from there unless --fixed-roots.
-    /// Default: gamma_i = 1.7 k_max (i/(n_L+1))^2 (ZAERO's default).
-    #[arg(long, value_name = "G1,G2,..", value_delimiter = ',', allow_hyphen_values = true)]
+    /// Default: gamma_i = 1.7 k_max (i/(n_L+1))^2 (ZAERO's default). Each in (0, 1000], at
+    /// most 100 of them.
+    #[arg(long, value_name = "G1,G2,..", value_delimiter = ',', allow_hyphen_values = true, value_parser = limits::root)]
     pub roots: Option<Vec<f64>>,
     /// How to optimize the lag roots: gradient (the default, also without this flag) or
     /// nelder-mead.
@@ -65,8 +69,9 @@ pub enum Lags {
     Range(usize, usize),
 }
 
-/// Most lags a fit takes: far beyond any tabulation (the lags need `2 (n_k - 1)`
-/// equations per term), and a bound on the memory a typo can ask for.
+/// Most lags a fit takes (`--lags`, and the number of `--roots`): far beyond any
+/// tabulation (the lags need `2 (n_k - 1)` equations per term), and a bound on the memory
+/// a typo can ask for (docs/limits.md).
 pub const MAX_LAGS: usize = 100;
 
 fn parse_lags(text: &str) -> Result<Lags, String> {
@@ -76,7 +81,10 @@ fn parse_lags(text: &str) -> Result<Lags, String> {
             return Err("the number of lags must be at least 1".into());
         }
         if n > MAX_LAGS {
-            return Err(format!("{n} lags is more than the limit of {MAX_LAGS}"));
+            return Err(format!(
+                "{n} lags is more than the limit of {MAX_LAGS} (MAX_LAGS in crates/asero-cli/src/args.rs: lags need \
+                 2 (n_k - 1) equations per term, and real tabulations have 6-30 k)"
+            ));
         }
         Ok(n)
     };
@@ -112,14 +120,14 @@ pub struct FitSource {
 /// One flight condition: `--q Q --velocity V`, or `--density RHO --velocity V`.
 #[derive(clap::Args, Clone, Debug)]
 pub struct FlightArgs {
-    /// Dynamic pressure q (model units).
-    #[arg(long, conflicts_with = "density", allow_hyphen_values = true)]
+    /// Dynamic pressure q (model units; 0 to 1e12).
+    #[arg(long, conflicts_with = "density", allow_hyphen_values = true, value_parser = limits::dynamic_pressure)]
     pub q: Option<f64>,
-    /// Air density rho (q = rho V^2 / 2).
-    #[arg(long, allow_hyphen_values = true)]
+    /// Air density rho (q = rho V^2 / 2; 0 to 1e6).
+    #[arg(long, allow_hyphen_values = true, value_parser = limits::density)]
     pub density: Option<f64>,
-    /// True air speed V.
-    #[arg(long, allow_hyphen_values = true)]
+    /// True air speed V (1e-6 to 1e8).
+    #[arg(long, allow_hyphen_values = true, value_parser = limits::velocity)]
     pub velocity: f64,
 }
 
@@ -146,31 +154,38 @@ pub struct SystemArgs {
     /// The flight condition.
     #[command(flatten)]
     pub flight: FlightArgs,
-    /// Closed-loop gains G_c (n_u x n_y, row by row; n_u values for one sensor).
-    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+    /// Closed-loop gains G_c (n_u x n_y, row by row; n_u values for one sensor; each in
+    /// [-1e6, 1e6]).
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true, value_parser = limits::gain)]
     pub gains: Option<Vec<f64>>,
 }
 
 /// The swept range: `--velocity V --q-max Q [--q-min]` or `--density RHO --v-max V [--v-min]`.
 #[derive(clap::Args, Clone, Debug)]
 pub struct SweepArgs {
-    /// Fixed true air speed of a dynamic-pressure sweep.
-    #[arg(long, requires = "q_max", conflicts_with_all = ["density", "v_max", "v_min"], allow_hyphen_values = true)]
+    /// Fixed true air speed of a dynamic-pressure sweep (1e-6 to 1e8).
+    #[arg(
+        long,
+        requires = "q_max",
+        conflicts_with_all = ["density", "v_max", "v_min"],
+        allow_hyphen_values = true,
+        value_parser = limits::velocity
+    )]
     pub velocity: Option<f64>,
-    /// Largest dynamic pressure of the sweep.
-    #[arg(long, allow_hyphen_values = true)]
+    /// Largest dynamic pressure of the sweep (0 to 1e12).
+    #[arg(long, allow_hyphen_values = true, value_parser = limits::dynamic_pressure)]
     pub q_max: Option<f64>,
-    /// Smallest dynamic pressure (default 0).
-    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    /// Smallest dynamic pressure (default 0; below --q-max).
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true, value_parser = limits::dynamic_pressure)]
     pub q_min: f64,
-    /// Fixed density of a velocity sweep.
-    #[arg(long, requires = "v_max", allow_hyphen_values = true)]
+    /// Fixed density of a velocity sweep (0 to 1e6; positive for a sweep).
+    #[arg(long, requires = "v_max", allow_hyphen_values = true, value_parser = limits::density)]
     pub density: Option<f64>,
-    /// Largest speed of the sweep.
-    #[arg(long, allow_hyphen_values = true)]
+    /// Largest speed of the sweep (1e-6 to 1e8).
+    #[arg(long, allow_hyphen_values = true, value_parser = limits::velocity)]
     pub v_max: Option<f64>,
-    /// Smallest speed (default v_max / 20).
-    #[arg(long, allow_hyphen_values = true)]
+    /// Smallest speed (default v_max / 20; below --v-max).
+    #[arg(long, allow_hyphen_values = true, value_parser = limits::velocity)]
     pub v_min: Option<f64>,
 }
 

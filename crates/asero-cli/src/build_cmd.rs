@@ -29,8 +29,9 @@ pub struct BuildArgs {
 pub fn run(args: &BuildArgs) -> Result<()> {
     let path = &args.planform;
     let format = Format::from_path(path).with_context(|| format!("{}", path.display()))?;
-    let text = std::fs::read_to_string(path).with_context(|| format!("{}: cannot read", path.display()))?;
+    let text = files::read_text(path)?;
     let planform = Planform::parse(&text, format).with_context(|| format!("{}", path.display()))?;
+    files::refuse_input(&args.out)?;
     let start = Instant::now();
     let wing = Wing::new(&planform).with_context(|| format!("{}", path.display()))?;
     let model = wing.model().with_context(|| format!("{}", path.display()))?;

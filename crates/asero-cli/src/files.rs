@@ -1,16 +1,177 @@
 //! The CLI's file I/O: every read names the file in its error, every write is atomic
 //! (a temporary file in the same folder, renamed into place), so a failure never leaves a
 //! half-written output.
+//!
+//! Reads are bounded ([`read_bytes`]): only regular files are read (a device such as
+//! `/dev/zero` would never end, a FIFO could block for ever), at most
+//! [`MAX_INPUT_BYTES`] of them. Every file read is remembered, and a write to any of them —
+//! the same path, or the same file through a symbolic or hard link — is refused
+//! ([`refuse_input`]), so `asero fit M.ron --out M.ron` cannot replace its own model.
 
-use anyhow::{Context, Result};
+use crate::limits::{FILE, MAX_COLUMNS, MAX_INPUT_BYTES, MAX_MODES, MAX_TABLES};
+use anyhow::{Context, Result, bail};
 use asero_model::{Format, Model};
-use std::path::Path;
+use std::io::Read;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
 
-/// Reads and validates a model file; the format follows the extension.
+/// An input file of this run: the path as given, its canonical form, its `(device, inode)`.
+struct Input {
+    path: PathBuf,
+    canonical: Option<PathBuf>,
+    id: Option<(u64, u64)>,
+}
+
+/// The files read so far.
+static INPUTS: Mutex<Vec<Input>> = Mutex::new(Vec::new());
+
+#[cfg(unix)]
+fn file_id(meta: &std::fs::Metadata) -> Option<(u64, u64)> {
+    use std::os::unix::fs::MetadataExt;
+    Some((meta.dev(), meta.ino()))
+}
+
+#[cfg(not(unix))]
+fn file_id(_: &std::fs::Metadata) -> Option<(u64, u64)> {
+    None
+}
+
+/// What a path that is not a regular file is, for the error.
+fn kind(meta: &std::fs::Metadata) -> &'static str {
+    let t = meta.file_type();
+    if t.is_dir() {
+        return "a directory";
+    }
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt;
+        if t.is_char_device() || t.is_block_device() {
+            return "a device";
+        }
+        if t.is_fifo() {
+            return "a FIFO (named pipe)";
+        }
+        if t.is_socket() {
+            return "a socket";
+        }
+    }
+    "not a regular file"
+}
+
+fn check_regular(path: &Path, meta: &std::fs::Metadata) -> Result<()> {
+    if !meta.is_file() {
+        bail!(
+            "{}: is {} (after following links); inputs are read from regular files only (a device may never \
+             end, a FIFO may block)",
+            path.display(),
+            kind(meta)
+        );
+    }
+    Ok(())
+}
+
+fn too_large(path: &Path, what: String) -> anyhow::Error {
+    anyhow::anyhow!(
+        "{}: {what} is more than the limit of {MAX_INPUT_BYTES} bytes (256 MiB) for an input file (MAX_INPUT_BYTES: \
+         four times the largest real models; raise the constant in {FILE} for a larger file)",
+        path.display()
+    )
+}
+
+/// Reads an input file: a regular file (checked on the resolved path before opening it,
+/// and again on the file opened) of at most [`MAX_INPUT_BYTES`] (read through
+/// `Read::take`, so a file that grows meanwhile is still bounded). The file is remembered
+/// as an input ([`refuse_input`]).
+pub fn read_bytes(path: &Path) -> Result<Vec<u8>> {
+    let cannot = || format!("{}: cannot read", path.display());
+    let meta = std::fs::metadata(path).with_context(cannot)?;
+    check_regular(path, &meta)?;
+    if meta.len() > MAX_INPUT_BYTES {
+        return Err(too_large(path, format!("its size, {} bytes,", meta.len())));
+    }
+    let file = std::fs::File::open(path).with_context(cannot)?;
+    let meta = file.metadata().with_context(cannot)?;
+    check_regular(path, &meta)?;
+    let mut bytes = Vec::with_capacity(meta.len().min(MAX_INPUT_BYTES) as usize);
+    file.take(MAX_INPUT_BYTES + 1).read_to_end(&mut bytes).with_context(cannot)?;
+    if bytes.len() as u64 > MAX_INPUT_BYTES {
+        return Err(too_large(path, "what was read (it grew while being read)".into()));
+    }
+    let input = Input { path: path.to_path_buf(), canonical: std::fs::canonicalize(path).ok(), id: file_id(&meta) };
+    INPUTS.lock().unwrap_or_else(|e| e.into_inner()).push(input);
+    Ok(bytes)
+}
+
+/// [`read_bytes`] as UTF-8 text.
+pub fn read_text(path: &Path) -> Result<String> {
+    String::from_utf8(read_bytes(path)?).map_err(|e| {
+        anyhow::anyhow!(
+            "{}: cannot read: not UTF-8 text (invalid byte at offset {})",
+            path.display(),
+            e.utf8_error().valid_up_to()
+        )
+    })
+}
+
+/// Refuses to write `out` when it is one of the files read so far: the same canonical
+/// path, or, when it exists, the same `(device, inode)` (a hard or symbolic link to it).
+pub fn refuse_input(out: &Path) -> Result<()> {
+    let id = std::fs::metadata(out).ok().as_ref().and_then(file_id);
+    let canonical = canonical_target(out);
+    let inputs = INPUTS.lock().unwrap_or_else(|e| e.into_inner());
+    for input in inputs.iter() {
+        let same_id = id.is_some() && id == input.id;
+        let same_path = canonical.is_some() && canonical == input.canonical;
+        if same_id || same_path {
+            let how = if same_path { "" } else { " through a link" };
+            bail!(
+                "{}: is the input file {}{how}; refusing to overwrite an input: choose another output path",
+                out.display(),
+                input.path.display()
+            );
+        }
+    }
+    Ok(())
+}
+
+/// The canonical path of a file that may not exist yet: its folder's canonical path and
+/// its name.
+fn canonical_target(path: &Path) -> Option<PathBuf> {
+    if let Ok(c) = std::fs::canonicalize(path) {
+        return Some(c);
+    }
+    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    Some(std::fs::canonicalize(dir).ok()?.join(path.file_name()?))
+}
+
+/// Reads and validates a model file; the format follows the extension. Its sizes are
+/// checked against the limits of [`crate::limits`] ([`check_model_size`]).
 pub fn read_model(path: &Path) -> Result<Model> {
     let format = Format::from_path(path).with_context(|| format!("{}", path.display()))?;
-    let text = std::fs::read_to_string(path).with_context(|| format!("{}: cannot read", path.display()))?;
-    Model::from_str_as(&text, format).with_context(|| format!("{}", path.display()))
+    let text = read_text(path)?;
+    let model = Model::from_str_as(&text, format).with_context(|| format!("{}", path.display()))?;
+    check_model_size(&model).with_context(|| format!("{}", path.display()))?;
+    Ok(model)
+}
+
+/// The model's sizes against [`MAX_MODES`], [`MAX_COLUMNS`] and [`MAX_TABLES`], checked
+/// before any work on it allocates by them.
+pub fn check_model_size(model: &Model) -> Result<()> {
+    let limit = |what: &str, n: usize, max: usize, name: &str, reason: &str| -> Result<()> {
+        if n > max {
+            bail!("{n} {what} is more than the limit of {max} ({name}: {reason}; raise the constant in {FILE})");
+        }
+        Ok(())
+    };
+    limit("modes", model.n_modes(), MAX_MODES, "MAX_MODES", "five times the largest real models")?;
+    limit(
+        "control and gust columns",
+        model.n_controls() + model.n_gusts(),
+        MAX_COLUMNS,
+        "MAX_COLUMNS",
+        "real models have up to about 20 surfaces and a few gusts",
+    )?;
+    limit("aerodynamic tables", model.aero.tables.len(), MAX_TABLES, "MAX_TABLES", "real tabulations have 6-30 k")
 }
 
 /// Writes a model file in the format of the extension.
@@ -19,8 +180,10 @@ pub fn write_model(path: &Path, model: &Model) -> Result<()> {
     write_atomic(path, model.to_string_as(format).as_bytes())
 }
 
-/// Writes `bytes` to `path` through a temporary file and a rename.
+/// Writes `bytes` to `path` through a temporary file and a rename; refused when `path` is
+/// an input of this run ([`refuse_input`]).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    refuse_input(path)?;
     let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
     let name = path.file_name().with_context(|| format!("{}: not a file name", path.display()))?;
     let tmp = dir.join(format!(".{}.tmp{}", name.to_string_lossy(), std::process::id()));

@@ -79,6 +79,10 @@ pub fn run(args: &FitArgs) -> Result<()> {
         None => (0..model.n_modes()).map(|i| (i, i)).collect(),
     };
     let settings = crate::acquire::fit_settings_from(&args.options, args.method, &model)?;
+    if let Some(out) = &args.out {
+        // Before the work: the inputs are read (model, constraint set).
+        crate::files::refuse_input(out)?;
+    }
     let data = AeroData::from_model(&model).with_context(|| format!("{}", args.model.display()))?;
     let fit = fit_reporting(&data, &settings, &model.name).with_context(|| format!("{}: fit", args.model.display()))?;
     let mut plotted = Vec::new();
@@ -90,10 +94,16 @@ pub fn run(args: &FitArgs) -> Result<()> {
     if let Some(path) = &args.out {
         use asero_io::export::{ExportFormat, fit_to_csv, fit_to_mat, fit_to_npz};
         let bytes = match export {
-            None => asero_model::parse::to_string(&fit.approximation, Format::from_path(path)?).into_bytes(),
-            Some(ExportFormat::Mat) => fit_to_mat(&fit.approximation)?,
-            Some(ExportFormat::Npz) => fit_to_npz(&fit.approximation)?,
-            Some(ExportFormat::Csv) => fit_to_csv(&fit.approximation)?.into_bytes(),
+            None => {
+                // A fit file too holds finite numbers only (JSON would write null).
+                asero_io::export::check_fit(&fit.approximation).with_context(|| format!("{}", path.display()))?;
+                asero_model::parse::to_string(&fit.approximation, Format::from_path(path)?).into_bytes()
+            }
+            Some(ExportFormat::Mat) => fit_to_mat(&fit.approximation).with_context(|| format!("{}", path.display()))?,
+            Some(ExportFormat::Npz) => fit_to_npz(&fit.approximation).with_context(|| format!("{}", path.display()))?,
+            Some(ExportFormat::Csv) => {
+                fit_to_csv(&fit.approximation).with_context(|| format!("{}", path.display()))?.into_bytes()
+            }
             Some(ExportFormat::Json) => unreachable!(".json is a fit file"),
         };
         crate::files::write_atomic(path, &bytes)?;

@@ -31,12 +31,13 @@ pub struct FlutterArgs {
     /// The swept range.
     #[command(flatten)]
     pub sweep: SweepArgs,
-    /// Closed-loop gains G_c (n_u x n_y, row by row; n_u values for one sensor).
-    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+    /// Closed-loop gains G_c (n_u x n_y, row by row; n_u values for one sensor; each in
+    /// [-1e6, 1e6]).
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true, value_parser = crate::limits::gain)]
     pub gains: Option<Vec<f64>>,
-    /// Upper end of the frequency range of interest, rad/s (default: k_max V / b, the
-    /// largest tabulated k at the crossing's speed).
-    #[arg(long)]
+    /// Upper end of the frequency range of interest, rad/s, in (0, 1e8] (default: k_max V /
+    /// b, the largest tabulated k at the crossing's speed).
+    #[arg(long, allow_hyphen_values = true, value_parser = crate::limits::omega_max)]
     pub omega_max: Option<f64>,
     /// Write every tracked branch to this CSV file.
     #[arg(long, value_name = "FILE.csv")]
@@ -426,6 +427,9 @@ pub fn run(args: &FlutterArgs) -> Result<()> {
     let sweep = args.sweep.sweep()?;
     sweep.validate()?;
     let (model, asm) = prepare(&args.model, &args.fit)?;
+    if let Some(p) = &args.loci {
+        crate::files::refuse_input(p)?;
+    }
     let settings = LocusSettings { omega_max: args.omega_max, ..LocusSettings::default() };
     let r = search(&asm, sweep, args.gains.as_deref(), &settings)?;
     if let Some(p) = &args.loci {

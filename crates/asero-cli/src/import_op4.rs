@@ -35,13 +35,14 @@ pub struct ImportOp4Args {
     pub aero: String,
     /// The reduced frequencies of the aerodynamic tables, in file order, comma-separated;
     /// the first must be 0 or at most 1e-3 (the steady table).
-    #[arg(long, value_name = "K,K,...", value_delimiter = ',', required = true)]
+    #[arg(long, value_name = "K,K,...", value_delimiter = ',', required = true, allow_hyphen_values = true, value_parser = crate::limits::reduced_frequency)]
     pub k: Vec<f64>,
-    /// Reference semichord b of the reduced frequencies (k = ω b / V), in model units.
-    #[arg(long, value_name = "B")]
+    /// Reference semichord b of the reduced frequencies (k = ω b / V), in model units
+    /// (1e-6 to 1e9).
+    #[arg(long, value_name = "B", allow_hyphen_values = true, value_parser = crate::limits::semichord)]
     pub semichord: f64,
-    /// Mach number of the aerodynamics (recorded in the model).
-    #[arg(long, value_name = "M", default_value_t = 0.0)]
+    /// Mach number of the aerodynamics (recorded in the model; 0 to 100).
+    #[arg(long, value_name = "M", default_value_t = 0.0, allow_hyphen_values = true, value_parser = crate::limits::mach)]
     pub mach: f64,
     /// The model's name (default: the file name and matrix names).
     #[arg(long)]
@@ -54,7 +55,7 @@ pub struct ImportOp4Args {
 /// Runs `asero import-op4`.
 pub fn run(args: &ImportOp4Args) -> Result<()> {
     let file = &args.file;
-    let bytes = std::fs::read(file).with_context(|| format!("{}: cannot read", file.display()))?;
+    let bytes = crate::files::read_bytes(file)?;
     let matrices = op4::read(&bytes).with_context(|| format!("{}", file.display()))?;
     let names = ImportNames {
         mass: args.mass.clone(),

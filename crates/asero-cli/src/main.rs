@@ -15,14 +15,15 @@ mod flutter_cmd;
 mod import_op4;
 mod labels;
 mod lag_sweep;
+mod limits;
 mod pk_check;
 mod plots;
 mod progress;
 mod reduce_cmd;
 mod study;
 mod system_cmd;
-
 mod terminal;
+
 use anyhow::{Context, Result};
 use asero_model::Model;
 use clap::{Parser, Subcommand};

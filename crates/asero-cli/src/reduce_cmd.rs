@@ -53,14 +53,16 @@ pub struct ReduceArgs {
         conflicts_with = "eliminate_highest"
     )]
     pub eliminate: Option<Vec<String>>,
-    /// Eliminate the N modes of highest natural frequency (ranked by K_ii / M_ii at q = 0).
-    #[arg(long, value_name = "N")]
+    /// Eliminate the N modes of highest natural frequency (ranked by K_ii / M_ii at q = 0;
+    /// 1 to n_modes - 1).
+    #[arg(long, value_name = "N", value_parser = crate::limits::at_least_one)]
     pub eliminate_highest: Option<usize>,
     /// Reduction method.
     #[arg(long, value_enum)]
     pub method: ReduceMethod,
-    /// Closed-loop gains G_c (n_u x n_y, row by row): the reduced closed loop, Eq. (25).
-    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+    /// Closed-loop gains G_c (n_u x n_y, row by row): the reduced closed loop, Eq. (25);
+    /// each in [-1e6, 1e6].
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true, value_parser = crate::limits::gain)]
     pub gains: Option<Vec<f64>>,
     /// Output file: .json, .mat, .npz or .csv, by extension; JSON on stdout when absent.
     #[arg(long)]

@@ -5,7 +5,7 @@
 use crate::acquire::{gains_for, prepare};
 use crate::args::SystemArgs;
 use crate::labels::damping_ratio;
-use anyhow::Result;
+use anyhow::{Context, Result};
 use asero_statespace::{FlightCondition, SystemFile};
 use serde::Serialize;
 use std::path::PathBuf;
@@ -62,7 +62,10 @@ pub fn write_system(
     format: asero_io::export::ExportFormat,
     out: Option<&std::path::Path>,
 ) -> Result<()> {
-    use asero_io::export::{ExportFormat, system_to_csv, system_to_mat, system_to_npz};
+    use asero_io::export::{ExportFormat, check_system, system_to_csv, system_to_mat, system_to_npz};
+    let name = out.map_or_else(|| "stdout".to_string(), |p| p.display().to_string());
+    // Every format refuses a non-finite entry (JSON would write it as null).
+    check_system(file).with_context(|| format!("{name}: the system at {}", flight_text(&file.flight)))?;
     let bytes = match format {
         ExportFormat::Json => {
             let mut text = serde_json::to_string(file).expect("a system serializes");
@@ -77,6 +80,11 @@ pub fn write_system(
         Some(p) => crate::files::write_atomic(p, &bytes),
         None => Ok(crate::terminal::out_bytes(&bytes)?),
     }
+}
+
+/// A flight condition in an error message.
+fn flight_text(f: &FlightCondition) -> String {
+    format!("q = {}, V = {}", crate::limits::number(f.q), crate::limits::number(f.velocity))
 }
 
 /// Runs `asero roots`: the roots at the flight condition, each labelled by tracking it

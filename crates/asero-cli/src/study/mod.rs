@@ -60,13 +60,14 @@ pub struct StudyArgs {
     #[command(flatten)]
     pub sweep: SweepArgs,
     /// Largest number N of highest-frequency modes eliminated (default min(5, n_modes - 1)).
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", value_parser = crate::limits::at_least_one)]
     pub eliminate_up_to: Option<usize>,
-    /// Closed-loop gains G_c (n_u x n_y, row by row): closed-loop flutter too.
-    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+    /// Closed-loop gains G_c (n_u x n_y, row by row): closed-loop flutter too; each in
+    /// [-1e6, 1e6].
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true, value_parser = crate::limits::gain)]
     pub gains: Option<Vec<f64>>,
-    /// Root extractions timed per model (Table 3).
-    #[arg(long, default_value_t = 200, value_name = "COUNT")]
+    /// Root extractions timed per model (Table 3), 1 to 10000.
+    #[arg(long, default_value_t = 200, value_name = "COUNT", value_parser = crate::limits::repetitions)]
     pub repetitions: usize,
     /// Print JSON (docs/study-format.md).
     #[arg(long)]
