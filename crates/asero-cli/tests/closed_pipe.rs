@@ -3,9 +3,10 @@
 //! "panicked" on stderr).
 //!
 //! The closed pipe is made deterministic: the write end of a pipe whose only reader (the
-//! stdin of a process that has already exited) is gone, so the command's first write
-//! fails with `BrokenPipe` however fast it runs.
+//! stdin of a process that has already exited) is gone, checked by a probe write, so the
+//! command's first write fails with `BrokenPipe` however fast it runs.
 
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 
@@ -21,18 +22,27 @@ fn temp_dir(tag: &str) -> PathBuf {
     d
 }
 
-/// A pipe without a reader: the stdin of `asero --version`, which has exited.
+/// A pipe without a reader: the stdin of `asero --version`, which has exited. A probe
+/// byte confirms it: the write fails with `BrokenPipe` only when no process holds the read
+/// end any more (under load a rare pipe still took a write after the reader was waited
+/// for; such a pipe is not used). Once no reader is left, none can appear.
 fn closed_pipe() -> Stdio {
-    let mut reader = Command::new(BIN)
-        .arg("--version")
-        .stdin(Stdio::piped())
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .expect("asero runs");
-    let write_end = reader.stdin.take().expect("a piped stdin");
-    reader.wait().expect("asero --version ends");
-    Stdio::from(write_end)
+    for _ in 0..100 {
+        let mut reader = Command::new(BIN)
+            .arg("--version")
+            .stdin(Stdio::piped())
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("asero runs");
+        let mut write_end = reader.stdin.take().expect("a piped stdin");
+        reader.wait().expect("asero --version ends");
+        match write_end.write(b"x") {
+            Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => return Stdio::from(write_end),
+            _ => continue,
+        }
+    }
+    panic!("no pipe without a reader in 100 tries");
 }
 
 /// `asero args` with stdout closed; stderr captured.
