@@ -29,15 +29,15 @@ pub struct BuildArgs {
 pub fn run(args: &BuildArgs) -> Result<()> {
     let path = &args.planform;
     let format = Format::from_path(path).with_context(|| format!("{}", path.display()))?;
-    let text = std::fs::read_to_string(path).with_context(|| format!("{}: cannot read", path.display()))?;
+    let text = files::read_text(path)?;
     let planform = Planform::parse(&text, format).with_context(|| format!("{}", path.display()))?;
+    files::refuse_input(&args.out)?;
     let start = Instant::now();
     let wing = Wing::new(&planform).with_context(|| format!("{}", path.display()))?;
     let model = wing.model().with_context(|| format!("{}", path.display()))?;
     let seconds = start.elapsed().as_secs_f64();
     files::write_model(&args.out, &model)?;
-    print!("{}", summary(&wing, seconds, &args.out));
-    Ok(())
+    Ok(crate::terminal::out(&summary(&wing, seconds, &args.out))?)
 }
 
 fn summary(wing: &Wing, seconds: f64, out: &std::path::Path) -> String {

@@ -7,6 +7,7 @@
 
 use crate::acquire::fit_reporting;
 use crate::args::{FitMethodArg, FitOptions, Lags, PlotArgs, SweepArgs};
+use crate::terminal;
 use anyhow::{Context, Result, bail};
 use asero_model::{Format, Model};
 use asero_rfa::{AeroData, ConstraintSet, Fit, FitLimit, Method, Status, TermError};
@@ -78,6 +79,10 @@ pub fn run(args: &FitArgs) -> Result<()> {
         None => (0..model.n_modes()).map(|i| (i, i)).collect(),
     };
     let settings = crate::acquire::fit_settings_from(&args.options, args.method, &model)?;
+    if let Some(out) = &args.out {
+        // Before the work: the inputs are read (model, constraint set).
+        crate::files::refuse_input(out)?;
+    }
     let data = AeroData::from_model(&model).with_context(|| format!("{}", args.model.display()))?;
     let fit = fit_reporting(&data, &settings, &model.name).with_context(|| format!("{}: fit", args.model.display()))?;
     let mut plotted = Vec::new();
@@ -89,24 +94,30 @@ pub fn run(args: &FitArgs) -> Result<()> {
     if let Some(path) = &args.out {
         use asero_io::export::{ExportFormat, fit_to_csv, fit_to_mat, fit_to_npz};
         let bytes = match export {
-            None => asero_model::parse::to_string(&fit.approximation, Format::from_path(path)?).into_bytes(),
-            Some(ExportFormat::Mat) => fit_to_mat(&fit.approximation)?,
-            Some(ExportFormat::Npz) => fit_to_npz(&fit.approximation)?,
-            Some(ExportFormat::Csv) => fit_to_csv(&fit.approximation)?.into_bytes(),
+            None => {
+                // A fit file too holds finite numbers only (JSON would write null).
+                asero_io::export::check_fit(&fit.approximation).with_context(|| format!("{}", path.display()))?;
+                asero_model::parse::to_string(&fit.approximation, Format::from_path(path)?).into_bytes()
+            }
+            Some(ExportFormat::Mat) => fit_to_mat(&fit.approximation).with_context(|| format!("{}", path.display()))?,
+            Some(ExportFormat::Npz) => fit_to_npz(&fit.approximation).with_context(|| format!("{}", path.display()))?,
+            Some(ExportFormat::Csv) => {
+                fit_to_csv(&fit.approximation).with_context(|| format!("{}", path.display()))?.into_bytes()
+            }
             Some(ExportFormat::Json) => unreachable!(".json is a fit file"),
         };
         crate::files::write_atomic(path, &bytes)?;
     }
     let report = FitReport::new(&model, &fit, args.out.as_deref());
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&report).expect("a fit report serializes"));
+        terminal::outln(&serde_json::to_string_pretty(&report).expect("a fit report serializes"))?;
     } else {
-        print!("{}", report.text());
+        terminal::out(&report.text())?;
         if let Some(p) = &args.out {
-            println!("fit written to {}", p.display());
+            terminal::outln(&format!("fit written to {}", p.display()))?;
         }
         if !plotted.is_empty() {
-            println!("{}", crate::plots::written(&plotted));
+            terminal::outln(&crate::plots::written(&plotted))?;
         }
     }
     Ok(())
@@ -127,7 +138,7 @@ fn run_range(args: &FitArgs, model: &Model, range: (usize, usize)) -> Result<()>
         true => {
             let s = args.sweep.sweep()?;
             s.validate()?;
-            crate::acquire::warn_left_out(model);
+            crate::acquire::warn_left_out(model)?;
             Some(s)
         }
         false => None,
@@ -145,18 +156,18 @@ fn run_range(args: &FitArgs, model: &Model, range: (usize, usize)) -> Result<()>
             Some(figure) => {
                 plotted.extend(crate::plots::write(dir, args.plots.plot_format, "fit-lags-flutter", &figure)?)
             }
-            None if sweep.is_some() => {
-                eprintln!("note: no fit has a flutter onset with a p-k point in the range: no fit-lags-flutter plot")
-            }
+            None if sweep.is_some() => terminal::errln(
+                "note: no fit has a flutter onset with a p-k point in the range: no fit-lags-flutter plot",
+            )?,
             None => {}
         }
     }
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&report).expect("a lag sweep serializes"));
+        terminal::outln(&serde_json::to_string_pretty(&report).expect("a lag sweep serializes"))?;
     } else {
-        print!("{}", report.text());
+        terminal::out(&report.text())?;
         if !plotted.is_empty() {
-            println!("{}", crate::plots::written(&plotted));
+            terminal::outln(&crate::plots::written(&plotted))?;
         }
     }
     Ok(())

@@ -31,12 +31,13 @@ pub struct FlutterArgs {
     /// The swept range.
     #[command(flatten)]
     pub sweep: SweepArgs,
-    /// Closed-loop gains G_c (n_u x n_y, row by row; n_u values for one sensor).
-    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+    /// Closed-loop gains G_c (n_u x n_y, row by row; n_u values for one sensor; each in
+    /// [-1e6, 1e6]).
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true, value_parser = crate::limits::gain)]
     pub gains: Option<Vec<f64>>,
-    /// Upper end of the frequency range of interest, rad/s (default: k_max V / b, the
-    /// largest tabulated k at the crossing's speed).
-    #[arg(long)]
+    /// Upper end of the frequency range of interest, rad/s, in (0, 1e8] (default: k_max V /
+    /// b, the largest tabulated k at the crossing's speed).
+    #[arg(long, allow_hyphen_values = true, value_parser = crate::limits::omega_max)]
     pub omega_max: Option<f64>,
     /// Write every tracked branch to this CSV file.
     #[arg(long, value_name = "FILE.csv")]
@@ -85,7 +86,7 @@ pub fn search(asm: &Assembler, sweep: Sweep, gains: Option<&[f64]>, settings: &L
         }
         None => flutter_search_with_progress(asm, sweep, settings, &mut report),
     };
-    reporter.finish("sweep done");
+    reporter.finish("sweep done")?;
     Ok(result?)
 }
 
@@ -468,22 +469,22 @@ fn frequency_domain(args: &FlutterArgs) -> Result<()> {
         )?;
         plotted = crate::plots::write(dir, args.plots.plot_format, "damping-frequency", &figure)?;
     }
-    print_report(&report, args.json, &plotted);
-    Ok(())
+    Ok(print_report(&report, args.json, &plotted)?)
 }
 
-fn print_report(report: &FlutterReport, json: bool, plotted: &[PathBuf]) {
+fn print_report(report: &FlutterReport, json: bool, plotted: &[PathBuf]) -> std::io::Result<()> {
+    use crate::terminal;
     if let Some(w) = unstable_warning(&report.unstable_at_start, "the system") {
-        eprintln!("{w}");
+        terminal::errln(&w)?;
     }
     if json {
-        println!("{}", serde_json::to_string_pretty(report).expect("a flutter report serializes"));
-        return;
+        return terminal::outln(&serde_json::to_string_pretty(report).expect("a flutter report serializes"));
     }
-    print!("{}", report.text());
+    terminal::out(&report.text())?;
     if !plotted.is_empty() {
-        println!("{}", crate::plots::written(plotted));
+        terminal::outln(&crate::plots::written(plotted))?;
     }
+    Ok(())
 }
 
 /// Runs `asero flutter`.
@@ -494,6 +495,9 @@ pub fn run(args: &FlutterArgs) -> Result<()> {
     let sweep = args.sweep.sweep()?;
     sweep.validate()?;
     let (model, asm) = prepare(&args.model, &args.fit)?;
+    if let Some(p) = &args.loci {
+        crate::files::refuse_input(p)?;
+    }
     let settings = LocusSettings { omega_max: args.omega_max, ..LocusSettings::default() };
     let r = search(&asm, sweep, args.gains.as_deref(), &settings)?;
     if let Some(p) = &args.loci {
@@ -509,9 +513,8 @@ pub fn run(args: &FlutterArgs) -> Result<()> {
     if !args.no_pk_check {
         report.add_pk_checks(&model, args.gains.is_some())?;
         for w in report.pk_warnings(model.k_max(), asm.aero_states()) {
-            eprintln!("{w}");
+            crate::terminal::errln(&w)?;
         }
     }
-    print_report(&report, args.json, &plotted);
-    Ok(())
+    Ok(print_report(&report, args.json, &plotted)?)
 }

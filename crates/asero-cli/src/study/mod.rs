@@ -61,13 +61,14 @@ pub struct StudyArgs {
     #[command(flatten)]
     pub sweep: SweepArgs,
     /// Largest number N of highest-frequency modes eliminated (default min(5, n_modes - 1)).
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", value_parser = crate::limits::at_least_one)]
     pub eliminate_up_to: Option<usize>,
-    /// Closed-loop gains G_c (n_u x n_y, row by row): closed-loop flutter too.
-    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+    /// Closed-loop gains G_c (n_u x n_y, row by row): closed-loop flutter too; each in
+    /// [-1e6, 1e6].
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true, value_parser = crate::limits::gain)]
     pub gains: Option<Vec<f64>>,
-    /// Root extractions timed per model (Table 3).
-    #[arg(long, default_value_t = 200, value_name = "COUNT")]
+    /// Root extractions timed per model (Table 3), 1 to 10000.
+    #[arg(long, default_value_t = 200, value_name = "COUNT", value_parser = crate::limits::repetitions)]
     pub repetitions: usize,
     /// Print JSON (docs/study-format.md).
     #[arg(long)]
@@ -238,7 +239,7 @@ impl Inputs {
             regular_fit.options.constraints = Some("regular".into());
         }
         let (asm, quality) = assembler(&model, &regular_fit, &label)?;
-        crate::acquire::warn_left_out(&model);
+        crate::acquire::warn_left_out(&model)?;
         let rest = sweep.flight(sweep.bounds().0)?;
         let default_gains = args.model.is_none().then(asero_wing::Samples::fighter_wing_gains);
         let gain_list = args.gains.clone().or(default_gains);
@@ -308,7 +309,7 @@ impl Cases {
         } else {
             None
         };
-        progress.finish(&format!("{cases} flutter cases"));
+        progress.finish(&format!("{cases} flutter cases"))?;
         Ok(Cases { full, rows, special, unstable })
     }
 
@@ -395,9 +396,9 @@ fn plots(inp: &Inputs, cases: &Cases, plots: &PlotArgs) -> Result<Vec<PathBuf>> 
             cases.unstable.iter().filter(|u| u.loop_ == loop_key && u.roots.iter().any(|r| !r.beyond_table)).count();
         match crate::plots::study(&inp.model.name, title, &errors, unstable) {
             Some(figure) => plotted.extend(crate::plots::write(dir, plots.plot_format, stem, &figure)?),
-            None => eprintln!(
+            None => crate::terminal::errln(&format!(
                 "note: no {title} flutter errors to plot (no flutter point of the full model or of any reduced model in the range); {stem} not written"
-            ),
+            ))?,
         }
     }
     Ok(plotted)
@@ -417,7 +418,7 @@ fn full_pk_check(inp: &Inputs, full: &Flutter) -> Result<Option<PkCheckReport>> 
     let check = crate::pk_check::check(&inp.model, inp.sweep, crossing)?;
     let what = "full model's open-loop flutter point";
     if let Some(w) = check.warning(what, inp.model.k_max(), inp.quality.aero_states) {
-        eprintln!("{w}");
+        crate::terminal::errln(&w)?;
     }
     Ok(Some(check))
 }
@@ -470,22 +471,22 @@ pub fn run(args: &StudyArgs) -> Result<()> {
     let report = report(inputs, &cases, timing, pk_check);
     let inside = report.unstable_at_start.iter().filter(|u| u.roots.iter().any(|r| !r.beyond_table)).count();
     if inside > 0 {
-        eprintln!(
+        crate::terminal::errln(&format!(
             "warning: {inside} study case(s) unstable at the start of the sweep within the tabulated k (listed in the report): their flutter points are not crossings from a stable start"
-        );
+        ))?;
     } else if !report.unstable_at_start.is_empty() {
-        eprintln!(
+        crate::terminal::errln(&format!(
             "note: {} study case(s) have roots unstable at the start of the sweep beyond the tabulated k (the fit extrapolates there; listed in the report)",
             report.unstable_at_start.len()
-        );
+        ))?;
     }
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&report).expect("a study report serializes"));
+        crate::terminal::outln(&serde_json::to_string_pretty(&report).expect("a study report serializes"))?;
         return Ok(());
     }
-    print!("{}", report.text());
+    crate::terminal::out(&report.text())?;
     if !plotted.is_empty() {
-        println!("{}", crate::plots::written(&plotted));
+        crate::terminal::outln(&crate::plots::written(&plotted))?;
     }
     Ok(())
 }
