@@ -324,9 +324,8 @@ fn absurd_planform_numbers_name_the_field() {
     let mut p = small_wing();
     p.panels[0].tip_chord = 1e308;
     let e = message(&p);
-    // (FieldError prints the value in Rust's plain form, 309 digits for 1e308: the tests
-    // check the field and the range.)
-    assert!(e.starts_with("panels[0].tip_chord: value 1000") && e.contains("is out of range: beyond 4e5"), "{e}");
+    // (FieldError prints a long value in exponent form: 1e308, not 309 digits.)
+    assert!(e.starts_with("panels[0].tip_chord: value 1e308 is out of range: beyond 4e5"), "{e}");
     let mut p = small_wing();
     p.panels[0].root_leading_edge[1] = f64::INFINITY;
     assert!(message(&p).starts_with("panels[0].root_leading_edge[1]: value inf is not finite"));
@@ -369,7 +368,7 @@ fn absurd_planform_numbers_name_the_field() {
     p.gust.as_mut().unwrap().filter = Some(asero_model::GustFilter::Dryden { sigma: 1.0, scale_length: 1e-300 });
     let e = message(&p);
     assert!(
-        e.starts_with("gust.filter.dryden.scale_length: value 0.000") && e.contains("must lie in [4e-4, 4e8]"),
+        e.starts_with("gust.filter.dryden.scale_length: value 1e-300") && e.contains("must lie in [4e-4, 4e8]"),
         "{e}"
     );
     p.gust.as_mut().unwrap().filter = Some(asero_model::GustFilter::Dryden { sigma: 1.0, scale_length: 300.0 });
