@@ -236,3 +236,68 @@ proptest! {
         let _ = op4::read(&bytes);
     }
 }
+
+/// A binary header record (little-endian) for an `ncols × nrows` matrix of `type_code`,
+/// form rectangular, and its end record (`NCOL + 1`, one double): a whole matrix with no
+/// stored column, `32 + 28 = 60` bytes.
+fn empty_matrix(name: &[u8; 8], nrows: i32, ncols: i32, type_code: i32) -> Vec<u8> {
+    let mut b = Vec::new();
+    for x in [24, ncols, nrows, 2, type_code] {
+        b.extend_from_slice(&x.to_le_bytes());
+    }
+    b.extend_from_slice(name);
+    b.extend_from_slice(&24i32.to_le_bytes());
+    for x in [20, ncols + 1, 1, 2] {
+        b.extend_from_slice(&x.to_le_bytes());
+    }
+    b.extend_from_slice(&1.0f64.to_le_bytes());
+    b.extend_from_slice(&20i32.to_le_bytes());
+    b
+}
+
+/// Issue 14's 120-byte file: two complex double matrices of 11585 x 11585 (each just under
+/// the per-matrix limit MAX_ENTRIES = 2^27, 2 GiB of values) without a stored column. The
+/// reader held 2 GiB for it before; the file's size now bounds what it allocates, so the
+/// first header fails, naming the limit and the constants that set it.
+#[test]
+fn a_small_file_cannot_claim_gigabytes() {
+    let n = 11585;
+    assert!(n * n <= op4::MAX_ENTRIES, "each matrix alone passes the per-matrix limit");
+    let mut bytes = empty_matrix(b"QHHL    ", n as i32, n as i32, 4);
+    bytes.extend(empty_matrix(b"QHHL2   ", n as i32, n as i32, 4));
+    assert_eq!(bytes.len(), 120);
+    let allowed = op4::FREE_ENTRIES + 120 * op4::ENTRIES_PER_BYTE;
+    assert_eq!(op4::max_file_entries(120), allowed);
+    let e = check(&bytes, Location::Byte(0), Some("QHHL"), "more than this reader gives a file of 120 bytes");
+    assert_eq!(e.kind, Op4ErrorKind::FileTooLarge { entries: n * n, allowed, bytes: 120 });
+    let message = e.to_string();
+    for name in ["FREE_ENTRIES", "ENTRIES_PER_BYTE", "MAX_FILE_ENTRIES", &allowed.to_string()] {
+        assert!(message.contains(name), "'{message}' names {name}");
+    }
+    // The same file as ASCII text is refused alike (a text's size is its length).
+    let ascii = format!("{n:8}{n:8}       2       4QHHL    1P,3E23.16\n{:8}       1       2\n", n + 1);
+    let e = op4::read(ascii.as_bytes()).expect_err("a short text claiming 2^27 entries");
+    assert!(matches!(e.kind, Op4ErrorKind::FileTooLarge { .. }), "{e}");
+}
+
+/// The limit is for the whole file: matrices that each fit it may not add up past it,
+/// and the error names the matrix that does.
+#[test]
+fn the_entry_limit_counts_every_matrix_of_the_file() {
+    // 1448^2 = 2,096,704 entries each: two fit in FREE_ENTRIES (2^22 = 4,194,304) and the
+    // 180 bytes of three matrices add 46,080, so the third passes the limit.
+    let n: i32 = 1448;
+    let mut bytes = empty_matrix(b"A       ", n, n, 2);
+    bytes.extend(empty_matrix(b"B       ", n, n, 2));
+    let two = op4::read(&bytes).expect("two matrices within the limit");
+    assert_eq!(two.len(), 2);
+    assert!(two[1].as_real().unwrap().iter().all(|&x| x == 0.0), "no stored column: zeros");
+    bytes.extend(empty_matrix(b"C       ", n, n, 2));
+    let e = check(&bytes, Location::Byte(120), Some("C"), "more than this reader gives a file of 180 bytes");
+    assert_eq!(
+        e.kind,
+        Op4ErrorKind::FileTooLarge { entries: 3 * (n * n) as usize, allowed: op4::max_file_entries(180), bytes: 180 }
+    );
+    // The size-dependent part never passes the absolute limit.
+    assert_eq!(op4::max_file_entries(usize::MAX), op4::MAX_FILE_ENTRIES);
+}

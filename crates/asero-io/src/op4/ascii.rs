@@ -17,40 +17,43 @@
 
 use super::fortran::{format_e, parse_int, parse_real};
 use super::{
-    AsciiDigits, Builder, Layout, Location, Op4Error, Op4ErrorKind, Op4Matrix, Precision, RawHeader, WriteOptions,
-    column_plans, effective_layout, words_per_real,
+    AsciiDigits, Builder, EntryBudget, Layout, Location, Op4Error, Op4ErrorKind, Op4Matrix, Precision, RawHeader,
+    WriteOptions, column_plans, effective_layout, words_per_real,
 };
 use std::fmt::Write;
 
+/// The lines of a text, one at a time (no list of them is made: a text of many short lines
+/// costs no more memory than its own).
 struct Lines<'a> {
-    lines: Vec<&'a str>,
-    next: usize,
+    lines: std::iter::Peekable<std::str::Split<'a, char>>,
+    /// Lines taken so far.
+    taken: usize,
 }
 
 impl<'a> Lines<'a> {
     fn new(text: &'a str) -> Lines<'a> {
-        Lines { lines: text.split('\n').map(|l| l.strip_suffix('\r').unwrap_or(l)).collect(), next: 0 }
+        Lines { lines: text.split('\n').peekable(), taken: 0 }
     }
 
-    /// The next line and its 1-based number.
+    /// The next line (without its `\r\n` or `\n`) and its 1-based number.
     fn next(&mut self) -> Option<(usize, &'a str)> {
-        let l = *self.lines.get(self.next)?;
-        self.next += 1;
-        Some((self.next, l))
+        let l = self.lines.next()?;
+        self.taken += 1;
+        Some((self.taken, l.strip_suffix('\r').unwrap_or(l)))
     }
 
     /// The number the next line would have (for errors at the end of the file).
     fn next_number(&self) -> usize {
-        self.next + 1
+        self.taken + 1
     }
 
     /// Skips blank lines; whether a non-blank line remains.
     fn skip_blank(&mut self) -> bool {
-        while let Some(l) = self.lines.get(self.next) {
+        while let Some(l) = self.lines.peek() {
             if !l.trim().is_empty() {
                 return true;
             }
-            self.next += 1;
+            self.next();
         }
         false
     }
@@ -258,11 +261,12 @@ fn read_matrix(lines: &mut Lines<'_>, b: &mut Builder, fmt: NumberFormat) -> Res
 
 pub(super) fn read(text: &str) -> Result<Vec<Op4Matrix>, Op4Error> {
     let mut lines = Lines::new(text);
+    let mut budget = EntryBudget::new(text.len());
     let mut out = Vec::new();
     while lines.skip_blank() {
         let (ln, line) = lines.next().expect("skip_blank saw a line");
         let (raw, fmt) = parse_header(line, ln)?;
-        let mut b = Builder::new(raw, Location::Line(ln))?;
+        let mut b = Builder::new(raw, Location::Line(ln), &mut budget)?;
         read_matrix(&mut lines, &mut b, fmt)?;
         out.push(b.finish());
     }

@@ -9,8 +9,8 @@
 //! `L − 1` words of values.
 
 use super::{
-    Builder, Encoding, Layout, Location, Op4Error, Op4ErrorKind, Op4Matrix, Precision, RawHeader, WriteOptions,
-    column_plans, effective_layout, words_per_real,
+    Builder, Encoding, EntryBudget, Layout, Location, Op4Error, Op4ErrorKind, Op4Matrix, Precision, RawHeader,
+    WriteOptions, column_plans, effective_layout, words_per_real,
 };
 
 /// Byte order of a binary file.
@@ -45,6 +45,7 @@ struct Reader<'a> {
     bytes: &'a [u8],
     pos: usize,
     endian: Endian,
+    budget: EntryBudget,
 }
 
 /// One record: where it starts (its leading marker) and its payload.
@@ -168,7 +169,7 @@ impl<'a> Reader<'a> {
             type_code: self.i32_at(h.payload, 12) as i64,
             name,
         };
-        let mut b = Builder::new(raw, Location::Byte(h.start as u64))?;
+        let mut b = Builder::new(raw, Location::Byte(h.start as u64), &mut self.budget)?;
         let mut previous = 0;
         loop {
             if self.pos >= self.bytes.len() {
@@ -252,7 +253,7 @@ impl<'a> Reader<'a> {
 }
 
 pub(super) fn read(bytes: &[u8], endian: Endian) -> Result<Vec<Op4Matrix>, Op4Error> {
-    let mut r = Reader { bytes, pos: 0, endian };
+    let mut r = Reader { bytes, pos: 0, endian, budget: EntryBudget::new(bytes.len()) };
     let mut out = Vec::new();
     while r.pos < bytes.len() {
         out.push(r.matrix()?);

@@ -89,6 +89,21 @@ pub enum Op4ErrorKind {
         /// Columns in the header.
         ncols: usize,
     },
+    /// A header that takes the entries of the file's matrices past what its size allows
+    /// ([`crate::op4::max_file_entries`]).
+    #[error(
+        "the matrices up to this one hold {entries} entries in full storage, more than this reader gives a \
+         file of {bytes} bytes: at most {allowed} (2^22 + 256 per byte of the file, and never more than 2^27; \
+         the constants FREE_ENTRIES, ENTRIES_PER_BYTE and MAX_FILE_ENTRIES of asero_io::op4)"
+    )]
+    FileTooLarge {
+        /// Entries (`nrows × ncols`) of the matrices read so far, this one included.
+        entries: usize,
+        /// What the file's size allows.
+        allowed: usize,
+        /// The file's size in bytes.
+        bytes: usize,
+    },
     /// A file that is neither binary OUTPUT4 nor UTF-8 text.
     #[error("neither a binary OUTPUT4 file (no 24-byte header record) nor text")]
     NotText,

@@ -26,8 +26,37 @@ use std::path::Path;
 /// The largest number of entries (`nrows × ncols`) the reader allocates for one matrix:
 /// `2²⁷` (1 GiB of `f64`, 2 GiB complex). A header claiming more is reported as
 /// [`Op4ErrorKind::TooLarge`] instead of exhausting memory; the matrices of reduced-order
-/// aeroelastic models are far smaller.
+/// aeroelastic models are far smaller. A constant: see also the limit for the whole file,
+/// [`max_file_entries`].
 pub const MAX_ENTRIES: usize = 1 << 27;
+
+/// The largest number of entries of all the matrices of one file together, however large
+/// the file: `2²⁷`, as for one matrix ([`MAX_ENTRIES`]), so that no file makes the reader
+/// hold more than 1 GiB of real or 2 GiB of complex values. A constant.
+pub const MAX_FILE_ENTRIES: usize = 1 << 27;
+
+/// Entries (`nrows × ncols`, in the full storage the reader returns) that a file may hold
+/// whatever its size: `2²²` (a 2048 × 2048 matrix; 32 MiB of `f64`). See
+/// [`max_file_entries`].
+pub const FREE_ENTRIES: usize = 1 << 22;
+
+/// Entries a file may hold, beyond [`FREE_ENTRIES`], per byte of the file: 256. A stored
+/// value takes at least 4 bytes in a binary file and a character in an ASCII one, so this
+/// admits any matrix of which at least one entry in about a thousand is stored. See
+/// [`max_file_entries`].
+pub const ENTRIES_PER_BYTE: usize = 256;
+
+/// The most entries (`nrows × ncols`, summed over its matrices, in full storage) that the
+/// reader gives a file of `bytes` bytes: `min(MAX_FILE_ENTRIES, FREE_ENTRIES +
+/// ENTRIES_PER_BYTE · bytes)`. The full storage of a matrix is zeros where the file
+/// stores nothing, so a header alone could otherwise claim gigabytes; with this limit
+/// the memory the reader takes is justified by the size of its input (a 120-byte file
+/// gets at most `2²² + 30720` entries). A header that passes it is
+/// [`Op4ErrorKind::FileTooLarge`]. The limits are constants of this crate, not settings:
+/// the matrices of reduced-order aeroelastic models are far smaller.
+pub fn max_file_entries(bytes: usize) -> usize {
+    FREE_ENTRIES.saturating_add(ENTRIES_PER_BYTE.saturating_mul(bytes)).min(MAX_FILE_ENTRIES)
+}
 
 /// The number of rows at and above which a sparse matrix must be written in the `BIGMAT`
 /// form: the non-`BIGMAT` string header `IS = IROW + 65536 L` has 16 bits for the row.
@@ -359,7 +388,8 @@ pub fn detect_encoding(bytes: &[u8]) -> Encoding {
 ///   identity (ones on the leading diagonal).
 ///
 /// Errors name the byte offset (binary) or the line (ASCII) and what is wrong; no input
-/// makes the reader panic.
+/// makes the reader panic. A header past the size limits ([`MAX_ENTRIES`] for one matrix,
+/// [`max_file_entries`] for the file) is an error before anything is allocated for it.
 pub fn read(bytes: &[u8]) -> Result<Vec<Op4Matrix>, Op4Error> {
     match detect_encoding(bytes) {
         Encoding::Ascii if binary::is_64_bit(bytes) => Err(Op4Error::new(
@@ -589,9 +619,39 @@ struct Builder {
     precision: Precision,
     complex: bool,
     bigmat: bool,
-    re: Vec<f64>,
-    im: Vec<f64>,
+    /// The values in full storage, allocated at the header (within the [`EntryBudget`]),
+    /// filled as the records are read: no second copy is made at the end.
+    data: Op4Data,
     any_stored: bool,
+}
+
+/// The entries a reader may still allocate for the file it reads ([`max_file_entries`]).
+struct EntryBudget {
+    /// The file's size in bytes.
+    bytes: usize,
+    /// Entries of the matrices read so far.
+    used: usize,
+}
+
+impl EntryBudget {
+    fn new(bytes: usize) -> EntryBudget {
+        EntryBudget { bytes, used: 0 }
+    }
+
+    /// Takes `entries` more, or fails with [`Op4ErrorKind::FileTooLarge`].
+    fn take(&mut self, entries: usize, at: Location, matrix: &str) -> Result<(), Op4Error> {
+        let total = self.used.saturating_add(entries);
+        let allowed = max_file_entries(self.bytes);
+        if total > allowed {
+            return Err(Op4Error::new(
+                at,
+                Some(matrix),
+                Op4ErrorKind::FileTooLarge { entries: total, allowed, bytes: self.bytes },
+            ));
+        }
+        self.used = total;
+        Ok(())
+    }
 }
 
 /// The header fields as read, before they are checked.
@@ -604,7 +664,7 @@ struct RawHeader {
 }
 
 impl Builder {
-    fn new(h: RawHeader, at: Location) -> Result<Builder, Op4Error> {
+    fn new(h: RawHeader, at: Location, budget: &mut EntryBudget) -> Result<Builder, Op4Error> {
         let name = h.name.trim_matches(|c: char| c == ' ' || c == '\0').to_string();
         let bad = |reason: String| Err(Op4Error::new(at, Some(&name), Op4ErrorKind::BadHeader(reason)));
         if name.is_empty() {
@@ -639,6 +699,7 @@ impl Builder {
             }
         }
         let n = nrows * ncols;
+        budget.take(n, at, &name)?;
         Ok(Builder {
             name,
             nrows,
@@ -647,8 +708,11 @@ impl Builder {
             precision,
             complex,
             bigmat: h.nrows < 0 || nrows >= BIGMAT_ROWS,
-            re: vec![0.0; n],
-            im: if complex { vec![0.0; n] } else { Vec::new() },
+            data: if complex {
+                Op4Data::Complex(vec![Complex64::new(0.0, 0.0); n])
+            } else {
+                Op4Data::Real(vec![0.0; n])
+            },
             any_stored: false,
         })
     }
@@ -716,10 +780,10 @@ impl Builder {
             return Err(self.err(at, Op4ErrorKind::NonFinite { value: x, row: i + 1, column: col }));
         }
         let idx = i + (col - 1) * self.nrows;
-        if imag {
-            self.im[idx] = x;
-        } else {
-            self.re[idx] = x;
+        match &mut self.data {
+            Op4Data::Real(v) => v[idx] = x,
+            Op4Data::Complex(v) if imag => v[idx].im = x,
+            Op4Data::Complex(v) => v[idx].re = x,
         }
         self.any_stored = true;
         Ok(())
@@ -727,11 +791,7 @@ impl Builder {
 
     fn finish(self) -> Op4Matrix {
         let (nrows, ncols) = (self.nrows, self.ncols);
-        let mut data = if self.complex {
-            Op4Data::Complex(self.re.iter().zip(&self.im).map(|(&r, &i)| Complex64::new(r, i)).collect())
-        } else {
-            Op4Data::Real(self.re)
-        };
+        let mut data = self.data;
         let stored = |d: &Op4Data, idx: usize| match d {
             Op4Data::Real(v) => is_stored(v[idx]),
             Op4Data::Complex(v) => is_stored(v[idx].re) || is_stored(v[idx].im),
