@@ -301,3 +301,30 @@ fn the_entry_limit_counts_every_matrix_of_the_file() {
     // The size-dependent part never passes the absolute limit.
     assert_eq!(op4::max_file_entries(usize::MAX), op4::MAX_FILE_ENTRIES);
 }
+
+/// ASCII integers are read as i64, so a text may hold i64::MIN, which has no absolute
+/// value and no predecessor: the header's form (COSMIC's negated NF), a COSMIC column's
+/// negative IROW and a BIGMAT string's L each overflowed (a panic in debug builds, a
+/// wrapped value in release). Each is now an error naming the value. Found by review of
+/// the fuzz targets' reach: libFuzzer does not guess 19-digit integers (the OUTPUT4
+/// dictionary, fuzz/dicts/op4.dict, now gives it them).
+#[test]
+fn ascii_integers_at_i64_min_are_errors_not_overflows() {
+    let e = check(
+        b"1 1 -9223372036854775808 2 A\n2 1 1\n 1.0E+00\n",
+        Location::Line(1),
+        Some("A"),
+        "NF = -9223372036854775808 is not a Nastran matrix form",
+    );
+    assert!(matches!(e.kind, Op4ErrorKind::BadHeader(_)));
+    let e = check(b"1 1 2 2 A\n1 -9223372036854775808 1\n", Location::Line(2), Some("A"), "do not fit");
+    assert_eq!(e.kind, Op4ErrorKind::RowOutOfRange { row: i64::MIN, len: 1, nrows: 1 });
+    // NROW = -1: BIGMAT, whose string headers are `L IROW`.
+    let e = check(
+        b"1 -1 2 2 A\n1 0 4\n-9223372036854775808 1\n",
+        Location::Line(3),
+        Some("A"),
+        "a string length L = -9223372036854775808 is negative",
+    );
+    assert!(matches!(e.kind, Op4ErrorKind::BadLength(_)));
+}

@@ -203,7 +203,11 @@ fn read_matrix(lines: &mut Lines<'_>, b: &mut Builder, fmt: NumberFormat) -> Res
                     Op4ErrorKind::BadLength(format!("NW = {nw} numbers is not a whole number of complex entries")),
                 ));
             }
-            let row = b.check_rows(irow.abs(), b.entries(nw), at)?;
+            // IROW = i64::MIN has no absolute value: no row of any matrix.
+            let first = irow.checked_abs().ok_or_else(|| {
+                b.err(at, Op4ErrorKind::RowOutOfRange { row: irow, len: b.entries(nw), nrows: b.nrows })
+            })?;
+            let row = b.check_rows(first, b.entries(nw), at)?;
             read_values(lines, b, nw, fmt, |b, k, x, at| b.put(col, row, k, x, at))?;
         } else {
             let header_words = if b.bigmat { 2 } else { 1 };
@@ -239,7 +243,10 @@ fn read_matrix(lines: &mut Lines<'_>, b: &mut Builder, fmt: NumberFormat) -> Res
                     })?;
                     (v[0].div_euclid(65536), v[0].rem_euclid(65536))
                 };
-                let words = l_field - 1;
+                // A BIGMAT L is any integer of the line: L - 1 may overflow (L = i64::MIN).
+                let words = l_field.checked_sub(1).ok_or_else(|| {
+                    b.err(at, Op4ErrorKind::BadLength(format!("a string length L = {l_field} is negative")))
+                })?;
                 let reals = b.reals_in_words(words, at)?;
                 let consumed = words as usize + header_words;
                 if consumed > left {

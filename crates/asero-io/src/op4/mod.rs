@@ -677,7 +677,8 @@ impl Builder {
             return bad("NROW = 0".into());
         }
         // COSMIC NASTRAN writes the form negated in ASCII files.
-        let Some(form) = i32::try_from(h.form.abs()).ok().and_then(Form::from_code) else {
+        // `unsigned_abs`: `abs` of i64::MIN (a text header may hold it) overflows.
+        let Some(form) = i32::try_from(h.form.unsigned_abs()).ok().and_then(Form::from_code) else {
             return bad(format!(
                 "NF = {} is not a Nastran matrix form (1-11, 13, 15: square, rectangular, diagonal, …)",
                 h.form
