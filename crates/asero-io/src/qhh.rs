@@ -7,7 +7,7 @@
 //! matrix and the tables.
 
 use crate::error::ImportError;
-use crate::op4::{Form, Op4Matrix, Precision, all_named};
+use crate::op4::{Form, Op4Data, Op4Matrix, Precision, all_named};
 use num_complex::Complex64;
 
 /// A dense complex matrix, column-major: entry `(i, j)` at `i + j·nrows`.
@@ -62,14 +62,16 @@ pub fn split_side_by_side(m: &Op4Matrix, n_k: usize) -> Result<Vec<ComplexMatrix
         });
     }
     let width = m.ncols / n_k;
-    let all = m.to_complex();
-    Ok((0..n_k)
-        .map(|l| ComplexMatrix {
-            nrows: m.nrows,
-            ncols: width,
-            data: all[l * width * m.nrows..(l + 1) * width * m.nrows].to_vec(),
-        })
-        .collect())
+    // Each table is copied once from the matrix's own values (no whole complex copy first:
+    // the largest matrices the reader returns are gigabytes).
+    let table = |l: usize| {
+        let range = l * width * m.nrows..(l + 1) * width * m.nrows;
+        match &m.data {
+            Op4Data::Complex(v) => v[range].to_vec(),
+            Op4Data::Real(v) => v[range].iter().map(|&x| Complex64::new(x, 0.0)).collect(),
+        }
+    };
+    Ok((0..n_k).map(|l| ComplexMatrix { nrows: m.nrows, ncols: width, data: table(l) }).collect())
 }
 
 /// Joins tables of equal size side by side into one complex matrix (form rectangular), as
