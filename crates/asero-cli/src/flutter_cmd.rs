@@ -342,25 +342,22 @@ pub fn unstable_lines(roots: &[UnstableRoot]) -> Vec<String> {
 /// beyond the table).
 pub fn unstable_warning(roots: &[UnstableRoot], what: &str) -> Option<String> {
     let (inside, beyond): (Vec<&UnstableRoot>, Vec<&UnstableRoot>) = roots.iter().partition(|u| !u.beyond_table);
-    if inside.is_empty() {
-        return (!beyond.is_empty()).then(|| {
-            let names: Vec<&str> = beyond.iter().map(|u| u.branch.as_str()).collect();
-            format!(
-                "note: {what} has root(s) unstable at the start of the sweep beyond the tabulated k (the fit extrapolates there; not flutter): {}",
-                names.join(", ")
-            )
-        });
-    }
-    let roots = inside;
-    (!roots.is_empty()).then(|| {
-        let names: Vec<&str> = roots.iter().map(|u| u.branch.as_str()).collect();
-        format!(
+    let names = |list: &[&UnstableRoot]| list.iter().map(|u| u.branch.as_str()).collect::<Vec<_>>().join(", ");
+    if !inside.is_empty() {
+        Some(format!(
             "warning: {what} is unstable at the start of the sweep ({} root(s) with Re p > 0: {}); \
              this is not a crossing in the range: check the damping, the stiffness and the gains, or start the sweep lower",
-            roots.len(),
-            names.join(", ")
-        )
-    })
+            inside.len(),
+            names(&inside)
+        ))
+    } else if !beyond.is_empty() {
+        Some(format!(
+            "note: {what} has root(s) unstable at the start of the sweep beyond the tabulated k (the fit extrapolates there; not flutter): {}",
+            names(&beyond)
+        ))
+    } else {
+        None
+    }
 }
 
 /// What each checked point is called in the text and the warnings.

@@ -53,15 +53,10 @@ pub enum EigenError {
 
 /// The first non-finite entry of `a`, column by column, as an [`EigenError::NonFinite`].
 pub fn check_finite(a: &Mat<f64>) -> Result<(), EigenError> {
-    for col in 0..a.ncols() {
-        for row in 0..a.nrows() {
-            let value = a[(row, col)];
-            if !value.is_finite() {
-                return Err(EigenError::NonFinite { row, col, value });
-            }
-        }
+    match asero_statespace::linalg::first_non_finite(a) {
+        Some((row, col, value)) => Err(EigenError::NonFinite { row, col, value }),
+        None => Ok(()),
     }
-    Ok(())
 }
 
 /// Whether to compute eigenvectors (enum, not a boolean: call sites read as data).

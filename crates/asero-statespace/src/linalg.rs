@@ -29,3 +29,11 @@ pub fn from_rows(rows: &[Vec<f64>], nrows: usize, ncols: usize) -> Mat<f64> {
 pub fn to_rows(m: &Mat<f64>) -> Vec<Vec<f64>> {
     (0..m.nrows()).map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect()).collect()
 }
+
+/// The first non-finite entry of `m`, column by column, as `(row, col, value)`.
+pub fn first_non_finite(m: &Mat<f64>) -> Option<(usize, usize, f64)> {
+    (0..m.ncols()).flat_map(|col| (0..m.nrows()).map(move |row| (row, col))).find_map(|(row, col)| {
+        let value = m[(row, col)];
+        (!value.is_finite()).then_some((row, col, value))
+    })
+}

@@ -263,20 +263,9 @@ impl StateSpace {
             ("Dw", &self.Dw),
         ];
         for (matrix, m) in named {
-            for col in 0..m.ncols() {
-                for row in 0..m.nrows() {
-                    let value = m[(row, col)];
-                    if !value.is_finite() {
-                        return Err(StateSpaceError::NonFinite {
-                            matrix,
-                            row,
-                            col,
-                            value,
-                            q: self.flight.q,
-                            velocity: self.flight.velocity,
-                        });
-                    }
-                }
+            if let Some((row, col, value)) = crate::linalg::first_non_finite(m) {
+                let (q, velocity) = (self.flight.q, self.flight.velocity);
+                return Err(StateSpaceError::NonFinite { matrix, row, col, value, q, velocity });
             }
         }
         Ok(())

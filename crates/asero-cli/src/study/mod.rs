@@ -392,8 +392,7 @@ fn plots(inp: &Inputs, cases: &Cases, plots: &PlotArgs) -> Result<Vec<PathBuf>> 
             })
             .collect();
         let loop_key = if cl { "closed" } else { "open" };
-        let unstable =
-            cases.unstable.iter().filter(|u| u.loop_ == loop_key && u.roots.iter().any(|r| !r.beyond_table)).count();
+        let unstable = cases.unstable.iter().filter(|u| u.loop_ == loop_key && u.within_table()).count();
         match crate::plots::study(&inp.model.name, title, &errors, unstable) {
             Some(figure) => plotted.extend(crate::plots::write(dir, plots.plot_format, stem, &figure)?),
             None => crate::terminal::errln(&format!(
@@ -469,7 +468,7 @@ pub fn run(args: &StudyArgs) -> Result<()> {
     let timing = timing(&inputs, &cases.full, args.repetitions)?;
     let pk_check = if args.no_pk_check { None } else { Some(full_pk_check(&inputs, &cases.full)?) };
     let report = report(inputs, &cases, timing, pk_check);
-    let inside = report.unstable_at_start.iter().filter(|u| u.roots.iter().any(|r| !r.beyond_table)).count();
+    let inside = report.unstable_at_start.iter().filter(|u| u.within_table()).count();
     if inside > 0 {
         crate::terminal::errln(&format!(
             "warning: {inside} study case(s) unstable at the start of the sweep within the tabulated k (listed in the report): their flutter points are not crossings from a stable start"

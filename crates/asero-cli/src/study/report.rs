@@ -32,6 +32,14 @@ pub struct UnstableCase {
     pub roots: Vec<UnstableRoot>,
 }
 
+impl UnstableCase {
+    /// Whether a root of the case is unstable within the tabulated `k` (not only where the
+    /// fit extrapolates): the cases that are warned about and listed one by one.
+    pub fn within_table(&self) -> bool {
+        self.roots.iter().any(|r| !r.beyond_table)
+    }
+}
+
 /// `100 (x − reference) / reference`.
 pub fn pct(x: f64, reference: f64) -> f64 {
     100.0 * (x - reference) / reference
@@ -234,7 +242,7 @@ impl StudyReport {
         // Cases unstable within the table one line each; the reduced models' instabilities
         // beyond the table (the fit's extrapolation, repeated by every reduction) as a count.
         let (listed, counted): (Vec<&UnstableCase>, Vec<&UnstableCase>) =
-            self.unstable_at_start.iter().partition(|u| u.model == "full" || u.roots.iter().any(|r| !r.beyond_table));
+            self.unstable_at_start.iter().partition(|u| u.model == "full" || u.within_table());
         for u in listed {
             let roots: Vec<String> = u
                 .roots
