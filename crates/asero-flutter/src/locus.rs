@@ -973,6 +973,7 @@ mod tests {
                 partition: Partition::standard(&[(0, "m".to_string())], 0, 0, 0),
                 inputs: vec![],
                 gust_inputs: vec![],
+                gust_form: Default::default(),
                 outputs: vec![],
                 flight,
                 loop_: Loop::Open,

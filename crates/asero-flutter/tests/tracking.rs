@@ -37,6 +37,7 @@ impl SystemFamily for Synthetic {
             partition: Partition::standard(&names, 0, 0, 0),
             inputs: vec![],
             gust_inputs: vec![],
+            gust_form: Default::default(),
             outputs: vec![],
             flight,
             loop_: Loop::Open,

@@ -259,6 +259,12 @@ fn system_vars(s: &SystemFile) -> Result<Vec<Var>, ExportError> {
     vars.push(Var::TextList { name: "eliminated", items: s.eliminated.clone() });
     vars.push(Var::TextList { name: "inputs", items: s.inputs.clone() });
     vars.push(Var::TextList { name: "gust_inputs", items: s.gust_inputs.clone() });
+    let form = match s.gust_input {
+        asero_statespace::GustForm::Noise => "noise",
+        asero_statespace::GustForm::Velocity => "velocity",
+        asero_statespace::GustForm::Given => "given",
+    };
+    vars.push(Var::TextList { name: "gust_input", items: vec![form.into()] });
     vars.push(Var::TextList { name: "outputs", items: s.outputs.clone() });
     vars.push(Var::Scalar { name: "q", value: s.flight.q });
     vars.push(Var::Scalar { name: "velocity", value: s.flight.velocity });

@@ -30,6 +30,7 @@ fn system() -> SystemFile {
         eliminated: vec![],
         inputs: vec!["aileron".into()],
         gust_inputs: vec![],
+        gust_input: Default::default(),
         outputs: vec!["tip accel".into()],
         flight: FlightCondition { q: 1200.0, velocity: 50.0, density: 0.96 },
         loop_: Loop::Open,

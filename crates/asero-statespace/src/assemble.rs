@@ -14,7 +14,7 @@ use crate::error::StateSpaceError;
 use crate::filters::{Realization, actuator, gust_filter};
 use crate::flight::FlightCondition;
 use crate::linalg::{from_rows, inverse, put};
-use crate::system::{BlockKind, Loop, Partition, StateSpace};
+use crate::system::{BlockKind, GustForm, Loop, Partition, StateSpace};
 use asero_model::{Model, SensorKind};
 use asero_rfa::RationalApproximation;
 use faer::{Mat, Scale};
@@ -33,7 +33,7 @@ pub struct Assembler {
     /// `M_c` for the actuated controls.
     Mc: Mat<f64>,
     /// Paper-sign coefficients, split by column group (structure, actuated controls,
-    /// filtered gusts).
+    /// every gust column).
     As: [Mat<f64>; 3],
     Ac: [Mat<f64>; 3],
     Ag: [Mat<f64>; 2],
@@ -41,14 +41,56 @@ pub struct Assembler {
     Dp: Mat<f64>,
     Es: Mat<f64>,
     Ec: Mat<f64>,
+    /// `E` of every gust column.
     Eg: Mat<f64>,
     R: Vec<f64>,
     actuators: Vec<Realization>,
-    gusts: Vec<asero_model::GustFilter>,
+    /// Every gust column: name and shaping filter (none: not an input of the
+    /// [`GustInput::Filters`] form).
+    gusts: Vec<(String, Option<asero_model::GustFilter>)>,
     sensors: Vec<(String, SensorKind, Mat<f64>)>,
     inputs: Vec<String>,
-    gust_inputs: Vec<String>,
     k_max: f64,
+}
+
+/// How the gusts enter an assembled system (`docs/statespace-format.md`, "Gust inputs").
+/// Every form uses the same gust columns of the fit: the gust velocity `w_g` enters
+/// through `K̄_g = (q/V) A_g0`, its rate `ẇ_g` through `B̄_g = (q b/V²) A_g1` and the
+/// lag-state term `(1/V) E_g ẇ_g` (Eqs. 4–5, 10).
+#[derive(Clone, Debug, Default)]
+pub enum GustInput {
+    /// The default: each gust with a shaping filter (Eq. 8) is driven by unit-intensity
+    /// white noise `w`; the filter states are `x_g`, `w_g = C_g0 x_g`,
+    /// `ẇ_g = C_g1 x_g + D_g1 w`. Gusts without a filter are not inputs. For continuous
+    /// turbulence (RMS, PSD).
+    #[default]
+    Filters,
+    /// The gust velocity and its rate are the inputs, two per gust column of `Q` (filter
+    /// or not): `w = {w_g,1, ẇ_g,1, w_g,2, ẇ_g,2, …}`; no gust states. For a gust history
+    /// given in time (a discrete gust, a measured record). Columns of `B_w` are named
+    /// `<gust>.w_g` and `<gust>.w_g_dot`.
+    Velocity,
+    /// Given realizations of `w_g` as gust states, `(gust column, realization)`: the
+    /// realization's states join `x_g` and its input (if any) is a column of `w`. A
+    /// deterministic gust is a realization without input (a signal generator, e.g. the
+    /// 1-cos gust of `asero-response`) started from its initial state; gust columns not
+    /// listed are not inputs.
+    Realizations(Vec<(usize, Realization)>),
+}
+
+/// The gust part of Eq. (10) for one [`GustInput`]: states `x_g` (`ẋ_g = A x_g + B w`),
+/// and the gust velocity and rate of the used gust columns,
+/// `w_g = C0 x_g + D0 w`, `ẇ_g = C1 x_g + D1 w`.
+struct GustPart {
+    cols: Vec<usize>,
+    A: Mat<f64>,
+    B: Mat<f64>,
+    C0: Mat<f64>,
+    C1: Mat<f64>,
+    D0: Mat<f64>,
+    D1: Mat<f64>,
+    names: Vec<String>,
+    form: GustForm,
 }
 
 fn columns(m: &Mat<f64>, cols: &[usize]) -> Mat<f64> {
@@ -162,9 +204,8 @@ impl Assembler {
         let e = from_rows(&fit.E, na, nq);
         let structure: Vec<usize> = (0..ns).collect();
         let controls: Vec<usize> = (0..nc).filter(|&j| model.controls[j].actuator.is_some()).collect();
-        let gusts: Vec<usize> = (0..ng).filter(|&j| model.gusts[j].filter.is_some()).collect();
         let ccols: Vec<usize> = controls.iter().map(|j| ns + j).collect();
-        let gcols: Vec<usize> = gusts.iter().map(|j| ns + nc + j).collect();
+        let gcols: Vec<usize> = (0..ng).map(|j| ns + nc + j).collect();
         let mc_all = from_rows(&model.control_mass_coupling(), ns, nc);
         let sensors =
             model.sensors.iter().map(|s| (s.name.clone(), s.kind, Mat::from_fn(1, ns, |_, j| s.modal[j]))).collect();
@@ -185,10 +226,9 @@ impl Assembler {
             Eg: columns(&e, &gcols),
             R: fit.R.clone(),
             actuators: controls.iter().map(|&j| actuator(model.controls[j].actuator.as_ref().unwrap())).collect(),
-            gusts: gusts.iter().map(|&j| model.gusts[j].filter.clone().unwrap()).collect(),
+            gusts: model.gusts.iter().map(|g| (g.name.clone(), g.filter.clone())).collect(),
             sensors,
             inputs: controls.iter().map(|&j| model.controls[j].name.clone()).collect(),
-            gust_inputs: gusts.iter().map(|&j| model.gusts[j].name.clone()).collect(),
             k_max: model.k_max(),
         })
     }
@@ -211,14 +251,94 @@ impl Assembler {
     }
 
     /// Names of the inputs: the actuated control surfaces (`u`) and the filtered gusts
-    /// (`w`). Surfaces without an actuator are locked and gusts without a filter are not
-    /// inputs (see `docs/model-format.md`).
-    pub fn inputs(&self) -> (&[String], &[String]) {
-        (&self.inputs, &self.gust_inputs)
+    /// (`w` of the default [`GustInput::Filters`]). Surfaces without an actuator are
+    /// locked and gusts without a filter are not inputs (see `docs/model-format.md`).
+    pub fn inputs(&self) -> (&[String], Vec<String>) {
+        let filtered = self.gusts.iter().filter(|g| g.1.is_some()).map(|g| g.0.clone()).collect();
+        (&self.inputs, filtered)
     }
 
-    /// The open-loop system at one flight condition, Eqs. (5)–(12).
+    /// Names of every gust column of the model, filtered or not (the columns that
+    /// [`GustInput::Velocity`] and [`GustInput::Realizations`] index).
+    pub fn gust_columns(&self) -> Vec<String> {
+        self.gusts.iter().map(|g| g.0.clone()).collect()
+    }
+
+    /// The gust part of Eq. (10) at speed `v` for `input`.
+    fn gust_part(&self, input: &GustInput, v: f64) -> Result<GustPart, StateSpaceError> {
+        let (cols, rs, form): (Vec<usize>, Vec<Realization>, GustForm) = match input {
+            GustInput::Filters => {
+                let cols: Vec<usize> = (0..self.gusts.len()).filter(|&j| self.gusts[j].1.is_some()).collect();
+                let rs = cols.iter().map(|&j| gust_filter(self.gusts[j].1.as_ref().unwrap(), v)).collect();
+                (cols, rs, GustForm::Noise)
+            }
+            GustInput::Velocity => {
+                let ng = self.gusts.len();
+                let pick = |off: usize| Mat::from_fn(ng, 2 * ng, |i, j| if j == 2 * i + off { 1.0 } else { 0.0 });
+                let names = self.gusts.iter().flat_map(|g| [format!("{}.w_g", g.0), format!("{}.w_g_dot", g.0)]);
+                return Ok(GustPart {
+                    cols: (0..ng).collect(),
+                    A: Mat::zeros(0, 0),
+                    B: Mat::zeros(0, 2 * ng),
+                    C0: Mat::zeros(ng, 0),
+                    C1: Mat::zeros(ng, 0),
+                    D0: pick(0),
+                    D1: pick(1),
+                    names: names.collect(),
+                    form: GustForm::Velocity,
+                });
+            }
+            GustInput::Realizations(given) => {
+                let mut cols = Vec::with_capacity(given.len());
+                for (j, r) in given {
+                    let n = r.order();
+                    let shapes_ok = *j < self.gusts.len()
+                        && !cols.contains(j)
+                        && r.A.ncols() == n
+                        && r.B.nrows() == n
+                        && r.B.ncols() == 1
+                        && r.C0.nrows() == 1
+                        && r.C0.ncols() == n
+                        && r.C1.nrows() == 1
+                        && r.C1.ncols() == n;
+                    if !shapes_ok {
+                        return Err(StateSpaceError::GustRealization {
+                            what: format!(
+                                "gust column {j} (the model has {}; each once) with a realization of {} states: A must be n x n, B n x 1, C0 and C1 1 x n",
+                                self.gusts.len(),
+                                n
+                            ),
+                        });
+                    }
+                    cols.push(*j);
+                }
+                (cols, given.iter().map(|g| g.1.clone()).collect(), GustForm::Given)
+            }
+        };
+        let c = combine(&rs);
+        let m = cols.len();
+        Ok(GustPart {
+            names: cols.iter().map(|&j| self.gusts[j].0.clone()).collect(),
+            cols,
+            A: c.A,
+            B: c.B,
+            C0: c.C0,
+            C1: c.C1,
+            D0: Mat::zeros(m, m),
+            D1: c.D1,
+            form,
+        })
+    }
+
+    /// The open-loop system at one flight condition, Eqs. (5)–(12), with the gusts
+    /// through their shaping filters ([`GustInput::Filters`]).
     pub fn assemble(&self, flight: FlightCondition) -> Result<StateSpace, StateSpaceError> {
+        self.assemble_with(flight, &GustInput::Filters)
+    }
+
+    /// The open-loop system at one flight condition, Eqs. (5)–(12), with the gusts
+    /// entering as `gust` says.
+    pub fn assemble_with(&self, flight: FlightCondition, gust: &GustInput) -> Result<StateSpace, StateSpaceError> {
         let (q, v, b, ns) = (flight.q, flight.velocity, self.b, self.ns);
         let qb_v = q * b / v;
         let qb2_v2 = q * b * b / (v * v);
@@ -229,19 +349,19 @@ impl Assembler {
         let Kc = &self.Ac[0] * Scale(q);
         let Bc = &self.Ac[1] * Scale(qb_v);
         let Mcbar = &self.Mc + &self.Ac[2] * Scale(qb2_v2);
-        let Kg = &self.Ag[0] * Scale(q / v);
-        let Bg = &self.Ag[1] * Scale(q * b / (v * v));
+        let gst = self.gust_part(gust, v)?;
+        let Kg = columns(&self.Ag[0], &gst.cols) * Scale(q / v);
+        let Bg = columns(&self.Ag[1], &gst.cols) * Scale(q * b / (v * v));
+        let Eg = columns(&self.Eg, &gst.cols);
         let Dbar = &self.Dp * Scale(q);
         let na = self.R.len();
         let Rbar = Mat::from_fn(na, na, |i, j| if i == j { self.R[i] * v / b } else { 0.0 });
         // Eqs. (6), (8)
         let ctl = combine(&self.actuators);
-        let gust_r: Vec<Realization> = self.gusts.iter().map(|f| gust_filter(f, v)).collect();
-        let gst = combine(&gust_r);
         // Eq. (10)
         let Fc = &Kc * &ctl.C0 + &Bc * &ctl.C1 + &Mcbar * &ctl.C2;
         let Fg = &Kg * &gst.C0 + &Bg * &gst.C1;
-        let Fw = &Bg * &gst.D1;
+        let Fw = &Kg * &gst.D0 + &Bg * &gst.D1;
         let (nx, nc, ng) = (ctl.A.nrows(), ctl.B.ncols(), gst.B.ncols());
         let nxg = gst.A.nrows();
         let partition = Partition::standard(&self.mode_names, na, nx, nxg);
@@ -260,14 +380,14 @@ impl Assembler {
         put(&mut A, ia, iv, &self.Es);
         put(&mut A, ia, ia, &Rbar);
         put(&mut A, ia, ic, &(&self.Ec * &ctl.C1));
-        put(&mut A, ia, ig, &(&self.Eg * &gst.C1 * Scale(1.0 / v)));
+        put(&mut A, ia, ig, &(&Eg * &gst.C1 * Scale(1.0 / v)));
         put(&mut A, ic, ic, &ctl.A);
         put(&mut A, ig, ig, &gst.A);
         let mut B = Mat::<f64>::zeros(n, nc);
         put(&mut B, ic, 0, &ctl.B);
         let mut Bw = Mat::<f64>::zeros(n, ng);
         put(&mut Bw, iv, 0, &(&Fw * Scale(-1.0)));
-        put(&mut Bw, ia, 0, &(&self.Eg * &gst.D1 * Scale(1.0 / v)));
+        put(&mut Bw, ia, 0, &(&Eg * &gst.D1 * Scale(1.0 / v)));
         put(&mut Bw, ig, 0, &gst.B);
         // Eqs. (11)–(12)
         let ny = self.sensors.len();
@@ -302,7 +422,8 @@ impl Assembler {
             Dw,
             partition,
             inputs: self.inputs.clone(),
-            gust_inputs: self.gust_inputs.clone(),
+            gust_inputs: gst.names,
+            gust_form: gst.form,
             outputs: self.sensors.iter().map(|s| s.0.clone()).collect(),
             flight,
             loop_: Loop::Open,

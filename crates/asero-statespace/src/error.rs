@@ -37,6 +37,13 @@ pub enum StateSpaceError {
         /// The value.
         value: f64,
     },
+    /// A [`crate::GustInput::Realizations`] entry that does not fit the model or is not
+    /// a single-input realization.
+    #[error("gust realization: {what}")]
+    GustRealization {
+        /// What is wrong.
+        what: String,
+    },
     /// Acceleration sensors need `M̄_s⁻¹` (Eq. 12).
     #[error(
         "sensor '{sensor}' measures acceleration, which needs a non-singular M̄s = Ms + (q b²/V²) As2 (Eq. 12); it is singular at q = {q}"

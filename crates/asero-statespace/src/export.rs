@@ -3,7 +3,7 @@
 
 use crate::flight::FlightCondition;
 use crate::linalg::to_rows;
-use crate::system::{Loop, ModeStates, StateSpace};
+use crate::system::{GustForm, Loop, ModeStates, StateSpace};
 use serde::{Deserialize, Serialize};
 
 /// A block of the partition as written to files.
@@ -45,8 +45,13 @@ pub struct SystemFile {
     pub eliminated: Vec<String>,
     /// Names of the control inputs `u`.
     pub inputs: Vec<String>,
-    /// Names of the gust noise inputs `w`.
+    /// Names of the gust inputs `w`.
     pub gust_inputs: Vec<String>,
+    /// What `w` is: `noise` (unit white noise through the shaping filters, the default),
+    /// `velocity` (`w_g` and `ẇ_g` per gust column) or `given` (gust states from given
+    /// realizations). Files without the key are `noise`.
+    #[serde(default)]
+    pub gust_input: GustForm,
     /// Names of the outputs `y`.
     pub outputs: Vec<String>,
     /// Flight condition.
@@ -78,6 +83,7 @@ impl SystemFile {
             eliminated: s.partition.eliminated.clone(),
             inputs: s.inputs.clone(),
             gust_inputs: s.gust_inputs.clone(),
+            gust_input: s.gust_form,
             outputs: s.outputs.clone(),
             flight: s.flight,
             loop_: s.loop_.clone(),

@@ -50,9 +50,9 @@ mod system;
 
 pub use asero_model::Model;
 pub use asero_rfa::RationalApproximation;
-pub use assemble::{Assembler, assemble};
+pub use assemble::{Assembler, GustInput, assemble};
 pub use error::StateSpaceError;
 pub use export::{BlockEntry, SystemFile};
 pub use family::{ClosedLoop, SystemFamily};
 pub use flight::FlightCondition;
-pub use system::{Block, BlockKind, Input, Loop, ModeStates, Output, Partition, StateSpace};
+pub use system::{Block, BlockKind, GustForm, Input, Loop, ModeStates, Output, Partition, StateSpace};

@@ -116,6 +116,20 @@ impl Partition {
     }
 }
 
+/// What the gust input of an assembled system is ([`GustInput`] without the data); kept
+/// in [`StateSpace::gust_form`] and in files (`gust_input`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum GustForm {
+    /// `w` is unit-intensity white noise through the shaping filters ([`crate::GustInput::Filters`]).
+    #[default]
+    Noise,
+    /// `w` is `{w_g, ẇ_g}` per gust column ([`crate::GustInput::Velocity`]).
+    Velocity,
+    /// The gust states are given realizations ([`crate::GustInput::Realizations`]).
+    Given,
+}
+
 /// Open or closed loop, with the gains used.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -156,8 +170,11 @@ pub struct StateSpace {
     pub partition: Partition,
     /// Names of the inputs `u` (actuated control surfaces).
     pub inputs: Vec<String>,
-    /// Names of the noise inputs `w` (filtered gusts).
+    /// Names of the gust inputs `w` (the filtered gusts' noise for the default
+    /// [`GustForm::Noise`]; `<gust>.w_g`, `<gust>.w_g_dot` for [`GustForm::Velocity`]).
     pub gust_inputs: Vec<String>,
+    /// What the gust inputs `w` are ([`crate::GustInput`]).
+    pub gust_form: GustForm,
     /// Names of the outputs `y` (sensors).
     pub outputs: Vec<String>,
     /// The flight condition of the matrices.
