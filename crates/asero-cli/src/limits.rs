@@ -35,7 +35,7 @@ pub const MAX_AERO_STATES: usize = 4000;
 
 /// Most root extractions timed per model by `asero study --repetitions`: 10,000 (the
 /// default is 200; the mean of Table 3 settles within a few hundred, and 10,000 take about
-/// 5 s per model for the fighter wing's 40 states, 0.5 ms each in a release build).
+/// 5 s per model for the fighter wing's 42 states, 0.5 ms each in a release build).
 pub const MAX_REPETITIONS: usize = 10_000;
 
 /// The file these limits live in, for the errors that say how to raise one.

@@ -44,9 +44,11 @@
 //! store, sting roll inertia 500 kg m², `ζ = 0.01`; 11 modes (roll, then 5.33, 8.42,
 //! 13.11, 23.80, 26.59, 40.45, 54.54, 60.59, 68.92, 83.54 Hz); four surfaces (LE and TE,
 //! inboard and outboard) with 40 Hz third-order actuators; a roll-rate sensor; an
-//! antisymmetric gust column; Mach 0.9 at `k` = 0 … 0.6 (10 values), `b = 1.4` m. At sea
-//! level (`ρ = 1.225`) its open-loop flutter (state space, default fit) is
-//! `q_f = 5.743·10⁴` Pa, `V_f = 306.2` m/s (the Mach 0.9 speed), `ω_f = 20.94` rad/s
+//! antisymmetric gust column with a Dryden filter (`σ = 1` m/s, `L = 533.4` m, the
+//! MIL-F-8785C scale length above 2000 ft: RMS responses per unit RMS gust velocity; its
+//! two states are decoupled from flutter); Mach 0.9 at `k` = 0 … 0.6 (10 values),
+//! `b = 1.4` m. At sea level (`ρ = 1.225`) its open-loop flutter (state space, default
+//! fit) is `q_f = 5.743·10⁴` Pa, `V_f = 306.2` m/s (the Mach 0.9 speed), `ω_f = 20.94` rad/s
 //! (p-k: 300.4 m/s); with the default gains [`Samples::fighter_wing_gains`]
 //! `[0, −0.005, 0.005, 0.0025]` it is `q_f = 4.962·10⁴` Pa, `V_f = 284.6` m/s,
 //! `ω_f = 23.33` rad/s (−7 % in speed).

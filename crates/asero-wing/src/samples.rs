@@ -32,7 +32,8 @@ impl Samples {
     /// ([`FIGHTER_WING_PLANFORM`]; its numbers and flutter results are in the crate
     /// documentation and `docs/planform-format.md`). 11 modes (`roll`, `elastic_1` …
     /// `elastic_10`), controls `le_inboard`, `le_outboard`, `te_inboard`, `te_outboard`,
-    /// one gust column, the sensor `roll_rate`; SI units. The same model as
+    /// one gust column `gust` (antisymmetric, with a Dryden filter: `σ = 1` m/s,
+    /// `L = 533.4` m), the sensor `roll_rate`; SI units. The same model as
     /// `fixtures/fighter-wing.ron`.
     pub fn fighter_wing() -> Model {
         build(&Samples::fighter_wing_planform()).expect("the embedded planform builds (tested)")
