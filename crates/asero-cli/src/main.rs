@@ -20,6 +20,7 @@ mod pk_check;
 mod plots;
 mod progress;
 mod reduce_cmd;
+mod response_cmd;
 mod study;
 mod system_cmd;
 mod terminal;
@@ -78,6 +79,8 @@ enum Command {
     Reduce(reduce_cmd::ReduceArgs),
     /// Karpel's numerical example on a model: flutter of truncated and residualized models vs. the full model.
     Study(study::StudyArgs),
+    /// Gust and control responses at one flight condition: frequency responses, continuous-turbulence RMS, 1-cos gusts (docs/response-format.md).
+    Response(response_cmd::ResponseArgs),
     /// Build a model file from a planform: beam modes, doublet-lattice aerodynamics, control surfaces (docs/planform-format.md).
     Build(build_cmd::BuildArgs),
 }
@@ -119,6 +122,7 @@ fn run(cli: Cli) -> Result<()> {
         Command::Reduce(args) => reduce_cmd::run(&args),
         Command::Study(args) => study::run(&args),
         Command::Build(args) => build_cmd::run(&args),
+        Command::Response(args) => response_cmd::run(&args),
         Command::Sample { name, out, list } => {
             if list {
                 for n in asero_aero::Samples::NAMES {

@@ -20,6 +20,20 @@ pub struct SsArgs {
     /// (docs/statespace-format.md, docs/export.md); JSON on stdout when absent.
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// How the gusts enter: `noise` (unit white noise through the shaping filters) or
+    /// `velocity` (the gust velocity w_g and its rate as inputs, two per gust column, no
+    /// filter states); docs/statespace-format.md, "Gust inputs".
+    #[arg(long, value_enum, default_value_t = GustInputArg::Noise)]
+    pub gust_input: GustInputArg,
+}
+
+/// `--gust-input` of `asero ss`.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum GustInputArg {
+    /// Unit-intensity white noise through the gust filters (the default).
+    Noise,
+    /// The gust velocity and its rate.
+    Velocity,
 }
 
 /// `asero roots MODEL (--fit FIT | fit options) --q Q --velocity V [--gains ..]`.
@@ -39,7 +53,11 @@ pub fn run_ss(args: &SsArgs) -> Result<()> {
     let a = &args.system;
     let flight = a.flight.flight()?;
     let (model, asm) = prepare(&a.model, &a.fit)?;
-    let mut sys = asm.assemble(flight)?;
+    let input = match args.gust_input {
+        GustInputArg::Noise => asero_statespace::GustInput::Filters,
+        GustInputArg::Velocity => asero_statespace::GustInput::Velocity,
+    };
+    let mut sys = asm.assemble_with(flight, &input)?;
     if let Some(g) = &a.gains {
         let gains = gains_for(&sys, g)?;
         sys = sys.closed_loop(&gains)?;

@@ -198,6 +198,9 @@ pub enum XTicks {
     Auto,
     /// At whole numbers only: for an x that counts something (a number of lags, of modes).
     Integers,
+    /// A logarithmic axis: the x values are `log10` of the quantity, labelled at the
+    /// decades as the quantity itself (`0.1`, `1`, `10`, …), e.g. frequency in a Bode plot.
+    Log10,
 }
 
 /// One chart: axes, series, legend.
@@ -474,6 +477,14 @@ where
     let fmt_y = |v: &f64| tick(*v, y1 - y0);
     // Whole numbers named, the key points between them left blank.
     let fmt_integer = |v: &f64| if (v - v.round()).abs() < 1e-9 { tick(v.round(), x1 - x0) } else { String::new() };
+    let fmt_decade = |v: &f64| {
+        if (v - v.round()).abs() < 1e-9 {
+            let d = 10f64.powf(v.round());
+            tick(d, d)
+        } else {
+            String::new()
+        }
+    };
     match &panel.content {
         Content::Lines(series) => {
             let mut chart = builder.build_cartesian_2d(x0..x1, y0..y1).map_err(backend)?;
@@ -492,6 +503,10 @@ where
                 XTicks::Integers => {
                     let whole = (x1.floor() - x0.ceil()).max(0.0) as usize + 1;
                     mesh.x_labels((whole + 2).min(20)).x_label_formatter(&fmt_integer)
+                }
+                XTicks::Log10 => {
+                    let whole = (x1.floor() - x0.ceil()).max(0.0) as usize + 1;
+                    mesh.x_labels((whole + 2).min(20)).x_label_formatter(&fmt_decade)
                 }
             };
             mesh.draw().map_err(backend)?;

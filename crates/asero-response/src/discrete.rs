@@ -60,14 +60,14 @@ impl OneMinusCosine {
         if !(gradient.is_finite() && gradient > 0.0 && gradient <= 1e100) {
             return Err(ResponseError::Setting {
                 field: "gust gradient H".into(),
-                value: format!("{gradient}"),
+                value: asero_model::field::number(gradient),
                 reason: "must be positive and finite (model length units)".into(),
             });
         }
         if !(amplitude.is_finite() && amplitude != 0.0 && amplitude.abs() <= 1e100) {
             return Err(ResponseError::Setting {
                 field: "design gust velocity".into(),
-                value: format!("{amplitude}"),
+                value: asero_model::field::number(amplitude),
                 reason: "must be finite and non-zero (model velocity units)".into(),
             });
         }
@@ -178,12 +178,13 @@ pub enum TimeWarning {
         /// `(Re, Im)` rad/s.
         roots: Vec<(f64, f64)>,
     },
-    /// An output has not settled by the end of the record: the largest `|y|` over its
-    /// last tenth exceeds 5 % of the peak, so a later peak is possible.
+    /// An output has not settled by the end of the record: over its last tenth it still
+    /// moves by more than 5 % of the peak (`max |y − y_end|`), so a later peak is possible.
+    /// (An output that settles on a non-zero value, such as a free roll angle, has.)
     NotSettled {
         /// The output.
         output: String,
-        /// `max |y|` over the last tenth divided by the peak.
+        /// `max |y − y_end|` over the last tenth divided by the peak.
         ratio: f64,
     },
 }
@@ -212,7 +213,7 @@ pub struct TimeResponse {
 }
 
 fn setting(field: &str, value: f64, reason: &str) -> ResponseError {
-    ResponseError::Setting { field: field.into(), value: format!("{value}"), reason: reason.into() }
+    ResponseError::Setting { field: field.into(), value: asero_model::field::number(value), reason: reason.into() }
 }
 
 /// The response of `sys` (assembled with the gust's generator as its gust states,
@@ -340,7 +341,8 @@ pub fn one_minus_cosine(
     let peaks: Vec<Peak> = values.iter().map(|y| peak(y, dt)).collect();
     for (o, y) in values.iter().enumerate() {
         let tail = &y[y.len() - (y.len() / 10).max(1)..];
-        let late = tail.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        let end = *tail.last().expect("a record has samples");
+        let late = tail.iter().fold(0.0f64, |a, v| a.max((v - end).abs()));
         let p = peaks[o].abs();
         if p > 0.0 && late > 0.05 * p {
             warnings.push(TimeWarning::NotSettled { output: ex.outputs[o].clone(), ratio: late / p });

@@ -136,7 +136,14 @@ impl SchurForm {
         }
         let d = balance(&real);
         let mk = DMatrix::from_fn(nk, nk, |i, j| C64::new(real[(i, j)] * d[j] / d[i], 0.0));
-        let schur = Schur::try_new(mk, f64::EPSILON, 1000 * nk.max(1)).ok_or(ResponseError::Schur { n: nk })?;
+        // nalgebra's QR iteration deflates a subdiagonal entry below eps·(|t_ii| + |t_jj|);
+        // on balanced ASE matrices it sometimes stalls at eps = ε (measured: the fighter
+        // wing's dynamically residualized closed loop) and converges at 64 ε ≈ 1.4e-14,
+        // still far below the 1e-6 the figures need.
+        let schur = [1.0, 8.0, 64.0]
+            .iter()
+            .find_map(|f| Schur::try_new(mk.clone(), f * f64::EPSILON, 1000 * nk.max(1)))
+            .ok_or(ResponseError::Schur { n: nk })?;
         let (U, mut T) = schur.unpack();
         for j in 0..nk {
             for i in j + 1..nk {

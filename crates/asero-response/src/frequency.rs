@@ -16,10 +16,14 @@ pub fn log_grid(omega_min: f64, omega_max: f64, points: usize) -> Result<Vec<f64
         reason: reason.into(),
     };
     if !(omega_min.is_finite() && omega_min > 0.0) {
-        return Err(bad("omega_min", format!("{omega_min}"), "must be a positive finite frequency (rad/s)"));
+        return Err(bad(
+            "omega_min",
+            asero_model::field::number(omega_min),
+            "must be a positive finite frequency (rad/s)",
+        ));
     }
     if !(omega_max.is_finite() && omega_max > omega_min) {
-        return Err(bad("omega_max", format!("{omega_max}"), "must be finite and above omega_min"));
+        return Err(bad("omega_max", asero_model::field::number(omega_max), "must be finite and above omega_min"));
     }
     if points < 2 {
         return Err(bad("points", format!("{points}"), "must be at least 2"));
@@ -103,4 +107,41 @@ pub fn frequency_response(sys: &StateSpace, omega: &[f64]) -> Result<FrequencyRe
         })
         .collect();
     Ok(FrequencyResponse { omega: omega.to_vec(), inputs, outputs: ex.outputs, h })
+}
+
+/// `F(iω) = C0 (iωI − A)⁻¹ B` of a single-input filter realization: the gust velocity per
+/// unit white noise.
+pub fn filter_response(r: &asero_statespace::filters::Realization, omega: f64) -> c64 {
+    let n = r.order();
+    let s = c64::new(0.0, omega);
+    let m = Mat::<c64>::from_fn(n, n, |i, j| {
+        let a = c64::new(r.A[(i, j)], 0.0);
+        if i == j { s - a } else { -a }
+    });
+    let b = Mat::<c64>::from_fn(n, 1, |i, _| c64::new(r.B[(i, 0)], 0.0));
+    let x = m.partial_piv_lu().solve(&b);
+    (0..n).map(|j| c64::new(r.C0[(0, j)], 0.0) * x[(j, 0)]).sum()
+}
+
+/// Turns the gust columns of a [`GustForm::Noise`] response into responses per unit gust
+/// velocity, `H_noise(iω) / F(iω)`, with `filters[g]` the realization of the system's
+/// `g`-th gust input at its speed. Exact for full and reduced models alike (the filter is
+/// a factor of every gust path), unlike a residualized gust-velocity form (which neglects
+/// the rate of the eliminated modes' gust forces, `docs/statespace-format.md`).
+pub fn per_gust_velocity(
+    fr: &mut FrequencyResponse,
+    n_controls: usize,
+    filters: &[asero_statespace::filters::Realization],
+) {
+    for (k, h) in fr.h.iter_mut().enumerate() {
+        let Some(h) = h else { continue };
+        for (g, r) in filters.iter().enumerate() {
+            let f = filter_response(r, fr.omega[k]);
+            for row in h.iter_mut() {
+                let (re, im) = row[n_controls + g];
+                let v = c64::new(re, im) / f;
+                row[n_controls + g] = (v.re, v.im);
+            }
+        }
+    }
 }

@@ -54,7 +54,9 @@ pub use discrete::{
 };
 pub use error::ResponseError;
 pub use explicit::{Explicit, INTEGRATOR_TOLERANCE, STABILITY_TOLERANCE, SchurForm};
-pub use frequency::{FrequencyResponse, ResponseMatrix, frequency_response, log_grid};
+pub use frequency::{
+    FrequencyResponse, ResponseMatrix, filter_response, frequency_response, log_grid, per_gust_velocity,
+};
 pub use turbulence::{
     BandLimited, FEEDTHROUGH_TOLERANCE, Figure, Infinite, OutputTurbulence, Turbulence, TurbulenceSettings,
     continuous_turbulence,

@@ -129,7 +129,7 @@ pub fn continuous_turbulence(sys: &StateSpace, settings: &TurbulenceSettings) ->
     {
         return Err(ResponseError::Setting {
             field: "omega_max".into(),
-            value: format!("{b}"),
+            value: asero_model::field::number(b),
             reason: "must be a positive finite frequency (rad/s)".into(),
         });
     }
