@@ -10,10 +10,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 
 fn default_model() -> (Assembler, FlightCondition) {
-    let mut m = asero_wing::Samples::fighter_wing();
-    if m.gusts[0].filter.is_none() {
-        m.gusts[0].filter = Some(asero_model::GustFilter::Dryden { sigma: 1.0, scale_length: 533.4 });
-    }
+    let m = asero_wing::Samples::fighter_wing();
     let fit = asero_rfa::fit_model(&m, &asero_rfa::FitSettings::default()).expect("the default model fits");
     (Assembler::new(&m, &fit.approximation).expect("assembly"), FlightCondition::from_density(1.225, 200.0).unwrap())
 }

@@ -10,16 +10,16 @@ pub fn assembler(model: &Model) -> Assembler {
     Assembler::new(model, &fit.approximation).expect("a model's own fit matches it")
 }
 
-/// The Edwards section with flap, actuator, Dryden gust (σ = 1, L = ?) and a pitch-rate
-/// and an acceleration sensor.
+/// The Edwards section with flap, actuator, Dryden gust and a pitch-rate and an
+/// acceleration sensor (fixtures/typical-section-ase.ron), at 60 m/s.
 pub fn section() -> (Assembler, FlightCondition) {
     (assembler(&asero_aero::Samples::typical_section_ase()), FlightCondition::from_density(1.225, 60.0).unwrap())
 }
 
-/// The fighter wing (the default model) with a Dryden gust σ = 1 m/s, L = 533.4 m, at
-/// sea level and 200 m/s (below its 306 m/s flutter speed).
+/// The fighter wing (the default model, with its Dryden gust σ = 1 m/s, L = 533.4 m), at
+/// sea level and 200 m/s (below its 302 m/s flutter speed).
 pub fn fighter() -> (Assembler, FlightCondition) {
-    let mut m = asero_wing::Samples::fighter_wing();
-    m.gusts[0].filter = Some(GustFilter::Dryden { sigma: 1.0, scale_length: 533.4 });
+    let m = asero_wing::Samples::fighter_wing();
+    assert_eq!(m.gusts[0].filter, Some(GustFilter::Dryden { sigma: 1.0, scale_length: 533.4 }));
     (assembler(&m), FlightCondition::from_density(1.225, 200.0).unwrap())
 }
