@@ -577,7 +577,8 @@ impl Planform {
             Some(GustFilter::Dryden { .. }) => "dryden",
             _ => "von_karman",
         };
-        asero_model::field::check_finite(&format!("gust.filter.{kind}.sigma"), *sigma)?;
+        // σ as the model file requires it (positive, 1e-100..1e100), named by the planform field.
+        asero_model::field::check_physical(&format!("gust.filter.{kind}.sigma"), *sigma)?;
         let field = format!("gust.filter.{kind}.scale_length");
         let l = asero_model::field::check_positive(&field, *scale_length)?;
         let b = self.reference_semichord;

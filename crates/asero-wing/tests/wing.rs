@@ -371,6 +371,12 @@ fn absurd_planform_numbers_name_the_field() {
         e.starts_with("gust.filter.dryden.scale_length: value 1e-300") && e.contains("must lie in [4e-4, 4e8]"),
         "{e}"
     );
+    // A negative or zero σ is named by the planform's field, before any build work.
+    for sigma in [-1.0, 0.0, 1e-300] {
+        p.gust.as_mut().unwrap().filter = Some(asero_model::GustFilter::VonKarman { sigma, scale_length: 300.0 });
+        let e = message(&p);
+        assert!(e.starts_with("gust.filter.von_karman.sigma: value"), "{e}");
+    }
     p.gust.as_mut().unwrap().filter = Some(asero_model::GustFilter::Dryden { sigma: 1.0, scale_length: 300.0 });
     assert!(build(&p).is_ok());
 }
