@@ -387,6 +387,13 @@ fn text(r: &Report, band: bool) -> String {
         let _ = writeln!(s, "\nDiscrete gusts: the model has no gust column.");
     }
     let f = &r.frequency_response;
+    if f.inputs.is_empty() {
+        let _ = writeln!(
+            s,
+            "\nFrequency responses: none (the model has no actuated control surface and no filtered gust)."
+        );
+        return s;
+    }
     let _ = writeln!(
         s,
         "\nFrequency responses: {} outputs x {} inputs ({}), {} points from {} to {} rad/s ({} to {} Hz); --json, --csv DIR, --plot DIR",
