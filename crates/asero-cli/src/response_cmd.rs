@@ -109,10 +109,8 @@ struct GustInfo {
     filter: Option<asero_model::GustFilter>,
 }
 
-/// Runs `asero response`.
-pub fn run(args: &ResponseArgs) -> Result<()> {
-    let a = &args.system;
-    let flight = a.flight.flight()?;
+/// The flag checks that need no model (a bad value fails before any work).
+fn check_flags(args: &ResponseArgs) -> Result<()> {
     if !(args.gust_velocity.is_finite() && args.gust_velocity != 0.0 && args.gust_velocity.abs() <= 1e6) {
         bail!("--gust-velocity {}: must be finite, non-zero and at most 1e6 in size", num(args.gust_velocity));
     }
@@ -131,6 +129,33 @@ pub fn run(args: &ResponseArgs) -> Result<()> {
     {
         bail!("--omega-min {} must be below --omega-max {}", num(lo), num(hi));
     }
+    Ok(())
+}
+
+/// The 1-cos gust gradients: `--gust-gradients`, or 10, 25 and 50 semichords.
+fn gradients(args: &ResponseArgs, model: &asero_model::Model) -> Result<Vec<f64>> {
+    Ok(match &args.gust_gradients {
+        Some(list) => {
+            if list.is_empty() {
+                bail!("--gust-gradients: give at least one gradient H");
+            }
+            if let Some(h) = list.iter().find(|h| !(h.is_finite() && **h > 0.0 && **h <= 1e6)) {
+                bail!("--gust-gradients: H = {} must be a positive length up to 1e6 (model units)", num(*h));
+            }
+            if list.len() > 100 {
+                bail!("--gust-gradients: at most 100 gradients ({} given)", list.len());
+            }
+            list.clone()
+        }
+        None => [10.0, 25.0, 50.0].iter().map(|c| c * model.semichord).collect(),
+    })
+}
+
+/// Runs `asero response`.
+pub fn run(args: &ResponseArgs) -> Result<()> {
+    let a = &args.system;
+    let flight = a.flight.flight()?;
+    check_flags(args)?;
     let (model, asm) = prepare(&a.model, &a.fit)?;
     let reduce = match (&args.eliminate, args.eliminate_highest, args.method) {
         (None, None, None) => None,
@@ -152,21 +177,7 @@ pub fn run(args: &ResponseArgs) -> Result<()> {
             )
         })?),
     };
-    let gradients = match &args.gust_gradients {
-        Some(list) => {
-            if list.is_empty() {
-                bail!("--gust-gradients: give at least one gradient H");
-            }
-            if let Some(h) = list.iter().find(|h| !(h.is_finite() && **h > 0.0 && **h <= 1e6)) {
-                bail!("--gust-gradients: H = {} must be a positive length up to 1e6 (model units)", num(*h));
-            }
-            if list.len() > 100 {
-                bail!("--gust-gradients: at most 100 gradients ({} given)", list.len());
-            }
-            list.clone()
-        }
-        None => [10.0, 25.0, 50.0].iter().map(|c| c * model.semichord).collect(),
-    };
+    let gradients = gradients(args, &model)?;
     // The system builder: assemble, close the loop, reduce (as `asero reduce`: the
     // selection is resolved on the open-loop full system, then the loop is closed).
     let build = |input: &GustInput| -> Result<StateSpace> {
@@ -237,20 +248,25 @@ pub fn run(args: &ResponseArgs) -> Result<()> {
         turbulence,
         one_minus_cosine: discrete,
     };
-    warn(&report)?;
+    emit(args, &report)
+}
+
+/// Writes the report: warnings, CSV, plots, then text or JSON on stdout.
+fn emit(args: &ResponseArgs, report: &Report) -> Result<()> {
+    warn(report)?;
     if let Some(dir) = &args.csv {
-        write_csv(dir, &report)?;
+        write_csv(dir, report)?;
     }
     let mut plotted = Vec::new();
     if let Some(dir) = &args.plot.plot {
-        for (stem, fig) in figures(&report) {
+        for (stem, fig) in figures(report) {
             plotted.extend(crate::plots::write(dir, args.plot.plot_format, &stem, &fig)?);
         }
     }
     if args.json {
-        crate::terminal::outln(&serde_json::to_string(&report).expect("a response report serializes"))?;
+        crate::terminal::outln(&serde_json::to_string(report).expect("a response report serializes"))?;
     } else {
-        crate::terminal::out(&text(&report, args.omega_max.is_some()))?;
+        crate::terminal::out(&text(report, args.omega_max.is_some()))?;
         if let Some(dir) = &args.csv {
             crate::terminal::outln(&format!("CSV written: {}", dir.display()))?;
         }
