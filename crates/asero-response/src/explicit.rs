@@ -92,6 +92,18 @@ pub const INTEGRATOR_TOLERANCE: f64 = 1e-12;
 /// `Re λ < −10⁻⁹ max|λ|` (the flutter layer's `START_TOLERANCE` in the same form).
 pub const STABILITY_TOLERANCE: f64 = 1e-9;
 
+/// The deflation tolerances tried in turn by the Schur decomposition: `ε`, then `4ε`,
+/// `16ε` and `64ε` (`ε` = `f64::EPSILON`). nalgebra's QR iteration deflates a
+/// subdiagonal entry below `eps (|t_ii| + |t_i+1,i+1|)`, and with `eps = ε` it can stall
+/// for good (millions of iterations) where the iteration's round-off keeps that entry
+/// just above the threshold: the default fighter wing's closed loop (its roll-rate gains)
+/// at 150 of 200 speeds from 30 to 289 m/s, of which 127 converge at `4ε` and the other
+/// 23 at `16ε` (the open loop converges at `ε` everywhere). A deflation at `64ε` is a
+/// backward perturbation of that relative size, still far below the assembly's own
+/// round-off; the first tolerance that converges is used, so results that converged at
+/// `ε` before are unchanged.
+pub const SCHUR_DEFLATION: [f64; 4] = [f64::EPSILON, 4.0 * f64::EPSILON, 16.0 * f64::EPSILON, 64.0 * f64::EPSILON];
+
 /// The complex Schur form `M_k = U T Uᴴ` of the explicit system with its free
 /// integrators removed: states whose column of `M` is zero (nothing depends on them,
 /// e.g. the roll angle of a free-rolling wing), found repeatedly. Removing them is exact
@@ -136,7 +148,10 @@ impl SchurForm {
         }
         let d = balance(&real);
         let mk = DMatrix::from_fn(nk, nk, |i, j| C64::new(real[(i, j)] * d[j] / d[i], 0.0));
-        let schur = Schur::try_new(mk, f64::EPSILON, 1000 * nk.max(1)).ok_or(ResponseError::Schur { n: nk })?;
+        let schur = SCHUR_DEFLATION
+            .iter()
+            .find_map(|&eps| Schur::try_new(mk.clone(), eps, 1000 * nk.max(1)))
+            .ok_or(ResponseError::Schur { n: nk })?;
         let (U, mut T) = schur.unpack();
         for j in 0..nk {
             for i in j + 1..nk {

@@ -53,7 +53,7 @@ pub use discrete::{
     TimeSettings, TimeWarning, one_minus_cosine,
 };
 pub use error::ResponseError;
-pub use explicit::{Explicit, INTEGRATOR_TOLERANCE, STABILITY_TOLERANCE, SchurForm};
+pub use explicit::{Explicit, INTEGRATOR_TOLERANCE, SCHUR_DEFLATION, STABILITY_TOLERANCE, SchurForm};
 pub use frequency::{FrequencyResponse, ResponseMatrix, frequency_response, log_grid};
 pub use turbulence::{
     BandLimited, FEEDTHROUGH_TOLERANCE, Figure, Infinite, OutputTurbulence, Turbulence, TurbulenceSettings,

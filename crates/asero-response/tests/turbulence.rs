@@ -83,6 +83,41 @@ fn lyapunov_variance_equals_psd_integral() {
     }
 }
 
+/// The fighter wing's closed loop (its default roll-rate gains) below flutter: the Schur
+/// form exists at every speed of a grid (with a deflation tolerance of ε alone nalgebra's
+/// QR iteration stalls at most of them: `SCHUR_DEFLATION`; without it this test fails), the roll-rate σ is finite,
+/// and at one speed σ² of the modal displacements equals the PSD integral of the
+/// frequency response (one LU per point, nothing shared with the Schur form) to 1e-6, as
+/// in the open loop.
+#[test]
+fn closed_loop_schur_form_converges_and_is_accurate() {
+    let (asm, _) = common::fighter();
+    let gains = asero_wing::Samples::fighter_wing_gains();
+    let closed = |v: f64| {
+        let sys = asm.assemble(asero_statespace::FlightCondition::from_density(1.225, v).unwrap()).unwrap();
+        sys.closed_loop(&sys.gains_from_list(&gains).unwrap()).unwrap()
+    };
+    // From 70 m/s (below, the elastic_3 root is unstable beyond the tabulated k, where
+    // the fit extrapolates) to 270 m/s (the closed loop flutters at 285 m/s).
+    for k in 0..=20 {
+        let v = 70.0 + 10.0 * k as f64;
+        let t = continuous_turbulence(&closed(v), &TurbulenceSettings::default())
+            .unwrap_or_else(|e| panic!("closed loop at V = {v}: {e}"));
+        assert!(finite(&t.outputs.iter().find(|o| o.name == "roll_rate").unwrap().rms) > 0.0, "V = {v}");
+    }
+    let sys = closed(242.0);
+    let t = continuous_turbulence(&sys, &TurbulenceSettings::default()).unwrap();
+    let xi: Vec<usize> = (0..t.outputs.len())
+        .filter(|&o| t.outputs[o].name.starts_with("xi.") && t.outputs[o].rms.value().is_some())
+        .collect();
+    let q = variance_by_quadrature(&sys, &xi);
+    for (k, &o) in xi.iter().enumerate() {
+        let s = t.outputs[o].rms.value().unwrap();
+        let rel = (s * s - q[k]).abs() / q[k];
+        assert!(rel < 1e-6, "{}: Lyapunov σ² {} vs quadrature {} (rel {rel:.2e})", t.outputs[o].name, s * s, q[k]);
+    }
+}
+
 /// What is infinite is said so: the section's accelerometer has a white-noise
 /// feedthrough (the Dryden filter's direct term reaches ξ̈), its pitch-rate sensor a
 /// white-noise rate; the fighter's roll angle is a free integrator (no roll stiffness).
