@@ -2,7 +2,9 @@
 //! fixture model with the regular and the special constraint sets (`--constraints special`
 //! fits both; the study's reductions use the regular fit) and compares every flutter
 //! figure (`q`, `omega`, `velocity` of the full model, of both constraint sets and of each
-//! reduction) with the golden file `fixtures/expected/<case>.json`. `--bless` rewrites the
+//! reduction) with the golden file `fixtures/expected/<case>.json`, and Table 4's gust
+//! response figures (the full and reduced models' values, relative [`TOLERANCE`], and
+//! their relative errors, with the absolute floor [`ERROR_FLOOR`]). `--bless` rewrites the
 //! golden files from the current run and says which changed. Timing (Table 3) is not
 //! compared. A golden file is written only by `--bless` from inputs in `fixtures/`.
 
@@ -16,6 +18,41 @@ use std::process::Command;
 /// differences between machines (faer's SIMD paths), far below 1e-7; a change of the
 /// numerics (fit, assembly, tracking, reduction) shows up as 1e-4 or more.
 pub const TOLERANCE: f64 = 1e-7;
+
+/// The absolute floor of the tolerance of Table 4's relative errors (`error` and
+/// `worst_*`, fractions): they are compared to `TOLERANCE · max(|e|, ERROR_FLOOR)`. A
+/// reduced model's error is `e = r/f − 1`, a tiny difference of two values (dynamic
+/// residualization's go down to 1e-7 and below), whose round-off is absolute, ~1e-13 and not
+/// relative to `e`; both values are themselves compared to `TOLERANCE` relative, which
+/// bounds any change of `e` to ~`2 TOLERANCE` absolute, so the floor `1` (an absolute
+/// tolerance of `TOLERANCE` on the fraction) checks the error as closely as its values
+/// allow and no closer.
+pub const ERROR_FLOOR: f64 = 1.0;
+
+/// Table 4's keys compared as values (relative [`TOLERANCE`]).
+const TABLE4_VALUES: &[&str] = &["full", "reduced"];
+
+/// Table 4's keys compared as relative errors (tolerance with [`ERROR_FLOOR`]).
+const TABLE4_ERRORS: &[&str] = &["error", "worst_rms_error", "worst_band_rms_error", "worst_error"];
+
+/// How a figure is compared.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    /// A flutter figure or a Table 4 value: relative [`TOLERANCE`].
+    Value,
+    /// A Table 4 relative error: `TOLERANCE · max(|x|, ERROR_FLOOR)`.
+    Error,
+}
+
+impl Kind {
+    /// The largest difference allowed from the golden `x`.
+    pub fn tolerance(self, x: f64) -> f64 {
+        match self {
+            Kind::Value => TOLERANCE * x.abs().max(1e-300),
+            Kind::Error => TOLERANCE * x.abs().max(ERROR_FLOOR),
+        }
+    }
+}
 
 /// `(case, model file, extra study arguments)`: every model file in `fixtures/` (a JSON
 /// twin of a RON file, checked to be the same model by `asero-cli`'s fixture tests;
@@ -107,10 +144,13 @@ fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("xtask sits in the workspace root").to_path_buf()
 }
 
-/// The compared figures of a study's JSON: `(path, value)` for every `q`, `omega`,
-/// `velocity` outside `timing`.
-pub fn figures(v: &Value) -> Vec<(String, f64)> {
-    fn walk(v: &Value, path: &str, out: &mut Vec<(String, f64)>) {
+/// The compared figures of a study's JSON: `(path, value, kind)` for every `q`, `omega`,
+/// `velocity` outside `timing`, and under `table4` every value ([`TABLE4_VALUES`]) and
+/// relative error ([`TABLE4_ERRORS`]). A `null` (an infinite figure, a missing flutter
+/// point) is no figure: a number in one file and `null` in the other is reported as
+/// missing or new.
+pub fn figures(v: &Value) -> Vec<(String, f64, Kind)> {
+    fn walk(v: &Value, path: &str, table4: bool, out: &mut Vec<(String, f64, Kind)>) {
         match v {
             Value::Object(m) => {
                 for (k, x) in m {
@@ -118,42 +158,50 @@ pub fn figures(v: &Value) -> Vec<(String, f64)> {
                         continue;
                     }
                     let p = format!("{path}.{k}");
-                    match x {
-                        Value::Number(n) if k == "q" || k == "omega" || k == "velocity" => {
-                            out.push((p, n.as_f64().unwrap()))
-                        }
-                        _ => walk(x, &p, out),
+                    let kind = match k.as_str() {
+                        "q" | "omega" | "velocity" => Some(Kind::Value),
+                        k if table4 && TABLE4_VALUES.contains(&k) => Some(Kind::Value),
+                        k if table4 && TABLE4_ERRORS.contains(&k) => Some(Kind::Error),
+                        _ => None,
+                    };
+                    match (x, kind) {
+                        (Value::Number(n), Some(kind)) => out.push((p, n.as_f64().unwrap(), kind)),
+                        _ => walk(x, &p, table4 || (path.is_empty() && k == "table4"), out),
                     }
                 }
             }
             Value::Array(a) => {
                 for (i, x) in a.iter().enumerate() {
-                    walk(x, &format!("{path}[{i}]"), out);
+                    walk(x, &format!("{path}[{i}]"), table4, out);
                 }
             }
             _ => {}
         }
     }
     let mut out = Vec::new();
-    walk(v, "", &mut out);
+    walk(v, "", false, &mut out);
     out
 }
 
 /// Differences between a run and its golden file, as messages.
 pub fn compare(run: &Value, golden: &Value) -> Vec<String> {
     let (a, b) = (figures(run), figures(golden));
+    let run: std::collections::HashMap<&str, f64> = a.iter().map(|(p, y, _)| (p.as_str(), *y)).collect();
+    let gold: std::collections::HashSet<&str> = b.iter().map(|(p, _, _)| p.as_str()).collect();
     let mut problems = Vec::new();
-    for (path, x) in &b {
-        match a.iter().find(|(p, _)| p == path) {
+    for (path, x, kind) in &b {
+        match run.get(path.as_str()) {
             None => problems.push(format!("{path}: missing from the run (golden {x})")),
-            Some((_, y)) if (y - x).abs() > TOLERANCE * x.abs().max(1e-300) => {
-                problems.push(format!("{path}: {y} vs golden {x} (relative {:.2e})", (y - x).abs() / x.abs()))
-            }
+            Some(y) if (y - x).abs() > kind.tolerance(*x) => problems.push(format!(
+                "{path}: {y} vs golden {x} (difference {:.2e}, tolerance {:.2e})",
+                (y - x).abs(),
+                kind.tolerance(*x)
+            )),
             _ => {}
         }
     }
-    for (path, y) in &a {
-        if !b.iter().any(|(p, _)| p == path) {
+    for (path, y, _) in &a {
+        if !gold.contains(path.as_str()) {
             problems.push(format!("{path}: new in the run ({y}), not in the golden file"));
         }
     }
@@ -230,11 +278,13 @@ pub fn run(bless: bool) -> Result<()> {
                 .with_context(|| format!("{}: no golden file; run `cargo xtask validate --bless`", path.display()))?,
         )?;
         let problems = compare(&result, &golden);
+        // The worst difference as a fraction of its tolerance times TOLERANCE (for a value,
+        // its relative difference).
+        let gold: std::collections::HashMap<String, (f64, Kind)> =
+            figures(&golden).into_iter().map(|(p, x, k)| (p, (x, k))).collect();
         let worst = figures(&result)
             .iter()
-            .filter_map(|(p, y)| {
-                figures(&golden).iter().find(|(q, _)| q == p).map(|(_, x)| (y - x).abs() / x.abs().max(1e-300))
-            })
+            .filter_map(|(p, y, _)| gold.get(p).map(|(x, k)| TOLERANCE * (y - x).abs() / k.tolerance(*x)))
             .fold(0.0, f64::max);
         if problems.is_empty() {
             println!("{case:<24} {:>8} {worst:>10.1e}  pass", figures(&result).len());
@@ -271,5 +321,50 @@ mod tests {
         assert_eq!(compare(&run, &golden).len(), 1);
         run["full"]["open_loop"]["q"] = Value::Null;
         assert!(compare(&run, &golden)[0].contains("missing"));
+    }
+
+    /// Table 4: values relative, errors with the absolute floor, infinite (`null`) figures
+    /// as missing or new; the study's own `full` object is no Table 4 value.
+    #[test]
+    fn compare_checks_table4_values_and_errors() {
+        let golden = serde_json::json!({
+            "full": {"open_loop": {"q": 1.0}},
+            "table4": {"flight": {"q": 5.0, "velocity": 6.0}, "cases": [{
+                "turbulence": {"outputs": [{"rms": {"full": 0.4, "reduced": 0.40000004, "error": 1e-7}}],
+                               "worst_rms_error": 1e-7},
+                "one_minus_cosine": {"worst_error": 0.25}}]}
+        });
+        let kinds: Vec<(String, Kind)> = figures(&golden).into_iter().map(|(p, _, k)| (p, k)).collect();
+        assert_eq!(kinds.len(), 8, "{kinds:?}");
+        assert!(kinds.contains(&(".table4.cases[0].turbulence.outputs[0].rms.error".into(), Kind::Error)));
+        assert!(kinds.contains(&(".table4.cases[0].turbulence.outputs[0].rms.full".into(), Kind::Value)));
+        assert!(compare(&golden, &golden).is_empty());
+        let set = |path: &[&str], v: Value| {
+            let mut run = golden.clone();
+            let mut x = &mut run;
+            for k in path {
+                x = if let Ok(i) = k.parse::<usize>() { &mut x[i] } else { &mut x[*k] };
+            }
+            *x = v;
+            compare(&run, &golden)
+        };
+        let err = ["table4", "cases", "0", "turbulence", "outputs", "0", "rms", "error"];
+        // An error of 1e-7 moved by 5e-8 absolute (50 % of itself) is within the floor ...
+        assert!(set(&err, serde_json::json!(1.5e-7)).is_empty());
+        // ... by 2e-7 it is not.
+        assert_eq!(set(&err, serde_json::json!(3e-7)).len(), 1);
+        // A large error is compared relatively: 0.25 moved by 1e-6 fails.
+        assert_eq!(
+            set(&["table4", "cases", "0", "one_minus_cosine", "worst_error"], serde_json::json!(0.250001)).len(),
+            1
+        );
+        // Values relative: 0.4 moved by 1e-9 passes, by 1e-7 fails.
+        let full = ["table4", "cases", "0", "turbulence", "outputs", "0", "rms", "full"];
+        assert!(set(&full, serde_json::json!(0.4 + 1e-9)).is_empty());
+        assert_eq!(set(&full, serde_json::json!(0.4 + 1e-7)).len(), 1);
+        // A figure that became infinite (null) is missing.
+        assert!(set(&full, Value::Null)[0].contains("missing"));
+        // Table 4's flight condition is compared like every flight figure.
+        assert_eq!(set(&["table4", "flight", "velocity"], serde_json::json!(6.0 + 1e-5)).len(), 1);
     }
 }
