@@ -96,6 +96,48 @@ fn study_json_has_the_documented_keys_and_dynamic_beats_truncation() {
     assert_eq!(models[0]["n_states"].as_u64().unwrap(), models[3]["n_states"].as_u64().unwrap() + 6);
     assert!(v["summary"]["mean_dynamic_over_truncation"].is_number());
     assert!(v["full"]["closed_loop"]["q"].as_f64().unwrap() > 0.0, "default gains: closed loop");
+    table4_of_the_default_model(&v);
+}
+
+/// Table 4 of the default model (its Dryden gust, its gains): at 0.8 V_f, every N from 1
+/// (eliminating no mode is no case) and method in both loops, every case compared with
+/// the same full model, and dynamic residualization's 1-cos peaks closer than truncation's.
+fn table4_of_the_default_model(v: &serde_json::Value) {
+    let t = &v["table4"];
+    let vf = v["full"]["open_loop"]["velocity"].as_f64().unwrap();
+    assert!((t["flight"]["velocity"].as_f64().unwrap() - 0.8 * vf).abs() < 1e-12 * vf, "{}", t["flight"]);
+    assert_eq!(t["turbulence_gusts"], serde_json::json!(["gust"]));
+    let b = t["semichord"].as_f64().unwrap();
+    for (h, hb) in t["gradients_semichords"].as_array().unwrap().iter().zip(t["gradients"].as_array().unwrap()) {
+        assert_eq!(h.as_f64().unwrap() * b, hb.as_f64().unwrap());
+    }
+    let cases = t["cases"].as_array().unwrap();
+    assert_eq!(cases.len(), 2 * 3 * 3, "two loops, N = 1..3, three methods");
+    let mut full_sigma = std::collections::HashMap::new();
+    for c in cases {
+        let n = c["eliminated"].as_u64().unwrap();
+        assert!((1..=3).contains(&n), "{n}");
+        assert!(!c["unstable"].as_bool().unwrap(), "{c}");
+        let outputs = c["turbulence"]["outputs"].as_array().unwrap_or_else(|| panic!("{c}"));
+        // sensors and the retained modes' displacements: 11 modes less N, plus roll_rate.
+        assert_eq!(outputs.len(), 1 + 11 - n as usize, "{}", c["method"]);
+        for o in outputs {
+            let key = (c["loop"].as_str().unwrap().to_string(), o["name"].as_str().unwrap().to_string());
+            let f = o["rms"]["full"].as_f64();
+            assert_eq!(*full_sigma.entry(key).or_insert(f), f, "the same full model in every case: {o}");
+        }
+        assert!(c["one_minus_cosine"]["worst_error"].as_f64().unwrap() > 0.0, "{c}");
+    }
+    let worst = |loop_: &str, n: u64, m: &str| -> f64 {
+        let c = cases.iter().find(|c| c["loop"] == loop_ && c["eliminated"] == n && c["method"] == m).unwrap();
+        c["one_minus_cosine"]["worst_error"].as_f64().unwrap()
+    };
+    for loop_ in ["open", "closed"] {
+        for n in 1..=3 {
+            assert!(worst(loop_, n, "dynamic") < worst(loop_, n, "truncation"), "{loop_} {n}");
+        }
+    }
+    assert_eq!(t["summary"].as_array().unwrap().len(), 2 * 3, "two loops, three responses");
 }
 
 #[test]

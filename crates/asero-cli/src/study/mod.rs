@@ -2,14 +2,17 @@
 //! closed-loop flutter, then for 1..=N eliminated highest-frequency modes the flutter of
 //! the truncated, statically and dynamically residualized models and their errors
 //! (Table 1), regular vs special constraints for the full model (Table 2), model sizes and
-//! time per root extraction (Table 3), and the error ratios residualization / truncation.
-//! Schema: docs/study-format.md.
+//! time per root extraction (Table 3), the error ratios residualization / truncation, and
+//! the same reductions' errors in gust responses at 0.8 V_f (Table 4: continuous
+//! turbulence σ, band-limited σ, 1-cos peaks; [`table4`]). Schema: docs/study-format.md.
 //!
-//! [`run`] reads the inputs ([`Inputs`]), runs the flutter cases ([`Cases`]), draws the
-//! plots, times the root extractions, and builds one [`report::StudyReport`] from which the
-//! text and the JSON are both produced.
+//! [`run`] reads the inputs ([`Inputs`]), runs the flutter cases ([`Cases`]) and Table 4's
+//! gust cases, draws the plots, times the root extractions, and builds one
+//! [`report::StudyReport`] from which the text and the JSON are both produced.
 
 mod report;
+mod table4;
+mod table4_report;
 
 use crate::acquire::gains_for;
 use crate::args::{FitSource, PlotArgs, SweepArgs};
@@ -47,7 +50,7 @@ const DEFAULT_LABEL: &str = "fighter wing (embedded default: fixtures/planform/f
 /// model's flutter with each (Table 2); the reductions use the regular fit.
 #[derive(clap::Args, Clone, Debug)]
 #[command(
-    after_help = "Without MODEL the default model is studied: the fighter-like wing on a roll sting built from fixtures/planform/fighter-wing.ron (docs/planform-format.md; the same as fixtures/fighter-wing.ron), with its default gains unless --gains is given; without a range its sweep is --density 1.225 with V from 22.5 to 450 (m/s). HA145B: asero study fixtures/ha145b.ron --density 1.1468e-7 --v-min 1000 --v-max 20000. Each model's first destabilizing flutter point in the range is compared with the full model's. --constraints special fits twice (regular, and special:<the N eliminated modes>) and compares the full model's flutter with each. Output: docs/study-format.md."
+    after_help = "Without MODEL the default model is studied: the fighter-like wing on a roll sting built from fixtures/planform/fighter-wing.ron (docs/planform-format.md; the same as fixtures/fighter-wing.ron), with its default gains unless --gains is given; without a range its sweep is --density 1.225 with V from 22.5 to 450 (m/s). HA145B: asero study fixtures/ha145b.ron --density 1.1468e-7 --v-min 1000 --v-max 20000. Each model's first destabilizing flutter point in the range is compared with the full model's. --constraints special fits twice (regular, and special:<the N eliminated modes>) and compares the full model's flutter with each. Table 4 compares the reduced models' gust responses (continuous-turbulence sigma, 1-cos peaks) with the full model's at 0.8 x its open-loop flutter speed (omitted for a model without a gust column). Output: docs/study-format.md."
 )]
 pub struct StudyArgs {
     /// The model file (default: the fighter wing of asero-wing, with its gains).
@@ -161,6 +164,8 @@ const METHODS: [Method; 3] = [Method::Truncation, Method::StaticResidualization,
 struct Row {
     eliminated: usize,
     names: Vec<String>,
+    /// The eliminated modes' model indices (ascending).
+    indices: Vec<usize>,
     results: [Flutter; 3],
 }
 
@@ -276,19 +281,21 @@ impl Cases {
         for n in 1..=n_max {
             let mut results = [Flutter { open: None, closed: None }; 3];
             let mut names = Vec::new();
+            let mut indices = Vec::new();
             for (j, m) in METHODS.iter().enumerate() {
                 let spec = ReductionSpec { method: *m, eliminate: Selection::Highest(n) };
                 let fam = ReducedFamily::new(inp.asm.clone(), spec)
                     .with_context(|| format!("eliminating the {n} highest modes by {}", method_name(*m)))?;
                 if names.is_empty() {
-                    names = fam.eliminated(inp.rest.velocity)?.iter().map(|&i| model.modes[i].clone()).collect();
+                    indices = fam.eliminated(inp.rest.velocity)?;
+                    names = indices.iter().map(|&i| model.modes[i].clone()).collect();
                 }
                 let case = format!("{} ({n} eliminated)", method_name(*m));
                 results[j] = pair(&fam, sweep, gains, &case, &mut unstable)?;
                 done += 1;
                 progress.tick(done, &format!("{n} eliminated, {}", method_name(*m)));
             }
-            rows.push(Row { eliminated: n, names, results });
+            rows.push(Row { eliminated: n, names, indices, results });
         }
         // Table 2: regular vs special constraints (the full model).
         let special = if inp.special {
@@ -423,7 +430,13 @@ fn full_pk_check(inp: &Inputs, full: &Flutter) -> Result<Option<PkCheckReport>> 
 }
 
 /// The report of the study.
-fn report(inp: Inputs, cases: &Cases, timing: Timing, pk_check: Option<Option<PkCheckReport>>) -> StudyReport {
+fn report(
+    inp: Inputs,
+    cases: &Cases,
+    timing: Timing,
+    pk_check: Option<Option<PkCheckReport>>,
+    table4: table4::Outcome,
+) -> StudyReport {
     let closed = inp.gains.is_some();
     let full = &cases.full;
     let reductions = cases
@@ -456,6 +469,14 @@ fn report(inp: Inputs, cases: &Cases, timing: Timing, pk_check: Option<Option<Pk
         summary: cases.summary(),
         constraints,
         unstable_at_start: cases.unstable.clone(),
+        table4_note: match &table4 {
+            table4::Outcome::Omitted(why) => Some(why.clone()),
+            table4::Outcome::Table(_) => None,
+        },
+        table4: match table4 {
+            table4::Outcome::Table(t) => Some(t),
+            table4::Outcome::Omitted(_) => None,
+        },
         label: inp.label,
     }
 }
@@ -464,10 +485,11 @@ fn report(inp: Inputs, cases: &Cases, timing: Timing, pk_check: Option<Option<Pk
 pub fn run(args: &StudyArgs) -> Result<()> {
     let inputs = Inputs::read(args)?;
     let cases = Cases::run(&inputs, args)?;
+    let table4 = table4::run(&inputs, &cases)?;
     let plotted = plots(&inputs, &cases, &args.plots)?;
     let timing = timing(&inputs, &cases.full, args.repetitions)?;
     let pk_check = if args.no_pk_check { None } else { Some(full_pk_check(&inputs, &cases.full)?) };
-    let report = report(inputs, &cases, timing, pk_check);
+    let report = report(inputs, &cases, timing, pk_check, table4);
     let inside = report.unstable_at_start.iter().filter(|u| u.within_table()).count();
     if inside > 0 {
         crate::terminal::errln(&format!(

@@ -2,6 +2,7 @@
 //! docs/study-format.md, checked by the compiler and by `cargo xtask validate`) and printed
 //! by [`StudyReport::text`] (Tables 1–3 of the seed and the error ratios).
 
+use super::table4_report::Table4;
 use crate::pk_check::PkCheckReport;
 use asero_flutter::{Sweep, UnstableRoot};
 use asero_statespace::FlightCondition;
@@ -210,6 +211,12 @@ pub struct StudyReport {
     pub constraints: Option<Constraints>,
     /// The cases unstable at the start of the sweep (empty when none is).
     pub unstable_at_start: Vec<UnstableCase>,
+    /// Table 4: the gust response errors of the reduced models (`null` when the model has
+    /// no gust column; `table4_note` says so).
+    pub table4: Option<Box<Table4>>,
+    /// Why `table4` is `null` (absent when it is not).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub table4_note: Option<String>,
     /// What was studied, in words (the model file or the default model; text only).
     #[serde(skip)]
     pub label: String,
@@ -289,6 +296,11 @@ impl StudyReport {
             f(self.summary.mean_dynamic_over_truncation)
         )
         .unwrap();
+        match (&self.table4, &self.table4_note) {
+            (Some(t), _) => s.push_str(&t.text()),
+            (None, Some(why)) => writeln!(s, "\nTable 4 omitted: {why}").unwrap(),
+            (None, None) => {}
+        }
         s
     }
 
