@@ -297,6 +297,19 @@ fn study_plots_bars_per_method_and_reports_fit_errors() {
     }
     assert_eq!(png_size(&dir.join("study-open-loop.png")), (svg.width, svg.height));
     assert!(!dir.join("study-closed-loop.svg").exists(), "no --gains, no closed loop");
+    // Table 4's figure: the section's gust has no filter, so one panel (the 1-cos peaks)
+    // with a marker per case that has a finite, non-zero worst error.
+    let points = v["table4"]["cases"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|c| c["one_minus_cosine"]["worst_error"].as_f64().is_some_and(|e| e > 0.0))
+        .count();
+    assert!(points > 0);
+    let gust = read_svg(&dir.join("study-gust-open-loop.svg"));
+    assert_eq!((gust.circles, gust.width), (points, 800), "one panel, one marker per point");
+    assert_eq!(png_size(&dir.join("study-gust-open-loop.png")), (gust.width, gust.height));
+    assert!(!dir.join("study-gust-closed-loop.svg").exists(), "no --gains, no closed loop");
     // The fit errors of Table 2: both fits' measures, the special one fixing more
     // coefficients (Eqs. 26-28) and so fitting no better than the regular one.
     let c = &v["constraints"];

@@ -12,6 +12,7 @@
 
 mod report;
 mod table4;
+mod table4_plot;
 mod table4_report;
 
 use crate::acquire::gains_for;
@@ -77,7 +78,9 @@ pub struct StudyArgs {
     #[arg(long)]
     pub json: bool,
     /// Plots (docs/plots.md): `study-open-loop` (and `study-closed-loop` with --gains), the
-    /// q_f and omega_f errors of the three reductions against the number of eliminated modes.
+    /// q_f and omega_f errors of the three reductions against the number of eliminated modes,
+    /// and `study-gust-open-loop` (`study-gust-closed-loop`), Table 4's worst gust response
+    /// errors against it.
     #[command(flatten)]
     pub plots: PlotArgs,
     /// Skip the p-k check of the full model's open-loop flutter point (by default it is
@@ -486,7 +489,10 @@ pub fn run(args: &StudyArgs) -> Result<()> {
     let inputs = Inputs::read(args)?;
     let cases = Cases::run(&inputs, args)?;
     let table4 = table4::run(&inputs, &cases)?;
-    let plotted = plots(&inputs, &cases, &args.plots)?;
+    let mut plotted = plots(&inputs, &cases, &args.plots)?;
+    if let table4::Outcome::Table(t) = &table4 {
+        plotted.extend(table4_plot::write(&inputs.model.name, t, &args.plots)?);
+    }
     let timing = timing(&inputs, &cases.full, args.repetitions)?;
     let pk_check = if args.no_pk_check { None } else { Some(full_pk_check(&inputs, &cases.full)?) };
     let report = report(inputs, &cases, timing, pk_check, table4);
