@@ -61,8 +61,23 @@ fn panel(table: &Table4, loop_: &str, title: &str, pick: Pick) -> Option<Panel> 
     }
     let title =
         if infinite.is_empty() { title.to_string() } else { format!("{title}; infinite: {}", infinite.join("; ")) };
+    let legend = match free_corner(&series) {
+        Some(corner) => corner,
+        None => {
+            // No corner is free: an invisible one-point line (no legend entry, nothing
+            // drawn) raises the y axis by 30 % of the data's range, which frees the upper
+            // right corner (the data then end below 75 % of the axis height).
+            let pts = series.iter().flat_map(|s| s.points.iter());
+            let (x1, y0, y1) = pts.fold((f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY), |(x, a, b), p| {
+                (x.max(p.0), a.min(p.1), b.max(p.1))
+            });
+            let h = (y1 - y0).max(0.1);
+            series.push(Series::new("", vec![(x1, y1 + 0.3 * h)], Style::Line));
+            Legend::UpperRight
+        }
+    };
     Some(Panel {
-        legend: free_corner(&series),
+        legend,
         x_ticks: XTicks::Integers,
         ..Panel::new(
             title,
@@ -89,10 +104,8 @@ pub fn figures(model: &str, table: &Table4) -> Vec<(&'static str, Figure)> {
             continue;
         }
         let stem = if loop_ == "open" { "study-gust-open-loop" } else { "study-gust-closed-loop" };
-        let title = format!(
-            "{model}: gust response errors of the reduced models, {loop_} loop, V = {:.4}",
-            table.flight.velocity
-        );
+        // Short enough for a one-panel figure (800 pixels) with a model name of ~30 letters.
+        let title = format!("{model}: gust response errors, {loop_} loop, V = {:.4}", table.flight.velocity);
         out.push((stem, Figure::new(title, panels)));
     }
     out
@@ -100,9 +113,9 @@ pub fn figures(model: &str, table: &Table4) -> Vec<(&'static str, Figure)> {
 
 /// The first legend corner (upper right, upper left, lower right) that no line or marker
 /// enters, taking the legend as the outer 40 % of the axes' width and 20 % of their
-/// height (asero-plot pads the data range by 5 % on each side); upper right if none is
-/// free. The rule of the CLI's `fit-lags-*` figures.
-fn free_corner(series: &[Series]) -> Legend {
+/// height (asero-plot pads the data range by 5 % on each side); `None` if none is free.
+/// The rule of the CLI's `fit-lags-*` figures.
+fn free_corner(series: &[Series]) -> Option<Legend> {
     let pts: Vec<(f64, f64)> = series.iter().flat_map(|s| s.points.iter().copied()).collect();
     let (x0, x1) = pts.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| (a.min(p.0), b.max(p.0)));
     let (y0, y1) = pts.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| (a.min(p.1), b.max(p.1)));
@@ -130,7 +143,7 @@ fn free_corner(series: &[Series]) -> Legend {
     [(true, true, Legend::UpperRight), (false, true, Legend::UpperLeft), (true, false, Legend::LowerRight)]
         .into_iter()
         .find(|&(r, u, _)| free(r, u))
-        .map_or(Legend::UpperRight, |c| c.2)
+        .map(|c| c.2)
 }
 
 /// Writes the figures of [`figures`] into `--plot DIR`; says on stderr when there is none.
