@@ -48,10 +48,10 @@
 //! MIL-F-8785C scale length above 2000 ft: RMS responses per unit RMS gust velocity; its
 //! two states are decoupled from flutter); Mach 0.9 at `k` = 0 … 0.6 (10 values),
 //! `b = 1.4` m. At sea level (`ρ = 1.225`) its open-loop flutter (state space, default
-//! fit) is `q_f = 5.743·10⁴` Pa, `V_f = 306.2` m/s (the Mach 0.9 speed), `ω_f = 20.94` rad/s
-//! (p-k: 300.4 m/s); with the default gains [`Samples::fighter_wing_gains`]
-//! `[0, −0.005, 0.005, 0.0025]` it is `q_f = 4.962·10⁴` Pa, `V_f = 284.6` m/s,
-//! `ω_f = 23.33` rad/s (−7 % in speed).
+//! fit; `fixtures/expected/fighter-wing.json`) is `q_f = 5.605·10⁴` Pa, `V_f = 302.5` m/s
+//! (near the Mach 0.9 speed, 306 m/s), `ω_f = 21.40` rad/s (p-k: 300.4 m/s); with the
+//! default gains [`Samples::fighter_wing_gains`] `[0, −0.005, 0.005, 0.0025]` it is
+//! `q_f = 4.976·10⁴` Pa, `V_f = 285.0` m/s, `ω_f = 23.30` rad/s (−6 % in speed).
 //!
 //! ```
 //! use asero_wing::{Samples, Wing};

@@ -43,15 +43,15 @@ impl Samples {
     /// `--gains` reads it): roll-rate feedback to the four surfaces (le_inboard,
     /// le_outboard, te_inboard, te_outboard), in rad of surface command per rad/s of roll
     /// rate — the pattern of the seed's `G_c = [0, −0.124, 0.1, 0.05]`, scaled to this
-    /// wing. It lowers the flutter speed by about 7 % (see the crate documentation).
+    /// wing. It lowers the flutter speed by about 6 % (see the crate documentation).
     pub fn fighter_wing_gains() -> Vec<f64> {
         vec![0.0, -0.005, 0.005, 0.0025]
     }
 
     /// The default flight condition of the study: sea level (`ρ = 1.225` kg/m³), speeds
     /// from 22.5 to 450 m/s (`v_min = v_max/20`, the CLI's default). The open-loop flutter
-    /// speed, about 306 m/s, is the Mach 0.9 speed at sea level, so the Mach number of the
-    /// aerodynamics matches the flutter point.
+    /// speed, about 302 m/s, is near the Mach 0.9 speed at sea level (306 m/s), so the Mach
+    /// number of the aerodynamics matches the flutter point.
     pub fn fighter_wing_flight() -> Flight {
         Flight { density: 1.225, v_min: 22.5, v_max: 450.0 }
     }
