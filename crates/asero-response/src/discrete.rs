@@ -243,7 +243,7 @@ pub fn one_minus_cosine(
     // Roots of the system without the generator (whose roots 0, ±iΩ are the input's).
     let plant: Vec<usize> = (0..n).filter(|i| *i < xg.start || *i >= xg.start + 3).collect();
     let mp = DMatrix::from_fn(plant.len(), plant.len(), |i, j| ex.M[(plant[i], plant[j])]);
-    let roots: Vec<(f64, f64)> = mp.complex_eigenvalues().iter().map(|c| (c.re, c.im)).collect();
+    let roots: Vec<(f64, f64)> = crate::explicit::eigenvalues_of(&mp)?.iter().map(|c| (c.re, c.im)).collect();
     let big = roots.iter().map(|r| r.0.hypot(r.1)).fold(0.0, f64::max).max(f64::MIN_POSITIVE);
     let fastest = roots.iter().map(|r| r.1.abs()).fold(0.0, f64::max);
     let mut warnings = Vec::new();

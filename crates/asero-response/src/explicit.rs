@@ -277,6 +277,23 @@ fn balance(m: &DMatrix<f64>) -> Vec<f64> {
     e.iter().map(|&k| scale(k)).collect()
 }
 
+/// The eigenvalues of a real matrix: balanced, then nalgebra's real Schur form with the
+/// [`SCHUR_DEFLATION`] retries and a bounded number of iterations (nalgebra's own
+/// `complex_eigenvalues` iterates without bound, and stalls on some ASE matrices).
+pub(crate) fn eigenvalues_of(m: &DMatrix<f64>) -> Result<Vec<C64>, ResponseError> {
+    let n = m.nrows();
+    if m.iter().any(|v| !v.is_finite()) {
+        return Err(ResponseError::Schur { n });
+    }
+    let d = balance(m);
+    let mb = DMatrix::from_fn(n, n, |i, j| m[(i, j)] * d[j] / d[i]);
+    let schur = SCHUR_DEFLATION
+        .iter()
+        .find_map(|&eps| Schur::try_new(mb.clone(), eps, 1000 * n.max(1)))
+        .ok_or(ResponseError::Schur { n })?;
+    Ok(schur.complex_eigenvalues().iter().copied().collect())
+}
+
 /// `‖v‖₂` of a row of a real matrix.
 pub(crate) fn row_norm(m: &DMatrix<f64>, i: usize) -> f64 {
     m.row(i).iter().map(|v| v * v).sum::<f64>().sqrt()
