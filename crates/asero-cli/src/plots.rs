@@ -340,19 +340,20 @@ pub fn fit_lags(optimized: &LagSweep, fixed: &LagSweep) -> Result<(Figure, Optio
 /// the lines leave free ([`free_corner`]).
 fn panel_aside(title: &str, x_label: &str, y_label: impl Into<String>, series: Vec<Series>) -> Panel {
     Panel {
-        legend: free_corner(&series),
+        legend: free_corner(&series).unwrap_or(Legend::UpperRight),
         x_ticks: XTicks::Integers,
         ..Panel::new(title, x_label, y_label, Content::Lines(series))
     }
 }
 
 /// The first of the legend corners of asero-plot (upper right, upper left, lower right)
-/// that no line or marker of `series` enters, for a legend of a few short entries; upper
-/// right if none is free. The legend's box is taken as the outer 40 % of the width and 20 %
+/// that no line or marker of `series` enters, for a legend of a few short entries. The
+/// legend's box is taken as the outer 40 % of the width and 20 %
 /// of the height of the axes (asero-plot pads the data range by 5 % on each side; a
 /// two-entry legend of 13-pixel text takes about 30 % of an 800 × 600 panel's axes in
-/// width and 10 % in height).
-fn free_corner(series: &[Series]) -> Legend {
+/// width and 10 % in height). `None` when no corner is free (the caller chooses: the
+/// `fit-lags-*` figures take upper right, the study's gust figures make room).
+pub fn free_corner(series: &[Series]) -> Option<Legend> {
     let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
     for (x, y) in series.iter().flat_map(|s| s.points.iter().copied()) {
         (x0, x1, y0, y1) = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
@@ -384,5 +385,5 @@ fn free_corner(series: &[Series]) -> Legend {
     [(true, true, Legend::UpperRight), (false, true, Legend::UpperLeft), (true, false, Legend::LowerRight)]
         .into_iter()
         .find(|&(r, u, _)| free(r, u))
-        .map_or(Legend::UpperRight, |c| c.2)
+        .map(|c| c.2)
 }

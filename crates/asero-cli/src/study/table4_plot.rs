@@ -61,7 +61,7 @@ fn panel(table: &Table4, loop_: &str, title: &str, pick: Pick) -> Option<Panel> 
     }
     let title =
         if infinite.is_empty() { title.to_string() } else { format!("{title}; infinite: {}", infinite.join("; ")) };
-    let legend = match free_corner(&series) {
+    let legend = match crate::plots::free_corner(&series) {
         Some(corner) => corner,
         None => {
             // No corner is free: an invisible one-point line (no legend entry, nothing
@@ -109,41 +109,6 @@ pub fn figures(model: &str, table: &Table4) -> Vec<(&'static str, Figure)> {
         out.push((stem, Figure::new(title, panels)));
     }
     out
-}
-
-/// The first legend corner (upper right, upper left, lower right) that no line or marker
-/// enters, taking the legend as the outer 40 % of the axes' width and 20 % of their
-/// height (asero-plot pads the data range by 5 % on each side); `None` if none is free.
-/// The rule of the CLI's `fit-lags-*` figures.
-fn free_corner(series: &[Series]) -> Option<Legend> {
-    let pts: Vec<(f64, f64)> = series.iter().flat_map(|s| s.points.iter().copied()).collect();
-    let (x0, x1) = pts.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| (a.min(p.0), b.max(p.0)));
-    let (y0, y1) = pts.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| (a.min(p.1), b.max(p.1)));
-    let (w, h) = ((x1 - x0).max(f64::MIN_POSITIVE), (y1 - y0).max(f64::MIN_POSITIVE));
-    let frac = |(x, y): (f64, f64)| ((x - x0 + 0.05 * w) / (1.1 * w), (y - y0 + 0.05 * h) / (1.1 * h));
-    // Each line sampled between its points, so that a segment through a corner counts.
-    let samples: Vec<(f64, f64)> = series
-        .iter()
-        .flat_map(|s| {
-            let between = s.points.windows(2).flat_map(|p| {
-                (1..10).map(move |i| {
-                    let t = f64::from(i) / 10.0;
-                    (p[0].0 + t * (p[1].0 - p[0].0), p[0].1 + t * (p[1].1 - p[0].1))
-                })
-            });
-            s.points.iter().copied().chain(between)
-        })
-        .map(frac)
-        .collect();
-    let free = |right: bool, upper: bool| {
-        !samples
-            .iter()
-            .any(|&(fx, fy)| (if right { fx > 0.6 } else { fx < 0.4 }) && (if upper { fy > 0.8 } else { fy < 0.2 }))
-    };
-    [(true, true, Legend::UpperRight), (false, true, Legend::UpperLeft), (true, false, Legend::LowerRight)]
-        .into_iter()
-        .find(|&(r, u, _)| free(r, u))
-        .map(|c| c.2)
 }
 
 /// Writes the figures of [`figures`] into `--plot DIR`; says on stderr when there is none.
