@@ -302,9 +302,12 @@ fn finite_costs(mut cost: Vec<f64>) -> Vec<f64> {
     cost
 }
 
-fn correlation(a: &Mat<c64>, i: usize, b: &Mat<c64>, j: usize) -> f64 {
-    let dot: c64 = (0..a.nrows()).map(|k| a[(k, i)].conj() * b[(k, j)]).sum();
-    dot.norm()
+/// `|aᵢᴴ bⱼ|` for every pair of columns: one matrix product (`aᴴ b`, blocked and
+/// vectorized by faer) rather than `n²` scalar dot products, which cost a large model
+/// (416 states) more than its eigen-solves.
+fn correlations(a: &Mat<c64>, b: &Mat<c64>) -> Mat<f64> {
+    let g = a.adjoint() * b;
+    Mat::from_fn(g.nrows(), g.ncols(), |i, j| g[(i, j)].norm())
 }
 
 /// An ambiguous step decided by the eigenvectors: the permutation, the roots and the
@@ -439,12 +442,13 @@ impl<F: SystemFamily + ?Sized> Tracker<'_, F> {
         let roots = eigen(new_matrix, Vectors::Right).map_err(SearchError::eigen(new_flight))?;
         let nv = roots.right.as_ref().expect("requested");
         let n = predicted.len();
+        let correlation = correlations(prev, nv);
         let mut cost = vec![0.0; n * n];
         for i in 0..n {
             let scale = self.scale(state.values[i]);
             for j in 0..n {
                 cost[i * n + j] =
-                    (predicted[i] - roots.values[j]).norm() / scale + (1.0 - correlation(prev, i, nv, j).min(1.0));
+                    (predicted[i] - roots.values[j]).norm() / scale + (1.0 - correlation[(i, j)].min(1.0));
             }
         }
         let (_, cols) =
@@ -462,11 +466,11 @@ impl<F: SystemFamily + ?Sized> Tracker<'_, F> {
             let mut has = false;
             for k in competitors {
                 has = true;
-                if correlation(prev, i, nv, k) > 0.5 {
+                if correlation[(i, k)] > 0.5 {
                     return Ok(None);
                 }
             }
-            if has && d1 > 1e-6 * scale && correlation(prev, i, nv, j) < 0.9 {
+            if has && d1 > 1e-6 * scale && correlation[(i, j)] < 0.9 {
                 return Ok(None);
             }
         }
