@@ -238,7 +238,12 @@ pub fn obtain_fit_with_errors(src: &FitSource, model: &Model) -> Result<Obtained
     let settings = fit_settings_from(&src.options, src.method, model)?;
     let data = AeroData::from_model(model).with_context(|| format!("model '{}'", model.name))?;
     let fit = fit_reporting(&data, &settings, &model.name).with_context(|| format!("model '{}': fit", model.name))?;
-    warn_status(&model.name, &fit)?;
+    // Which fit, when a command makes several (the study's special fits).
+    let name = match src.options.constraints.as_deref().map(str::trim) {
+        Some(c) if c != "regular" => format!("{}' with constraints '{c}", model.name),
+        _ => model.name.clone(),
+    };
+    warn_status(&name, &fit)?;
     Ok(ObtainedFit { approximation: fit.approximation, errors: fit.report.errors, status: Some(fit.report.status) })
 }
 

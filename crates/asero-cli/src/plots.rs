@@ -170,10 +170,12 @@ pub fn fit_terms(model: &Model, a: &RationalApproximation, terms: &[(usize, usiz
 /// static, dynamic), `(q_f error, ω_f error)`, `None` where a point is missing.
 pub type StudyErrors = Vec<[Option<(f64, f64)>; 3]>;
 
-/// `study-<loop>`: the q_f and ω_f errors (%) of the three reductions against the number
-/// of eliminated modes, as grouped bars (the seed's Figs. 3-8). `None` if no error exists
-/// (the full model has no flutter in the range).
-pub fn study(model: &str, loop_name: &str, errors: &StudyErrors, unstable_cases: usize) -> Option<Figure> {
+/// `study-<loop>` (`study-special-<loop>`): the q_f and ω_f errors (%) of the three
+/// reductions against the number of eliminated modes, as grouped bars (the seed's Figs.
+/// 3-8). `what` completes the title (`open loop`, `open loop, special constraints`) and
+/// `reference` names the model the errors are relative to (`the full model`). `None` if
+/// no error exists (the full model has no flutter in the range).
+pub fn study(model: &str, what: &str, reference: &str, errors: &StudyErrors, unstable_cases: usize) -> Option<Figure> {
     let categories: Vec<String> = (1..=errors.len()).map(|n| n.to_string()).collect();
     let names = ["truncation", "static residualization", "dynamic residualization"];
     let bars = |pick: fn((f64, f64)) -> f64| Bars {
@@ -186,28 +188,72 @@ pub fn study(model: &str, loop_name: &str, errors: &StudyErrors, unstable_cases:
         return None;
     }
     Some(Figure::new(
-        format!(
-            "{model}: flutter errors of the reduced models, {loop_name}{}",
-            if unstable_cases > 0 {
-                format!(" — {unstable_cases} case(s) UNSTABLE AT THE START of the sweep")
-            } else {
-                String::new()
-            }
-        ),
+        format!("{model}: flutter errors of the reduced models, {what}{}", unstable_suffix(unstable_cases)),
         vec![
             Panel::new(
                 "flutter dynamic pressure",
                 "eliminated modes",
-                "q_f error (% of the full model)",
+                format!("q_f error (% of {reference})"),
                 Content::Bars(bars(|e| e.0)),
             ),
             Panel::new(
                 "flutter frequency",
                 "eliminated modes",
-                "ω_f error (% of the full model)",
+                format!("ω_f error (% of {reference})"),
                 Content::Bars(bars(|e| e.1)),
             ),
         ],
+    ))
+}
+
+/// The title's note on cases unstable at the start of the sweep.
+fn unstable_suffix(unstable_cases: usize) -> String {
+    if unstable_cases > 0 {
+        format!(" — {unstable_cases} case(s) UNSTABLE AT THE START of the sweep")
+    } else {
+        String::new()
+    }
+}
+
+/// `study-regular-vs-special-<loop>`: per method, the q_f errors (%) with regular and with
+/// special constraints against the number of eliminated modes, each against its own full
+/// model (the regular fit's, and that `N`'s special fit's): the comparison of the seed's
+/// Figs. 3 and 5 (open loop) or 4 and 7 (closed). `None` if no error exists.
+pub fn study_regular_vs_special(
+    model: &str,
+    loop_name: &str,
+    regular: &StudyErrors,
+    special: &StudyErrors,
+    unstable_cases: usize,
+) -> Option<Figure> {
+    if regular.iter().chain(special).all(|row| row.iter().all(Option::is_none)) {
+        return None;
+    }
+    let categories: Vec<String> = (1..=regular.len().max(special.len())).map(|n| n.to_string()).collect();
+    let names = ["truncation", "static residualization", "dynamic residualization"];
+    let panels = (0..3)
+        .map(|m| {
+            let series = |label: &str, errors: &StudyErrors| BarSeries {
+                label: label.into(),
+                values: errors.iter().map(|row| row[m].map(|e| e.0)).collect(),
+            };
+            Panel::new(
+                names[m],
+                "eliminated modes",
+                "q_f error (% of the full model with the same fit)",
+                Content::Bars(Bars {
+                    categories: categories.clone(),
+                    series: vec![series("regular constraints", regular), series("special constraints", special)],
+                }),
+            )
+        })
+        .collect();
+    Some(Figure::new(
+        format!(
+            "{model}: flutter dynamic pressure errors, regular vs special constraints, {loop_name}{}",
+            unstable_suffix(unstable_cases)
+        ),
+        panels,
     ))
 }
 

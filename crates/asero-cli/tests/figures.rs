@@ -199,6 +199,60 @@ fn study_figures() {
 }
 
 #[test]
+fn special_constraint_study_figures() {
+    // Figs. 5-8 (special block) and regular vs special side by side, against the JSON.
+    let dir = temp_dir("study-special");
+    let v = json(&asero(&[
+        "study",
+        &fixture("typical-section-3dof.ron"),
+        "--density",
+        "1.225",
+        "--v-min",
+        "30",
+        "--v-max",
+        "600",
+        "--eliminate-up-to",
+        "2",
+        "--constraints",
+        "special",
+        "--lags",
+        "4",
+        "--repetitions",
+        "1",
+        "--json",
+        "--plot",
+        dir.to_str().unwrap(),
+        "--plot-format",
+        "svg",
+    ]));
+    let rows = v["special_reductions"]["per_eliminated"].as_array().unwrap();
+    assert_eq!(rows.len(), 2);
+    let special: Vec<&serde_json::Value> =
+        rows.iter().flat_map(|r| r["reductions"].as_array().unwrap().iter()).collect();
+    let bars = panels(&dir.join("study-special-open-loop.svg"));
+    assert_eq!(bars.len(), 2, "q_f and omega_f");
+    for (panel, field) in bars.iter().zip(["q_error_pct", "omega_error_pct"]) {
+        assert_eq!(panel.series.len(), 3, "truncation, static, dynamic");
+        assert!(has_unit(&panel.y_label) && panel.y_label.contains("same fit"), "{}", panel.y_label);
+        let (lo, hi) = min_max(special.iter().filter_map(|r| r["open_loop"][field].as_f64()).chain([0.0]));
+        shows(panel.y, lo, hi, field);
+    }
+    // Side by side: one panel per method, regular and special q_f errors.
+    let regular = v["reductions"].as_array().unwrap();
+    let both = panels(&dir.join("study-regular-vs-special-open-loop.svg"));
+    assert_eq!(both.len(), 3, "one panel per method");
+    for (panel, method) in both.iter().zip(["truncation", "static", "dynamic"]) {
+        let labels: Vec<&str> = panel.series.iter().map(|s| s.0.as_str()).collect();
+        assert_eq!(labels, ["regular constraints", "special constraints"]);
+        let errors = regular.iter().chain(special.iter().copied()).filter(|r| r["method"] == method);
+        let (lo, hi) = min_max(errors.filter_map(|r| r["open_loop"]["q_error_pct"].as_f64()).chain([0.0]));
+        shows(panel.y, lo, hi, method);
+    }
+    assert!(!dir.join("study-special-closed-loop.svg").exists(), "no --gains, no closed loop");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
 fn response_figures() {
     let dir = temp_dir("response");
     let v = json(&asero(&[

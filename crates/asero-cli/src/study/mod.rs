@@ -25,11 +25,13 @@ use asero_flutter::{
 };
 use asero_model::Model;
 use asero_reduce::{Method, ReducedFamily, ReductionSpec, Selection};
+use asero_rfa::RationalApproximation;
 use asero_statespace::{Assembler, FlightCondition, StateSpace};
 use faer::Mat;
 use report::{
-    ConstrainedFull, Constraints, FitQuality, Pair, Point, PointReport, Ratios, Reduction, StudyReport, Summary,
-    TimedModel, Timing, UnstableCase, pct,
+    ConstrainedFull, Constraints, FitQuality, LoopComparison, Pair, Point, PointReport, Ratios, Reduction,
+    SpecialOverRegular, SpecialReduction, SpecialReductions, SpecialStudy, StudyReport, Summary, TimedModel, Timing,
+    UnstableCase, pct,
 };
 use std::path::PathBuf;
 use std::time::Instant;
@@ -46,12 +48,14 @@ const DEFAULT_LABEL: &str = "fighter wing (embedded default: fixtures/planform/f
 ///
 /// Without MODEL the default fighter wing (`asero_wing::Samples::fighter_wing()`) is
 /// studied with its default gains, and without a range its sweep is density 1.225, V from
-/// 22.5 to 450 (SI units). `--constraints special`
-/// fits twice (regular, and special:<the N eliminated modes>) and compares the full
-/// model's flutter with each (Table 2); the reductions use the regular fit.
+/// 22.5 to 450 (SI units). `--constraints special` adds the seed's second half: for each
+/// `N` a fit with special constraints for the `N` eliminated modes (one fit per `N`), its
+/// full model and its three reductions (Figs. 5–8), and Table 2 (the full model with the
+/// largest `N`'s special fit against the regular one); Table 1's regular block uses the
+/// regular fit.
 #[derive(clap::Args, Clone, Debug)]
 #[command(
-    after_help = "Without MODEL the default model is studied: the fighter-like wing on a roll sting built from fixtures/planform/fighter-wing.ron (docs/planform-format.md; the same as fixtures/fighter-wing.ron), with its default gains unless --gains is given; without a range its sweep is --density 1.225 with V from 22.5 to 450 (m/s). HA145B: asero study fixtures/ha145b.ron --density 1.1468e-7 --v-min 1000 --v-max 20000. Each model's first destabilizing flutter point in the range is compared with the full model's. --constraints special fits twice (regular, and special:<the N eliminated modes>) and compares the full model's flutter with each. Table 4 compares the reduced models' gust responses (continuous-turbulence sigma, 1-cos peaks) with the full model's at 0.8 x its open-loop flutter speed (omitted for a model without a gust column). Output: docs/study-format.md."
+    after_help = "Without MODEL the default model is studied: the fighter-like wing on a roll sting built from fixtures/planform/fighter-wing.ron (docs/planform-format.md; the same as fixtures/fighter-wing.ron), with its default gains unless --gains is given; without a range its sweep is --density 1.225 with V from 22.5 to 450 (m/s). HA145B: asero study fixtures/ha145b.ron --density 1.1468e-7 --v-min 1000 --v-max 20000. Each model's first destabilizing flutter point in the range is compared with the full model's. --constraints special adds the special-constraint half of the study: for each N a fit with special constraints for the N eliminated modes, reduced by the three methods (Table 1's special block, the seed's Figs. 5-8; errors against the full model with the same fit), the ratio of special to regular reduction errors, and Table 2 (the full model's flutter with the special fit of the largest N against the regular fit). Table 4 compares the reduced models' gust responses (continuous-turbulence sigma, 1-cos peaks) with the full model's at 0.8 x its open-loop flutter speed (omitted for a model without a gust column). Output: docs/study-format.md."
 )]
 pub struct StudyArgs {
     /// The model file (default: the fighter wing of asero-wing, with its gains).
@@ -186,7 +190,8 @@ fn time_roots(sys: &StateSpace, reps: usize) -> f64 {
     t.elapsed().as_secs_f64() / reps as f64
 }
 
-fn assembler(model: &Model, fit: &FitSource, label: &str) -> Result<(Assembler, FitQuality)> {
+/// The fit of `fit` for `model`, its assembler and its quality.
+fn fitted(model: &Model, fit: &FitSource, label: &str) -> Result<(Assembler, FitQuality, RationalApproximation)> {
     let f = crate::acquire::obtain_fit_with_errors(fit, model)?;
     let quality = FitQuality {
         normalized_error: f.errors.normalized_error,
@@ -194,7 +199,12 @@ fn assembler(model: &Model, fit: &FitSource, label: &str) -> Result<(Assembler, 
         status: f.status,
         aero_states: f.approximation.aero_states(),
     };
-    Ok((Assembler::new(model, &f.approximation).with_context(|| label.to_string())?, quality))
+    let asm = Assembler::new(model, &f.approximation).with_context(|| label.to_string())?;
+    Ok((asm, quality, f.approximation))
+}
+
+fn assembler(model: &Model, fit: &FitSource, label: &str) -> Result<(Assembler, FitQuality)> {
+    fitted(model, fit, label).map(|(asm, quality, _)| (asm, quality))
 }
 
 /// What the study runs on: the model, the sweep, `N`, the fit and the gains.
@@ -269,12 +279,42 @@ impl Inputs {
     }
 }
 
-/// The flutter cases: the full model, Table 1's reductions, Table 2's special fit.
+/// A fit with special constraints for the `n` highest modes (`--constraints special`):
+/// the zero partitions of Eqs. (26)-(28) that dynamic residualization neglects (Eq. 22),
+/// for the modes the reductions of that `n` eliminate.
+struct SpecialFit {
+    /// `N`.
+    n: usize,
+    /// The eliminated modes' model indices (as the regular truncation of `N` names them:
+    /// the ranking is structural, `Selection::Highest`, so every fit gives the same set).
+    indices: Vec<usize>,
+    asm: Assembler,
+    quality: FitQuality,
+    /// The fit itself (its zero partitions are checked by the tests).
+    #[cfg_attr(not(test), allow(dead_code))]
+    approximation: RationalApproximation,
+    /// The gains sized for this fit's system.
+    gains: Option<Mat<f64>>,
+}
+
+/// One `N` of the special-constraint half: the full model with that `N`'s special fit
+/// and its three reductions.
+struct SpecialRow {
+    eliminated: usize,
+    names: Vec<String>,
+    quality: FitQuality,
+    /// The full model with this fit (the reference of `results`).
+    full: Flutter,
+    results: [Flutter; 3],
+}
+
+/// The flutter cases: the full model, Table 1's reductions and, with special
+/// constraints, each `N`'s special fit with its reductions.
 struct Cases {
     full: Flutter,
     rows: Vec<Row>,
-    /// The special fit's modes, flutter and quality (`--constraints special`).
-    special: Option<(Vec<String>, Flutter, FitQuality)>,
+    /// The special-constraint rows, by `N` (`--constraints special`; empty otherwise).
+    special_rows: Vec<SpecialRow>,
     /// The cases unstable at the start of the sweep.
     unstable: Vec<UnstableCase>,
 }
@@ -286,8 +326,10 @@ enum Case {
     Full,
     /// `n` highest modes eliminated by `METHODS[j]`.
     Reduced { n: usize, j: usize },
-    /// The full model with the special fit (Table 2).
-    Special,
+    /// The full model with the special fit for `n` eliminated modes (the last `n`: Table 2).
+    SpecialFull { n: usize },
+    /// The special fit for `n` eliminated modes, reduced by `METHODS[j]`.
+    SpecialReduced { n: usize, j: usize },
 }
 
 impl Case {
@@ -296,7 +338,10 @@ impl Case {
         match *self {
             Case::Full => "full model".into(),
             Case::Reduced { n, j } => format!("{n} eliminated, {}", method_name(METHODS[j])),
-            Case::Special => "special constraints".into(),
+            Case::SpecialFull { n } => format!("full, special constraints for {n}"),
+            Case::SpecialReduced { n, j } => {
+                format!("{n} eliminated, {}, special constraints", method_name(METHODS[j]))
+            }
         }
     }
 }
@@ -305,10 +350,8 @@ impl Case {
 struct CaseResult {
     flutter: Flutter,
     unstable: Vec<UnstableCase>,
-    /// The eliminated modes' model indices (reductions and the special fit).
+    /// The eliminated modes' model indices (reductions).
     indices: Vec<usize>,
-    /// The special fit's quality.
-    quality: Option<FitQuality>,
 }
 
 /// The reduced family eliminating the `n` highest modes by `m`.
@@ -318,34 +361,63 @@ fn reduced(inp: &Inputs, n: usize, m: Method) -> Result<ReducedFamily> {
         .with_context(|| format!("eliminating the {n} highest modes by {}", method_name(m)))
 }
 
+/// The special fits, one per `N` (in parallel), each constrained for the modes that `N`'s
+/// reductions eliminate.
+fn special_fits(inp: &Inputs, args: &StudyArgs) -> Result<Vec<SpecialFit>> {
+    if !inp.special {
+        return Ok(Vec::new());
+    }
+    let ns: Vec<usize> = (1..=inp.n_max).collect();
+    crate::parallel::map(
+        "special fits",
+        &ns,
+        |n| format!("special constraints for {n}"),
+        |&n| {
+            let indices = reduced(inp, n, METHODS[0])?.eliminated(inp.rest.velocity)?;
+            let ix: Vec<String> = indices.iter().map(|i| i.to_string()).collect();
+            let mut sf = args.fit.clone();
+            sf.options.constraints = Some(format!("special:{}", ix.join(",")));
+            let (asm, quality, approximation) = fitted(&inp.model, &sf, &inp.label)
+                .with_context(|| format!("the fit with special constraints for the {n} highest modes"))?;
+            let gains = match &inp.gain_list {
+                Some(g) => Some(gains_for(&asm.assemble(inp.rest)?, g)?),
+                None => None,
+            };
+            Ok(SpecialFit { n, indices, asm, quality, approximation, gains })
+        },
+    )
+}
+
 impl Case {
-    fn run(self, inp: &Inputs, args: &StudyArgs) -> Result<CaseResult> {
+    fn run(self, inp: &Inputs, fits: &[SpecialFit]) -> Result<CaseResult> {
         let (sweep, gains) = (inp.sweep, inp.gains.as_ref());
         let mut unstable = Vec::new();
-        let (flutter, indices, quality) = match self {
-            Case::Full => (pair(&inp.asm, sweep, gains, "full", &mut unstable)?, Vec::new(), None),
+        let fit = |n: usize| fits.iter().find(|f| f.n == n).expect("a special fit for every N");
+        let (flutter, indices) = match self {
+            Case::Full => (pair(&inp.asm, sweep, gains, "full", &mut unstable)?, Vec::new()),
             Case::Reduced { n, j } => {
                 let fam = reduced(inp, n, METHODS[j])?;
                 let indices = fam.eliminated(inp.rest.velocity)?;
                 let case = format!("{} ({n} eliminated)", method_name(METHODS[j]));
-                (pair(&fam, sweep, gains, &case, &mut unstable)?, indices, None)
+                (pair(&fam, sweep, gains, &case, &mut unstable)?, indices)
             }
-            Case::Special => {
-                // The modes of the last row, as its truncation names them.
-                let indices = reduced(inp, inp.n_max, METHODS[0])?.eliminated(inp.rest.velocity)?;
-                let ix: Vec<String> = indices.iter().map(|i| i.to_string()).collect();
-                let mut sf = args.fit.clone();
-                sf.options.constraints = Some(format!("special:{}", ix.join(",")));
-                let (sasm, special_quality) = assembler(&inp.model, &sf, &inp.label)?;
-                let sgains = match &inp.gain_list {
-                    Some(g) => Some(gains_for(&sasm.assemble(inp.rest)?, g)?),
-                    None => None,
-                };
-                let p = pair(&sasm, sweep, sgains.as_ref(), "special constraints", &mut unstable)?;
-                (p, indices, Some(special_quality))
+            Case::SpecialFull { n } => {
+                let f = fit(n);
+                let case = format!("full, special constraints for {n}");
+                (pair(&f.asm, sweep, f.gains.as_ref(), &case, &mut unstable)?, f.indices.clone())
+            }
+            Case::SpecialReduced { n, j } => {
+                // This N's special fit, reduced: the modes it was constrained for.
+                let f = fit(n);
+                let spec = ReductionSpec { method: METHODS[j], eliminate: Selection::Indices(f.indices.clone()) };
+                let fam = ReducedFamily::new(f.asm.clone(), spec).with_context(|| {
+                    format!("eliminating the {n} highest modes by {}, special constraints", method_name(METHODS[j]))
+                })?;
+                let case = format!("{} ({n} eliminated, special constraints)", method_name(METHODS[j]));
+                (pair(&fam, sweep, f.gains.as_ref(), &case, &mut unstable)?, f.indices.clone())
             }
         };
-        Ok(CaseResult { flutter, unstable, indices, quality })
+        Ok(CaseResult { flutter, unstable, indices })
     }
 }
 
@@ -354,16 +426,20 @@ impl Cases {
     /// of a serial run: the full model, each reduction by eliminated count and method, the
     /// special fit.
     fn run(inp: &Inputs, args: &StudyArgs) -> Result<Cases> {
+        let fits = special_fits(inp, args)?;
         let mut list = vec![Case::Full];
         list.extend((1..=inp.n_max).flat_map(|n| (0..METHODS.len()).map(move |j| Case::Reduced { n, j })));
-        if inp.special {
-            list.push(Case::Special);
+        for f in &fits {
+            let n = f.n;
+            list.push(Case::SpecialFull { n });
+            list.extend((0..METHODS.len()).map(|j| Case::SpecialReduced { n, j }));
         }
-        let results = crate::parallel::map("study", &list, Case::label, |c| c.run(inp, args))?;
+        let results = crate::parallel::map("study", &list, Case::label, |c| c.run(inp, &fits))?;
         let mut unstable = Vec::new();
         let mut full = None;
         let mut rows: Vec<Row> = Vec::new();
-        let mut special = None;
+        let mut special_rows: Vec<SpecialRow> = Vec::new();
+        let none = Flutter { open: None, closed: None };
         for (case, r) in list.iter().zip(results) {
             unstable.extend(r.unstable);
             match *case {
@@ -376,42 +452,133 @@ impl Cases {
                     }
                     rows.last_mut().expect("the row of the case's truncation").results[j] = r.flutter;
                 }
-                Case::Special => {
+                Case::SpecialFull { n } => {
+                    let fit = fits.iter().find(|f| f.n == n).expect("a special fit for every N");
                     let names = r.indices.iter().map(|&i| inp.model.modes[i].clone()).collect();
-                    special = Some((names, r.flutter, r.quality.expect("the special fit's quality")));
+                    let quality = fit.quality.clone();
+                    special_rows.push(SpecialRow {
+                        eliminated: n,
+                        names,
+                        quality,
+                        full: r.flutter,
+                        results: [none; 3],
+                    });
+                }
+                Case::SpecialReduced { j, .. } => {
+                    special_rows.last_mut().expect("the row of the case's special fit").results[j] = r.flutter;
                 }
             }
         }
         let full = full.expect("the full model's case");
-        Ok(Cases { full, rows, special, unstable })
+        Ok(Cases { full, rows, special_rows, unstable })
     }
 
-    /// Residualization `|q_f error|` of row `row`, method `j`, as a fraction of truncation's.
-    fn ratio(&self, row: &Row, j: usize) -> Option<f64> {
-        let f = self.full.open?;
-        let t = pct(row.results[0].open?.q, f.q).abs();
-        let e = pct(row.results[j].open?.q, f.q).abs();
-        if t > 0.0 { Some(e / t) } else { None }
+    /// Table 2: the modes, the full model's flutter and the quality of the special fit of
+    /// the largest `N` (`--constraints special`).
+    fn special(&self) -> Option<&SpecialRow> {
+        self.special_rows.last()
+    }
+
+    /// The special-constraint half of the report (`--constraints special`).
+    fn special_study(&self, closed: bool) -> Option<SpecialStudy> {
+        if self.special_rows.is_empty() {
+            return None;
+        }
+        let rows = self
+            .special_rows
+            .iter()
+            .map(|r| SpecialReductions {
+                eliminated: r.eliminated,
+                eliminated_modes: r.names.clone(),
+                fit: r.quality.clone(),
+                full: r.full.report(Some(&self.full), closed),
+                reductions: METHODS
+                    .iter()
+                    .zip(&r.results)
+                    .map(|(m, f)| SpecialReduction {
+                        method: method_name(*m),
+                        flutter: f.report(Some(&r.full), closed),
+                    })
+                    .collect(),
+            })
+            .collect();
+        let special: Vec<(usize, Flutter, [Flutter; 3])> =
+            self.special_rows.iter().map(|r| (r.eliminated, r.full, r.results)).collect();
+        let regular: Vec<(usize, Flutter, [Flutter; 3])> =
+            self.rows.iter().map(|r| (r.eliminated, self.full, r.results)).collect();
+        let loops: &[bool] = if closed { &[false, true] } else { &[false] };
+        let comparison = loops
+            .iter()
+            .map(|&cl| {
+                let per_eliminated: Vec<SpecialOverRegular> = special
+                    .iter()
+                    .zip(&regular)
+                    .map(|((n, sf, sr), (_, rf, rr))| {
+                        let ratio = |j: usize| {
+                            let s = q_error(sf, &sr[j], cl)?;
+                            let r = q_error(rf, &rr[j], cl)?;
+                            (r > 0.0).then(|| s / r)
+                        };
+                        SpecialOverRegular {
+                            eliminated: *n,
+                            truncation: ratio(0),
+                            static_residualization: ratio(1),
+                            dynamic_residualization: ratio(2),
+                        }
+                    })
+                    .collect();
+                let mean =
+                    |pick: fn(&SpecialOverRegular) -> Option<f64>| mean_of(per_eliminated.iter().filter_map(pick));
+                LoopComparison {
+                    loop_: if cl { "closed" } else { "open" },
+                    mean_truncation: mean(|r| r.truncation),
+                    mean_static: mean(|r| r.static_residualization),
+                    mean_dynamic: mean(|r| r.dynamic_residualization),
+                    per_eliminated,
+                }
+            })
+            .collect();
+        Some(SpecialStudy { per_eliminated: rows, summary: summary(&special), special_over_regular: comparison })
     }
 
     fn summary(&self) -> Summary {
-        let mean = |j: usize| -> Option<f64> {
-            let v: Vec<f64> = self.rows.iter().filter_map(|r| self.ratio(r, j)).collect();
-            if v.is_empty() { None } else { Some(v.iter().sum::<f64>() / v.len() as f64) }
-        };
-        Summary {
-            per_eliminated: self
-                .rows
-                .iter()
-                .map(|r| Ratios {
-                    eliminated: r.eliminated,
-                    static_over_truncation: self.ratio(r, 1),
-                    dynamic_over_truncation: self.ratio(r, 2),
-                })
-                .collect(),
-            mean_static_over_truncation: mean(1),
-            mean_dynamic_over_truncation: mean(2),
-        }
+        summary(&self.rows.iter().map(|r| (r.eliminated, self.full, r.results)).collect::<Vec<_>>())
+    }
+}
+
+/// `|q_f error|` (% of `full`'s) of `reduced`, open or closed loop.
+fn q_error(full: &Flutter, reduced: &Flutter, closed: bool) -> Option<f64> {
+    let (f, r) = if closed { (full.closed?, reduced.closed?) } else { (full.open?, reduced.open?) };
+    Some(pct(r.q, f.q).abs())
+}
+
+/// The mean of the values (`None` for none).
+fn mean_of(values: impl Iterator<Item = f64>) -> Option<f64> {
+    let v: Vec<f64> = values.collect();
+    if v.is_empty() { None } else { Some(v.iter().sum::<f64>() / v.len() as f64) }
+}
+
+/// The residualization error ratios of rows `(N, full model, [truncation, static,
+/// dynamic])`: each open-loop `|q_f error|` as a fraction of truncation's, per `N`, and
+/// their means.
+fn summary(rows: &[(usize, Flutter, [Flutter; 3])]) -> Summary {
+    let ratio = |full: &Flutter, results: &[Flutter; 3], j: usize| {
+        let t = q_error(full, &results[0], false)?;
+        let e = q_error(full, &results[j], false)?;
+        (t > 0.0).then(|| e / t)
+    };
+    let mean = |j: usize| mean_of(rows.iter().filter_map(|(_, f, r)| ratio(f, r, j)));
+    Summary {
+        per_eliminated: rows
+            .iter()
+            .map(|(n, f, r)| Ratios {
+                eliminated: *n,
+                static_over_truncation: ratio(f, r, 1),
+                dynamic_over_truncation: ratio(f, r, 2),
+            })
+            .collect(),
+        mean_static_over_truncation: mean(1),
+        mean_dynamic_over_truncation: mean(2),
     }
 }
 
@@ -440,37 +607,80 @@ fn timing(inp: &Inputs, full: &Flutter, repetitions: usize) -> Result<Timing> {
     Ok(Timing { flight: at, repetitions: repetitions.max(1), eliminated: inp.n_max, models })
 }
 
-/// The plots of `--plot DIR`: the errors of Table 1 as bars against the number eliminated.
+/// The q_f and ω_f errors (%) of `results` against `reference`, per `N`, for a figure.
+fn figure_errors<'a>(
+    rows: impl Iterator<Item = (&'a Flutter, &'a [Flutter; 3])>,
+    closed: bool,
+) -> crate::plots::StudyErrors {
+    rows.map(|(reference, results)| {
+        std::array::from_fn(|j| {
+            let (p, r) = if closed { (results[j].closed, reference.closed) } else { (results[j].open, reference.open) };
+            match (p, r) {
+                (Some(p), Some(r)) => Some((pct(p.q, r.q), pct(p.omega, r.omega))),
+                _ => None,
+            }
+        })
+    })
+    .collect()
+}
+
+/// The plots of `--plot DIR`: the errors of Table 1 as bars against the number eliminated
+/// (`study-<loop>`), and with special constraints (`study-special-<loop>`, the seed's Figs.
+/// 5-8) the same for the special fits and the two side by side
+/// (`study-regular-vs-special-<loop>`).
 fn plots(inp: &Inputs, cases: &Cases, plots: &PlotArgs) -> Result<Vec<PathBuf>> {
     let mut plotted = Vec::new();
     let Some(dir) = &plots.plot else { return Ok(plotted) };
-    let loops: Vec<(&str, &str, bool)> = if inp.gains.is_some() {
-        vec![("study-open-loop", "open loop", false), ("study-closed-loop", "closed loop", true)]
-    } else {
-        vec![("study-open-loop", "open loop", false)]
-    };
-    for (stem, title, cl) in loops {
-        let reference = if cl { cases.full.closed } else { cases.full.open };
-        let errors: crate::plots::StudyErrors = cases
-            .rows
-            .iter()
-            .map(|row| {
-                std::array::from_fn(|j| {
-                    let p = if cl { row.results[j].closed } else { row.results[j].open };
-                    match (p, reference) {
-                        (Some(p), Some(r)) => Some((pct(p.q, r.q), pct(p.omega, r.omega))),
-                        _ => None,
-                    }
-                })
-            })
-            .collect();
+    let loops: &[(&str, bool)] =
+        if inp.gains.is_some() { &[("open-loop", false), ("closed-loop", true)] } else { &[("open-loop", false)] };
+    let special = !cases.special_rows.is_empty();
+    for &(stem, cl) in loops {
+        let title = if cl { "closed loop" } else { "open loop" };
         let loop_key = if cl { "closed" } else { "open" };
-        let unstable = cases.unstable.iter().filter(|u| u.loop_ == loop_key && u.within_table()).count();
-        match crate::plots::study(&inp.model.name, title, &errors, unstable) {
-            Some(figure) => plotted.extend(crate::plots::write(dir, plots.plot_format, stem, &figure)?),
-            None => crate::terminal::errln(&format!(
-                "note: no {title} flutter errors to plot (no flutter point of the full model or of any reduced model in the range); {stem} not written"
-            ))?,
+        let unstable_in = |special_case: bool| {
+            cases
+                .unstable
+                .iter()
+                .filter(|u| {
+                    u.loop_ == loop_key && u.within_table() && u.model.contains("special constraints") == special_case
+                })
+                .count()
+        };
+        let regular = figure_errors(cases.rows.iter().map(|r| (&cases.full, &r.results)), cl);
+        let mut figures = vec![(
+            format!("study-{stem}"),
+            crate::plots::study(&inp.model.name, title, "the full model", &regular, unstable_in(false)),
+        )];
+        if special {
+            let sp = figure_errors(cases.special_rows.iter().map(|r| (&r.full, &r.results)), cl);
+            figures.push((
+                format!("study-special-{stem}"),
+                crate::plots::study(
+                    &inp.model.name,
+                    &format!("{title}, special constraints"),
+                    "the full model with the same fit",
+                    &sp,
+                    unstable_in(true),
+                ),
+            ));
+            figures.push((
+                format!("study-regular-vs-special-{stem}"),
+                crate::plots::study_regular_vs_special(
+                    &inp.model.name,
+                    title,
+                    &regular,
+                    &sp,
+                    unstable_in(false) + unstable_in(true),
+                ),
+            ));
+        }
+        for (stem, figure) in figures {
+            match figure {
+                Some(figure) => plotted.extend(crate::plots::write(dir, plots.plot_format, &stem, &figure)?),
+                None => crate::terminal::errln(&format!(
+                    "note: no {title} flutter errors to plot (no flutter point of the full model or of any reduced model in the range); {stem} not written"
+                ))?,
+            }
         }
     }
     Ok(plotted)
@@ -517,10 +727,10 @@ fn report(
             })
         })
         .collect();
-    let constraints = cases.special.as_ref().map(|(names, p, special_quality)| Constraints {
-        special_modes: names.clone(),
+    let constraints = cases.special().map(|sp| Constraints {
+        special_modes: sp.names.clone(),
         regular: ConstrainedFull { flutter: full.report(None, closed), fit: inp.quality.clone() },
-        special: ConstrainedFull { flutter: p.report(Some(full), closed), fit: special_quality.clone() },
+        special: ConstrainedFull { flutter: sp.full.report(Some(full), closed), fit: sp.quality.clone() },
     });
     StudyReport {
         model: inp.model.name.clone(),
@@ -534,6 +744,7 @@ fn report(
         timing,
         summary: cases.summary(),
         constraints,
+        special_reductions: cases.special_study(closed),
         unstable_at_start: cases.unstable.clone(),
         table4_note: match &table4 {
             table4::Outcome::Omitted(why) => Some(why.clone()),
@@ -580,4 +791,111 @@ pub fn run(args: &StudyArgs) -> Result<()> {
         crate::terminal::outln(&crate::plots::written(&plotted))?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::Parser;
+
+    #[derive(Parser)]
+    struct Cli {
+        #[command(flatten)]
+        study: StudyArgs,
+    }
+
+    /// The Goland wing with special constraints, `N` up to 2 (the validate case's sweep;
+    /// six modes, so the reduced models flutter), 4 lags to keep the fits quick.
+    fn args() -> StudyArgs {
+        let model = concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/goland.ron");
+        Cli::parse_from([
+            "study",
+            model,
+            "--density",
+            "0.002378",
+            "--v-min",
+            "100",
+            "--v-max",
+            "700",
+            "--eliminate-up-to",
+            "2",
+            "--constraints",
+            "special",
+            "--lags",
+            "4",
+        ])
+        .study
+    }
+
+    #[test]
+    fn each_special_fit_zeroes_exactly_the_partitions_dynamic_residualization_neglects() {
+        let args = args();
+        let inp = Inputs::read(&args).unwrap();
+        let fits = special_fits(&inp, &args).unwrap();
+        assert_eq!(fits.iter().map(|f| f.n).collect::<Vec<_>>(), vec![1, 2], "one fit per N");
+        let ns = inp.model.n_modes();
+        let mut nonzero_elsewhere = 0;
+        for f in &fits {
+            assert_eq!(f.indices.len(), f.n);
+            let e = |i: usize| f.indices.contains(&i);
+            let a = &f.approximation;
+            let gust0 = a.n_modes + a.n_controls;
+            for i in 0..ns {
+                for j in 0..a.A1[i].len() {
+                    let structural = j < ns;
+                    let gust = j >= gust0;
+                    // [A_s1]_ee and [A_g1]_e; [A_s2]_re, [A_s2]_er, [A_s2]_ee (the seed,
+                    // Eq. 22): exactly zero, not small.
+                    let a1_zero = (structural && e(i) && e(j)) || (gust && e(i));
+                    let a2_zero = structural && (e(i) || e(j));
+                    if a1_zero {
+                        assert_eq!(a.A1[i][j], 0.0, "N = {}: A1[{i}][{j}]", f.n);
+                    }
+                    if a2_zero {
+                        assert_eq!(a.A2[i][j], 0.0, "N = {}: A2[{i}][{j}]", f.n);
+                    }
+                    if structural && !a2_zero && a.A2[i][j] != 0.0 {
+                        nonzero_elsewhere += 1;
+                    }
+                }
+            }
+        }
+        // The constraints zero those partitions only: the others are fitted.
+        assert!(nonzero_elsewhere > 0);
+    }
+
+    #[test]
+    fn the_special_reductions_are_built_from_each_n_s_special_fit() {
+        let args = args();
+        let inp = Inputs::read(&args).unwrap();
+        let cases = Cases::run(&inp, &args).unwrap();
+        assert_eq!(cases.special_rows.len(), 2);
+        for row in &cases.special_rows {
+            let n = row.eliminated;
+            // Independently: the special fit for the n modes the regular truncation names,
+            // its full model and its reductions, searched as the study searches.
+            let ix = reduced(&inp, n, Method::Truncation).unwrap().eliminated(inp.rest.velocity).unwrap();
+            let mut fit = args.fit.clone();
+            fit.options.constraints =
+                Some(format!("special:{}", ix.iter().map(|i| i.to_string()).collect::<Vec<_>>().join(",")));
+            let (asm, _) = assembler(&inp.model, &fit, "test").unwrap();
+            let (full, _) = first_onset(&asm, inp.sweep, None).unwrap();
+            assert_eq!(full.map(|p| p.q), row.full.open.map(|p| p.q), "N = {n}: the full special model");
+            for (j, m) in METHODS.iter().enumerate() {
+                let spec = ReductionSpec { method: *m, eliminate: Selection::Highest(n) };
+                let fam = ReducedFamily::new(asm.clone(), spec).unwrap();
+                let (p, _) = first_onset(&fam, inp.sweep, None).unwrap();
+                let got = row.results[j].open.map(|p| p.q);
+                // The same computation: bit for bit.
+                assert_eq!(p.map(|p| p.q), got, "N = {n}, {}", method_name(*m));
+                // And not the regular fit's reduction (which the test would otherwise not tell).
+                let regular = cases.rows[n - 1].results[j].open.map(|p| p.q);
+                assert!(
+                    got.is_some() && got != regular,
+                    "N = {n}, {}: {got:?} vs regular {regular:?}",
+                    method_name(*m)
+                );
+            }
+        }
+    }
 }

@@ -184,6 +184,78 @@ pub struct Constraints {
     pub special: ConstrainedFull,
 }
 
+/// One reduction of a special fit (the seed's Figs. 5–8).
+#[derive(Serialize, Clone, Debug)]
+pub struct SpecialReduction {
+    /// `truncation`, `static` or `dynamic`.
+    pub method: &'static str,
+    /// Its flutter, errors against the full model with the same special fit.
+    #[serde(flatten)]
+    pub flutter: Pair,
+}
+
+/// One `N` of the special-constraint half: the fit with special constraints for the `N`
+/// eliminated modes, its full model and its three reductions.
+#[derive(Serialize, Clone, Debug)]
+pub struct SpecialReductions {
+    /// `N`.
+    pub eliminated: usize,
+    /// The eliminated modes, which the fit's constraints are for.
+    pub eliminated_modes: Vec<String>,
+    /// The special fit's quality.
+    pub fit: FitQuality,
+    /// The full model with this fit; errors against the full model with the regular fit
+    /// (the constraints' own cost, Table 2 for this `N`).
+    pub full: Pair,
+    /// Truncation, static and dynamic residualization of this fit; errors against `full`.
+    pub reductions: Vec<SpecialReduction>,
+}
+
+/// One `N`'s `q_f` errors with special constraints as fractions of those with regular
+/// constraints (each against its own full model), per method.
+#[derive(Serialize, Clone, Debug)]
+pub struct SpecialOverRegular {
+    /// `N`.
+    pub eliminated: usize,
+    /// Truncation.
+    pub truncation: Option<f64>,
+    /// Static residualization.
+    #[serde(rename = "static")]
+    pub static_residualization: Option<f64>,
+    /// Dynamic residualization (the seed: about one half).
+    #[serde(rename = "dynamic")]
+    pub dynamic_residualization: Option<f64>,
+}
+
+/// The special/regular error ratios of one loop, per `N` and their means over `N`.
+#[derive(Serialize, Clone, Debug)]
+pub struct LoopComparison {
+    /// `open` or `closed`.
+    #[serde(rename = "loop")]
+    pub loop_: &'static str,
+    /// Per `N`.
+    pub per_eliminated: Vec<SpecialOverRegular>,
+    /// Mean of the truncation ratios.
+    pub mean_truncation: Option<f64>,
+    /// Mean of the static residualization ratios.
+    pub mean_static: Option<f64>,
+    /// Mean of the dynamic residualization ratios.
+    pub mean_dynamic: Option<f64>,
+}
+
+/// The special-constraint half of the study (`--constraints special`): the seed's
+/// Figs. 5–8 and the comparison with the regular half.
+#[derive(Serialize, Clone, Debug)]
+pub struct SpecialStudy {
+    /// Per `N`: the special fit, its full model and its reductions.
+    pub per_eliminated: Vec<SpecialReductions>,
+    /// Residualization errors as fractions of truncation's, with special constraints
+    /// (as `summary` with regular ones).
+    pub summary: Summary,
+    /// Special over regular `q_f` errors: the open loop, then the closed loop (with gains).
+    pub special_over_regular: Vec<LoopComparison>,
+}
+
 /// The report of `asero study` (docs/study-format.md).
 #[derive(Serialize, Clone, Debug)]
 pub struct StudyReport {
@@ -212,6 +284,10 @@ pub struct StudyReport {
     /// Table 2 (`--constraints special` only).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub constraints: Option<Constraints>,
+    /// The special fits' reductions and their comparison with the regular ones
+    /// (`--constraints special` only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub special_reductions: Option<SpecialStudy>,
     /// The cases unstable at the start of the sweep (empty when none is).
     pub unstable_at_start: Vec<UnstableCase>,
     /// Table 4: the gust response errors of the reduced models (`null` when the model has
@@ -260,9 +336,27 @@ impl StudyReport {
             writeln!(s, "full model, closed loop: {}", self.point(c)).unwrap();
         }
         self.unstable_lines(&mut s);
-        self.table1(&mut s, false);
-        if self.closed() {
-            self.table1(&mut s, true);
+        let special = if self.special_reductions.is_some() { ", regular constraints" } else { "" };
+        for closed in [false, true] {
+            if closed && !self.closed() {
+                continue;
+            }
+            let title = format!("Table 1 ({}{special}): flutter errors, % of the full model", loop_name(closed));
+            let reference = if closed { self.full.closed_loop.flatten() } else { self.full.open_loop };
+            let rows = self
+                .reductions
+                .chunks(3)
+                .map(|row| ErrorRow {
+                    eliminated: row[0].eliminated,
+                    names: row[0].eliminated_modes.join(", "),
+                    reference: reference.is_some(),
+                    points: std::array::from_fn(|j| pick(&row[j].flutter, closed)),
+                })
+                .collect();
+            errors_table(&mut s, &title, rows);
+        }
+        if let Some(sp) = &self.special_reductions {
+            self.special_tables(&mut s, sp);
         }
         if let Some(c) = &self.constraints {
             self.table2(&mut s, c);
@@ -271,11 +365,32 @@ impl StudyReport {
         let f = |x: Option<f64>| x.map(|x| format!("{} %", sig_digits(100.0 * x, 3))).unwrap_or_else(|| "-".into());
         writeln!(
             s,
-            "\nopen-loop q_f error relative to truncation's (mean over N): static {}, dynamic {}",
+            "\nopen-loop q_f error relative to truncation's (mean over N){special}: static {}, dynamic {}",
             f(self.summary.mean_static_over_truncation),
             f(self.summary.mean_dynamic_over_truncation)
         )
         .unwrap();
+        if let Some(sp) = &self.special_reductions {
+            writeln!(
+                s,
+                "open-loop q_f error relative to truncation's (mean over N), special constraints: static {}, dynamic {}",
+                f(sp.summary.mean_static_over_truncation),
+                f(sp.summary.mean_dynamic_over_truncation)
+            )
+            .unwrap();
+            let r = |x: Option<f64>| x.map(|x| sig_digits(x, 3)).unwrap_or_else(|| "-".into());
+            for c in &sp.special_over_regular {
+                writeln!(
+                    s,
+                    "{}-loop q_f error, special / regular constraints (mean over N): truncation {}, static {}, dynamic {} (the seed: dynamic about 0.5, the others about 1)",
+                    c.loop_,
+                    r(c.mean_truncation),
+                    r(c.mean_static),
+                    r(c.mean_dynamic)
+                )
+                .unwrap();
+            }
+        }
         match (&self.table4, &self.table4_note) {
             (Some(t), _) => s.push_str(&t.text(self.units)),
             (None, Some(why)) => writeln!(s, "\nTable 4 omitted: {why}").unwrap(),
@@ -319,35 +434,60 @@ impl StudyReport {
         }
     }
 
-    fn table1(&self, s: &mut String, closed: bool) {
-        let title = if closed { "closed loop" } else { "open loop" };
-        writeln!(s, "\nTable 1 ({title}): flutter errors, % of the full model (q: dynamic pressure, w: frequency)")
-            .unwrap();
-        let mut t = Table::new(&[
-            ("N", Align::Right),
-            ("q trunc", Align::Right),
-            ("q static", Align::Right),
-            ("q dynamic", Align::Right),
-            ("w trunc", Align::Right),
-            ("w static", Align::Right),
-            ("w dynamic", Align::Right),
-            ("eliminated", Align::Left),
-        ]);
-        let reference = if closed { self.full.closed_loop.flatten() } else { self.full.open_loop };
-        for row in self.reductions.chunks(3) {
-            let get = |j: usize| if closed { row[j].flutter.closed_loop.flatten() } else { row[j].flutter.open_loop };
-            let cell = |p: Option<PointReport>, q: bool| match (p, reference) {
-                (Some(p), Some(_)) => {
-                    percent(if q { p.q_error_pct } else { p.omega_error_pct }.expect("error vs reference"))
-                }
-                (None, _) => "none".to_string(),
-                _ => "-".to_string(),
-            };
-            let mut cells = vec![row[0].eliminated.to_string()];
-            cells.extend(
-                [true, false].into_iter().flat_map(|q| (0..3).map(move |j| (j, q))).map(|(j, q)| cell(get(j), q)),
+    /// Table 1's special block (the seed's Figs. 5–8 as numbers) and the special fits.
+    fn special_tables(&self, s: &mut String, sp: &SpecialStudy) {
+        for closed in [false, true] {
+            if closed && !self.closed() {
+                continue;
+            }
+            let title = format!(
+                "Table 1 ({}, special constraints, one fit per N for its eliminated modes): flutter errors, % of the full model with the same fit",
+                loop_name(closed)
             );
-            cells.push(row[0].eliminated_modes.join(", "));
+            let rows = sp
+                .per_eliminated
+                .iter()
+                .map(|r| ErrorRow {
+                    eliminated: r.eliminated,
+                    names: r.eliminated_modes.join(", "),
+                    reference: pick(&r.full, closed).is_some(),
+                    points: std::array::from_fn(|j| pick(&r.reductions[j].flutter, closed)),
+                })
+                .collect();
+            errors_table(s, &title, rows);
+        }
+        writeln!(s, "\nspecial fits (the full model with each, % of the full model with the regular fit):").unwrap();
+        let mut head = vec![
+            ("N", Align::Right),
+            ("normalized error", Align::Right),
+            ("max term error", Align::Right),
+            ("q open", Align::Right),
+            ("w open", Align::Right),
+        ];
+        if self.closed() {
+            head.extend([("q closed", Align::Right), ("w closed", Align::Right)]);
+        }
+        head.push(("status", Align::Left));
+        let mut t = Table::new(&head).indented("  ");
+        let cell = |p: Option<PointReport>, q: bool| match p {
+            Some(p) => match if q { p.q_error_pct } else { p.omega_error_pct } {
+                Some(e) => signed(e),
+                None => "-".into(),
+            },
+            None => "none".into(),
+        };
+        for r in &sp.per_eliminated {
+            let mut cells = vec![
+                r.eliminated.to_string(),
+                format!("{:.4e}", r.fit.normalized_error),
+                format!("{:.4e}", r.fit.max_term_error),
+                cell(r.full.open_loop, true),
+                cell(r.full.open_loop, false),
+            ];
+            if let Some(c) = r.full.closed_loop {
+                cells.extend([cell(c, true), cell(c, false)]);
+            }
+            cells.push(r.fit.status.map_or("(fit file)", |st| st.as_str()).into());
             t.row(cells);
         }
         s.push_str(&t.render());
@@ -436,6 +576,55 @@ impl StudyReport {
             None => "no flutter in range".into(),
         }
     }
+}
+
+/// `open loop` or `closed loop`.
+fn loop_name(closed: bool) -> &'static str {
+    if closed { "closed loop" } else { "open loop" }
+}
+
+/// The open- or closed-loop point of a pair.
+fn pick(p: &Pair, closed: bool) -> Option<PointReport> {
+    if closed { p.closed_loop.flatten() } else { p.open_loop }
+}
+
+/// One row of an error table: `N`, the eliminated modes, whether the reference has a
+/// flutter point, and the three methods' points (with their errors).
+struct ErrorRow {
+    eliminated: usize,
+    names: String,
+    reference: bool,
+    points: [Option<PointReport>; 3],
+}
+
+/// A table of Table 1's form: the `q_f` and `ω_f` errors of the three methods per `N`
+/// (`none`: no flutter in range; `-`: the reference has none).
+fn errors_table(s: &mut String, title: &str, rows: Vec<ErrorRow>) {
+    writeln!(s, "\n{title} (q: dynamic pressure, w: frequency)").unwrap();
+    let mut t = Table::new(&[
+        ("N", Align::Right),
+        ("q trunc", Align::Right),
+        ("q static", Align::Right),
+        ("q dynamic", Align::Right),
+        ("w trunc", Align::Right),
+        ("w static", Align::Right),
+        ("w dynamic", Align::Right),
+        ("eliminated", Align::Left),
+    ]);
+    for row in rows {
+        let cell = |p: Option<PointReport>, q: bool| match (p, row.reference) {
+            (Some(p), true) => percent(if q { p.q_error_pct } else { p.omega_error_pct }.expect("error vs reference")),
+            (None, _) => "none".to_string(),
+            _ => "-".to_string(),
+        };
+        let mut cells = vec![row.eliminated.to_string()];
+        cells.extend(
+            [true, false].into_iter().flat_map(|q| (0..3).map(move |j| (j, q))).map(|(j, q)| cell(row.points[j], q)),
+        );
+        cells.push(row.names.clone());
+        t.row(cells);
+    }
+    s.push_str(&t.render());
 }
 
 /// A percentage error of Table 1: four decimals (the seed's tables have two to three
