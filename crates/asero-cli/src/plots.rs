@@ -172,7 +172,7 @@ pub type StudyErrors = Vec<[Option<(f64, f64)>; 3]>;
 
 /// `study-<loop>` (`study-special-<loop>`): the q_f and ω_f errors (%) of the three
 /// reductions against the number of eliminated modes, as grouped bars (the seed's Figs.
-/// 3-8). `what` completes the title (`open loop`, `open loop, special constraints`) and
+/// 3-4, and 5-8 for the special block). `what` completes the title (`open loop`, `open loop, special constraints`) and
 /// `reference` names the model the errors are relative to (`the full model`). `None` if
 /// no error exists (the full model has no flutter in the range).
 pub fn study(model: &str, what: &str, reference: &str, errors: &StudyErrors, unstable_cases: usize) -> Option<Figure> {
@@ -217,8 +217,9 @@ fn unstable_suffix(unstable_cases: usize) -> String {
 
 /// `study-regular-vs-special-<loop>`: per method, the q_f errors (%) with regular and with
 /// special constraints against the number of eliminated modes, each against its own full
-/// model (the regular fit's, and that `N`'s special fit's): the comparison of the seed's
-/// Figs. 3 and 5 (open loop) or 4 and 7 (closed). `None` if no error exists.
+/// model (the regular fit's, and that `N`'s special fit's): the seed's Fig. 3 beside its
+/// Fig. 5 (open loop), or the closed-loop regular errors (which the seed only tabulates,
+/// Table 1) beside its Fig. 7. `None` if no error exists.
 pub fn study_regular_vs_special(
     model: &str,
     loop_name: &str,
