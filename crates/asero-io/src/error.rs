@@ -21,6 +21,19 @@ pub enum ImportError {
         /// The names in the file.
         available: Vec<String>,
     },
+    /// A structural matrix name that appears more than once in the file with different
+    /// contents (identical copies are accepted as one).
+    #[error(
+        "{role}: {count} matrices are named '{name}' and they differ: the file holds more than one {role} matrix; keep one, or give the one to use another name"
+    )]
+    Repeated {
+        /// `mass`, `stiffness` or `damping`.
+        role: &'static str,
+        /// The first matrix's name.
+        name: String,
+        /// How many have the name.
+        count: usize,
+    },
     /// A structural matrix that is complex.
     #[error("{role}: matrix {name} is complex; a structural matrix must be real")]
     NotReal {

@@ -170,7 +170,13 @@ fn structural(
     name: &str,
     n: Option<usize>,
 ) -> Result<Vec<Vec<f64>>, ImportError> {
-    let m = *all_named(matrices, name).first().ok_or_else(|| ImportError::missing(role, name, matrices))?;
+    let all = all_named(matrices, name);
+    let m = *all.first().ok_or_else(|| ImportError::missing(role, name, matrices))?;
+    // Identical copies (several subcases writing the same matrix) are one matrix; copies
+    // that differ leave no way to tell which is meant.
+    if all.iter().skip(1).any(|o| **o != *m) {
+        return Err(ImportError::Repeated { role, name: m.name.clone(), count: all.len() });
+    }
     let n = n.unwrap_or(m.nrows);
     if (m.nrows, m.ncols) != (n, n) {
         return Err(ImportError::Shape { role, name: m.name.clone(), expected: (n, n), found: (m.nrows, m.ncols) });

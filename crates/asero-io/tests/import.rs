@@ -172,3 +172,29 @@ fn import_errors_name_the_matrix() {
         Err(ImportError::Shape { .. })
     ));
 }
+
+#[test]
+fn a_structural_matrix_given_twice_is_one_if_identical_and_an_error_if_not() {
+    let ms = ha145b_matrices();
+    let names = ImportNames::nastran();
+    // Identical copies (a file written by two subcases): the same model.
+    let mut twice = ms.clone();
+    let mhh = ms.iter().find(|m| m.name == "MHH").unwrap().clone();
+    twice.push(mhh.clone());
+    let once = import_op4(&ms, &names, &K, SEMICHORD, 0.0).unwrap();
+    assert_eq!(import_op4(&twice, &names, &K, SEMICHORD, 0.0).unwrap(), once);
+    // A second MHH that differs (another mass case): which is meant cannot be told.
+    let mut other = mhh.real_rows().unwrap();
+    other[0][0] *= 2.0;
+    let n = other.len();
+    let data: Vec<f64> = (0..n).flat_map(|j| other.iter().map(move |row| row[j])).collect();
+    let mut differ = ms.clone();
+    differ.push(Op4Matrix::real("MHH", n, n, Form::Symmetric, Precision::Double, data));
+    let e = import_op4(&differ, &names, &K, SEMICHORD, 0.0).unwrap_err();
+    assert!(matches!(e, ImportError::Repeated { role: "mass", count: 2, .. }), "{e}");
+    assert_eq!(
+        e.to_string(),
+        "mass: 2 matrices are named 'MHH' and they differ: the file holds more than one mass matrix; keep one, \
+         or give the one to use another name"
+    );
+}
