@@ -101,6 +101,9 @@ struct Report {
     /// The model's unit system, for the units of the text (`None`: "model units").
     #[serde(skip)]
     units: Option<asero_model::Units>,
+    /// The unit of each output by name ([`output_units`]), for the text and the figures.
+    #[serde(skip)]
+    output_units: Vec<(String, String)>,
     gust: Option<GustInfo>,
     frequency_response: FrequencyResponse,
     turbulence: Result<Turbulence, String>,
@@ -245,6 +248,7 @@ pub fn run(args: &ResponseArgs) -> Result<()> {
         n_states: noise.n_states(),
         n_controls: noise.inputs.len(),
         units: model.units,
+        output_units: output_units(&model),
         gust: column.map(|c| GustInfo {
             name: model.gusts[c].name.clone(),
             column: c,
@@ -332,6 +336,32 @@ fn figure_text(f: &Fig) -> String {
     }
 }
 
+/// The unit of every output the responses can have: a rate gyro's `φ' ξ̇` in rad/s, an
+/// accelerometer's `φ ξ̈` in the model's length per s² (Eqs. 11-12), a modal displacement
+/// `xi.<mode>` in the mode's own (generalized) coordinate.
+fn output_units(model: &asero_model::Model) -> Vec<(String, String)> {
+    let length = crate::numbers::Quantities::of(model.units).length;
+    let sensors = model.sensors.iter().map(|s| {
+        let unit = match s.kind {
+            asero_model::SensorKind::AngularVelocity => "rad/s".to_string(),
+            asero_model::SensorKind::Acceleration => format!("{length}/s^2"),
+        };
+        (s.name.clone(), unit)
+    });
+    let modes = model.modes.iter().map(|m| (format!("xi.{m}"), "modal coordinate".to_string()));
+    sensors.chain(modes).collect()
+}
+
+impl Report {
+    /// `name (unit)` of an output (the name alone when its unit is not known).
+    fn with_unit(&self, name: &str) -> String {
+        match self.output_units.iter().find(|(n, _)| n == name) {
+            Some((_, unit)) => format!("{name} ({unit})"),
+            None => name.to_string(),
+        }
+    }
+}
+
 /// The text report.
 fn text(r: &Report, band: bool) -> String {
     let mut s = String::new();
@@ -372,7 +402,7 @@ fn text(r: &Report, band: bool) -> String {
             }
             let mut table = Table::new(&columns).indented("  ");
             for o in &t.outputs {
-                let mut cells = vec![o.name.clone(), figure_text(&o.rms), figure_text(&o.n0_hz)];
+                let mut cells = vec![r.with_unit(&o.name), figure_text(&o.rms), figure_text(&o.n0_hz)];
                 if let Some(b) = &o.band_limited {
                     cells.extend([figure_text(&b.rms), figure_text(&b.n0_hz)]);
                 }
@@ -398,7 +428,7 @@ fn text(r: &Report, band: bool) -> String {
             std::iter::once(("output", Align::Left)).chain(heads.iter().map(|h| (h.as_str(), Align::Left))).collect();
         let mut table = Table::new(&columns).indented("  ");
         for (o, name) in r.frequency_response.outputs.iter().enumerate() {
-            let mut cells = vec![name.clone()];
+            let mut cells = vec![r.with_unit(name)];
             for t in &r.one_minus_cosine {
                 let p = t.peaks[o];
                 let tp = if p.max.abs() >= p.min.abs() { p.t_max } else { p.t_min };
@@ -586,7 +616,7 @@ fn figures(r: &Report) -> Vec<(String, Figure)> {
                     )
                 })
                 .collect();
-            let p = Panel::new("", "time t (s)", name.as_str(), Content::Lines(series));
+            let p = Panel::new("", "time t (s)", r.with_unit(name), Content::Lines(series));
             let u = sig(r.one_minus_cosine[0].gust.amplitude);
             out.push((
                 format!("one-minus-cosine-{}", file_stem(name)),

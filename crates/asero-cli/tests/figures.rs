@@ -297,7 +297,7 @@ fn response_figures() {
         // One line per gust gradient given (3 and 5).
         assert_eq!(p[0].series.len(), 2, "{f}");
         shows(p[0].x, 0.0, t_end, f);
-        assert!(has_unit(&p[0].x_label), "{f}: {}", p[0].x_label);
+        assert!(has_unit(&p[0].x_label) && has_unit(&p[0].y_label), "{f}: {} / {}", p[0].x_label, p[0].y_label);
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
