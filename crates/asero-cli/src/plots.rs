@@ -38,9 +38,9 @@ pub fn written(files: &[PathBuf]) -> String {
     format!("plots written: {}", names.join(", "))
 }
 
-/// The most legend entries a 600-pixel-high panel holds (the root locus here, the V-g-f
-/// figures of `vgf_plot`).
-pub const LEGEND_MAX: usize = 16;
+/// The most legend entries a 600-pixel-high panel holds (one constant for the root locus
+/// here and the V-g-f figures).
+use crate::vgf_plot::LEGEND_MAX;
 
 /// The suffix of a figure title when roots are unstable at the start of the sweep (the
 /// figure then shows no crossing for them: the title says so).

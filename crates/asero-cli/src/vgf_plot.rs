@@ -22,9 +22,10 @@ use asero_plot::{Content, Figure, Legend, Limits, Mark, MarkerShape, Panel, Seri
 /// this range; `|g| = 0.5` is a damping ratio of 25 %).
 pub const G_CLIP: f64 = 0.5;
 
-/// The most legend entries a 600-pixel-high panel holds ([`crate::plots::LEGEND_MAX`]);
-/// beyond, only the structural modes are named (the other series are drawn unlabelled).
-use crate::plots::LEGEND_MAX;
+/// The most legend entries a 600-pixel-high panel holds; beyond, only the structural
+/// modes are named (the other series are drawn unlabelled). The root locus of `plots`
+/// uses it too.
+pub const LEGEND_MAX: usize = 16;
 
 /// What the caller knows about the figure besides the table.
 pub struct VgfFigure<'a> {
