@@ -11,7 +11,6 @@
 use crate::limits::{FILE, MAX_COLUMNS, MAX_INPUT_BYTES, MAX_MODES, MAX_TABLES};
 use anyhow::{Context, Result, bail};
 use asero_model::{Format, Model};
-use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
@@ -36,41 +35,7 @@ fn file_id(_: &std::fs::Metadata) -> Option<(u64, u64)> {
     None
 }
 
-/// What a path that is not a regular file is, for the error.
-fn kind(meta: &std::fs::Metadata) -> &'static str {
-    let t = meta.file_type();
-    if t.is_dir() {
-        return "a directory";
-    }
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::FileTypeExt;
-        if t.is_char_device() || t.is_block_device() {
-            return "a device";
-        }
-        if t.is_fifo() {
-            return "a FIFO (named pipe)";
-        }
-        if t.is_socket() {
-            return "a socket";
-        }
-    }
-    "not a regular file"
-}
-
-fn check_regular(path: &Path, meta: &std::fs::Metadata) -> Result<()> {
-    if !meta.is_file() {
-        bail!(
-            "{}: is {} (after following links); inputs are read from regular files only (a device may never \
-             end, a FIFO may block)",
-            path.display(),
-            kind(meta)
-        );
-    }
-    Ok(())
-}
-
-fn too_large(path: &Path, what: String) -> anyhow::Error {
+fn too_large(path: &Path, what: &str) -> anyhow::Error {
     anyhow::anyhow!(
         "{}: {what} is more than the limit of {MAX_INPUT_BYTES} bytes (256 MiB) for an input file (MAX_INPUT_BYTES: \
          four times the largest real models; raise the constant in {FILE} for a larger file)",
@@ -83,20 +48,10 @@ fn too_large(path: &Path, what: String) -> anyhow::Error {
 /// `Read::take`, so a file that grows meanwhile is still bounded). The file is remembered
 /// as an input ([`refuse_input`]).
 pub fn read_bytes(path: &Path) -> Result<Vec<u8>> {
-    let cannot = || format!("{}: cannot read", path.display());
-    let meta = std::fs::metadata(path).with_context(cannot)?;
-    check_regular(path, &meta)?;
-    if meta.len() > MAX_INPUT_BYTES {
-        return Err(too_large(path, format!("its size, {} bytes,", meta.len())));
-    }
-    let file = std::fs::File::open(path).with_context(cannot)?;
-    let meta = file.metadata().with_context(cannot)?;
-    check_regular(path, &meta)?;
-    let mut bytes = Vec::with_capacity(meta.len().min(MAX_INPUT_BYTES) as usize);
-    file.take(MAX_INPUT_BYTES + 1).read_to_end(&mut bytes).with_context(cannot)?;
-    if bytes.len() as u64 > MAX_INPUT_BYTES {
-        return Err(too_large(path, "what was read (it grew while being read)".into()));
-    }
+    let (bytes, meta) = asero_io::input::read_bytes(path, MAX_INPUT_BYTES).map_err(|e| match e {
+        asero_io::input::InputError::TooLarge { what, .. } => too_large(path, &what),
+        e => anyhow::Error::new(e),
+    })?;
     let input = Input { path: path.to_path_buf(), canonical: std::fs::canonicalize(path).ok(), id: file_id(&meta) };
     INPUTS.lock().unwrap_or_else(|e| e.into_inner()).push(input);
     Ok(bytes)
@@ -104,38 +59,9 @@ pub fn read_bytes(path: &Path) -> Result<Vec<u8>> {
 
 /// [`read_bytes`] as UTF-8 text, without a leading UTF-8 byte-order mark (`EF BB BF`, which
 /// Windows editors write and neither RON nor JSON accepts). A file that starts with a
-/// UTF-16 or UTF-32 byte-order mark is refused with an error that says so ([`text_of`]).
+/// UTF-16 or UTF-32 byte-order mark is refused with an error that says so (`asero_io::input::text_of`).
 pub fn read_text(path: &Path) -> Result<String> {
-    text_of(read_bytes(path)?).map_err(|e| anyhow::anyhow!("{}: cannot read: {e}", path.display()))
-}
-
-/// The byte-order marks of the encodings that are not UTF-8, longest first (the UTF-32
-/// little-endian mark begins with the UTF-16 one).
-const OTHER_MARKS: [(&[u8], &str); 4] = [
-    (&[0xFF, 0xFE, 0x00, 0x00], "UTF-32 little-endian"),
-    (&[0x00, 0x00, 0xFE, 0xFF], "UTF-32 big-endian"),
-    (&[0xFF, 0xFE], "UTF-16 little-endian"),
-    (&[0xFE, 0xFF], "UTF-16 big-endian"),
-];
-
-/// The UTF-8 text of a file's bytes, a leading UTF-8 byte-order mark dropped; the error
-/// (without the file name) names a UTF-16 or UTF-32 byte-order mark, or the offset of the
-/// first byte that is not UTF-8.
-pub fn text_of(mut bytes: Vec<u8>) -> Result<String, String> {
-    const UTF8_MARK: [u8; 3] = [0xEF, 0xBB, 0xBF];
-    if let Some((mark, name)) = OTHER_MARKS.iter().find(|(m, _)| bytes.starts_with(m)) {
-        let hex: Vec<String> = mark.iter().map(|b| format!("{b:02X}")).collect();
-        return Err(format!(
-            "the file is {name} text (it starts with the byte-order mark {}); asero reads UTF-8: save it as UTF-8 \
-             (for example `iconv -f UTF-16 -t UTF-8`, or \"UTF-8\" in the editor's encoding menu)",
-            hex.join(" ")
-        ));
-    }
-    if bytes.starts_with(&UTF8_MARK) {
-        bytes.drain(..UTF8_MARK.len());
-    }
-    String::from_utf8(bytes)
-        .map_err(|e| format!("not UTF-8 text (invalid byte at offset {})", e.utf8_error().valid_up_to()))
+    asero_io::input::text_of(read_bytes(path)?).map_err(|e| anyhow::anyhow!("{}: cannot read: {e}", path.display()))
 }
 
 /// Refuses to write `out` when its folder does not exist or is not a folder

@@ -22,6 +22,8 @@
 //!   [`import_op4_with`] and its [`ImportSettings`] add control surfaces (Nastran's extra
 //!   points), gust columns and several Mach numbers (the stacked layouts of [`qhh::Stack`]),
 //!   and return an [`Imported`]: the model with what the import found and dropped.
+//! - [`input`]: reading an input file safely (regular files only, a byte limit, UTF-8
+//!   text with a byte-order mark dropped), for the CLI and the Python binding.
 //!
 //! ```
 //! use asero_io::op4::{self, Encoding, Form, Op4Matrix, Precision, WriteOptions};
@@ -47,6 +49,7 @@
 mod error;
 pub mod export;
 mod import;
+pub mod input;
 pub mod op4;
 pub mod qhh;
 

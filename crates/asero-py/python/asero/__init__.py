@@ -1,0 +1,48 @@
+"""asero from Python: reduced-order aeroservoelastic models as NumPy arrays.
+
+A thin layer over the asero Rust crates (docs/python.md): models (`Model.load`,
+`Model.from_dict`, `samples`, `import_op4`, `build`), rational approximations
+(`Model.fit` -> `Fit`), state-space systems (`Fit.state_space` -> `StateSpace`,
+`.reduce`, `.roots`, `.to_control`) and flutter (`flutter`). Every error is an
+`AseroError` (a `ValueError`) with `file` and `field` attributes.
+"""
+
+from ._asero import (
+    AseroError,
+    FileError,
+    Fit,
+    FitError,
+    FlutterError,
+    ImportOp4Error,
+    Model,
+    ModelError,
+    ReduceError,
+    StateSpace,
+    StateSpaceError,
+    __version__,
+    build,
+    flutter,
+    import_op4,
+    sample_names,
+    samples,
+)
+
+__all__ = [
+    "AseroError",
+    "FileError",
+    "Fit",
+    "FitError",
+    "FlutterError",
+    "ImportOp4Error",
+    "Model",
+    "ModelError",
+    "ReduceError",
+    "StateSpace",
+    "StateSpaceError",
+    "__version__",
+    "build",
+    "flutter",
+    "import_op4",
+    "sample_names",
+    "samples",
+]

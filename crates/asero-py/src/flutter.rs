@@ -1,0 +1,187 @@
+//! `asero.flutter`: flutter and divergence over a speed or dynamic-pressure sweep by the
+//! state-space method (with a given or a fresh fit), the p-k or the k method
+//! (`asero flutter --json`), the points and the loci as arrays.
+
+use crate::convert;
+use crate::errors::{FlutterError, error, from};
+use crate::fit::PyFit;
+use crate::model::PyModel;
+use asero_flutter::{ClosedLoop, LocusSettings, Sweep, flutter_search};
+use asero_model::Model;
+use asero_rfa::{FitSettings, RationalApproximation};
+use asero_statespace::Assembler;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+/// The sweep of the keyword arguments (as `asero flutter`'s flags).
+fn sweep(
+    py: Python<'_>,
+    velocity: Option<f64>,
+    q_max: Option<f64>,
+    q_min: f64,
+    density: Option<f64>,
+    v_max: Option<f64>,
+    v_min: Option<f64>,
+) -> PyResult<Sweep> {
+    let s = match (velocity, q_max, density, v_max) {
+        (Some(velocity), Some(q_max), None, None) => Sweep::DynamicPressure { velocity, q_min, q_max },
+        (None, None, Some(density), Some(v_max)) => {
+            Sweep::Velocity { density, v_min: v_min.unwrap_or(v_max / 20.0), v_max }
+        }
+        _ => {
+            return Err(error::<FlutterError>(
+                py,
+                "give either velocity=V, q_max=Q (a q sweep at fixed speed) or density=RHO, v_max=V (a speed sweep \
+                 at fixed density)",
+                None,
+                None,
+            ));
+        }
+    };
+    s.validate().map_err(|e| from::<FlutterError>(py, &e, None))?;
+    Ok(s)
+}
+
+/// The locus as arrays: `q`, `velocity`, `density` per accepted point and each branch's
+/// roots (complex128) by label.
+fn locus<'py>(py: Python<'py>, l: &asero_flutter::Locus) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("q", convert::vector(py, &l.points.iter().map(|p| p.q).collect::<Vec<_>>()))?;
+    d.set_item("velocity", convert::vector(py, &l.points.iter().map(|p| p.velocity).collect::<Vec<_>>()))?;
+    d.set_item("density", convert::vector(py, &l.points.iter().map(|p| p.density).collect::<Vec<_>>()))?;
+    let branches = PyDict::new(py);
+    for b in &l.branches {
+        branches.set_item(&b.label, convert::complex(py, &b.roots))?;
+    }
+    d.set_item("branches", branches)?;
+    Ok(d)
+}
+
+/// Flutter and divergence of a model or a fit over a sweep: `velocity`, `q_max` (and
+/// `q_min`) for a `q` sweep at fixed speed, or `density`, `v_max` (and `v_min`, default
+/// `v_max / 20`) for a speed sweep. `method` is `"statespace"` (the fit given, or the
+/// default fit of `asero flutter` made now from a model), `"pk"` or `"k"` (tabulated `Q(ik)`,
+/// open loop). Returns a dict: `method`, `status`, `flutter`, `divergence`,
+/// `unstable_at_start`, `diagnostics` (the CLI's JSON entries, without the p-k check) and
+/// `loci` (state space: `q`, `velocity`, `density` arrays and `branches`, label to
+/// complex roots; p-k and k: the branches' points).
+#[pyfunction]
+#[pyo3(signature = (model_or_fit, *, density = None, v_max = None, v_min = None, velocity = None, q_max = None,
+    q_min = 0.0, method = "statespace", gains = None, omega_max = None))]
+#[allow(clippy::too_many_arguments)]
+pub fn flutter<'py>(
+    py: Python<'py>,
+    model_or_fit: &Bound<'py, PyAny>,
+    density: Option<f64>,
+    v_max: Option<f64>,
+    v_min: Option<f64>,
+    velocity: Option<f64>,
+    q_max: Option<f64>,
+    q_min: f64,
+    method: &str,
+    gains: Option<&Bound<'py, PyAny>>,
+    omega_max: Option<f64>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let s = sweep(py, velocity, q_max, q_min, density, v_max, v_min)?;
+    let (model, fit): (Model, Option<RationalApproximation>) = if let Ok(f) = model_or_fit.cast::<PyFit>() {
+        let f = f.get();
+        (f.model.clone(), Some(f.approximation.clone()))
+    } else if let Ok(m) = model_or_fit.cast::<PyModel>() {
+        (m.get().model.clone(), None)
+    } else {
+        return Err(error::<FlutterError>(
+            py,
+            &format!("model_or_fit: expected an asero.Model or an asero.Fit, got {}", model_or_fit.get_type()),
+            None,
+            Some("model_or_fit".into()),
+        ));
+    };
+    let out = PyDict::new(py);
+    out.set_item("method", method)?;
+    match method {
+        "statespace" => {
+            let omega_max = omega_max.map(|w| convert::finite(py, w, "omega_max")).transpose()?;
+            let approximation = match fit {
+                Some(a) => a,
+                None => crate::fit::run(py, &model, &FitSettings::default())?.approximation,
+            };
+            let asm = Assembler::new(&model, &approximation).map_err(|e| from::<FlutterError>(py, &e, None))?;
+            let gains = match gains {
+                Some(g) => {
+                    let open = asm.assemble(s.flight(s.bounds().0).map_err(|e| from::<FlutterError>(py, &e, None))?);
+                    let open = open.map_err(|e| from::<FlutterError>(py, &e, None))?;
+                    let (shape, data) = convert::array(py, g, 2, "gains")?;
+                    if shape != [open.inputs.len(), open.outputs.len()] {
+                        return Err(error::<FlutterError>(
+                            py,
+                            &format!(
+                                "gains: shape {shape:?}, expected [{}, {}] (control inputs, sensors)",
+                                open.inputs.len(),
+                                open.outputs.len()
+                            ),
+                            None,
+                            Some("gains".into()),
+                        ));
+                    }
+                    Some(open.gains_from_list(&data).map_err(|e| from::<FlutterError>(py, &e, None))?)
+                }
+                None => None,
+            };
+            let settings = LocusSettings { omega_max, ..LocusSettings::default() };
+            let r = py
+                .detach(|| match gains {
+                    Some(gains) => flutter_search(&ClosedLoop { open: &asm, gains }, s, &settings),
+                    None => flutter_search(&asm, s, &settings),
+                })
+                .map_err(|e| from::<FlutterError>(py, &e, None))?;
+            out.set_item("status", r.status.to_string())?;
+            out.set_item("flutter", convert::json(py, &r.flutter)?)?;
+            out.set_item("divergence", convert::json(py, &r.divergence)?)?;
+            out.set_item("beyond_range", convert::json(py, &r.beyond_range)?)?;
+            out.set_item("unstable_at_start", convert::json(py, &r.unstable_at_start)?)?;
+            out.set_item("diagnostics", convert::json(py, &r.diagnostics)?)?;
+            out.set_item("loci", locus(py, &r.locus)?)?;
+        }
+        "pk" | "k" if gains.is_some() => {
+            return Err(error::<FlutterError>(
+                py,
+                "gains: the p-k and k methods here are open loop; use method='statespace' for a closed loop",
+                None,
+                Some("gains".into()),
+            ));
+        }
+        "pk" => {
+            let r = py
+                .detach(|| asero_flutter::pk::pk_flutter(&model, s, &Default::default()))
+                .map_err(|e| from::<FlutterError>(py, &e, None))?;
+            out.set_item("status", r.status.to_string())?;
+            out.set_item("flutter", convert::json(py, &r.flutter)?)?;
+            out.set_item("divergence", convert::json(py, &r.divergence)?)?;
+            out.set_item("excluded", convert::json(py, &r.excluded)?)?;
+            out.set_item("unstable_at_start", convert::json(py, &r.unstable_at_start)?)?;
+            out.set_item("diagnostics", convert::json(py, &r.diagnostics)?)?;
+            out.set_item("loci", convert::json(py, &r.branches)?)?;
+        }
+        "k" => {
+            let r = py
+                .detach(|| asero_flutter::kmethod::k_method(&model, s, &Default::default()))
+                .map_err(|e| from::<FlutterError>(py, &e, None))?;
+            out.set_item("status", r.status.to_string())?;
+            out.set_item("flutter", convert::json(py, &r.flutter)?)?;
+            out.set_item("divergence", pyo3::types::PyList::empty(py))?;
+            out.set_item("excluded", convert::json(py, &r.excluded)?)?;
+            out.set_item("unstable_at_start", convert::json(py, &r.unstable_at_start)?)?;
+            out.set_item("diagnostics", convert::json(py, &r.diagnostics)?)?;
+            out.set_item("loci", convert::json(py, &r.branches)?)?;
+        }
+        other => {
+            return Err(error::<FlutterError>(
+                py,
+                &format!("method: '{other}' is not 'statespace', 'pk' or 'k'"),
+                None,
+                Some("method".into()),
+            ));
+        }
+    }
+    Ok(out)
+}
