@@ -42,6 +42,28 @@ fn sweep(
     Ok(s)
 }
 
+/// The divergence points as `asero flutter --json` has them: each named by the structural
+/// mode of its static deformation (`asero_flutter::divergence_mode`, so that every method
+/// names it the same), the tracked branch's name kept as `tracked_branch` where it differs.
+fn divergence<'py>(
+    py: Python<'py>,
+    model: &Model,
+    points: &[asero_flutter::DivergencePoint],
+) -> PyResult<Bound<'py, PyAny>> {
+    let list = pyo3::types::PyList::empty(py);
+    for d in points {
+        let entry = convert::json(py, d)?;
+        if let Some(m) = asero_flutter::divergence_mode(model, d.q)
+            && m.name != d.branch
+        {
+            entry.set_item("branch", m.name)?;
+            entry.set_item("tracked_branch", &d.branch)?;
+        }
+        list.append(entry)?;
+    }
+    Ok(list.into_any())
+}
+
 /// The locus as arrays: `q`, `velocity`, `density` per accepted point and each branch's
 /// roots (complex128) by label.
 fn locus<'py>(py: Python<'py>, l: &asero_flutter::Locus) -> PyResult<Bound<'py, PyDict>> {
@@ -136,7 +158,7 @@ pub fn flutter<'py>(
                 .map_err(|e| from::<FlutterError>(py, &e, None))?;
             out.set_item("status", r.status.to_string())?;
             out.set_item("flutter", convert::json(py, &r.flutter)?)?;
-            out.set_item("divergence", convert::json(py, &r.divergence)?)?;
+            out.set_item("divergence", divergence(py, &model, &r.divergence)?)?;
             out.set_item("beyond_range", convert::json(py, &r.beyond_range)?)?;
             out.set_item("unstable_at_start", convert::json(py, &r.unstable_at_start)?)?;
             out.set_item("diagnostics", convert::json(py, &r.diagnostics)?)?;
@@ -156,7 +178,7 @@ pub fn flutter<'py>(
                 .map_err(|e| from::<FlutterError>(py, &e, None))?;
             out.set_item("status", r.status.to_string())?;
             out.set_item("flutter", convert::json(py, &r.flutter)?)?;
-            out.set_item("divergence", convert::json(py, &r.divergence)?)?;
+            out.set_item("divergence", divergence(py, &model, &r.divergence)?)?;
             out.set_item("excluded", convert::json(py, &r.excluded)?)?;
             out.set_item("unstable_at_start", convert::json(py, &r.unstable_at_start)?)?;
             out.set_item("diagnostics", convert::json(py, &r.diagnostics)?)?;

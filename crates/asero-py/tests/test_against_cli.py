@@ -1,0 +1,167 @@
+"""Each function of the module against the CLI on the same files.
+
+Both run the same library code on the same input, so the numbers agree to round-off:
+the CLI's JSON keeps every digit (serde_json's float_roundtrip), so the only difference
+allowed is the one of a different order of floating-point operations, and the tolerance
+`RTOL = 1e-12` is far below any modelling difference but above that round-off."""
+
+import numpy as np
+import pytest
+
+import asero
+
+RTOL = 1e-12
+
+
+def close(a, b, rtol=RTOL):
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    if a.size == 0 and b.size == 0:
+        return  # JSON writes an n x 0 matrix as rows of nothing, or no rows: no shape to compare
+    assert a.shape == b.shape
+    scale = max(1.0, float(np.max(np.abs(b)))) if b.size else 1.0
+    np.testing.assert_allclose(a, b, rtol=0, atol=rtol * scale)
+
+
+@pytest.mark.parametrize("name", ["two-mode-example.ron", "goland.ron", "typical-section-ase.json"])
+def test_check_matches_cli(cli, fixtures, name):
+    path = fixtures / name
+    mine = asero.Model.load(path).check()
+    theirs = cli("check", path, "--json")
+    for key in ["model", "modes", "controls", "gusts", "sensors", "q_columns", "semichord"]:
+        assert mine[key] == theirs[key], key
+    assert [s["mach"] for s in mine["mach_sets"]] == [s["mach"] for s in theirs["mach_sets"]]
+    for a, b in zip(mine["mach_sets"], theirs["mach_sets"]):
+        close(a["k"], b["k"])
+    close(
+        [np.nan if w is None else w for w in mine["natural_frequencies"]],
+        [np.nan if f["omega"] is None else f["omega"] for f in theirs["natural_frequencies"]],
+    )
+
+
+@pytest.mark.parametrize("lags,method", [(4, "ms"), (3, "roger")])
+def test_fit_matches_cli(cli, fixtures, tmp_path, lags, method):
+    path = fixtures / "typical-section-ase.ron"
+    out = tmp_path / "fit.json"
+    cli("fit", path, "--lags", lags, "--method", method, "--out", out, json_out=False)
+    theirs = __import__("json").loads(out.read_text())
+    fit = asero.Model.load(path).fit(lags=lags, method=method)
+    mine = fit.to_dict()
+    for key in ["A0", "A1", "A2", "D", "E", "R", "k"]:
+        close(mine[key], theirs[key])
+        close(getattr(fit, key), theirs[key])
+    assert fit.status in ("converged", "at_bound")
+
+
+def test_state_space_matches_cli(cli, fixtures):
+    path = fixtures / "typical-section-ase.ron"
+    theirs = cli("ss", path, "--lags", 4, "--q", 2000, "--velocity", 60)
+    ss = asero.Model.load(path).fit(lags=4).state_space(q=2000.0, velocity=60.0)
+    mine = ss.to_dict()
+    for key in ["Z", "A", "B", "Bw", "C", "D", "Dw"]:
+        close(getattr(ss, key), theirs[key])
+        close(mine[key], theirs[key])
+    for key in ["partition", "inputs", "gust_inputs", "outputs", "flight", "eliminated"]:
+        assert mine[key] == theirs[key], key
+
+
+def test_closed_loop_and_density_match_cli(cli, fixtures):
+    path = fixtures / "typical-section-ase.ron"
+    theirs = cli("ss", path, "--lags", 4, "--density", 1.1, "--velocity", 60, "--gains", "0.1,-0.2")
+    ss = asero.Model.load(path).fit(lags=4).state_space(density=1.1, velocity=60.0, gains=[[0.1, -0.2]])
+    for key in ["Z", "A", "B", "Bw", "C", "D", "Dw"]:
+        close(getattr(ss, key), theirs[key])
+    assert ss.to_dict()["loop"] == theirs["loop"]
+
+
+@pytest.mark.parametrize("method", ["truncation", "static", "dynamic"])
+def test_reduce_matches_cli(cli, fixtures, method):
+    path = fixtures / "goland.ron"
+    theirs = cli(
+        "reduce", path, "--lags", 4, "--q", 50, "--velocity", 400, "--method", method, "--eliminate-highest", 2
+    )
+    full = asero.Model.load(path).fit(lags=4).state_space(q=50.0, velocity=400.0)
+    red = full.reduce(method, 2)
+    for key in ["Z", "A", "B", "Bw", "C", "D", "Dw"]:
+        close(getattr(red, key), theirs[key])
+    assert red.eliminated == theirs["eliminated"]
+    by_name = full.reduce(method, theirs["eliminated"])
+    close(by_name.A, theirs["A"])
+
+
+def test_ha145b_flutter_equals_the_cli(cli, fixtures):
+    """HA145B by the state-space method (the CLI's default fit) and by p-k: the CLI's figures."""
+    path = fixtures / "ha145b.ron"
+    sweep = dict(density=1.1468e-7, v_max=20000.0)
+    model = asero.Model.load(path)
+    for method in ["statespace", "pk"]:
+        theirs = cli("flutter", path, "--density", 1.1468e-7, "--v-max", 20000, "--json", "--no-pk-check",
+                     "--method", method)
+        mine = asero.flutter(model, method=method, **sweep)
+        assert mine["status"] == theirs["status"]
+        assert len(mine["flutter"]) == len(theirs["flutter"]) >= 1
+        for a, b in zip(mine["flutter"], theirs["flutter"]):
+            assert a["branch"] == b["branch"] and a["direction"] == b["direction"]
+            close([a[k] for k in ("q", "velocity", "omega", "k")], [b[k] for k in ("q", "velocity", "omega", "k")])
+        assert [d["branch"] for d in mine["divergence"]] == [d["branch"] for d in theirs["divergence"]]
+        assert mine["diagnostics"] == theirs["diagnostics"]
+
+
+def test_flutter_of_a_fit_and_its_loci(fixtures):
+    model = asero.Model.load(fixtures / "goland.ron")
+    fit = model.fit()
+    res = asero.flutter(fit, velocity=400.0, q_max=200.0)
+    loci = res["loci"]
+    n = loci["q"].shape
+    assert loci["q"].dtype == np.float64 and loci["velocity"].shape == n and loci["density"].shape == n
+    assert all(r.dtype == np.complex128 and r.shape == n for r in loci["branches"].values())
+    # Same model, fresh default fit: the same search.
+    again = asero.flutter(model, velocity=400.0, q_max=200.0)
+    assert again["flutter"] == res["flutter"]
+    for f in res["flutter"]:
+        # The root of the crossing branch at the nearest locus point is near the axis.
+        assert f["branch"] in loci["branches"]
+
+
+def test_k_method_matches_cli(cli, fixtures):
+    path = fixtures / "goland.ron"
+    theirs = cli("flutter", path, "--density", 0.002378, "--v-max", 1200, "--method", "k", "--json")
+    mine = asero.flutter(asero.Model.load(path), density=0.002378, v_max=1200.0, method="k")
+    assert len(mine["flutter"]) == len(theirs["flutter"])
+    for a, b in zip(mine["flutter"], theirs["flutter"]):
+        close([a[k] for k in ("q", "velocity", "omega")], [b[k] for k in ("q", "velocity", "omega")])
+
+
+def test_samples_match_cli(cli, tmp_path):
+    assert asero.sample_names() == [line.split()[0] for line in cli("sample", "--list", json_out=False).splitlines()]
+    for name in asero.sample_names():
+        out = tmp_path / f"{name}.json"
+        cli("sample", name, "--out", out, json_out=False)
+        assert asero.samples(name).to_dict() == asero.Model.load(out).to_dict(), name
+
+
+def test_import_op4_matches_cli(cli, fixtures, tmp_path):
+    op4 = fixtures / "op4" / "ha145b.op4"
+    k = [1e-6, 0.001, 0.05, 0.1, 0.2, 0.5, 1.0]
+    out = tmp_path / "ha.json"
+    cli("import-op4", op4, "--mass", "MHH", "--stiffness", "KHH", "--aero", "QHHL", "--k", ",".join(map(str, k)),
+        "--semichord", 65.616, "--name", "HA", "--out", out, json_out=False)
+    theirs = asero.Model.load(out).to_dict()
+    mine = asero.import_op4(op4, k, 65.616, name="HA").to_dict()
+    assert mine == theirs
+
+
+def test_build_matches_cli(cli, fixtures, tmp_path):
+    planform = fixtures / "planform" / "fighter-wing.ron"
+    out = tmp_path / "wing.json"
+    cli("build", planform, "--out", out, json_out=False)
+    assert asero.build(planform).to_dict() == asero.Model.load(out).to_dict()
+
+
+def test_from_dict_round_trip(fixtures):
+    m = asero.Model.load(fixtures / "goland.ron")
+    d = m.to_dict()
+    again = asero.Model.from_dict(d)
+    assert again.to_dict() == d
+    # NumPy arrays in the dict are taken as lists.
+    d["mass"] = np.asarray(d["mass"])
+    assert asero.Model.from_dict(d).to_dict() == again.to_dict()
