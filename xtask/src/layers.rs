@@ -46,6 +46,20 @@ pub const LAYERS: &[(&str, &[&str], &[&str])] = &[
         &[],
     ),
     (
+        "asero-py",
+        &[
+            "asero-model",
+            "asero-aero",
+            "asero-rfa",
+            "asero-statespace",
+            "asero-reduce",
+            "asero-flutter",
+            "asero-io",
+            "asero-wing",
+        ],
+        &[],
+    ),
+    (
         "xtask",
         &[
             "asero-model",

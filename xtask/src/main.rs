@@ -2,18 +2,31 @@
 //!
 //! - `cargo xtask ci`: what CI runs (`.ci/run` calls it): the layering and tidy checks,
 //!   `cargo fmt --check`, `cargo clippy --workspace --all-targets -- -D warnings`, the
-//!   workspace tests, then `validate`.
+//!   workspace tests, the Python binding's pytest suite (`python`), then `validate`; its
+//!   child cargo commands build without debug information ([`CI_ENV`]).
 //! - `cargo xtask validate [--bless]`: the study on every fixture model with regular and
 //!   special constraints against the golden files in `fixtures/expected/`.
 //! - `cargo xtask layers`: checks that workspace dependencies follow the layers of
 //!   `ARCHITECTURE.md` (also a `cargo test` of this crate).
 
 mod layers;
+mod python;
 mod tidy;
 mod validate;
 
 use anyhow::{Result, bail};
 use std::process::Command;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// The environment of every cargo command `cargo xtask ci` runs (and of maturin's build,
+/// so that the binding reuses the dependencies the tests compiled): no debug information
+/// (measured: the link of the ~40 test binaries and the codegen of debug info were the
+/// largest part of the tests' build, and CI reads panics and messages, not debuggers) and
+/// no incremental cache (a clean clone never reuses it, and writing it costs time).
+pub const CI_ENV: [(&str, &str); 2] = [("CARGO_PROFILE_DEV_DEBUG", "0"), ("CARGO_INCREMENTAL", "0")];
+
+/// Whether this run is `cargo xtask ci` (its cargo commands get [`CI_ENV`]).
+static IN_CI: AtomicBool = AtomicBool::new(false);
 
 fn main() -> Result<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -29,7 +42,9 @@ fn main() -> Result<()> {
             eprintln!(
                 "  validate  run the study on the fixtures and compare with fixtures/expected/ (--bless rewrites)"
             );
-            eprintln!("  ci      layering, tidy, fmt and clippy checks, the workspace tests, validate (what CI runs)");
+            eprintln!(
+                "  ci      layering, tidy, fmt and clippy checks, the workspace tests, the Python tests, validate (what CI runs)"
+            );
             eprintln!("  layers  check the crate dependency direction of ARCHITECTURE.md");
             bail!("unknown or missing task")
         }
@@ -48,11 +63,17 @@ fn report_layers(problems: &[String]) -> Result<()> {
     }
 }
 
-fn cargo() -> Command {
-    Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()))
+/// A cargo command (the cargo that runs xtask), with [`CI_ENV`] inside `cargo xtask ci`.
+pub fn cargo() -> Command {
+    let mut cmd = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()));
+    if IN_CI.load(Ordering::Relaxed) {
+        cmd.envs(CI_ENV);
+    }
+    cmd
 }
 
-fn run(mut cmd: Command) -> Result<()> {
+/// Runs a command, its output on the terminal; an error when it fails.
+pub fn run(mut cmd: Command) -> Result<()> {
     eprintln!("xtask: running {cmd:?}");
     let status = cmd.status()?;
     if !status.success() {
@@ -62,6 +83,11 @@ fn run(mut cmd: Command) -> Result<()> {
 }
 
 fn ci() -> Result<()> {
+    IN_CI.store(true, Ordering::Relaxed);
+    // Before any build: a machine without python3 fails here, not after the Rust tests.
+    let python = python::find()?;
+    let started = std::time::Instant::now();
+    let step = |name: &str| eprintln!("xtask: {name} done at {:.0} s", started.elapsed().as_secs_f64());
     report_layers(&layers::check()?)?;
     let tidy = tidy::check();
     if !tidy.is_empty() {
@@ -70,11 +96,18 @@ fn ci() -> Result<()> {
     let mut fmt = cargo();
     fmt.args(["fmt", "--all", "--check"]);
     run(fmt)?;
+    step("layers, tidy, fmt");
     let mut clippy = cargo();
     clippy.args(["clippy", "--workspace", "--all-targets", "--locked", "--", "-D", "warnings"]);
     run(clippy)?;
+    step("clippy");
     let mut test = cargo();
     test.args(["test", "--workspace", "--locked"]);
     run(test)?;
-    validate::run(false)
+    step("cargo test");
+    python::test(&python)?;
+    step("python tests");
+    validate::run(false)?;
+    step("validate");
+    Ok(())
 }

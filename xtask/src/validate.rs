@@ -214,8 +214,7 @@ pub fn compare(run: &Value, golden: &Value) -> Vec<String> {
 /// compiles nothing, where `cargo run -p asero-cli` would resolve other features and
 /// rebuild the numerical crates and their dependencies once more.
 fn asero_binary() -> Result<PathBuf> {
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    let out = Command::new(cargo)
+    let out = crate::cargo()
         .current_dir(root())
         .args(["build", "--workspace", "--bins", "--tests", "--locked", "--message-format=json-render-diagnostics"])
         .stderr(std::process::Stdio::inherit())
