@@ -34,13 +34,17 @@ pyo3::create_exception!(
     "An OUTPUT4 file or import settings that do not fit together."
 );
 
-/// The field a library message names: the text before its first `": "` when that is a
-/// field path (no spaces: `mass`, `controls[0].actuator.a0`, `aero.tables[2].re`).
+/// The field a library message names: the first of its `": "`-separated parts (the last
+/// aside, which is the text) that is a field path: a letter, then letters, digits, `_`,
+/// `.` and brackets, no spaces (`mass`, `controls[0].actuator.a0`, `aero.tables[2].re`;
+/// `the imported model is invalid: semichord: ...` names `semichord`).
 pub fn field_of(message: &str) -> Option<String> {
-    let (head, _) = message.split_once(": ")?;
-    let path_like =
-        !head.is_empty() && head.chars().all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '.' | '[' | ']'));
-    path_like.then(|| head.to_string())
+    let parts: Vec<&str> = message.split(": ").collect();
+    let path_like = |p: &str| {
+        p.starts_with(|c: char| c.is_ascii_alphabetic())
+            && p.chars().all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '.' | '[' | ']'))
+    };
+    parts[..parts.len().saturating_sub(1)].iter().find(|p| path_like(p)).map(|p| p.to_string())
 }
 
 /// An exception of type `E` with the message `message` (prefixed with `file` when given),

@@ -122,7 +122,18 @@ pub fn flutter<'py>(
     out.set_item("method", method)?;
     match method {
         "statespace" => {
-            let omega_max = omega_max.map(|w| convert::finite(py, w, "omega_max")).transpose()?;
+            let omega_max = match omega_max {
+                // The CLI's range of --omega-max (crates/asero-cli/src/limits.rs).
+                Some(w) if !(w > 0.0 && w <= 1e8) => {
+                    return Err(error::<FlutterError>(
+                        py,
+                        &format!("omega_max: {w} is not in (0, 1e8] rad/s"),
+                        None,
+                        Some("omega_max".into()),
+                    ));
+                }
+                w => w,
+            };
             let approximation = match fit {
                 Some(a) => a,
                 None => crate::fit::run(py, &model, &FitSettings::default())?.approximation,

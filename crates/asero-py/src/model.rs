@@ -133,11 +133,35 @@ impl PyModel {
     fn fit(
         &self,
         py: Python<'_>,
-        lags: Option<i64>,
+        lags: Option<&Bound<'_, PyAny>>,
         method: &str,
         constraints: Option<&Bound<'_, PyAny>>,
         optimize_roots: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<crate::fit::PyFit> {
+        let lags = match lags {
+            None => None,
+            Some(l) if l.is_instance_of::<pyo3::types::PyBool>() => {
+                return Err(crate::errors::error::<crate::errors::FitError>(
+                    py,
+                    &format!("lags: {l} is not a number of lags"),
+                    None,
+                    Some("lags".into()),
+                ));
+            }
+            // An int too large for i64 is as out of range as one above MAX_LAGS.
+            Some(l) => Some(l.extract::<i64>().or_else(|_| {
+                if l.is_instance_of::<pyo3::types::PyInt>() {
+                    Ok(i64::MAX)
+                } else {
+                    Err(crate::errors::error::<crate::errors::FitError>(
+                        py,
+                        &format!("lags: {l} is not an int"),
+                        None,
+                        Some("lags".into()),
+                    ))
+                }
+            })?),
+        };
         let none = py.None().into_bound(py);
         let on = pyo3::types::PyBool::new(py, true).to_owned().into_any();
         let settings = crate::fit::settings(

@@ -198,6 +198,11 @@ impl PyStateSpace {
                 "eliminate",
             ));
         };
+        if matches!(&eliminate, Selection::Names(v) if v.is_empty())
+            || matches!(&eliminate, Selection::Indices(v) if v.is_empty())
+        {
+            return Err(bad("eliminate: an empty list: nothing to eliminate".into(), "eliminate"));
+        }
         let spec = ReductionSpec { method, eliminate };
         let flight = self.sys.flight;
         let asm = self.asm.clone();

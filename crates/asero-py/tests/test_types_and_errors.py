@@ -109,14 +109,14 @@ def test_bad_model_dicts(fixtures):
 
 def test_bad_fit_settings():
     m = asero.samples("typical-section-ase")
-    for lags in [0, -1, 10**6]:
+    for lags in [0, -1, 10**6, 10**30, "four", True, 2.5]:
         raises(asero.FitError, lambda: m.fit(lags=lags), field="lags")
     raises(asero.FitError, lambda: m.fit(method="pade"), field="method")
     raises(asero.FitError, lambda: m.fit(constraints="special:wing"), field="constraints")
     raises(asero.FitError, lambda: m.fit(constraints=[7]), field="constraints")
     raises(asero.FitError, lambda: m.fit(optimize_roots="newton"), field="optimize_roots")
     with pytest.raises(TypeError):
-        m.fit(lags="four")
+        m.fit(method=4)
 
 
 def test_bad_flight_conditions_and_gains(ase):
@@ -144,6 +144,8 @@ def test_bad_reductions(ase):
     raises(asero.ReduceError, lambda: ss.reduce("dynamic", ["no such mode"]))
     raises(asero.ReduceError, lambda: ss.reduce("dynamic", [5]))
     raises(asero.ReduceError, lambda: ss.reduce("dynamic", 1.5), field="eliminate")
+    raises(asero.ReduceError, lambda: ss.reduce("dynamic", []), field="eliminate")
+    raises(asero.ReduceError, lambda: ss.reduce("dynamic", 10**30), field="eliminate")
 
 
 def test_bad_sweeps(ase):
@@ -155,12 +157,19 @@ def test_bad_sweeps(ase):
     raises(asero.FlutterError, lambda: asero.flutter("model.ron", density=1.2, v_max=50.0), field="model_or_fit")
     raises(asero.FlutterError, lambda: asero.flutter(ase, density=1.2, v_max=50.0, method="pk", gains=[[0, 0]]),
            field="gains")
-    raises(asero.AseroError, lambda: asero.flutter(ase, density=1.2, v_max=50.0, omega_max=math.nan))
+    for w in [math.nan, 0.0, -1.0, 1e9]:
+        raises(asero.FlutterError, lambda: asero.flutter(ase, density=1.2, v_max=50.0, omega_max=w), field="omega_max")
+    raises(asero.FlutterError, lambda: asero.flutter(ase, density=1.2, v_max=10.0, v_min=20.0))
+    raises(asero.FlutterError, lambda: asero.flutter(ase, density=1.0, v_max=1e308), match="overflow")
 
 
 def test_bad_imports(fixtures, tmp_path):
     op4 = fixtures / "op4" / "ha145b.op4"
     raises(asero.ImportOp4Error, lambda: asero.import_op4(op4, [0.1, 0.2], 65.616), file=op4)
+    k = [1e-6, 0.001, 0.05, 0.1, 0.2, 0.5, 1.0]
+    raises(asero.ImportOp4Error, lambda: asero.import_op4(op4, k, -1.0), file=op4, field="semichord")
+    raises(asero.ImportOp4Error, lambda: asero.import_op4(op4, [], 65.616), file=op4)
+    raises(asero.AseroError, lambda: asero.import_op4(op4, [k], 65.616), field="k")
     raises(asero.AseroError, lambda: asero.import_op4(op4, [math.nan] * 7, 65.616), field="k")
     raises(asero.AseroError, lambda: asero.import_op4(op4, [0.1] * 7, math.inf), field="semichord")
     junk = tmp_path / "junk.op4"
