@@ -20,9 +20,10 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 /// The environment of every cargo command `cargo xtask ci` runs (and of maturin's build,
 /// so that the binding reuses the dependencies the tests compiled): no debug information
-/// (measured: the link of the ~40 test binaries and the codegen of debug info were the
-/// largest part of the tests' build, and CI reads panics and messages, not debuggers) and
-/// no incremental cache (a clean clone never reuses it, and writing it costs time).
+/// (less to generate and to link into the ~40 test binaries; CI reads panic messages, not
+/// debuggers) and no incremental cache (a clean clone never reuses it). Not measured
+/// apart: a clean clone's whole run took 1196 s with them on 2 cores shared with another
+/// build (clippy 377 s, the tests' build and run 646 s, Python 59 s, validate 37 s).
 pub const CI_ENV: [(&str, &str); 2] = [("CARGO_PROFILE_DEV_DEBUG", "0"), ("CARGO_INCREMENTAL", "0")];
 
 /// Whether this run is `cargo xtask ci` (its cargo commands get [`CI_ENV`]).
