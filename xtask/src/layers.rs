@@ -56,6 +56,7 @@ pub const LAYERS: &[(&str, &[&str], &[&str])] = &[
             "asero-flutter",
             "asero-io",
             "asero-wing",
+            "asero-cli",
         ],
         &[],
     ),

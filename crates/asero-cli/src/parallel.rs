@@ -34,6 +34,19 @@ pub fn init(jobs: Option<usize>) -> Result<()> {
         .map_err(|e| anyhow!("--jobs: cannot start the worker threads: {e}"))
 }
 
+/// `f` run with a thread pool of `jobs` threads (`None`: one per core) made for the call,
+/// the workers' stacks as [`init`]'s: for a caller of the library that has no `--jobs`
+/// (the Python module), where the global pool may already exist.
+pub fn in_pool<R: Send>(jobs: Option<usize>, f: impl FnOnce() -> Result<R> + Send) -> Result<R> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs.unwrap_or(0))
+        .stack_size(STACK_BYTES)
+        .thread_name(|i| format!("asero-{i}"))
+        .build()
+        .map_err(|e| anyhow!("cannot start the worker threads: {e}"))?;
+    pool.install(f)
+}
+
 /// `f` of every item, run in parallel, in the order of `items`; the output each item
 /// writes is replayed in that order, and `task` reports progress, one step per item
 /// (`label` says which item was just done). The first error, in the order of the items,

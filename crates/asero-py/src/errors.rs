@@ -27,6 +27,7 @@ pyo3::create_exception!(
 );
 pyo3::create_exception!(asero, ReduceError, AseroError, "A reduction that cannot be made.");
 pyo3::create_exception!(asero, FlutterError, AseroError, "A sweep or flutter solve that cannot be made.");
+pyo3::create_exception!(asero, StudyError, AseroError, "A study that cannot be made (the message of `asero study`).");
 pyo3::create_exception!(
     asero,
     ImportOp4Error,
@@ -78,6 +79,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("StateSpaceError", py.get_type::<StateSpaceError>())?;
     m.add("ReduceError", py.get_type::<ReduceError>())?;
     m.add("FlutterError", py.get_type::<FlutterError>())?;
+    m.add("StudyError", py.get_type::<StudyError>())?;
     m.add("ImportOp4Error", py.get_type::<ImportOp4Error>())?;
     Ok(())
 }

@@ -5,7 +5,8 @@
 //! none calls it, and it has no numerics of its own (python-control's explicit form in
 //! [`system`]'s `to_control` is NumPy's `solve`). Files are read through `asero_io::input`.
 //! Its Python types are `asero.Model` ([`model`]), `asero.Fit` ([`fit`]) and
-//! `asero.StateSpace` ([`system`]); `asero.flutter` is in [`flutter`]. Every error is a
+//! `asero.StateSpace` ([`system`]); `asero.flutter` is in [`flutter`], `asero.study` in
+//! [`study`] (the CLI crate's study, called as a library). Every error is a
 //! `ValueError` subclass carrying `file` and `field` ([`errors`]); long calls release the
 //! GIL. The module is built by maturin (`pip install ./crates/asero-py`), and its tests
 //! are pytest's (`crates/asero-py/tests`, docs/python.md):
@@ -23,6 +24,7 @@ mod errors;
 mod fit;
 mod flutter;
 mod model;
+mod study;
 mod system;
 
 use pyo3::prelude::*;
@@ -39,6 +41,7 @@ fn _asero(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(model::import_op4, m)?)?;
     m.add_function(wrap_pyfunction!(model::build, m)?)?;
     m.add_function(wrap_pyfunction!(flutter::flutter, m)?)?;
+    m.add_function(wrap_pyfunction!(study::study, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

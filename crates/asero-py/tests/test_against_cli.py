@@ -165,3 +165,35 @@ def test_from_dict_round_trip(fixtures):
     # NumPy arrays in the dict are taken as lists.
     d["mass"] = np.asarray(d["mass"])
     assert asero.Model.from_dict(d).to_dict() == again.to_dict()
+
+
+def _without_timing(report):
+    for m in report["timing"]["models"]:
+        m["seconds_per_root_extraction"] = None  # measured: differs from run to run
+    return report
+
+
+def test_study_matches_cli(cli, fixtures):
+    # The Goland wing with special constraints (the study's two halves), 4 lags to keep it
+    # quick: the same command, so every figure but the measured times is equal.
+    args = dict(density=0.002378, v_min=100.0, v_max=700.0, eliminate_up_to=2, lags=4, repetitions=1)
+    flags = ["--density", "0.002378", "--v-min", "100", "--v-max", "700", "--eliminate-up-to", "2", "--lags", "4",
+             "--repetitions", "1"]
+    mine = asero.study(fixtures / "goland.ron", constraints="special", **args)
+    theirs = cli("study", fixtures / "goland.ron", *flags, "--constraints", "special", "--json")
+    assert _without_timing(mine) == _without_timing(theirs)
+    assert len(mine["special_reductions"]["per_eliminated"]) == 2
+    # One thread gives the same report (the cases are independent).
+    assert _without_timing(asero.study(fixtures / "goland.ron", constraints="special", jobs=1, **args)) == _without_timing(theirs)
+
+
+def test_study_errors_are_the_commands():
+    with pytest.raises(asero.StudyError, match="no-such-file.ron"):
+        asero.study("no-such-file.ron", density=1.0, v_max=10.0)
+    with pytest.raises(asero.StudyError, match="eliminate-up-to"):
+        asero.study(None, eliminate_up_to=0)
+    with pytest.raises(asero.StudyError) as e:
+        asero.study(None, density=float("nan"), v_max=10.0)
+    assert "density" in str(e.value)
+    with pytest.raises(asero.StudyError, match="jobs"):
+        asero.study(None, jobs=0)

@@ -761,6 +761,25 @@ fn report(
 
 /// Runs `asero study`.
 pub fn run(args: &StudyArgs) -> Result<()> {
+    let (report, plotted) = build(args)?;
+    if args.json {
+        crate::terminal::outln(&serde_json::to_string_pretty(&report).expect("a study report serializes"))?;
+        return Ok(());
+    }
+    crate::terminal::out(&report.text())?;
+    if !plotted.is_empty() {
+        crate::terminal::outln(&crate::plots::written(&plotted))?;
+    }
+    Ok(())
+}
+
+/// The report of `asero study` (its warnings on stderr, its plots written), not printed.
+pub fn study_report(args: &StudyArgs) -> Result<StudyReport> {
+    build(args).map(|(report, _)| report)
+}
+
+/// The study: the report and the plot files written.
+fn build(args: &StudyArgs) -> Result<(StudyReport, Vec<PathBuf>)> {
     let inputs = Inputs::read(args)?;
     let cases = Cases::run(&inputs, args)?;
     let table4 = table4::run(&inputs, &cases)?;
@@ -782,15 +801,7 @@ pub fn run(args: &StudyArgs) -> Result<()> {
             report.unstable_at_start.len()
         ))?;
     }
-    if args.json {
-        crate::terminal::outln(&serde_json::to_string_pretty(&report).expect("a study report serializes"))?;
-        return Ok(());
-    }
-    crate::terminal::out(&report.text())?;
-    if !plotted.is_empty() {
-        crate::terminal::outln(&crate::plots::written(&plotted))?;
-    }
-    Ok(())
+    Ok((report, plotted))
 }
 
 #[cfg(test)]

@@ -3,7 +3,7 @@
 A thin layer over the asero Rust crates (docs/python.md): models (`Model.load`,
 `Model.from_dict`, `samples`, `import_op4`, `build`), rational approximations
 (`Model.fit` -> `Fit`), state-space systems (`Fit.state_space` -> `StateSpace`,
-`.reduce`, `.roots`, `.to_control`) and flutter (`flutter`). Every error is an
+`.reduce`, `.roots`, `.to_control`) flutter (`flutter`) and the seed's study (`study`). Every error is an
 `AseroError` (a `ValueError`) with `file` and `field` attributes.
 """
 
@@ -19,12 +19,14 @@ from ._asero import (
     ReduceError,
     StateSpace,
     StateSpaceError,
+    StudyError,
     __version__,
     build,
     flutter,
     import_op4,
     sample_names,
     samples,
+    study,
 )
 
 __all__ = [
@@ -39,10 +41,12 @@ __all__ = [
     "ReduceError",
     "StateSpace",
     "StateSpaceError",
+    "StudyError",
     "__version__",
     "build",
     "flutter",
     "import_op4",
     "sample_names",
     "samples",
+    "study",
 ]

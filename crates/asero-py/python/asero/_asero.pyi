@@ -24,6 +24,7 @@ class FitError(AseroError): ...
 class StateSpaceError(AseroError): ...
 class ReduceError(AseroError): ...
 class FlutterError(AseroError): ...
+class StudyError(AseroError): ...
 class ImportOp4Error(AseroError): ...
 
 class Model:
@@ -150,3 +151,24 @@ def flutter(
     gains: Optional[npt.ArrayLike] = None,
     omega_max: Optional[float] = None,
 ) -> dict[str, Any]: ...
+
+def study(
+    model: Optional[_Path] = None,
+    *,
+    density: Optional[float] = None,
+    v_max: Optional[float] = None,
+    v_min: Optional[float] = None,
+    velocity: Optional[float] = None,
+    q_max: Optional[float] = None,
+    q_min: Optional[float] = None,
+    eliminate_up_to: Optional[int] = None,
+    constraints: Optional[str] = None,
+    gains: Optional[Sequence[float]] = None,
+    lags: Optional[int] = None,
+    repetitions: int = 200,
+    pk_check: bool = True,
+    jobs: Optional[int] = None,
+) -> dict[str, Any]:
+    """The report of `asero study --json` (docs/study-format.md) for a model file, or the
+    default fighter wing with `model=None`; errors raise `StudyError`."""
+    ...

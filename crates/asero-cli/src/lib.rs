@@ -1,0 +1,156 @@
+//! `asero-cli` as a library: the modules of the `asero` command, for the binary
+//! (`src/main.rs`, which is [`main_entry`]) and for callers that want a command's report as
+//! a value: the Python module's `asero.study` calls [`study_report`].
+//!
+//! This is the top layer: it reads and writes files, parses arguments with clap and
+//! prints reports; the numerical work is done by the library crates it calls. Errors from
+//! any layer are printed once, by [`main_entry`], with the file name, and exit with status 1
+//! (2 for bad command-line syntax, clap's convention). A closed stdout or stderr ends any
+//! command quietly with status 141, as if killed by `SIGPIPE` (`terminal`).
+//!
+//! ```no_run
+//! // The report of `asero study fixtures/goland.ron --density 0.002378 --v-min 100 --v-max 700`.
+//! let args: Vec<String> =
+//!     ["fixtures/goland.ron", "--density", "0.002378", "--v-min", "100", "--v-max", "700"].map(String::from).into();
+//! let report = asero_cli::study_report(&args, Some(1)).unwrap();
+//! println!("{}", report["full"]["open_loop"]["q"]);
+//! ```
+
+mod acquire;
+mod args;
+mod build_cmd;
+mod conditions;
+mod files;
+mod fit;
+mod flutter_cmd;
+mod flutter_conditions;
+mod flutter_models;
+mod import_op4;
+mod labels;
+mod lag_sweep;
+mod limits;
+mod matched_cmd;
+mod model_cmd;
+mod numbers;
+mod parallel;
+mod pk_check;
+mod plots;
+mod progress;
+mod reduce_cmd;
+mod response_cmd;
+mod study;
+mod system_cmd;
+mod table;
+mod terminal;
+mod vgf_plot;
+mod vgf_table;
+
+use anyhow::Result;
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// Reduced-order aeroservoelastic models (Karpel's minimum-state method and dynamic
+/// residualization).
+#[derive(Parser)]
+#[command(name = "asero", version, about, long_about = None)]
+struct Cli {
+    /// No progress reports on stderr (they appear only when stderr is a terminal, or with
+    /// ASERO_PROGRESS=plain); warnings and errors still do.
+    #[arg(long, global = true)]
+    quiet: bool,
+    /// Threads for independent work (the study's cases, flight conditions, several model
+    /// files), at least 1 (default: one per core; 1 runs serially). The output is the same
+    /// for every value.
+    #[arg(long, global = true, value_name = "N", allow_hyphen_values = true, value_parser = limits::jobs)]
+    jobs: Option<usize>,
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Validate a model file (.ron or .json) and summarize it: sizes, natural
+    /// frequencies from K and M, the tabulated k range.
+    Check(model_cmd::CheckArgs),
+    /// Write one of the built-in sample models (RON to stdout, or to --out by extension).
+    Sample(model_cmd::SampleArgs),
+    /// Fit Q(ik) with the minimum-state (or Roger) rational approximation, Eqs. (2), (26)-(28).
+    Fit(fit::FitArgs),
+    /// Write the state-space ASE system (Eqs. 4-14) at one flight condition (JSON, .mat, .npz, .csv).
+    Ss(system_cmd::SsArgs),
+    /// Print the roots at one flight condition, labelled by their q = 0 origin.
+    Roots(system_cmd::RootsArgs),
+    /// Root loci, flutter and divergence points over a q or V range, of one model or several
+    /// (MODEL.., --batch FILE).
+    Flutter(flutter_cmd::FlutterArgs),
+    /// Build a model file from Nastran OUTPUT4 matrices (MHH, KHH, BHH, QHHL).
+    #[command(name = "import-op4")]
+    ImportOp4(import_op4::ImportOp4Args),
+    /// Reduce the state-space system at one flight condition (truncation, static or dynamic residualization, Eqs. 15-25).
+    Reduce(reduce_cmd::ReduceArgs),
+    /// Karpel's numerical example on a model: flutter of truncated and residualized models vs. the full model.
+    Study(study::StudyArgs),
+    /// Gust and control responses at one flight condition: frequency responses, continuous-turbulence RMS, 1-cos gusts (docs/response-format.md).
+    Response(response_cmd::ResponseArgs),
+    /// Build a model file from a planform: beam modes, doublet-lattice aerodynamics, control surfaces (docs/planform-format.md).
+    Build(build_cmd::BuildArgs),
+}
+
+/// The `asero` command: parses the process's arguments, runs the command, prints its
+/// errors once and returns the exit status (`src/main.rs` is this call).
+pub fn main_entry() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        // Help, version and syntax errors: clap's text and status (0 or 2), or 141 when
+        // the stream it writes to is closed (`Error::exit` would swallow that).
+        Err(e) => {
+            return match e.print() {
+                Err(io) if io.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::from(terminal::CLOSED_PIPE_STATUS),
+                _ => ExitCode::from(u8::try_from(e.exit_code()).unwrap_or(2)),
+            };
+        }
+    };
+    progress::init(cli.quiet);
+    match parallel::init(cli.jobs).and_then(|()| run(cli)) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) if terminal::is_closed_pipe(&e) => ExitCode::from(terminal::CLOSED_PIPE_STATUS),
+        Err(e) => match terminal::errln(&format!("error: {e:#}")) {
+            Err(io) if io.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::from(terminal::CLOSED_PIPE_STATUS),
+            _ => ExitCode::FAILURE,
+        },
+    }
+}
+
+fn run(cli: Cli) -> Result<()> {
+    match cli.command {
+        Command::Check(args) => model_cmd::run_check(&args),
+        Command::Fit(args) => fit::run(&args),
+        Command::Ss(args) => system_cmd::run_ss(&args),
+        Command::Roots(args) => system_cmd::run_roots(&args),
+        Command::Flutter(args) => flutter_models::run(&args),
+        Command::ImportOp4(args) => import_op4::run(&args),
+        Command::Reduce(args) => reduce_cmd::run(&args),
+        Command::Study(args) => study::run(&args),
+        Command::Build(args) => build_cmd::run(&args),
+        Command::Response(args) => response_cmd::run(&args),
+        Command::Sample(args) => model_cmd::run_sample(&args),
+    }
+}
+
+/// The report of `asero study ARGS --json` as a JSON value (docs/study-format.md), without
+/// printing it: `args` are the arguments after `study`; notes and warnings go to stderr as
+/// the command writes them, progress reports never. The cases run on a pool of `jobs`
+/// threads (`None`: one per core) made for this call. An error is the command's message
+/// (argument errors in clap's words).
+pub fn study_report(args: &[String], jobs: Option<usize>) -> std::result::Result<serde_json::Value, String> {
+    let argv = ["asero", "--quiet", "study"].into_iter().map(String::from).chain(args.iter().cloned());
+    let cli = Cli::try_parse_from(argv).map_err(|e| e.to_string().trim_end().to_string())?;
+    let Command::Study(study_args) = cli.command else { unreachable!("the subcommand given is study") };
+    if study_args.json {
+        return Err("--json: the report is returned, not printed".into());
+    }
+    progress::init(true);
+    parallel::in_pool(jobs, || study::study_report(&study_args))
+        .and_then(|r| Ok(serde_json::to_value(r)?))
+        .map_err(|e| format!("{e:#}"))
+}
