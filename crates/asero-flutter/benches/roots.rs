@@ -71,6 +71,10 @@ fn roots_vs_n(c: &mut Criterion) {
         group.bench_with_input(BenchmarkId::new("values_nalgebra_schur", n), &(z, a), |bench, (z, a)| {
             bench.iter(|| system_roots(black_box(z), black_box(a), Vectors::None))
         });
+        set_eigenvalue_solver(SmallSolver::HouseholderHqr);
+        group.bench_with_input(BenchmarkId::new("values_householder", n), &(z, a), |bench, (z, a)| {
+            bench.iter(|| system_roots(black_box(z), black_box(a), Vectors::None))
+        });
         set_eigenvalue_solver(SmallSolver::Hqr);
         group.bench_with_input(BenchmarkId::new("values+right", n), &(z, a), |bench, (z, a)| {
             bench.iter(|| system_roots(black_box(z), black_box(a), Vectors::Right))

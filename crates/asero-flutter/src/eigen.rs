@@ -22,14 +22,16 @@
 //! open-loop model's actuators and gust filter are blocks of their own.
 //!
 //! **Choice of solver (measured, see `benches/README.md`).** After balancing: for
-//! eigenvalues alone up to [`NALGEBRA_MAX_N`] states, the hand-written Householder
-//! Hessenberg reduction and double-shift QR without accumulation (module `hqr`, EISPACK's
-//! `orthes` + `hqr`; 1.3–1.4× faster than nalgebra's real Schur form, which accumulates the
-//! orthogonal factor, and 0.45–0.6× LAPACK's `dgeev` at 26–42 states), with an iteration
-//! limit and faer as the fallback; faer beyond (nalgebra 0.35's `complex_eigenvalues`
-//! *without* a limit never returns on some matrices, its issue #611, so that entry point is
-//! not used; nalgebra's Schur form stays selectable by [`set_eigenvalue_solver`] for the
-//! benchmark); for eigenvectors, faer's dense eigensolver (nalgebra has no non-symmetric
+//! eigenvalues alone up to [`HQR_MAX_N`] states, the hand-written reduction to Hessenberg
+//! form by Gaussian elimination with pivoting (EISPACK's `elmhes`: half the arithmetic of
+//! Householder reflections, which take over where its growth is large) and the
+//! double-shift QR without accumulation (module `hqr`, EISPACK's `hqr`; 0.38–0.46× LAPACK's
+//! `dgeev` at 26–42 states, 0.41× at 100), with an iteration limit and faer as the
+//! fallback; faer beyond (its multishift QR wins from about 250 states). nalgebra's real
+//! Schur form (which accumulates the orthogonal factor; nalgebra 0.35's
+//! `complex_eigenvalues` *without* a limit never returns on some matrices, its issue #611)
+//! and the Householder reduction stay selectable by [`set_eigenvalue_solver`] for the
+//! benchmark. For eigenvectors, faer's dense eigensolver (nalgebra has no non-symmetric
 //! eigenvectors).
 
 use faer::linalg::solvers::Solve;
@@ -94,31 +96,117 @@ pub struct Roots {
 }
 
 /// `Z⁻¹ A`, exploiting `Z` rows that are identity rows.
+///
+/// An ASE model's `Z` is `diag(I, M̄_s, I)` (Eq. 31): only the `m` structural rows need a
+/// solve, `M̄_s X = A_S`. Up to [`SMALL_SOLVE_MAX_M`] such rows the LU factorization with
+/// partial pivoting and the substitutions are done here on row-major copies (no
+/// allocation beyond the two copies; measured 12.5 µs → 4 µs at 38 states, where faer's
+/// general-purpose LU and solve cost more in set-up than in arithmetic), by faer beyond.
+/// A singular `M̄_s` gives non-finite entries, which [`eigen`] reports
+/// ([`EigenError::NonFinite`]).
 pub fn state_matrix(z: &Mat<f64>, a: &Mat<f64>) -> Mat<f64> {
     let n = z.nrows();
     assert!(z.ncols() == n && a.nrows() == n && a.ncols() == n, "state_matrix: shapes");
-    let is_identity_row = |i: usize| (0..n).all(|j| z[(i, j)] == if i == j { 1.0 } else { 0.0 });
-    let other: Vec<bool> = (0..n).map(|i| !is_identity_row(i)).collect();
+    // Rows that are not identity rows, found column by column (contiguous in faer).
+    let mut other = vec![false; n];
+    for j in 0..n {
+        for (i, (&x, o)) in z.col(j).iter().zip(other.iter_mut()).enumerate() {
+            *o |= x != f64::from(u8::from(i == j));
+        }
+    }
     let others: Vec<usize> = (0..n).filter(|&i| other[i]).collect();
     if others.is_empty() {
         return a.clone();
     }
-    let coupled = others.iter().any(|&i| (0..n).any(|j| z[(i, j)] != 0.0 && !other[j]));
+    let coupled = (0..n).filter(|&j| !other[j]).any(|j| others.iter().any(|&i| z[(i, j)] != 0.0));
     if coupled {
         return z.partial_piv_lu().solve(a);
     }
     // Z = [I 0; 0 Z_SS] up to a permutation: solve only the S rows.
     let m = others.len();
-    let zss = Mat::from_fn(m, m, |i, j| z[(others[i], others[j])]);
-    let rhs = Mat::from_fn(m, n, |i, j| a[(others[i], j)]);
-    let x = zss.partial_piv_lu().solve(&rhs);
     let mut out = a.clone();
-    for (r, &i) in others.iter().enumerate() {
-        for j in 0..n {
-            out[(i, j)] = x[(r, j)];
+    if m > SMALL_SOLVE_MAX_M {
+        let zss = Mat::from_fn(m, m, |i, j| z[(others[i], others[j])]);
+        let rhs = Mat::from_fn(m, n, |i, j| a[(others[i], j)]);
+        let x = zss.partial_piv_lu().solve(&rhs);
+        for (r, &i) in others.iter().enumerate() {
+            for j in 0..n {
+                out[(i, j)] = x[(r, j)];
+            }
+        }
+        return out;
+    }
+    let mut lu: Vec<f64> = (0..m * m).map(|k| z[(others[k / m], others[k % m])]).collect();
+    let mut x: Vec<f64> = vec![0.0; m * n];
+    for j in 0..n {
+        let col = a.col(j);
+        for (r, &i) in others.iter().enumerate() {
+            x[r * n + j] = col[i];
+        }
+    }
+    small_lu_solve(&mut lu, m, &mut x, n);
+    for j in 0..n {
+        let mut col = out.col_mut(j);
+        for (r, &i) in others.iter().enumerate() {
+            col[i] = x[r * n + j];
         }
     }
     out
+}
+
+/// The largest `M̄_s` solved by [`small_lu_solve`] (faer's blocked LU beyond; at 64 rows
+/// the two are about even).
+pub const SMALL_SOLVE_MAX_M: usize = 64;
+
+/// Solves `L U X = P B` in place: `lu` is the row-major `m × m` matrix (overwritten by its
+/// factors), `x` the row-major `m × k` right-hand sides (overwritten by the solution).
+/// Gaussian elimination with partial pivoting (row exchanges applied to `x` as they are
+/// made), then back substitution; every inner loop runs along a row.
+fn small_lu_solve(lu: &mut [f64], m: usize, x: &mut [f64], k: usize) {
+    assert!(lu.len() == m * m && x.len() == m * k, "small_lu_solve: shapes");
+    for c in 0..m {
+        let pivot = (c..m).max_by(|&i, &j| lu[i * m + c].abs().total_cmp(&lu[j * m + c].abs())).unwrap_or(c);
+        if pivot != c {
+            for j in 0..m {
+                lu.swap(pivot * m + j, c * m + j);
+            }
+            for j in 0..k {
+                x.swap(pivot * k + j, c * k + j);
+            }
+        }
+        let d = lu[c * m + c];
+        let (top, bottom) = lu.split_at_mut((c + 1) * m);
+        let row_c = &top[c * m..];
+        let (xtop, xbottom) = x.split_at_mut((c + 1) * k);
+        let xrow_c = &xtop[c * k..];
+        for (row, xrow) in bottom.chunks_exact_mut(m).zip(xbottom.chunks_exact_mut(k)) {
+            let l = row[c] / d;
+            if l != 0.0 {
+                for (r, u) in row[c + 1..].iter_mut().zip(&row_c[c + 1..]) {
+                    *r -= l * u;
+                }
+                for (r, u) in xrow.iter_mut().zip(xrow_c) {
+                    *r -= l * u;
+                }
+            }
+        }
+    }
+    for c in (0..m).rev() {
+        let (top, bottom) = x.split_at_mut((c + 1) * k);
+        let xrow = &mut top[c * k..];
+        for (r, xr) in (c + 1..m).zip(bottom.chunks_exact(k)) {
+            let u = lu[c * m + r];
+            if u != 0.0 {
+                for (t, v) in xrow.iter_mut().zip(xr) {
+                    *t -= u * v;
+                }
+            }
+        }
+        let d = lu[c * m + c];
+        for t in xrow.iter_mut() {
+            *t /= d;
+        }
+    }
 }
 
 /// LAPACK `gebal` scaling (job 'S'): returns the balanced matrix `D⁻¹ A D` and `diag(D)`
@@ -331,28 +419,31 @@ fn strongly_connected_components(a: &Mat<f64>) -> Vec<Vec<usize>> {
     out
 }
 
-/// The largest `n` whose eigenvalues-only solve goes to nalgebra (`benches/solvers.rs`).
-pub const NALGEBRA_MAX_N: usize = 64;
+/// The largest `n` whose eigenvalues-only solve goes to the hand-written QR iteration of
+/// module `hqr` (faer beyond). Measured (`benches/solvers.rs`, synthetic aeroelastic
+/// matrices): 0.31 against faer's 0.72 ms at 60 states, 1.05 against 1.80 ms at 100, 6.2
+/// against 7.2 ms at 200, but 21.9 against 19.7 ms at 300, where faer's multishift QR with
+/// aggressive early deflation overtakes the unblocked double-shift sweeps.
+pub const HQR_MAX_N: usize = 200;
 
-/// Eigenvalues of an already balanced matrix: nalgebra's real Schur form (measured 1.4–1.5×
-/// faster than faer's `eigenvalues` at n = 16–38, `benches/solvers.rs`), with an iteration
-/// limit so that it cannot hang; faer when it does not converge within the limit.
+/// Eigenvalues of an already balanced matrix: the hand-written QR iteration up to
+/// [`HQR_MAX_N`] states (module `hqr`, with an iteration limit; faer when it does not
+/// converge within the limit), faer beyond.
 ///
-/// The eigenvalues are read off the quasi-triangular factor `T` here rather than by
-/// nalgebra's `Schur::complex_eigenvalues`, which returns `NaN` imaginary parts for a 2×2
-/// block whose discriminant rounds to a tiny negative number (met on the typical section
-/// with an actuator: a pair of nearly equal real roots).
+/// With [`SmallSolver::NalgebraSchur`] (benchmarks) the eigenvalues are read off
+/// nalgebra's quasi-triangular factor `T` here rather than by its
+/// `Schur::complex_eigenvalues`, which returns `NaN` imaginary parts for a 2×2 block whose
+/// discriminant rounds to a tiny negative number (met on the typical section with an
+/// actuator: a pair of nearly equal real roots).
 fn balanced_eigenvalues(b: &Mat<f64>) -> Result<Vec<c64>, EigenError> {
     let n = b.nrows();
     let faer_values = || b.eigenvalues().map_err(|_| EigenError::NotConverged { n });
-    // nalgebra's unblocked QR sweeps lose to faer's blocked ones beyond about 80 states
-    // (measured: 3.4 ms against 2.9 ms at n = 100, 107 ms against 55 ms at 300).
-    if n > NALGEBRA_MAX_N {
+    if n > HQR_MAX_N {
         return faer_values();
     }
     match eigenvalue_solver() {
-        SmallSolver::Hqr => {
-            if let Some(values) = hqr_eigenvalues(b) {
+        solver @ (SmallSolver::Hqr | SmallSolver::HouseholderHqr) => {
+            if let Some(values) = hqr_eigenvalues(b, solver == SmallSolver::Hqr) {
                 return Ok(values);
             }
             return faer_values();
@@ -379,12 +470,16 @@ fn balanced_eigenvalues(b: &Mat<f64>) -> Result<Vec<c64>, EigenError> {
     Ok(values)
 }
 
-/// The eigenvalues-only solver of small matrices (up to [`NALGEBRA_MAX_N`] states).
+/// The eigenvalues-only solver of small matrices (up to [`HQR_MAX_N`] states).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum SmallSolver {
-    /// Householder to Hessenberg form and the double-shift QR iteration without
-    /// accumulation (module `hqr`), on a per-thread workspace: the default.
+    /// Gaussian elimination with pivoting to Hessenberg form (Householder where its growth
+    /// is large) and the double-shift QR iteration without accumulation (module `hqr`), on
+    /// a per-thread workspace: the default.
     Hqr,
+    /// The same with Householder reflections always (the default before the elimination
+    /// reduction, kept for the benchmark that compares them).
+    HouseholderHqr,
     /// nalgebra's real Schur form (accumulates the orthogonal factor): the choice before
     /// issue #17, kept for the benchmark that compares them.
     NalgebraSchur,
@@ -413,8 +508,10 @@ fn eigenvalue_solver() -> SmallSolver {
 }
 
 /// Eigenvalues of the balanced `b` by module `hqr`; `None` when the QR iteration does not
-/// converge (the caller falls back to faer).
-fn hqr_eigenvalues(b: &Mat<f64>) -> Option<Vec<c64>> {
+/// converge (the caller falls back to faer). With `elimination`, the Hessenberg form is
+/// made by Gaussian elimination, and made again by Householder reflections when the
+/// elimination's growth exceeds [`crate::hqr::MAX_ELIMINATION_GROWTH`].
+fn hqr_eigenvalues(b: &Mat<f64>, elimination: bool) -> Option<Vec<c64>> {
     let n = b.nrows();
     WORK.with(|w| {
         let (h, v, wr, wi) = &mut *w.borrow_mut();
@@ -422,13 +519,22 @@ fn hqr_eigenvalues(b: &Mat<f64>) -> Option<Vec<c64>> {
         v.resize(2 * n, 0.0);
         wr.resize(n, 0.0);
         wi.resize(n, 0.0);
-        for j in 0..n {
-            let col = b.col(j);
-            for i in 0..n {
-                h[i * n + j] = col[i];
+        let copy = |h: &mut [f64]| {
+            for j in 0..n {
+                let col = b.col(j);
+                for i in 0..n {
+                    h[i * n + j] = col[i];
+                }
             }
+        };
+        copy(h);
+        let growth = if elimination { crate::hqr::elimination_hessenberg(h, n, v) } else { f64::INFINITY };
+        if growth > crate::hqr::MAX_ELIMINATION_GROWTH {
+            if elimination {
+                copy(h);
+            }
+            crate::hqr::hessenberg(h, n, v);
         }
-        crate::hqr::hessenberg(h, n, v);
         crate::hqr::hqr(h, n, wr, wi).then(|| (0..n).map(|i| c64::new(wr[i], wi[i])).collect())
     })
 }
@@ -458,6 +564,51 @@ pub fn system_roots(z: &Mat<f64>, a: &Mat<f64>, vectors: Vectors) -> Result<Root
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `Z X = A` to round-off for `Z = [I 0 0; 0 Z_SS 0; 0 0 I]` (the structural rows in
+    /// the middle, as an ASE model orders them), by the row-major solve (`m` up to
+    /// [`SMALL_SOLVE_MAX_M`], including a zero pivot candidate that needs an exchange) and
+    /// by faer beyond; the identity rows of `A` pass through unchanged, bit for bit.
+    #[test]
+    fn state_matrix_solves_the_structural_rows() {
+        let mut seed = 12345u64;
+        let mut rnd = move || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        for m in [1, 2, 17, SMALL_SOLVE_MAX_M, SMALL_SOLVE_MAX_M + 1] {
+            let n = 2 * m + 3;
+            let (lo, hi) = (m, 2 * m);
+            let mut z = Mat::<f64>::identity(n, n);
+            for i in lo..hi {
+                for j in lo..hi {
+                    z[(i, j)] = rnd() + if i == j { 2.0 } else { 0.0 };
+                }
+            }
+            if m >= 2 {
+                // A zero where the first pivot would be: the elimination must exchange rows.
+                z[(lo, lo)] = 0.0;
+            }
+            let a = Mat::<f64>::from_fn(n, n, |_, _| rnd());
+            let x = state_matrix(&z, &a);
+            let zx = &z * &x;
+            let scale = z.norm_l2() * x.norm_l2();
+            for i in 0..n {
+                for j in 0..n {
+                    // Backward-stable solve: residual of order n ε ‖Z‖ ‖X‖.
+                    assert!((zx[(i, j)] - a[(i, j)]).abs() <= 1e-13 * scale, "m = {m}: residual at ({i}, {j})");
+                    if !(lo..hi).contains(&i) {
+                        assert_eq!(x[(i, j)], a[(i, j)], "m = {m}: identity row {i}");
+                    }
+                }
+            }
+        }
+        // A singular structural block: non-finite entries, which `eigen` reports.
+        let mut z = Mat::<f64>::identity(4, 4);
+        z[(1, 1)] = 0.0;
+        let a = Mat::<f64>::from_fn(4, 4, |i, j| (i + j) as f64 + 1.0);
+        assert!(matches!(eigen(&state_matrix(&z, &a), Vectors::None), Err(EigenError::NonFinite { .. })));
+    }
 
     /// A matrix made block triangular by a hidden permutation: its components are the
     /// blocks, and the eigenvalues through them are the full solve's (to round-off).

@@ -7,10 +7,10 @@
 //! - [`eigen`]: the roots of `Z ẋ = A x` — `Z⁻¹A` with the `M̄_s` block solve, LAPACK-style
 //!   balancing (faer 0.24 does not balance; measured, it loses 2–4 digits on aeroelastic
 //!   matrices and all of them on badly scaled ones), left and right eigenvectors and a
-//!   residual. Solvers by measurement (`benches/README.md`): eigenvalues alone by
-//!   nalgebra's real Schur form with an iteration limit (1.4–1.5× faster than faer at
-//!   16–38 states; nalgebra 0.35's unlimited `complex_eigenvalues` can fail to return, its
-//!   issue #611, and is not used), eigenvectors by faer.
+//!   residual. Solvers by measurement (`benches/README.md`): eigenvalues alone through
+//!   the block triangular form, then a hand-written Hessenberg reduction by Gaussian
+//!   elimination and double-shift QR up to 200 states (under half of LAPACK's `dgeev`
+//!   time at the seed's sizes), faer's multishift QR beyond; eigenvectors by faer.
 //! - [`flutter_search`] over a [`SystemFamily`] (the open loop [`asero_statespace::Assembler`],
 //!   a [`ClosedLoop`], or a reduced model, `asero_reduce::ReducedFamily`; the trait and
 //!   `ClosedLoop` live in `asero-statespace` and are re-exported here; each family has its
