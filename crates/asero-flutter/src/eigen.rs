@@ -53,6 +53,13 @@ pub enum EigenError {
         /// The entry.
         value: f64,
     },
+    /// A root is beyond the range of `f64` (`|λ| > 1.8e308`: the matrix is finite, its
+    /// largest entries near the limit).
+    #[error("a root of the {n} x {n} state matrix overflows (|root| > 1.8e308)")]
+    Overflow {
+        /// The matrix size.
+        n: usize,
+    },
     /// The eigensolver did not converge (faer's QR iteration limit) on a finite matrix of
     /// this size.
     #[error("the eigensolver did not converge on the {n} x {n} state matrix")]
@@ -281,6 +288,42 @@ pub const MAX_SCALE_EXPONENT: i32 = 511;
 pub fn eigen(a: &Mat<f64>, vectors: Vectors) -> Result<Roots, EigenError> {
     let n = a.nrows();
     check_finite(a)?;
+    // LAPACK `dgeev`'s guard: a matrix whose largest entry is outside [SMLNUM, BIGNUM]
+    // is scaled into it (by a power of two here, so exactly, but for entries that the
+    // scaling takes below the smallest normal number, which are then negligible against
+    // the largest), solved, and its eigenvalues scaled back; eigenvectors do not change.
+    // Without it the QR iterations overflow on entries near 1e308 (faer 0.24's multishift
+    // QR then panics on an out-of-bounds index).
+    let anrm = (0..n).flat_map(|j| a.col(j).iter().map(|x| x.abs())).fold(0.0f64, f64::max);
+    let exponent = if anrm > 0.0 { anrm.log2().ceil() as i32 } else { 0 };
+    let shift = if exponent > SCALE_MAX_EXPONENT {
+        SCALE_MAX_EXPONENT - exponent
+    } else if anrm > 0.0 && exponent < -SCALE_MAX_EXPONENT {
+        -SCALE_MAX_EXPONENT - exponent
+    } else {
+        0
+    };
+    if shift == 0 {
+        return eigen_in_range(a, vectors);
+    }
+    let factor = 2f64.powi(shift);
+    let mut roots = eigen_in_range(&Mat::from_fn(n, n, |i, j| a[(i, j)] * factor), vectors)?;
+    for v in &mut roots.values {
+        *v /= factor;
+    }
+    if roots.values.iter().any(|v| !(v.re.is_finite() && v.im.is_finite())) {
+        return Err(EigenError::Overflow { n });
+    }
+    Ok(roots)
+}
+
+/// The binary exponent beyond which [`eigen`] scales the matrix (LAPACK's `BIGNUM =
+/// ε / √SAFMIN` ≈ 2^459; the same bound below, `SMLNUM` ≈ 2^−459).
+const SCALE_MAX_EXPONENT: i32 = 459;
+
+/// [`eigen`] on a finite matrix whose largest entry is within `2^±459`.
+fn eigen_in_range(a: &Mat<f64>, vectors: Vectors) -> Result<Roots, EigenError> {
+    let n = a.nrows();
     if vectors == Vectors::None {
         return Ok(Roots { values: block_triangular_eigenvalues(a)?, right: None, left: None, residual: None });
     }
@@ -564,6 +607,40 @@ pub fn system_roots(z: &Mat<f64>, a: &Mat<f64>, vectors: Vectors) -> Result<Root
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Eigenvalues are homogeneous, `λ(sB) = s λ(B)`: at scales near the ends of the `f64`
+    /// range (where the QR iterations would overflow or underflow without [`eigen`]'s
+    /// scaling) they are the unscaled matrix's times `s`, to round-off; a matrix whose
+    /// roots exceed `f64` is an [`EigenError::Overflow`], not a panic (faer's multishift QR
+    /// panicked on it), and subnormal entries give finite roots.
+    #[test]
+    fn eigenvalues_scale_with_the_matrix_at_the_ends_of_the_range() {
+        for n in [5usize, 40, 150] {
+            let b = Mat::<f64>::from_fn(n, n, |i, j| (((i * 7 + j * 13) % 11) as f64 - 5.0) / 5.0);
+            let sorted = |v: Vec<c64>| {
+                let mut v = v;
+                v.sort_by(|x, y| x.re.total_cmp(&y.re).then(x.im.total_cmp(&y.im)));
+                v
+            };
+            let reference = sorted(eigen(&b, Vectors::None).expect("finite").values);
+            let big = reference.iter().map(|z| z.norm()).fold(0.0, f64::max);
+            for scale in [3e300, 1e-300] {
+                let a = Mat::<f64>::from_fn(n, n, |i, j| b[(i, j)] * scale);
+                let got = sorted(eigen(&a, Vectors::None).expect("in range").values);
+                for (g, r) in got.iter().zip(&reference) {
+                    // The same solve up to the entries' rounding (one ulp each) and the
+                    // eigenvalues' conditioning: 1e-9 of the largest covers it.
+                    assert!((g / scale - r).norm() <= 1e-9 * big, "n = {n}, scale {scale:e}: {g} against {r}");
+                }
+            }
+            let tiny = Mat::<f64>::from_fn(n, n, |i, j| b[(i, j)] * 1e-320);
+            assert!(
+                eigen(&tiny, Vectors::None).expect("subnormal entries").values.iter().all(|z| z.norm().is_finite())
+            );
+        }
+        let huge = Mat::<f64>::from_fn(150, 150, |i, j| (((i * 7 + j * 13) % 11) as f64 - 5.0) * 6e306);
+        assert_eq!(eigen(&huge, Vectors::None).unwrap_err(), EigenError::Overflow { n: 150 });
+    }
 
     /// `Z X = A` to round-off for `Z = [I 0 0; 0 Z_SS 0; 0 0 I]` (the structural rows in
     /// the middle, as an ASE model orders them), by the row-major solve (`m` up to
