@@ -97,9 +97,32 @@ pub struct Roots {
     pub right: Option<Mat<c64>>,
     /// Left eigenvectors as columns, scaled so that `wᵢᴴ vᵢ = 1`, when requested.
     pub left: Option<Mat<c64>>,
-    /// `max_i ‖Z⁻¹A vᵢ − λᵢ vᵢ‖ / (‖Z⁻¹A‖_F ‖vᵢ‖)` when right eigenvectors were computed
-    /// (a backward-stable solver gives a small multiple of machine epsilon).
-    pub residual: Option<f64>,
+}
+
+impl Roots {
+    /// `max_i ‖A vᵢ − λᵢ vᵢ‖ / (‖A‖_F ‖vᵢ‖)` of the right eigenvectors against `a`, the
+    /// matrix they were computed from (`Z⁻¹A`); `None` without right eigenvectors. A
+    /// backward-stable solver gives a small multiple of machine epsilon.
+    ///
+    /// Computed on request (it was computed with every eigen-solve with vectors before, and
+    /// read by no caller but the tests): the product `A V` is a complex `n³` product,
+    /// measured at 300 states as a fifth of the solve with vectors.
+    pub fn residual(&self, a: &Mat<f64>) -> Option<f64> {
+        let v = self.right.as_ref()?;
+        let n = a.nrows();
+        assert!(a.ncols() == n && v.nrows() == n && v.ncols() == self.values.len(), "residual: shapes");
+        let ac = Mat::<c64>::from_fn(n, n, |i, j| c64::new(a[(i, j)], 0.0));
+        let av = &ac * v;
+        let anorm = a.norm_l2().max(f64::MIN_POSITIVE);
+        let residual = (0..v.ncols())
+            .map(|j| {
+                let vnorm = (0..n).map(|i| v[(i, j)].norm_sqr()).sum::<f64>().sqrt();
+                (0..n).map(|i| (av[(i, j)] - self.values[j] * v[(i, j)]).norm_sqr()).sum::<f64>().sqrt()
+                    / (anorm * vnorm.max(f64::MIN_POSITIVE))
+            })
+            .fold(0.0, f64::max);
+        Some(residual)
+    }
 }
 
 /// `Z⁻¹ A`, exploiting `Z` rows that are identity rows.
@@ -325,7 +348,7 @@ const SCALE_MAX_EXPONENT: i32 = 459;
 fn eigen_in_range(a: &Mat<f64>, vectors: Vectors) -> Result<Roots, EigenError> {
     let n = a.nrows();
     if vectors == Vectors::None {
-        return Ok(Roots { values: block_triangular_eigenvalues(a)?, right: None, left: None, residual: None });
+        return Ok(Roots { values: block_triangular_eigenvalues(a)?, right: None, left: None });
     }
     let (b, d) = balance(a);
     let evd = b.eigen().map_err(|_| EigenError::NotConverged { n })?;
@@ -339,21 +362,12 @@ fn eigen_in_range(a: &Mat<f64>, vectors: Vectors) -> Result<Roots, EigenError> {
             v[(i, j)] /= norm;
         }
     }
-    let ac = Mat::<c64>::from_fn(n, n, |i, j| c64::new(a[(i, j)], 0.0));
-    let av = &ac * &v;
-    let anorm = a.norm_l2();
-    let residual = (0..n)
-        .map(|j| {
-            (0..n).map(|i| (av[(i, j)] - values[j] * v[(i, j)]).norm_sqr()).sum::<f64>().sqrt()
-                / anorm.max(f64::MIN_POSITIVE)
-        })
-        .fold(0.0, f64::max);
     let left = (vectors == Vectors::Both).then(|| {
         // Rows of V⁻¹ are the left eigenvectors with wᵢᴴ vᵢ = 1 (non-defective case).
         let vinv = v.partial_piv_lu().solve(Mat::<c64>::identity(n, n));
         Mat::<c64>::from_fn(n, n, |i, j| vinv[(j, i)].conj())
     });
-    Ok(Roots { values, right: Some(v), left, residual: Some(residual) })
+    Ok(Roots { values, right: Some(v), left })
 }
 
 /// Eigenvalues of `a` through its block upper triangular form: the strongly connected

@@ -98,7 +98,7 @@ fn balanced_eigenvalues_match_the_high_precision_reference() {
         }
         eprintln!(
             "{name}: balanced {err:.2e} relative ({worst_ratio:.3} of the perturbation bound); faer alone {unbalanced:.2e}; residual {:.2e}",
-            roots.residual.unwrap()
+            roots.residual(&a).unwrap()
         );
         assert!(worst_ratio < 1.0, "{name}: an eigenvalue error exceeds its perturbation bound ({worst_ratio})");
         assert!(err < 1e-9, "{name}: relative eigenvalue error {err:e}");
@@ -122,7 +122,7 @@ fn balancing_is_an_exact_similarity() {
 fn left_and_right_eigenvectors_are_biorthonormal() {
     let (_, a, _) = cases().remove(0);
     let r = eigen(&a, Vectors::Both).expect("finite matrix");
-    let (v, w) = (r.right.unwrap(), r.left.unwrap());
+    let (v, w) = (r.right.clone().unwrap(), r.left.clone().unwrap());
     let n = a.nrows();
     let ac = Mat::<c64>::from_fn(n, n, |i, j| c64::new(a[(i, j)], 0.0));
     let wa = w.adjoint() * &ac;
@@ -134,5 +134,5 @@ fn left_and_right_eigenvectors_are_biorthonormal() {
         let dot: c64 = (0..n).map(|k| w[(k, i)].conj() * v[(k, i)]).sum();
         assert!((dot - 1.0).norm() < 1e-12);
     }
-    assert!(r.residual.unwrap() < 1e-13);
+    assert!(r.residual(&a).unwrap() < 1e-13);
 }
