@@ -146,6 +146,9 @@ pub fn run(args: &ImportOp4Args) -> Result<()> {
         Some(name) => name.clone(),
         None => default_name(args),
     };
+    // The limits every command applies when it reads a model (crate::limits): a model
+    // beyond them is refused here, not written for every later command to refuse.
+    crate::files::check_model_size(&imported.model).with_context(|| format!("{}", file.display()))?;
     crate::files::write_model(&args.out, &imported.model)?;
     crate::terminal::out(&report(args, &imported))?;
     crate::terminal::outln(&format!("model written to {}", args.out.display()))?;

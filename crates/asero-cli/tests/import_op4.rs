@@ -338,3 +338,55 @@ fn counts_that_do_not_match_the_file_are_refused_naming_the_matrices() {
     // The same Mach number twice.
     refused(&file, &with(&args, "--mach", "0.5,0.5"), &["the imported model is invalid: aero[1].mach"]);
 }
+
+/// An import beyond the model limits every command applies (here `MAX_MODES` = 1000) is
+/// refused with that limit's message, and no model file is written (before, the file was
+/// written and every later command refused it). The OUTPUT4 file is sparse (strings), so
+/// the test writes a few kilobytes for 1001 modes.
+#[test]
+fn import_beyond_the_model_limits_writes_nothing() {
+    use asero_io::op4::{self, Encoding, Form, Layout, Op4Matrix, Precision, WriteOptions};
+    let n = 1001;
+    let diag = |scale: f64| -> Vec<f64> {
+        let mut v = vec![0.0; n * n];
+        for i in 0..n {
+            v[i * n + i] = scale * (i + 1) as f64;
+        }
+        v
+    };
+    // Three tables side by side (QHHL's layout), one nonzero entry each.
+    let mut q = vec![num_complex::Complex64::new(0.0, 0.0); 3 * n * n];
+    for t in 0..3 {
+        q[t * n * n] = num_complex::Complex64::new(-0.1, 0.2 * t as f64);
+    }
+    let matrices = vec![
+        Op4Matrix::real("MHH", n, n, Form::Square, Precision::Double, diag(1.0)),
+        Op4Matrix::real("KHH", n, n, Form::Square, Precision::Double, diag(100.0)),
+        Op4Matrix::complex("QHH", n, 3 * n, Form::Rectangular, Precision::Double, q),
+    ];
+    let options = WriteOptions { layout: Layout::Sparse, ..WriteOptions::new(Encoding::Ascii) };
+    let dir = temp_dir("too-many-modes");
+    let file = dir.join("big.op4");
+    std::fs::write(&file, op4::write(&matrices, &options).unwrap()).unwrap();
+    let out = dir.join("big.ron");
+    let (ok, _, err) = asero(&[
+        "import-op4",
+        file.to_str().unwrap(),
+        "--mass",
+        "MHH",
+        "--stiffness",
+        "KHH",
+        "--aero",
+        "QHH",
+        "--k",
+        "0,0.1,0.2",
+        "--semichord",
+        "1",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(!ok, "the import must fail");
+    assert!(err.contains("big.op4: 1001 modes is more than the limit of 1000 (MAX_MODES"), "{err}");
+    assert!(!out.exists(), "no model file is written");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
