@@ -130,8 +130,8 @@ impl Roots {
 /// An ASE model's `Z` is `diag(I, M̄_s, I)` (Eq. 31): only the `m` structural rows need a
 /// solve, `M̄_s X = A_S`. Up to [`SMALL_SOLVE_MAX_M`] such rows the LU factorization with
 /// partial pivoting and the substitutions are done here on row-major copies (no
-/// allocation beyond the two copies; measured 12.5 µs → 4 µs at 38 states, where faer's
-/// general-purpose LU and solve cost more in set-up than in arithmetic), by faer beyond.
+/// allocation beyond the two copies; measured 12.5 → 9.9 µs for the whole of this
+/// function at 38 states), by faer beyond.
 /// A singular `M̄_s` gives non-finite entries, which [`eigen`] reports
 /// ([`EigenError::NonFinite`]).
 pub fn state_matrix(z: &Mat<f64>, a: &Mat<f64>) -> Mat<f64> {
@@ -184,8 +184,9 @@ pub fn state_matrix(z: &Mat<f64>, a: &Mat<f64>) -> Mat<f64> {
     out
 }
 
-/// The largest `M̄_s` solved by [`small_lu_solve`] (faer's blocked LU beyond; at 64 rows
-/// the two are about even).
+/// The largest `M̄_s` (rows) that [`state_matrix`] factors with its own unblocked
+/// row-major LU; faer's blocked LU beyond. A bound on the unblocked `O(m³)` arithmetic,
+/// not a measured crossover (measured only at 17 rows, the 38-state Goland wing).
 pub const SMALL_SOLVE_MAX_M: usize = 64;
 
 /// Solves `L U X = P B` in place: `lu` is the row-major `m × m` matrix (overwritten by its

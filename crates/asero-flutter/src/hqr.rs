@@ -18,8 +18,9 @@
 //! eigenvalue solver is tuned for large matrices. At the seed's sizes (16–42 states) these
 //! routines, on a workspace reused between calls, take under half of LAPACK's `dgeev` time.
 //! What makes the difference: the elimination reduction (half the arithmetic of
-//! Householder's, and the eigenvalues-only `dgeev` spends about a third of its time there),
-//! the row-major storage with every inner loop along a row, and AVX2 where the CPU has it
+//! Householder's, whose reduction was a third of this module's time at 38 states: 38 of
+//! 117 µs), row-major storage (the QR sweep's row updates run along contiguous rows, its
+//! column updates touch three adjacent entries of a row), and AVX2 where the CPU has it
 //! (the kernels run under `pulp`'s runtime dispatch, which compiles them a second time
 //! with those instructions; the arithmetic is the same, element by element, so the results
 //! are identical with and without). The caller balances first ([`crate::eigen::balance`]).
@@ -190,7 +191,7 @@ fn elimination_impl(a: &mut [f64], n: usize, y: &mut [f64]) -> f64 {
 /// The largest growth of [`elimination_hessenberg`] accepted before the reduction is redone
 /// by Householder reflections: a backward error at most four times the Householder
 /// reduction's bound. Measured over the whole test suite (135,533 reductions of state
-/// matrices, balanced, 3 to 200 states): 99.8 % under 1.5, the largest 2.85, so the
+/// matrices, balanced, 3 to 64 states: the size limit of this path then): 99.8 % under 1.5, the largest 2.85, so the
 /// fallback is for matrices like the tests' `ones + diag` (growth `n − 1`).
 pub(crate) const MAX_ELIMINATION_GROWTH: f64 = 4.0;
 

@@ -7,7 +7,7 @@
 //! and the instability speed `V_f(h)` (a flutter search at the density of `h`, any
 //! method) as closures. [`matched_points`] evaluates them on the caller's grid of
 //! altitudes, finds where the margin `V_f(h) − V_m(h)` changes sign, and refines each
-//! sign change by Brent's method ([`crate::root1d`]) to the tolerance.
+//! sign change by Brent's method (module `root1d`) to the tolerance.
 //!
 //! Below a matched altitude the flutter speed is below the Mach number's speed (flutter
 //! in the flight envelope at that Mach number); above it, above. A grid point where the
