@@ -106,7 +106,8 @@ impl Roots {
     ///
     /// Computed on request (it was computed with every eigen-solve with vectors before, and
     /// read by no caller but the tests): the product `A V` is a complex `n³` product,
-    /// measured at 300 states as a fifth of the solve with vectors.
+    /// measured at 300 states as about a quarter of the solve with vectors (36.8 → 26.6–28.9
+    /// ms without it).
     pub fn residual(&self, a: &Mat<f64>) -> Option<f64> {
         let v = self.right.as_ref()?;
         let n = a.nrows();
@@ -127,13 +128,12 @@ impl Roots {
 
 /// `Z⁻¹ A`, exploiting `Z` rows that are identity rows.
 ///
-/// An ASE model's `Z` is `diag(I, M̄_s, I)` (Eq. 31): only the `m` structural rows need a
-/// solve, `M̄_s X = A_S`. Up to [`SMALL_SOLVE_MAX_M`] such rows the LU factorization with
-/// partial pivoting and the substitutions are done here on row-major copies (no
-/// allocation beyond the two copies; measured 12.5 → 9.9 µs for the whole of this
-/// function at 38 states), by faer beyond.
-/// A singular `M̄_s` gives non-finite entries, which [`eigen`] reports
-/// ([`EigenError::NonFinite`]).
+/// An ASE model's `Z` is `diag(I, M̄_s, I, I, I)` (Eqs. 9–10): only the `m` structural
+/// rows need a solve, `M̄_s X = A_S`. Up to [`SMALL_SOLVE_MAX_M`] such rows the LU
+/// factorization with partial pivoting and the substitutions are done here on row-major
+/// copies (no allocation beyond the two copies; measured 12.5 → 9.9 µs for the whole of
+/// this function at 38 states), by faer beyond. A singular `M̄_s` gives non-finite
+/// entries, which [`eigen`] reports ([`EigenError::NonFinite`]).
 pub fn state_matrix(z: &Mat<f64>, a: &Mat<f64>) -> Mat<f64> {
     let n = z.nrows();
     assert!(z.ncols() == n && a.nrows() == n && a.ncols() == n, "state_matrix: shapes");

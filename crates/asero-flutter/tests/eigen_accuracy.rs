@@ -136,3 +136,44 @@ fn left_and_right_eigenvectors_are_biorthonormal() {
     }
     assert!(r.residual(&a).unwrap() < 1e-13);
 }
+
+/// The benchmarks' aeroelastic-like systems (`benches/common`), shared so that the sizes
+/// the benches time are the sizes tested here.
+#[allow(dead_code)]
+#[path = "../benches/common/mod.rs"]
+mod common;
+
+/// From 65 to 200 states the eigenvalues alone come from the hand-written elimination +
+/// QR path (`eigen::HQR_MAX_N`), where no high-precision reference exists: against a second
+/// method, faer's dense eigensolver on the same balanced matrix, each eigenvalue agrees
+/// within the sum of the two solvers' first-order perturbation bounds `2 κᵢ n ε ‖B‖_F`
+/// (both are backward stable; `κᵢ` from faer's left and right eigenvectors). On the
+/// benchmarks' synthetic systems of 100, 150 and 200 states (modes of 1 to 3000 rad/s).
+#[test]
+fn eigenvalues_alone_up_to_hqr_max_n_agree_with_the_full_solve() {
+    for n in [100, 150, asero_flutter::eigen::HQR_MAX_N] {
+        let (_, a) = common::synthetic(n);
+        let values = eigen(&a, Vectors::None).expect("finite matrix").values;
+        let (b, _) = balance(&a);
+        let rb = eigen(&b, Vectors::Both).expect("finite matrix");
+        let (v, w) = (rb.right.as_ref().unwrap(), rb.left.as_ref().unwrap());
+        let bound_scale = 2.0 * n as f64 * f64::EPSILON * b.norm_l2();
+        let mut used = vec![false; n];
+        let mut worst: f64 = 0.0;
+        for i in 0..n {
+            let nv = (0..n).map(|k| v[(k, i)].norm_sqr()).sum::<f64>().sqrt();
+            let nw = (0..n).map(|k| w[(k, i)].norm_sqr()).sum::<f64>().sqrt();
+            let lambda = rb.values[i];
+            let (j, got) = values
+                .iter()
+                .enumerate()
+                .filter(|(j, _)| !used[*j])
+                .min_by(|x, y| (x.1 - lambda).norm().total_cmp(&(y.1 - lambda).norm()))
+                .unwrap();
+            used[j] = true;
+            worst = worst.max((got - lambda).norm() / (nv * nw * bound_scale));
+        }
+        eprintln!("{n} states: the largest difference is {worst:.3} of the bound");
+        assert!(worst < 1.0, "{n} states: an eigenvalue differs by more than its bound ({worst})");
+    }
+}
