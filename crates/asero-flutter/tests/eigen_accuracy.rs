@@ -158,21 +158,18 @@ fn eigenvalues_alone_up_to_hqr_max_n_agree_with_the_full_solve() {
         let rb = eigen(&b, Vectors::Both).expect("finite matrix");
         let (v, w) = (rb.right.as_ref().unwrap(), rb.left.as_ref().unwrap());
         let bound_scale = 2.0 * n as f64 * f64::EPSILON * b.norm_l2();
-        let mut used = vec![false; n];
-        let mut worst: f64 = 0.0;
-        for i in 0..n {
-            let nv = (0..n).map(|k| v[(k, i)].norm_sqr()).sum::<f64>().sqrt();
-            let nw = (0..n).map(|k| w[(k, i)].norm_sqr()).sum::<f64>().sqrt();
-            let lambda = rb.values[i];
-            let (j, got) = values
-                .iter()
-                .enumerate()
-                .filter(|(j, _)| !used[*j])
-                .min_by(|x, y| (x.1 - lambda).norm().total_cmp(&(y.1 - lambda).norm()))
-                .unwrap();
-            used[j] = true;
-            worst = worst.max((got - lambda).norm() / (nv * nw * bound_scale));
-        }
+        // κᵢ = ‖wᵢ‖‖vᵢ‖ (wᵢᴴvᵢ = 1), looked up by the reference value it belongs to.
+        let kappa: Vec<f64> = (0..n)
+            .map(|i| {
+                let nv = (0..n).map(|k| v[(k, i)].norm_sqr()).sum::<f64>().sqrt();
+                let nw = (0..n).map(|k| w[(k, i)].norm_sqr()).sum::<f64>().sqrt();
+                nv * nw
+            })
+            .collect();
+        let worst = worst_error_by(&values, &rb.values, |r| {
+            let i = rb.values.iter().position(|&x| x == r).expect("a reference value");
+            kappa[i] * bound_scale
+        });
         eprintln!("{n} states: the largest difference is {worst:.3} of the bound");
         assert!(worst < 1.0, "{n} states: an eigenvalue differs by more than its bound ({worst})");
     }
