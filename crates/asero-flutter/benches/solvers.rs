@@ -12,7 +12,7 @@ mod common;
 
 fn compare(c: &mut Criterion) {
     let mut g = c.benchmark_group("solver");
-    for n in [16, 38, 60, 100, 150, 200, 300] {
+    for n in [16, 38, 60, 100, 150, 200, 250, 300, 416] {
         let (_, a) = common::synthetic(n);
         let (b, _) = balance(&a);
         g.bench_with_input(BenchmarkId::new("faer_values", n), &b, |bench, b| {

@@ -26,8 +26,9 @@
 //! form by Gaussian elimination with pivoting (EISPACK's `elmhes`: half the arithmetic of
 //! Householder reflections, which take over where its growth is large) and the
 //! double-shift QR without accumulation (module `hqr`, EISPACK's `hqr`; 0.38–0.46× LAPACK's
-//! `dgeev` at 26–42 states, 0.41× at 100), with an iteration limit and faer as the
-//! fallback; faer beyond (its multishift QR wins from about 250 states). nalgebra's real
+//! `dgeev` at 26–42 states, 0.41× at 100; from 180 states its shifts come from aggressive
+//! early deflation, module `aed`), with an iteration limit and faer as the fallback; faer
+//! beyond (its blocked multishift QR wins from about 300 states). nalgebra's real
 //! Schur form (which accumulates the orthogonal factor; nalgebra 0.35's
 //! `complex_eigenvalues` *without* a limit never returns on some matrices, its issue #611)
 //! and the Householder reduction stay selectable by [`set_eigenvalue_solver`] for the
@@ -479,10 +480,13 @@ fn strongly_connected_components(a: &Mat<f64>) -> Vec<Vec<usize>> {
 
 /// The largest `n` whose eigenvalues-only solve goes to the hand-written QR iteration of
 /// module `hqr` (faer beyond). Measured (`benches/solvers.rs`, synthetic aeroelastic
-/// matrices): 0.31 against faer's 0.72 ms at 60 states, 1.05 against 1.80 ms at 100, 6.2
-/// against 7.2 ms at 200, but 21.9 against 19.7 ms at 300, where faer's multishift QR with
-/// aggressive early deflation overtakes the unblocked double-shift sweeps.
-pub const HQR_MAX_N: usize = 200;
+/// matrices, balancing included in ours): 0.31 against faer's 0.72 ms at 60 states, 1.05
+/// against 1.80 ms at 100, 5.9 against 6.8 ms at 200, 10.6–11.0 against 11.5–12.3 ms at
+/// 250 (aggressive early deflation from 180 states, module `aed`), but 16.0 against
+/// 15.2 ms at 300 and 42 against 36 ms at 416, where faer's blocked multishift sweeps
+/// (accumulated transformations applied by matrix products) overtake our consecutive
+/// double steps.
+pub const HQR_MAX_N: usize = 250;
 
 /// Eigenvalues of an already balanced matrix: the hand-written QR iteration up to
 /// [`HQR_MAX_N`] states (module `hqr`, with an iteration limit; faer when it does not
@@ -544,15 +548,16 @@ pub enum SmallSolver {
 }
 
 /// The per-thread buffers of [`hqr_eigenvalues`]: the Hessenberg matrix (row-major), the
-/// Householder vector with its product row, and the real and imaginary parts.
-type HqrWork = (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>);
+/// Householder vector with its product row, the real and imaginary parts, and the
+/// workspace of the aggressive early deflation (module `aed`).
+type HqrWork = (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>);
 
 thread_local! {
     static SOLVER: std::cell::Cell<SmallSolver> = const { std::cell::Cell::new(SmallSolver::Hqr) };
     /// The Hessenberg matrix and the eigenvalue buffers, reused between calls on a thread
     /// (a locus solves thousands of same-sized problems).
     static WORK: std::cell::RefCell<HqrWork> =
-        const { std::cell::RefCell::new((Vec::new(), Vec::new(), Vec::new(), Vec::new())) };
+        const { std::cell::RefCell::new((Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new())) };
 }
 
 /// Chooses the small-matrix eigenvalue solver of this thread (benchmarks only: both give
@@ -572,7 +577,7 @@ fn eigenvalue_solver() -> SmallSolver {
 fn hqr_eigenvalues(b: &Mat<f64>, elimination: bool) -> Option<Vec<c64>> {
     let n = b.nrows();
     WORK.with(|w| {
-        let (h, v, wr, wi) = &mut *w.borrow_mut();
+        let (h, v, wr, wi, work) = &mut *w.borrow_mut();
         h.resize(n * n, 0.0);
         v.resize(2 * n, 0.0);
         wr.resize(n, 0.0);
@@ -593,7 +598,7 @@ fn hqr_eigenvalues(b: &Mat<f64>, elimination: bool) -> Option<Vec<c64>> {
             }
             crate::hqr::hessenberg(h, n, v);
         }
-        crate::hqr::hqr(h, n, wr, wi).then(|| (0..n).map(|i| c64::new(wr[i], wi[i])).collect())
+        crate::hqr::hqr(h, n, wr, wi, work).then(|| (0..n).map(|i| c64::new(wr[i], wi[i])).collect())
     })
 }
 

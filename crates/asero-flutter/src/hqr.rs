@@ -10,7 +10,9 @@
 //! deflation where a subdiagonal entry is negligible against its diagonal neighbours, a
 //! double shift from the trailing 2×2 block, the search for two consecutive small
 //! subdiagonal entries to start the bulge higher up, and exceptional shifts after 10 and 20
-//! iterations without deflation.
+//! iterations without deflation. From [`crate::aed::AED_MIN_N`] rows the shifts come from
+//! aggressive early deflation instead (module `aed`, LAPACK's `dlaqr0` scheme), which
+//! also uses [`francis`] for the real Schur form of its deflation window.
 //!
 //! **Why by hand** (measured, `benches/README.md`): nalgebra's `Schur` always accumulates
 //! the orthogonal factor (about as much work again as the iteration itself), and its
@@ -156,19 +158,37 @@ fn elimination_impl(a: &mut [f64], n: usize, y: &mut [f64]) -> f64 {
         if !any {
             continue;
         }
+        // One pass over each row below m: its row operation, then its entry of the column
+        // operation (which reads only the row itself, now updated), while the row is in
+        // cache; the rows above take the column operation alone, after the rows below
+        // have read row m (whose entry m it changes). The same operations in the same
+        // order as two separate passes, so the same bits, with half the memory traffic.
+        // Four rows at a time for the column operation: four independent dot products
+        // keep the adder busy (one alone waits on its own sums), each summed as `dot`.
+        let ym = &y[m + 1..n];
         let (top, bottom) = a.split_at_mut((m + 1) * n);
         let row_m = &top[m * n + m..(m + 1) * n];
-        for (i, row) in (m + 1..n).zip(bottom.chunks_exact_mut(n)) {
-            let yi = y[i];
-            if yi != 0.0 {
-                for (r, p) in row[m..].iter_mut().zip(row_m) {
-                    *r -= yi * p;
+        let mut rows_below = bottom.chunks_exact_mut(n).zip(&y[m + 1..n]).peekable();
+        while rows_below.peek().is_some() {
+            let mut group: [Option<&mut [f64]>; 4] = [None, None, None, None];
+            for slot in &mut group {
+                let Some((row, &yi)) = rows_below.next() else { break };
+                if yi != 0.0 {
+                    for (r, p) in row[m..].iter_mut().zip(row_m) {
+                        *r -= yi * p;
+                    }
                 }
+                *slot = Some(row);
             }
+            column_operation(group, m, ym);
         }
-        let ym = &y[m + 1..n];
-        for row in a.chunks_exact_mut(n) {
-            row[m] += dot(&row[m + 1..], ym);
+        let mut rows_above = top.chunks_exact_mut(n);
+        loop {
+            let group = [rows_above.next(), rows_above.next(), rows_above.next(), rows_above.next()];
+            if group[0].is_none() {
+                break;
+            }
+            column_operation(group, m, ym);
         }
     }
     // (`f64::max` skips NaN: a reduction that overflowed is reported as infinite growth.)
@@ -195,6 +215,49 @@ fn elimination_impl(a: &mut [f64], n: usize, y: &mut [f64]) -> f64 {
 /// fallback is for matrices like the tests' `ones + diag` (growth `n − 1`).
 pub(crate) const MAX_ELIMINATION_GROWTH: f64 = 4.0;
 
+/// `row[m] += Σ_(j>m) row[j] y[j]` ([`dot`]'s sums) for up to four rows together (the
+/// `Some` ones, leading).
+#[inline(always)]
+fn column_operation(mut rows: [Option<&mut [f64]>; 4], m: usize, y: &[f64]) {
+    if let [Some(r0), Some(r1), Some(r2), Some(r3)] = &mut rows {
+        let t = dot4([&r0[m + 1..], &r1[m + 1..], &r2[m + 1..], &r3[m + 1..]], y);
+        r0[m] += t[0];
+        r1[m] += t[1];
+        r2[m] += t[2];
+        r3[m] += t[3];
+    } else {
+        for row in rows.into_iter().flatten() {
+            row[m] += dot(&row[m + 1..], y);
+        }
+    }
+}
+
+/// [`dot`] of four vectors with the same `y`, summed exactly as `dot` sums each.
+#[inline(always)]
+fn dot4(x: [&[f64]; 4], y: &[f64]) -> [f64; 4] {
+    let len = y.len();
+    let x = x.map(|x| &x[..len]);
+    let full = len - len % 4;
+    let mut s = [[0.0f64; 4]; 4];
+    for c in (0..full).step_by(4) {
+        let b: &[f64; 4] = y[c..c + 4].try_into().expect("4 entries");
+        for r in 0..4 {
+            let a: &[f64; 4] = x[r][c..c + 4].try_into().expect("4 entries");
+            for k in 0..4 {
+                s[r][k] += a[k] * b[k];
+            }
+        }
+    }
+    let mut t = [0.0f64; 4];
+    for r in 0..4 {
+        t[r] = (s[r][0] + s[r][2]) + (s[r][1] + s[r][3]);
+        for (a, b) in x[r][full..].iter().zip(&y[full..]) {
+            t[r] += a * b;
+        }
+    }
+    t
+}
+
 /// `Σ xᵢ yᵢ` with four partial sums (which the compiler keeps in one SIMD register: a
 /// single running sum cannot be reordered, so it is not vectorized).
 #[inline(always)]
@@ -216,199 +279,382 @@ fn dot(x: &[f64], y: &[f64]) -> f64 {
 
 /// The eigenvalues `(wr[i], wi[i])` of the row-major upper Hessenberg `n × n` matrix `a`
 /// (overwritten), complex pairs adjacent with the positive imaginary part second. `false`
-/// when an eigenvalue did not converge in [`MAX_ITERATIONS`].
-pub(crate) fn hqr(a: &mut [f64], n: usize, wr: &mut [f64], wi: &mut [f64]) -> bool {
-    struct Op<'a>(&'a mut [f64], usize, &'a mut [f64], &'a mut [f64]);
+/// when an eigenvalue did not converge in [`MAX_ITERATIONS`]. From
+/// [`crate::aed::AED_MIN_N`] rows on, the QR iteration takes its shifts from aggressive
+/// early deflation (module `aed`); `work` is that path's workspace (resized as needed, so
+/// a caller that keeps it allocates once).
+pub(crate) fn hqr(a: &mut [f64], n: usize, wr: &mut [f64], wi: &mut [f64], work: &mut Vec<f64>) -> bool {
+    struct Op<'a>(&'a mut [f64], usize, &'a mut [f64], &'a mut [f64], &'a mut Vec<f64>);
     impl pulp::WithSimd for Op<'_> {
         type Output = bool;
         #[inline(always)]
         fn with_simd<S: pulp::Simd>(self, _: S) -> bool {
-            hqr_impl(self.0, self.1, self.2, self.3)
+            let Op(a, n, wr, wi, work) = self;
+            if n >= crate::aed::AED_MIN_N {
+                crate::aed::multishift(a, n, wr, wi, work)
+            } else {
+                francis(a, n, 0, n.saturating_sub(1), None, wr, wi)
+            }
         }
     }
-    pulp::Arch::new().dispatch(Op(a, n, wr, wi))
+    pulp::Arch::new().dispatch(Op(a, n, wr, wi, work))
 }
 
+/// `|x|` with the sign of `s` (Fortran's `SIGN`).
 #[inline(always)]
-fn hqr_impl(a: &mut [f64], n: usize, wr: &mut [f64], wi: &mut [f64]) -> bool {
-    assert!(a.len() == n * n && wr.len() >= n && wi.len() >= n, "hqr: shapes");
+fn sign(x: f64, s: f64) -> f64 {
+    if s >= 0.0 { x.abs() } else { -x.abs() }
+}
+
+/// Whether the subdiagonal entry `(l, l−1)` of the row-major `a` (row length `n`) is
+/// negligible against its diagonal neighbours (EISPACK's test; `anorm` stands in for a zero
+/// neighbourhood).
+#[inline(always)]
+pub(crate) fn negligible(a: &[f64], n: usize, l: usize, anorm: f64) -> bool {
+    let mut s = a[(l - 1) * n + l - 1].abs() + a[l * n + l].abs();
+    if s == 0.0 {
+        s = anorm;
+    }
+    a[l * n + l - 1].abs() + s == s
+}
+
+/// The double-shift QR iteration (EISPACK's `hqr`) on the unreduced rows and columns
+/// `lo..=hi` of the row-major upper Hessenberg `a` (row length `n`), the eigenvalues into
+/// `wr[lo..=hi]`, `wi[lo..=hi]`.
+///
+/// With `schur: Some(v)` (`a` and `v` square, `lo = 0`, `hi = n − 1`) the real Schur form
+/// `T = Vᵀ A V` is formed in place (every transformation applied to the whole matrix and
+/// accumulated into the row-major `v`, which the caller initializes), with each 2×2 block
+/// in standard form ([`standardize`]); without, only what the eigenvalues need is updated.
+#[inline(always)]
+pub(crate) fn francis(
+    a: &mut [f64],
+    n: usize,
+    lo: usize,
+    hi: usize,
+    mut schur: Option<&mut [f64]>,
+    wr: &mut [f64],
+    wi: &mut [f64],
+) -> bool {
+    assert!(a.len() == n * n && wr.len() >= n && wi.len() >= n && (n == 0 || hi < n), "francis: shapes");
+    if n == 0 {
+        return true;
+    }
     let ix = |i: usize, j: usize| i * n + j;
-    let sign = |x: f64, s: f64| if s >= 0.0 { x.abs() } else { -x.abs() };
     let mut anorm = 0.0;
-    for i in 0..n {
-        for j in i.saturating_sub(1)..n {
+    for i in lo..=hi {
+        for j in i.saturating_sub(1).max(lo)..=hi {
             anorm += a[ix(i, j)].abs();
         }
     }
-    let mut nn = n as isize - 1;
-    let mut t = 0.0;
-    while nn >= 0 {
+    let mut nn = hi as isize;
+    while nn >= lo as isize {
         let mut its = 0;
         loop {
             let nu = nn as usize;
             // A single small subdiagonal entry: deflate at l.
             let mut l = nu;
-            while l >= 1 {
-                let mut s = a[ix(l - 1, l - 1)].abs() + a[ix(l, l)].abs();
-                if s == 0.0 {
-                    s = anorm;
-                }
-                if a[ix(l, l - 1)].abs() + s == s {
+            while l > lo {
+                if negligible(a, n, l, anorm) {
                     a[ix(l, l - 1)] = 0.0;
                     break;
                 }
                 l -= 1;
             }
-            let mut x = a[ix(nu, nu)];
+            let x = a[ix(nu, nu)];
             if l == nu {
                 // One root.
-                wr[nu] = x + t;
+                wr[nu] = x;
                 wi[nu] = 0.0;
                 nn -= 1;
                 break;
             }
-            let mut y = a[ix(nu - 1, nu - 1)];
-            let mut w = a[ix(nu, nu - 1)] * a[ix(nu - 1, nu)];
             if l == nu - 1 {
                 // Two roots, from the trailing 2×2 block.
-                let p = 0.5 * (y - x);
-                let q = p * p + w;
-                let mut z = q.abs().sqrt();
-                x += t;
-                if q >= 0.0 {
-                    z = p + sign(z, p);
-                    wr[nu - 1] = x + z;
-                    wr[nu] = if z != 0.0 { x - w / z } else { x + z };
-                    wi[nu - 1] = 0.0;
-                    wi[nu] = 0.0;
-                } else {
-                    wr[nu - 1] = x + p;
-                    wr[nu] = x + p;
-                    wi[nu - 1] = -z;
-                    wi[nu] = z;
-                }
+                let roots = match schur.as_deref_mut() {
+                    Some(v) => standardize(a, n, nu - 1, v),
+                    None => block_roots(a[ix(nu - 1, nu - 1)], a[ix(nu - 1, nu)], a[ix(nu, nu - 1)], x),
+                };
+                (wr[nu - 1], wi[nu - 1], wr[nu], wi[nu]) = (roots[0], roots[1], roots[2], roots[3]);
                 nn -= 2;
                 break;
             }
             if its == MAX_ITERATIONS {
                 return false;
             }
-            if its == 10 || its == 20 {
-                // Exceptional shift.
-                t += x;
-                for i in 0..=nu {
-                    a[ix(i, i)] -= x;
-                }
-                let s = a[ix(nu, nu - 1)].abs() + a[ix(nu - 1, nu - 2)].abs();
-                x = 0.75 * s;
-                y = x;
-                w = -0.4375 * s * s;
-            }
+            let shift = if its == 10 || its == 20 {
+                exceptional_shift(a, n, nu)
+            } else {
+                // The trailing 2×2 block's eigenvalues: trace x + y, determinant x y − w.
+                (x, a[ix(nu - 1, nu - 1)], a[ix(nu, nu - 1)] * a[ix(nu - 1, nu)])
+            };
             its += 1;
-            // Form the shift and look for two consecutive small subdiagonal entries.
-            let mut m = nu - 2;
-            let (mut p, mut q, mut r);
-            loop {
-                let z = a[ix(m, m)];
-                r = x - z;
-                let s = y - z;
-                p = (r * s - w) / a[ix(m + 1, m)] + a[ix(m, m + 1)];
-                q = a[ix(m + 1, m + 1)] - z - r - s;
-                r = a[ix(m + 2, m + 1)];
-                let s = p.abs() + q.abs() + r.abs();
-                p /= s;
-                q /= s;
-                r /= s;
-                if m == l {
-                    break;
-                }
-                let u = a[ix(m, m - 1)].abs() * (q.abs() + r.abs());
-                let v = p.abs() * (a[ix(m - 1, m - 1)].abs() + z.abs() + a[ix(m + 1, m + 1)].abs());
-                if u + v == v {
-                    break;
-                }
-                m -= 1;
+            double_step(a, n, l, nu, shift, schur.as_deref_mut());
+        }
+    }
+    if schur.is_some() {
+        // The sweeps leave their bulges' last entries below the subdiagonal (the
+        // eigenvalues never read them); the Schur form is exactly quasi-triangular.
+        for i in 2..n {
+            a[i * n..i * n + i - 1].fill(0.0);
+        }
+    }
+    true
+}
+
+/// The exceptional shift after 10 and 20 iterations without deflation at row `nu`
+/// (EISPACK's, in LAPACK `dlahqr`'s form, which leaves the diagonal alone): the pair with
+/// trace `2 (a_nn + 3s/4)` and determinant `(a_nn + 3s/4)² + 7s²/16`,
+/// `s = |a_n,n−1| + |a_n−1,n−2|`, as `(x, y, w)` for [`double_step`].
+#[inline(always)]
+pub(crate) fn exceptional_shift(a: &[f64], n: usize, nu: usize) -> (f64, f64, f64) {
+    let s = a[nu * n + nu - 1].abs() + a[(nu - 1) * n + nu - 2].abs();
+    let x = 0.75 * s + a[nu * n + nu];
+    (x, x, -0.4375 * s * s)
+}
+
+/// The eigenvalues `[re₁, im₁, re₂, im₂]` of the 2×2 block `[a b; c d]` as EISPACK's `hqr`
+/// forms them (a complex pair with the negative imaginary part first).
+#[inline(always)]
+fn block_roots(a: f64, b: f64, c: f64, d: f64) -> [f64; 4] {
+    let (x, y, w) = (d, a, c * b);
+    let p = 0.5 * (y - x);
+    let q = p * p + w;
+    let z = q.abs().sqrt();
+    if q >= 0.0 {
+        let z = p + sign(z, p);
+        [x + z, 0.0, if z != 0.0 { x - w / z } else { x + z }, 0.0]
+    } else {
+        [x + p, -z, x + p, z]
+    }
+}
+
+/// One implicit double-shift QR step on rows and columns `l..=nu` of the row-major upper
+/// Hessenberg `a` (row length `n`), with the shifts given as `(x, y, w)`: the roots of
+/// `(λ − x)(λ − y) − w` (trace `x + y`, determinant `x y − w`; a trailing 2×2 block's
+/// eigenvalues are `x = a_nn`, `y = a_n−1,n−1`, `w = a_n,n−1 a_n−1,n`). It starts where two
+/// consecutive subdiagonal entries are small (EISPACK's search). `schur` as in [`francis`].
+#[inline(always)]
+pub(crate) fn double_step(
+    a: &mut [f64],
+    n: usize,
+    l: usize,
+    nu: usize,
+    (x, y, w): (f64, f64, f64),
+    mut schur: Option<&mut [f64]>,
+) {
+    let ix = |i: usize, j: usize| i * n + j;
+    // The first column of (A − σ₁)(A − σ₂), scaled, and two consecutive small subdiagonal
+    // entries to start from.
+    let mut m = nu - 2;
+    let (mut p, mut q, mut r);
+    loop {
+        let z = a[ix(m, m)];
+        r = x - z;
+        let s = y - z;
+        p = (r * s - w) / a[ix(m + 1, m)] + a[ix(m, m + 1)];
+        q = a[ix(m + 1, m + 1)] - z - r - s;
+        r = a[ix(m + 2, m + 1)];
+        let s = p.abs() + q.abs() + r.abs();
+        p /= s;
+        q /= s;
+        r /= s;
+        if m == l {
+            break;
+        }
+        let u = a[ix(m, m - 1)].abs() * (q.abs() + r.abs());
+        let v = p.abs() * (a[ix(m - 1, m - 1)].abs() + z.abs() + a[ix(m + 1, m + 1)].abs());
+        if u + v == v {
+            break;
+        }
+        m -= 1;
+    }
+    for i in m + 2..=nu {
+        a[ix(i, i - 2)] = 0.0;
+        if i != m + 2 {
+            a[ix(i, i - 3)] = 0.0;
+        }
+    }
+    // The extent of the updates: the active block for eigenvalues alone, the whole matrix
+    // for the Schur form.
+    let (col_end, row_start) = if schur.is_some() { (n - 1, 0) } else { (nu, l) };
+    let mut xk = 0.0;
+    for k in m..nu {
+        if k != m {
+            p = a[ix(k, k - 1)];
+            q = a[ix(k + 1, k - 1)];
+            r = if k != nu - 1 { a[ix(k + 2, k - 1)] } else { 0.0 };
+            xk = p.abs() + q.abs() + r.abs();
+            if xk != 0.0 {
+                p /= xk;
+                q /= xk;
+                r /= xk;
             }
-            for i in m + 2..=nu {
-                a[ix(i, i - 2)] = 0.0;
-                if i != m + 2 {
-                    a[ix(i, i - 3)] = 0.0;
-                }
+        }
+        let s = sign((p * p + q * q + r * r).sqrt(), p);
+        if s == 0.0 {
+            continue;
+        }
+        if k == m {
+            if l != m {
+                a[ix(k, k - 1)] = -a[ix(k, k - 1)];
             }
-            // The double QR step on rows l..=nn and columns m..=nn.
-            let mut xk = 0.0;
-            for k in m..nu {
-                if k != m {
-                    p = a[ix(k, k - 1)];
-                    q = a[ix(k + 1, k - 1)];
-                    r = if k != nu - 1 { a[ix(k + 2, k - 1)] } else { 0.0 };
-                    xk = p.abs() + q.abs() + r.abs();
-                    if xk != 0.0 {
-                        p /= xk;
-                        q /= xk;
-                        r /= xk;
-                    }
-                }
-                let s = sign((p * p + q * q + r * r).sqrt(), p);
-                if s == 0.0 {
-                    continue;
-                }
-                if k == m {
-                    if l != m {
-                        a[ix(k, k - 1)] = -a[ix(k, k - 1)];
+        } else {
+            a[ix(k, k - 1)] = -s * xk;
+        }
+        p += s;
+        let (hx, hy, hz) = (p / s, q / s, r / s);
+        q /= p;
+        r /= p;
+        let three = k != nu - 1;
+        // Rows k, k+1 (and k+2) over columns k..=col_end, as slices (no index checks in
+        // the loop, which the compiler vectorizes).
+        let (upper, lower) = a.split_at_mut((k + 1) * n);
+        let row0 = &mut upper[k * n + k..k * n + col_end + 1];
+        if three {
+            let (r1, r2) = lower.split_at_mut(n);
+            let row1 = &mut r1[k..=col_end];
+            let row2 = &mut r2[k..=col_end];
+            for ((x0, x1), x2) in row0.iter_mut().zip(row1.iter_mut()).zip(row2.iter_mut()) {
+                let pp = *x0 + q * *x1 + r * *x2;
+                *x2 -= pp * hz;
+                *x1 -= pp * hy;
+                *x0 -= pp * hx;
+            }
+        } else {
+            let row1 = &mut lower[k..=col_end];
+            for (x0, x1) in row0.iter_mut().zip(row1.iter_mut()) {
+                let pp = *x0 + q * *x1;
+                *x1 -= pp * hy;
+                *x0 -= pp * hx;
+            }
+        }
+        // Columns k, k+1 (and k+2) over rows row_start..=min(k+3, nu), and of V.
+        let top = if nu < k + 3 { nu } else { k + 3 };
+        column_update(&mut a[row_start * n..(top + 1) * n], n, k, three, (hx, hy, hz), (q, r));
+        if let Some(v) = schur.as_deref_mut() {
+            column_update(v, n, k, three, (hx, hy, hz), (q, r));
+        }
+    }
+}
+
+/// The reflector of a double step applied from the right to columns `k, k+1 (, k+2)` of
+/// every row of the row-major `rows` (row length `n`).
+#[inline(always)]
+fn column_update(rows: &mut [f64], n: usize, k: usize, three: bool, (hx, hy, hz): (f64, f64, f64), (q, r): (f64, f64)) {
+    if three {
+        for row in rows.chunks_exact_mut(n) {
+            let c: &mut [f64; 3] = (&mut row[k..k + 3]).try_into().expect("3 columns");
+            let pp = hx * c[0] + hy * c[1] + hz * c[2];
+            c[2] -= pp * r;
+            c[1] -= pp * q;
+            c[0] -= pp;
+        }
+    } else {
+        for row in rows.chunks_exact_mut(n) {
+            let c: &mut [f64; 2] = (&mut row[k..k + 2]).try_into().expect("2 columns");
+            let pp = hx * c[0] + hy * c[1];
+            c[1] -= pp * q;
+            c[0] -= pp;
+        }
+    }
+}
+
+/// Puts the 2×2 diagonal block at rows and columns `j, j+1` of the square row-major `t` into
+/// standard form by a rotation applied to the whole of `t` and accumulated into `v`: upper
+/// triangular when its eigenvalues are real, equal diagonal entries and off-diagonal
+/// entries of opposite signs when they are complex (LAPACK's `dlanv2`, Bai & Demmel 1993).
+/// Returns the eigenvalues `[re₁, im₁, re₂, im₂]` (a complex pair with the positive
+/// imaginary part second, as [`francis`] orders them).
+pub(crate) fn standardize(t: &mut [f64], n: usize, j: usize, v: &mut [f64]) -> [f64; 4] {
+    let (a, b, c, d) = (t[j * n + j], t[j * n + j + 1], t[(j + 1) * n + j], t[(j + 1) * n + j + 1]);
+    let ([a, b, c, d], cs, sn) = standard_block(a, b, c, d);
+    (t[j * n + j], t[j * n + j + 1], t[(j + 1) * n + j], t[(j + 1) * n + j + 1]) = (a, b, c, d);
+    if sn != 0.0 || cs != 1.0 {
+        // Rows j, j+1 right of the block, columns j, j+1 above it, and V's columns.
+        let (upper, lower) = t.split_at_mut((j + 1) * n);
+        for (x0, x1) in upper[j * n + j + 2..(j + 1) * n].iter_mut().zip(&mut lower[j + 2..n]) {
+            (*x0, *x1) = (cs * *x0 + sn * *x1, cs * *x1 - sn * *x0);
+        }
+        for row in t[..j * n].chunks_exact_mut(n).chain(v.chunks_exact_mut(n)) {
+            let (x0, x1) = (row[j], row[j + 1]);
+            (row[j], row[j + 1]) = (cs * x0 + sn * x1, cs * x1 - sn * x0);
+        }
+    }
+    if c == 0.0 {
+        [a, 0.0, d, 0.0]
+    } else {
+        let im = b.abs().sqrt() * c.abs().sqrt();
+        [a, -im, d, im]
+    }
+}
+
+/// The standard form `[a' b'; c' d'] = Gᵀ [a b; c d] G` with `G = [cs −sn; sn cs]` (see
+/// [`standardize`]), and `(cs, sn)`.
+pub(crate) fn standard_block(mut a: f64, mut b: f64, mut c: f64, mut d: f64) -> ([f64; 4], f64, f64) {
+    let eps = f64::EPSILON;
+    let (mut cs, mut sn) = (1.0, 0.0);
+    if c == 0.0 {
+    } else if b == 0.0 {
+        // Swap rows and columns.
+        (cs, sn) = (0.0, 1.0);
+        (a, b, c, d) = (d, -c, 0.0, a);
+    } else if a - d == 0.0 && b.signum() != c.signum() {
+        // Already standard (complex).
+    } else {
+        let temp = a - d;
+        let p = 0.5 * temp;
+        let bcmax = b.abs().max(c.abs());
+        let bcmis = b.abs().min(c.abs()) * b.signum() * c.signum();
+        let scale = p.abs().max(bcmax);
+        let z = p / scale * p + bcmax / scale * bcmis;
+        if z >= 4.0 * eps {
+            // Real eigenvalues: the rotation onto the eigenvector (z, c) of a + ... .
+            let z = p + sign(scale.sqrt() * z.sqrt(), p);
+            a = d + z;
+            d -= bcmax / z * bcmis;
+            let tau = z.hypot(c);
+            (cs, sn) = (z / tau, c / tau);
+            b -= c;
+            c = 0.0;
+        } else {
+            // Complex or nearly equal real eigenvalues: make the diagonal entries equal.
+            let sigma = b + c;
+            let tau = sigma.hypot(temp);
+            cs = (0.5 * (1.0 + sigma.abs() / tau)).sqrt();
+            sn = -(p / (tau * cs)) * sign(1.0, sigma);
+            let (aa, bb) = (a * cs + b * sn, -a * sn + b * cs);
+            let (cc, dd) = (c * cs + d * sn, -c * sn + d * cs);
+            a = aa * cs + cc * sn;
+            b = bb * cs + dd * sn;
+            c = -aa * sn + cc * cs;
+            d = -bb * sn + dd * cs;
+            let temp = 0.5 * (a + d);
+            a = temp;
+            d = temp;
+            if c != 0.0 {
+                if b != 0.0 {
+                    if b.signum() == c.signum() {
+                        // Real after all: one more rotation to triangular form.
+                        let (sab, sac) = (b.abs().sqrt(), c.abs().sqrt());
+                        let p = sign(sab * sac, c);
+                        let tau = 1.0 / (b + c).abs().sqrt();
+                        a = temp + p;
+                        d = temp - p;
+                        b -= c;
+                        c = 0.0;
+                        let (cs1, sn1) = (sab * tau, sac * tau);
+                        (cs, sn) = (cs * cs1 - sn * sn1, cs * sn1 + sn * cs1);
                     }
                 } else {
-                    a[ix(k, k - 1)] = -s * xk;
-                }
-                p += s;
-                let (hx, hy, hz) = (p / s, q / s, r / s);
-                q /= p;
-                r /= p;
-                // Rows k, k+1 (and k+2) over columns k..=nn, as slices (no index checks in
-                // the loop, which the compiler vectorizes).
-                let (upper, lower) = a.split_at_mut((k + 1) * n);
-                let row0 = &mut upper[k * n + k..k * n + nu + 1];
-                if k != nu - 1 {
-                    let (r1, r2) = lower.split_at_mut(n);
-                    let row1 = &mut r1[k..=nu];
-                    let row2 = &mut r2[k..=nu];
-                    for ((x0, x1), x2) in row0.iter_mut().zip(row1.iter_mut()).zip(row2.iter_mut()) {
-                        let pp = *x0 + q * *x1 + r * *x2;
-                        *x2 -= pp * hz;
-                        *x1 -= pp * hy;
-                        *x0 -= pp * hx;
-                    }
-                } else {
-                    let row1 = &mut lower[k..=nu];
-                    for (x0, x1) in row0.iter_mut().zip(row1.iter_mut()) {
-                        let pp = *x0 + q * *x1;
-                        *x1 -= pp * hy;
-                        *x0 -= pp * hx;
-                    }
-                }
-                // Columns k, k+1 (and k+2) over rows l..=min(k+3, nn).
-                let top = if nu < k + 3 { nu } else { k + 3 };
-                let rows = a[l * n..(top + 1) * n].chunks_exact_mut(n);
-                if k != nu - 1 {
-                    for row in rows {
-                        let c: &mut [f64; 3] = (&mut row[k..k + 3]).try_into().expect("3 columns");
-                        let pp = hx * c[0] + hy * c[1] + hz * c[2];
-                        c[2] -= pp * r;
-                        c[1] -= pp * q;
-                        c[0] -= pp;
-                    }
-                } else {
-                    for row in rows {
-                        let c: &mut [f64; 2] = (&mut row[k..k + 2]).try_into().expect("2 columns");
-                        let pp = hx * c[0] + hy * c[1];
-                        c[1] -= pp * q;
-                        c[0] -= pp;
-                    }
+                    b = -c;
+                    c = 0.0;
+                    (cs, sn) = (-sn, cs);
                 }
             }
         }
     }
-    true
+    ([a, b, c, d], cs, sn)
 }
 
 #[cfg(test)]
@@ -453,7 +699,7 @@ mod tests {
             let htrace: f64 = (0..n).map(|i| h[i * n + i]).sum();
             assert!((htrace - trace).abs() <= 1e-12 * trace.abs().max(1.0));
             let (mut wr, mut wi) = (vec![0.0; n], vec![0.0; n]);
-            assert!(hqr(&mut h, n, &mut wr, &mut wi));
+            assert!(hqr(&mut h, n, &mut wr, &mut wi, &mut Vec::new()));
             for &(re, im) in &roots {
                 let best =
                     (0..n).map(|i| ((wr[i] - re).powi(2) + (wi[i] - im).powi(2)).sqrt()).fold(f64::INFINITY, f64::min);
@@ -521,7 +767,7 @@ mod tests {
                 // The trace is a sum of n terms: round-off of n ε ‖A‖.
                 assert!((htrace - trace).abs() <= 1e-13 * norm, "trace {htrace} against {trace}");
                 let (mut wr, mut wi) = (vec![0.0; n], vec![0.0; n]);
-                assert!(hqr(&mut h, n, &mut wr, &mut wi));
+                assert!(hqr(&mut h, n, &mut wr, &mut wi, &mut Vec::new()));
                 let mut values: Vec<(f64, f64)> = wr.into_iter().zip(wi).collect();
                 values.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.total_cmp(&y.1)));
                 sets.push(values);
@@ -566,7 +812,7 @@ mod tests {
         assert_eq!(elimination_hessenberg(&mut h1, n, &mut v1), elimination_impl(&mut h2, n, &mut v2));
         assert_eq!(h1, h2);
         let (mut wr1, mut wi1, mut wr2, mut wi2) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-        assert_eq!(hqr(&mut h1, n, &mut wr1, &mut wi1), hqr_impl(&mut h2, n, &mut wr2, &mut wi2));
+        assert_eq!(hqr(&mut h1, n, &mut wr1, &mut wi1, &mut Vec::new()), francis(&mut h2, n, 0, n - 1, None, &mut wr2, &mut wi2));
         assert_eq!((wr1, wi1), (wr2, wi2));
         let (mut h1, mut h2) = (a.clone(), a);
         hessenberg(&mut h1, n, &mut v1);

@@ -9,8 +9,9 @@
 //!   matrices and all of them on badly scaled ones), left and right eigenvectors and a
 //!   residual. Solvers by measurement (`benches/README.md`): eigenvalues alone through
 //!   the block triangular form, then a hand-written Hessenberg reduction by Gaussian
-//!   elimination and double-shift QR up to 200 states (under half of LAPACK's `dgeev`
-//!   time at the seed's sizes), faer's multishift QR beyond; eigenvectors by faer.
+//!   elimination and double-shift QR up to 250 states (under half of LAPACK's `dgeev`
+//!   time at the seed's sizes; shifts from aggressive early deflation from 180 states),
+//!   faer's multishift QR beyond; eigenvectors by faer.
 //! - [`flutter_search`] over a [`SystemFamily`] (the open loop [`asero_statespace::Assembler`],
 //!   a [`ClosedLoop`], or a reduced model, `asero_reduce::ReducedFamily`; the trait and
 //!   `ClosedLoop` live in `asero-statespace` and are re-exported here; each family has its
@@ -64,6 +65,7 @@
 #![deny(missing_docs)]
 #![allow(non_snake_case)]
 
+mod aed;
 mod crossing;
 pub mod eigen;
 mod error;

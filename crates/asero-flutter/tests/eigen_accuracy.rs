@@ -143,15 +143,17 @@ fn left_and_right_eigenvectors_are_biorthonormal() {
 #[path = "../benches/common/mod.rs"]
 mod common;
 
-/// From 65 to 200 states the eigenvalues alone come from the hand-written elimination +
-/// QR path (`eigen::HQR_MAX_N`), where no high-precision reference exists: against a second
+/// From 65 to 250 states the eigenvalues alone come from the hand-written elimination +
+/// QR path (`eigen::HQR_MAX_N`; aggressive early deflation from 180 states), where no
+/// high-precision reference exists: against a second
 /// method, faer's dense eigensolver on the same balanced matrix, each eigenvalue agrees
 /// within the sum of the two solvers' first-order perturbation bounds `2 κᵢ n ε ‖B‖_F`
 /// (both are backward stable; `κᵢ` from faer's left and right eigenvectors). On the
-/// benchmarks' synthetic systems of 100, 150 and 200 states (modes of 1 to 3000 rad/s).
+/// benchmarks' synthetic systems of 100, 150, 200 and 250 states (modes of 1 to 3000
+/// rad/s).
 #[test]
 fn eigenvalues_alone_up_to_hqr_max_n_agree_with_the_full_solve() {
-    for n in [100, 150, asero_flutter::eigen::HQR_MAX_N] {
+    for n in [100, 150, 200, asero_flutter::eigen::HQR_MAX_N] {
         let (_, a) = common::synthetic(n);
         let values = eigen(&a, Vectors::None).expect("finite matrix").values;
         let (b, _) = balance(&a);
