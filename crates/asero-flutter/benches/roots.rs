@@ -50,7 +50,7 @@ fn roots_vs_n(c: &mut Criterion) {
         eprintln!("fighter wing at its flutter point: {} states, sum |A| = {sum:.12e}", sys.n_states());
         systems.push((sys.n_states(), sys.Z, sys.A));
     }
-    for n in [100, 300] {
+    for n in [100, 200, 250, 300] {
         let (z, a) = synthetic(n);
         systems.push((n, z, a));
     }

@@ -128,7 +128,8 @@ impl SearchError {
     }
 }
 
-/// `Ok` when `x` is finite, else [`FlutterError::NonFinite`] naming `field`.
+/// `Ok` when `x` is finite, else [`FlutterError::Field`] (`FieldError::NonFinite`) naming
+/// `field`.
 pub(crate) fn check_finite(field: &str, x: f64) -> Result<(), FlutterError> {
     field::check_finite(field, x)?;
     Ok(())
