@@ -736,9 +736,8 @@ mod tests {
         h[n - 1] = 1.0;
         let (mut wr, mut wi) = (vec![0.0; n], vec![0.0; n]);
         assert!(multishift(&mut h, n, &mut wr, &mut wi, &mut Vec::new()));
-        let reference: Vec<faer::c64> = (0..n)
-            .map(|k| faer::c64::from_polar(1.0, 2.0 * std::f64::consts::PI * k as f64 / n as f64))
-            .collect();
+        let reference: Vec<faer::c64> =
+            (0..n).map(|k| faer::c64::from_polar(1.0, 2.0 * std::f64::consts::PI * k as f64 / n as f64)).collect();
         let worst = worst_ratio(&wr, &wi, &reference, |_| 1e-12);
         assert!(worst < 1.0, "an eigenvalue differs by {:e}", worst * 1e-12);
     }

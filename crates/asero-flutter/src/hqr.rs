@@ -812,7 +812,10 @@ mod tests {
         assert_eq!(elimination_hessenberg(&mut h1, n, &mut v1), elimination_impl(&mut h2, n, &mut v2));
         assert_eq!(h1, h2);
         let (mut wr1, mut wi1, mut wr2, mut wi2) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-        assert_eq!(hqr(&mut h1, n, &mut wr1, &mut wi1, &mut Vec::new()), francis(&mut h2, n, 0, n - 1, None, &mut wr2, &mut wi2));
+        assert_eq!(
+            hqr(&mut h1, n, &mut wr1, &mut wi1, &mut Vec::new()),
+            francis(&mut h2, n, 0, n - 1, None, &mut wr2, &mut wi2)
+        );
         assert_eq!((wr1, wi1), (wr2, wi2));
         let (mut h1, mut h2) = (a.clone(), a);
         hessenberg(&mut h1, n, &mut v1);
