@@ -62,10 +62,25 @@ fn shifts_for(nh: usize) -> usize {
 }
 
 /// The eigenvalues of the row-major upper Hessenberg `n × n` matrix `h` (overwritten) into
-/// `wr`, `wi`, as [`crate::hqr::hqr`]; `false` when the iteration did not converge in
-/// `30 max(10, n)` iterations (LAPACK's limit).
+/// `wr`, `wi`, as [`crate::hqr::hqr`] gives them; `false` when the iteration did not
+/// converge in `30 max(10, n)` iterations (LAPACK's limit). `work` is the workspace
+/// (resized as needed, so a caller that keeps it allocates once). Runs under `pulp`'s
+/// runtime SIMD dispatch, as module `hqr`'s kernels do.
+pub(crate) fn multishift_qr(h: &mut [f64], n: usize, wr: &mut [f64], wi: &mut [f64], work: &mut Vec<f64>) -> bool {
+    struct Op<'a>(&'a mut [f64], usize, &'a mut [f64], &'a mut [f64], &'a mut Vec<f64>);
+    impl pulp::WithSimd for Op<'_> {
+        type Output = bool;
+        #[inline(always)]
+        fn with_simd<S: pulp::Simd>(self, _: S) -> bool {
+            let Op(h, n, wr, wi, work) = self;
+            multishift(h, n, wr, wi, work)
+        }
+    }
+    pulp::Arch::new().dispatch(Op(h, n, wr, wi, work))
+}
+
 #[inline(always)]
-pub(crate) fn multishift(h: &mut [f64], n: usize, wr: &mut [f64], wi: &mut [f64], work: &mut Vec<f64>) -> bool {
+fn multishift(h: &mut [f64], n: usize, wr: &mut [f64], wi: &mut [f64], work: &mut Vec<f64>) -> bool {
     assert!(h.len() == n * n && wr.len() >= n && wi.len() >= n && n >= 4, "multishift: shapes");
     let nwmax = (n - 1) / 3;
     let nsmax = ((n - 3) / 6).max(2);

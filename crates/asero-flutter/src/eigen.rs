@@ -598,7 +598,12 @@ fn hqr_eigenvalues(b: &Mat<f64>, elimination: bool) -> Option<Vec<c64>> {
             }
             crate::hqr::hessenberg(h, n, v);
         }
-        crate::hqr::hqr(h, n, wr, wi, work).then(|| (0..n).map(|i| c64::new(wr[i], wi[i])).collect())
+        let converged = if n >= crate::aed::AED_MIN_N {
+            crate::aed::multishift_qr(h, n, wr, wi, work)
+        } else {
+            crate::hqr::hqr(h, n, wr, wi)
+        };
+        converged.then(|| (0..n).map(|i| c64::new(wr[i], wi[i])).collect())
     })
 }
 

@@ -279,25 +279,19 @@ fn dot(x: &[f64], y: &[f64]) -> f64 {
 
 /// The eigenvalues `(wr[i], wi[i])` of the row-major upper Hessenberg `n × n` matrix `a`
 /// (overwritten), complex pairs adjacent with the positive imaginary part second. `false`
-/// when an eigenvalue did not converge in [`MAX_ITERATIONS`]. From
-/// [`crate::aed::AED_MIN_N`] rows on, the QR iteration takes its shifts from aggressive
-/// early deflation (module `aed`); `work` is that path's workspace (resized as needed, so
-/// a caller that keeps it allocates once).
-pub(crate) fn hqr(a: &mut [f64], n: usize, wr: &mut [f64], wi: &mut [f64], work: &mut Vec<f64>) -> bool {
-    struct Op<'a>(&'a mut [f64], usize, &'a mut [f64], &'a mut [f64], &'a mut Vec<f64>);
+/// when an eigenvalue did not converge in [`MAX_ITERATIONS`]. (From
+/// [`crate::aed::AED_MIN_N`] rows the caller uses [`crate::aed::multishift_qr`] instead.)
+pub(crate) fn hqr(a: &mut [f64], n: usize, wr: &mut [f64], wi: &mut [f64]) -> bool {
+    struct Op<'a>(&'a mut [f64], usize, &'a mut [f64], &'a mut [f64]);
     impl pulp::WithSimd for Op<'_> {
         type Output = bool;
         #[inline(always)]
         fn with_simd<S: pulp::Simd>(self, _: S) -> bool {
-            let Op(a, n, wr, wi, work) = self;
-            if n >= crate::aed::AED_MIN_N {
-                crate::aed::multishift(a, n, wr, wi, work)
-            } else {
-                francis(a, n, 0, n.saturating_sub(1), None, wr, wi)
-            }
+            let Op(a, n, wr, wi) = self;
+            francis(a, n, 0, n.saturating_sub(1), None, wr, wi)
         }
     }
-    pulp::Arch::new().dispatch(Op(a, n, wr, wi, work))
+    pulp::Arch::new().dispatch(Op(a, n, wr, wi))
 }
 
 /// `|x|` with the sign of `s` (Fortran's `SIGN`).
@@ -699,7 +693,7 @@ mod tests {
             let htrace: f64 = (0..n).map(|i| h[i * n + i]).sum();
             assert!((htrace - trace).abs() <= 1e-12 * trace.abs().max(1.0));
             let (mut wr, mut wi) = (vec![0.0; n], vec![0.0; n]);
-            assert!(hqr(&mut h, n, &mut wr, &mut wi, &mut Vec::new()));
+            assert!(hqr(&mut h, n, &mut wr, &mut wi));
             for &(re, im) in &roots {
                 let best =
                     (0..n).map(|i| ((wr[i] - re).powi(2) + (wi[i] - im).powi(2)).sqrt()).fold(f64::INFINITY, f64::min);
@@ -767,7 +761,7 @@ mod tests {
                 // The trace is a sum of n terms: round-off of n ε ‖A‖.
                 assert!((htrace - trace).abs() <= 1e-13 * norm, "trace {htrace} against {trace}");
                 let (mut wr, mut wi) = (vec![0.0; n], vec![0.0; n]);
-                assert!(hqr(&mut h, n, &mut wr, &mut wi, &mut Vec::new()));
+                assert!(hqr(&mut h, n, &mut wr, &mut wi));
                 let mut values: Vec<(f64, f64)> = wr.into_iter().zip(wi).collect();
                 values.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.total_cmp(&y.1)));
                 sets.push(values);
@@ -812,10 +806,7 @@ mod tests {
         assert_eq!(elimination_hessenberg(&mut h1, n, &mut v1), elimination_impl(&mut h2, n, &mut v2));
         assert_eq!(h1, h2);
         let (mut wr1, mut wi1, mut wr2, mut wi2) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-        assert_eq!(
-            hqr(&mut h1, n, &mut wr1, &mut wi1, &mut Vec::new()),
-            francis(&mut h2, n, 0, n - 1, None, &mut wr2, &mut wi2)
-        );
+        assert_eq!(hqr(&mut h1, n, &mut wr1, &mut wi1), francis(&mut h2, n, 0, n - 1, None, &mut wr2, &mut wi2));
         assert_eq!((wr1, wi1), (wr2, wi2));
         let (mut h1, mut h2) = (a.clone(), a);
         hessenberg(&mut h1, n, &mut v1);
