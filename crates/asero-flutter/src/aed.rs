@@ -590,16 +590,7 @@ fn sylvester(d: &[[f64; 4]; 4], n1: usize, n2: usize) -> [[f64; 2]; 2] {
 mod tests {
     use super::*;
 
-    /// A pseudo-random matrix, entries in [−1, 1).
-    fn dense(n: usize, seed: u64) -> Vec<f64> {
-        let mut x = seed;
-        (0..n * n)
-            .map(|_| {
-                x = x.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-                (x >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-            })
-            .collect()
-    }
+    use crate::hqr::dense;
 
     fn matmul(a: &[f64], b: &[f64], n: usize) -> Vec<f64> {
         let mut c = vec![0.0; n * n];

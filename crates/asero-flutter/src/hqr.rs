@@ -651,6 +651,19 @@ pub(crate) fn standard_block(mut a: f64, mut b: f64, mut c: f64, mut d: f64) -> 
     ([a, b, c, d], cs, sn)
 }
 
+/// A pseudo-random dense row-major `n × n` matrix (a linear congruential generator: the
+/// tests of this module and of `aed` are reproducible), entries in [−1, 1).
+#[cfg(test)]
+pub(crate) fn dense(n: usize, seed: u64) -> Vec<f64> {
+    let mut x = seed;
+    (0..n * n)
+        .map(|_| {
+            x = x.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (x >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -716,18 +729,6 @@ mod tests {
             m.self_adjoint_eigenvalues(faer::Side::Lower).expect("symmetric eigenvalues").into_iter().collect();
         reference.sort_by(f64::total_cmp);
         (a, reference)
-    }
-
-    /// A pseudo-random dense matrix (a linear congruential generator: the test is
-    /// reproducible), entries in [−1, 1).
-    fn dense(n: usize, seed: u64) -> Vec<f64> {
-        let mut x = seed;
-        (0..n * n)
-            .map(|_| {
-                x = x.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-                (x >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-            })
-            .collect()
     }
 
     /// Both reductions are similarities to Hessenberg form: zeros below the subdiagonal,
