@@ -479,12 +479,13 @@ fn strongly_connected_components(a: &Mat<f64>) -> Vec<Vec<usize>> {
 }
 
 /// The largest `n` whose eigenvalues-only solve goes to the hand-written QR iteration of
-/// module `hqr` (faer beyond). Measured (`benches/solvers.rs`, synthetic aeroelastic
-/// matrices, balancing included in ours): 0.31 against faer's 0.72 ms at 60 states, 1.05
-/// against 1.80 ms at 100, 5.9 against 6.8 ms at 200, 10.6–11.0 against 11.5–12.3 ms at
-/// 250 (aggressive early deflation from 180 states, module `aed`), but 16.0 against
-/// 15.2 ms at 300 and 42 against 36 ms at 416, where faer's blocked multishift sweeps
-/// (accumulated transformations applied by matrix products) overtake our consecutive
+/// module `hqr` (faer beyond). Measured on the benches' synthetic aeroelastic matrices,
+/// balancing included on both sides: `benches/solvers.rs`, 0.31 against faer's 0.72 ms at
+/// 60 states, 1.05 against 1.80 ms at 100; interleaved in one process (medians of 15),
+/// 5.7–6.2 against 6.6–7.0 ms at 200, 10.4–11.2 against 12.7–13.3 ms at 250 (aggressive
+/// early deflation from 180 states, module `aed`), but 16.7–16.9 against 16.6–16.8 ms at
+/// 300, 25.6–26.3 against 23.5 at 350 and 40–42 against 33–34 at 416, where faer's blocked
+/// multishift sweeps (accumulated transformations applied by matrix products) overtake our
 /// double steps.
 pub const HQR_MAX_N: usize = 250;
 
