@@ -18,7 +18,7 @@
 //! Demmel (1993) through the QR factorization of `[−X; I]`, `X` the solution of the 2×2
 //! Sylvester equation, rather than by `dlaexc`'s case-by-case reflectors.
 
-use crate::hqr::{double_step, exceptional_shift, francis, negligible, standardize};
+use crate::hqr::{double_step, exceptional_shift, francis, sign, split_point, standardize};
 
 /// The smallest matrix whose eigenvalues come from this module; below, the standard
 /// double-shift iteration ([`crate::hqr::francis`]) alone. Measured (best of 30 solves of
@@ -96,14 +96,7 @@ fn multishift(h: &mut [f64], n: usize, wr: &mut [f64], wi: &mut [f64], work: &mu
     let (mut kbot, mut ndfl, mut it, mut nw) = (n as isize - 1, 1, 0, 0);
     while kbot >= 0 {
         let kb = kbot as usize;
-        let mut ktop = kb;
-        while ktop > 0 {
-            if negligible(h, n, ktop, anorm) {
-                h[ktop * n + ktop - 1] = 0.0;
-                break;
-            }
-            ktop -= 1;
-        }
+        let ktop = split_point(h, n, 0, kb, anorm);
         let nh = kb + 1 - ktop;
         if nh < AED_TAIL_N {
             if !francis(h, n, ktop, kb, None, wr, wi) {
@@ -148,9 +141,7 @@ fn multishift(h: &mut [f64], n: usize, wr: &mut [f64], wi: &mut [f64], work: &mu
             ks = kb + 1 - ns;
             let mut i = kb;
             while i > ks && i >= ktop + 2 {
-                let (x, _, w) = exceptional_shift(h, n, i);
-                let im = (-w).sqrt();
-                (wr[i - 1], wi[i - 1], wr[i], wi[i]) = (x, -im, x, im);
+                store_exceptional_shift(h, n, i, wr, wi);
                 i -= 2;
             }
         } else if ls >= ns / 2 && ls >= 2 {
@@ -166,14 +157,21 @@ fn multishift(h: &mut [f64], n: usize, wr: &mut [f64], wi: &mut [f64], work: &mu
                 }
             }
             if !francis(t, ns, 0, ns - 1, None, &mut wr[ks..=kb], &mut wi[ks..=kb]) {
-                let (x, _, w) = exceptional_shift(h, n, kb);
-                let im = (-w).sqrt();
-                (wr[kb - 1], wi[kb - 1], wr[kb], wi[kb]) = (x, -im, x, im);
+                store_exceptional_shift(h, n, kb, wr, wi);
             }
         }
         sweeps(h, n, ktop, kb, (&wr[ks..=kb], &wi[ks..=kb]), anorm);
     }
     true
+}
+
+/// The exceptional shift pair at row `i` ([`exceptional_shift`]) written to `wr, wi` at
+/// `i − 1, i` as the conjugate pair `x ± i √(−w)` that [`sweeps`] reads back as `(x, x, w)`.
+#[inline(always)]
+fn store_exceptional_shift(h: &[f64], n: usize, i: usize, wr: &mut [f64], wi: &mut [f64]) {
+    let (x, _, w) = exceptional_shift(h, n, i);
+    let im = (-w).sqrt();
+    (wr[i - 1], wi[i - 1], wr[i], wi[i]) = (x, -im, x, im);
 }
 
 /// Double QR steps on the active block `ktop..=kbot`, one for each pair of the shifts
@@ -196,14 +194,7 @@ fn sweeps(h: &mut [f64], n: usize, ktop: usize, kbot: usize, (wr, wi): (&[f64], 
             i += 1;
             (wr[i - 1], wr[i - 1], 0.0)
         };
-        let mut l = kbot;
-        while l > ktop {
-            if negligible(h, n, l, anorm) {
-                h[l * n + l - 1] = 0.0;
-                break;
-            }
-            l -= 1;
-        }
+        let l = split_point(h, n, ktop, kbot, anorm);
         if kbot < l + 2 {
             return;
         }
@@ -362,10 +353,6 @@ fn reflector(x: &mut [f64]) -> (f64, f64) {
         *y *= scale;
     }
     (beta, tau)
-}
-
-fn sign(x: f64, s: f64) -> f64 {
-    if s >= 0.0 { x.abs() } else { -x.abs() }
 }
 
 /// `A ← P A` on rows `r0..r0+len(u)` and columns `c0..n` of the row-major square `a`.

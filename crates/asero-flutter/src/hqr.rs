@@ -296,20 +296,30 @@ pub(crate) fn hqr(a: &mut [f64], n: usize, wr: &mut [f64], wi: &mut [f64]) -> bo
 
 /// `|x|` with the sign of `s` (Fortran's `SIGN`).
 #[inline(always)]
-fn sign(x: f64, s: f64) -> f64 {
+pub(crate) fn sign(x: f64, s: f64) -> f64 {
     if s >= 0.0 { x.abs() } else { -x.abs() }
 }
 
-/// Whether the subdiagonal entry `(l, l−1)` of the row-major `a` (row length `n`) is
-/// negligible against its diagonal neighbours (EISPACK's test; `anorm` stands in for a zero
-/// neighbourhood).
+/// The top of the unreduced block that ends at row `hi` of the row-major upper Hessenberg
+/// `a` (row length `n`), looking no higher than `lo`: the lowest `l` in `lo+1..=hi` whose
+/// subdiagonal entry `(l, l−1)` is negligible against its diagonal neighbours (EISPACK's
+/// test; `anorm` stands in for a zero neighbourhood), that entry set to zero; `lo` when
+/// there is none.
 #[inline(always)]
-pub(crate) fn negligible(a: &[f64], n: usize, l: usize, anorm: f64) -> bool {
-    let mut s = a[(l - 1) * n + l - 1].abs() + a[l * n + l].abs();
-    if s == 0.0 {
-        s = anorm;
+pub(crate) fn split_point(a: &mut [f64], n: usize, lo: usize, hi: usize, anorm: f64) -> usize {
+    let mut l = hi;
+    while l > lo {
+        let mut s = a[(l - 1) * n + l - 1].abs() + a[l * n + l].abs();
+        if s == 0.0 {
+            s = anorm;
+        }
+        if a[l * n + l - 1].abs() + s == s {
+            a[l * n + l - 1] = 0.0;
+            return l;
+        }
+        l -= 1;
     }
-    a[l * n + l - 1].abs() + s == s
+    lo
 }
 
 /// The double-shift QR iteration (EISPACK's `hqr`) on the unreduced rows and columns
@@ -347,14 +357,7 @@ pub(crate) fn francis(
         loop {
             let nu = nn as usize;
             // A single small subdiagonal entry: deflate at l.
-            let mut l = nu;
-            while l > lo {
-                if negligible(a, n, l, anorm) {
-                    a[ix(l, l - 1)] = 0.0;
-                    break;
-                }
-                l -= 1;
-            }
+            let l = split_point(a, n, lo, nu, anorm);
             let x = a[ix(nu, nu)];
             if l == nu {
                 // One root.
