@@ -30,8 +30,13 @@
 //! For each branch, `k` starts from the prediction of the branch's root and is iterated
 //! until `k = |Im p| b / V` for the root of `A(k)` assigned to the branch (secant steps on
 //! the residual `|Im p(k)| b/V − k` after a first fixed-point step), to
-//! `|Δk| ≤ k_tolerance · max(k, 10⁻³)` ([`PkSettings::k_tolerance`]). A real root has
-//! `k = 0`: it is consistent at once. The damping is Nastran's `g = 2 Re p / |Im p|`
+//! `|Δk| ≤ k_tolerance · max(k, 10⁻³)` ([`PkSettings::k_tolerance`]); a bracket of the
+//! residual, once found, bounds the secant steps (bisection when one leaves it). A real
+//! root has `k = 0`: it is consistent at once. Since the residual at `k = 0` is
+//! `|Im p(0)| b/V ≥ 0`, an iteration that has seen only negative residuals for 12 trials
+//! tries `k = 0` next: the root there is real (consistent) or the bracket is found (near a
+//! pair's split on the real axis the oscillatory solution vanishes at a fold of the
+//! residual, and the secant steps would wander to the iteration limit). The damping is Nastran's `g = 2 Re p / |Im p|`
 //! (the PK method's `p = ω (γ ± i)`, `g = 2γ`); for a real root it is `±∞` and the root
 //! is marked [`RootKind::Real`]. `Q_I / k` and `Q` between the tabulated `k` come from
 //! [`Interpolation`] (module `interp`: natural cubic spline by default); `k` above the
@@ -339,6 +344,20 @@ pub struct PkResult {
     pub diagnostics: PkDiagnostics,
 }
 
+/// Trials of the `k` iteration after which, if every residual so far was negative, the
+/// next trial is `k = 0`, where the residual `|Im p(0)| b/V − 0` cannot be negative: there
+/// the root is real (consistent at `k = 0`) or the residual brackets a consistent `k`.
+/// Without it the secant steps of such a branch wander until `max_iterations`: near a
+/// pair's split on the real axis the consistent oscillatory root disappears at a fold of
+/// the residual (measured on the Goland wing's mode 1 near 558 ft/s: residuals
+/// `−7·10⁻⁵ … −7·10⁻²` for 100 trials, 46 such points, 4,483 full solves). 12 by
+/// measurement on the five sample models with p-k crossings, both solvers: every root and
+/// crossing bit for bit as without the anchor, Goland's continuation 4,483 → 99 full solves;
+/// 8 and 10 move mode 1's split by one sub-step (another consistent root, 0.008 ft/s
+/// earlier), 3 and 4 take the real root before the oscillatory iteration converges and
+/// cost more halvings than they save.
+const ANCHOR_AFTER: usize = 12;
+
 /// Absolute floor of the `k` tolerance: `|Δk| ≤ tol · max(k, K_FLOOR)`.
 const K_FLOOR: f64 = 1e-3;
 
@@ -594,6 +613,9 @@ impl<'m> PkSystem<'m> {
                 if !(next > a && next < z) {
                     next = 0.5 * (a + z);
                 }
+            } else if lo.is_none() && it == ANCHOR_AFTER {
+                // Every residual so far negative: try the end where it cannot be.
+                next = 0.0;
             }
             previous = Some((k_eval, residual));
             k = next;

@@ -7,7 +7,7 @@
 //! (HA145B, with its real-axis split, is compared root by root in `ha145b.rs`.)
 
 use asero_flutter::Sweep;
-use asero_flutter::pk::{PkResult, PkSettings, PkSolver, pk_flutter};
+use asero_flutter::pk::{PkResult, PkSettings, PkSolver, PointStatus, RootKind, pk_flutter};
 use asero_model::{Model, Status};
 
 fn both(model: &Model, sweep: Sweep) -> (PkResult, PkResult) {
@@ -68,4 +68,36 @@ fn continuation_and_full_eigen_find_the_same_crossings_on_the_samples() {
     }
     // Not a vacuous comparison: the samples do cross in these ranges.
     assert!(crossings >= 3, "{crossings} crossings compared");
+}
+
+/// Near 558 ft/s the Goland wing's mode 1 pair splits on the real axis: its consistent
+/// oscillatory root vanishes at a fold of the `k` residual `|Im p(k)| b/V − k`, which stays
+/// negative at every trial `k > 0`. The iteration's `k = 0` trial (where the residual cannot
+/// be negative) finds the real root; before it, the secant steps wandered to the
+/// 100-trial limit at every such point (4,483 full solves in this sweep). Both solvers.
+#[test]
+fn the_k_iteration_at_a_real_axis_split_ends_at_k_zero() {
+    let model = Model::from_ron_str(include_str!("../../../fixtures/goland.ron")).unwrap();
+    let sweep = Sweep::Velocity { density: 0.002378, v_min: 100.0, v_max: 700.0 };
+    let (fast, full) = both(&model, sweep);
+    for (name, r) in [("continuation", &fast), ("full eigen", &full)] {
+        let limit = PkSettings::default().max_iterations;
+        for b in &r.branches {
+            for p in &b.points {
+                assert!(
+                    p.iterations < limit,
+                    "{name}: {} at {} ft/s took {} trials",
+                    b.label,
+                    p.velocity,
+                    p.iterations
+                );
+            }
+        }
+        let mode_1 = r.branches.iter().find(|b| b.label == "mode_1").expect("mode_1");
+        let split = mode_1.points.iter().position(|p| p.kind == RootKind::Real).expect("mode 1 meets the real axis");
+        assert!(split > 0 && mode_1.points[split - 1].kind != RootKind::Real, "{name}: oscillatory before the split");
+        let p = &mode_1.points[split];
+        assert!((550.0..570.0).contains(&p.velocity), "{name}: split at {} ft/s", p.velocity);
+        assert_eq!((p.k, &p.status), (0.0, &PointStatus::Converged), "{name}");
+    }
 }
