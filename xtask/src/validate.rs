@@ -4,7 +4,8 @@
 //! figure (`q`, `omega`, `velocity` of the full model, of both constraint sets and of each
 //! reduction) with the golden file `fixtures/expected/<case>.json`, and Table 4's gust
 //! response figures (the full and reduced models' values, relative [`TOLERANCE`], and
-//! their relative errors, with the absolute floor [`ERROR_FLOOR`]). `--bless` rewrites the
+//! their relative errors, with the absolute floor [`ERROR_FLOOR`]), and every label (a
+//! status, a branch's name, a flag, the study's verdict: [`labels`]) exactly. `--bless` rewrites the
 //! golden files from the current run and says which changed. Timing (Table 3) is not
 //! compared. A golden file is written only by `--bless` from inputs in `fixtures/`.
 
@@ -183,8 +184,91 @@ pub fn figures(v: &Value) -> Vec<(String, f64, Kind)> {
     out
 }
 
-/// Differences between a run and its golden file, as messages.
+/// The keys compared as labels, exactly: what a result *is* rather than its size — a
+/// status (`converged`, `at_bound`), a branch's or an output's name, a reduction's method
+/// and loop, whether a root is unstable or beyond the table, which figure is infinite, the
+/// study's verdict. A change here (a flutter point given to another branch, a fit now at
+/// its bound, a reduction no longer beating another) is a regression even when every
+/// figure is within [`TOLERANCE`]. The free-text notes (`*_note`, `flight_basis`) are not
+/// compared: they describe, and their numbers are figures compared elsewhere or
+/// diagnostics (an overflow time).
+const LABELS: &[&str] = &[
+    "branch",
+    "status",
+    "band_converged",
+    "beyond_table",
+    "unstable",
+    "kind",
+    "method",
+    "loop",
+    "state",
+    "model",
+    "name",
+    "output",
+    "response",
+    "discrete_gust",
+    "full_infinite",
+    "reduced_infinite",
+    "rms_infinite",
+    "verdict",
+];
+
+/// The compared labels of a study's JSON ([`LABELS`]): `(path, value as JSON text)` for
+/// every string or boolean under one of those keys, outside `timing`.
+pub fn labels(v: &Value) -> Vec<(String, String)> {
+    fn walk(v: &Value, path: &str, out: &mut Vec<(String, String)>) {
+        match v {
+            Value::Object(m) => {
+                for (k, x) in m {
+                    if k == "timing" {
+                        continue;
+                    }
+                    let p = format!("{path}.{k}");
+                    match x {
+                        Value::String(_) | Value::Bool(_) if LABELS.contains(&k.as_str()) => {
+                            out.push((p, x.to_string()))
+                        }
+                        _ => walk(x, &p, out),
+                    }
+                }
+            }
+            Value::Array(a) => {
+                for (i, x) in a.iter().enumerate() {
+                    walk(x, &format!("{path}[{i}]"), out);
+                }
+            }
+            _ => {}
+        }
+    }
+    let mut out = Vec::new();
+    walk(v, "", &mut out);
+    out
+}
+
+/// Differences between a run and its golden file, as messages: every figure
+/// ([`figures`]) within its tolerance, every label ([`labels`]) equal.
 pub fn compare(run: &Value, golden: &Value) -> Vec<String> {
+    let mut problems = compare_figures(run, golden);
+    let (a, b) = (labels(run), labels(golden));
+    let run: std::collections::HashMap<&str, &str> = a.iter().map(|(p, y)| (p.as_str(), y.as_str())).collect();
+    let gold: std::collections::HashSet<&str> = b.iter().map(|(p, _)| p.as_str()).collect();
+    for (path, x) in &b {
+        match run.get(path.as_str()) {
+            None => problems.push(format!("{path}: missing from the run (golden {x})")),
+            Some(y) if y != x => problems.push(format!("{path}: {y} vs golden {x}")),
+            _ => {}
+        }
+    }
+    for (path, y) in &a {
+        if !gold.contains(path.as_str()) {
+            problems.push(format!("{path}: new in the run ({y}), not in the golden file"));
+        }
+    }
+    problems
+}
+
+/// The figures' part of [`compare`].
+fn compare_figures(run: &Value, golden: &Value) -> Vec<String> {
     let (a, b) = (figures(run), figures(golden));
     let run: std::collections::HashMap<&str, f64> = a.iter().map(|(p, y, _)| (p.as_str(), *y)).collect();
     let gold: std::collections::HashSet<&str> = b.iter().map(|(p, _, _)| p.as_str()).collect();
@@ -255,7 +339,7 @@ fn study(asero: &Path, model: &str, extra: &[&str]) -> Result<Value> {
 pub fn run(bless: bool) -> Result<()> {
     let asero = asero_binary()?;
     let mut failed = 0;
-    println!("{:<24} {:>8} {:>10}  result", "case", "figures", "worst rel");
+    println!("{:<24} {:>8} {:>7} {:>10}  result", "case", "figures", "labels", "worst rel");
     for (case, model, extra) in CASES {
         let result = study(&asero, model, extra)?;
         let path = root().join("fixtures/expected").join(format!("{case}.json"));
@@ -265,8 +349,9 @@ pub fn run(bless: bool) -> Result<()> {
             let changed = std::fs::read_to_string(&path).ok().map(|old| old != text).unwrap_or(true);
             std::fs::write(&path, &text).with_context(|| format!("{}", path.display()))?;
             println!(
-                "{case:<24} {:>8} {:>10}  {}",
+                "{case:<24} {:>8} {:>7} {:>10}  {}",
                 figures(&result).len(),
+                labels(&result).len(),
                 "-",
                 if changed { "blessed (changed)" } else { "blessed (unchanged)" }
             );
@@ -286,10 +371,10 @@ pub fn run(bless: bool) -> Result<()> {
             .filter_map(|(p, y, _)| gold.get(p).map(|(x, k)| TOLERANCE * (y - x).abs() / k.tolerance(*x)))
             .fold(0.0, f64::max);
         if problems.is_empty() {
-            println!("{case:<24} {:>8} {worst:>10.1e}  pass", figures(&result).len());
+            println!("{case:<24} {:>8} {:>7} {worst:>10.1e}  pass", figures(&result).len(), labels(&result).len());
         } else {
             failed += 1;
-            println!("{case:<24} {:>8} {worst:>10.1e}  FAIL", figures(&result).len());
+            println!("{case:<24} {:>8} {:>7} {worst:>10.1e}  FAIL", figures(&result).len(), labels(&result).len());
             for p in &problems {
                 println!("    {p}");
             }
@@ -319,6 +404,33 @@ mod tests {
         run["full"]["open_loop"]["q"] = serde_json::json!(1.0 + 1e-5);
         assert_eq!(compare(&run, &golden).len(), 1);
         run["full"]["open_loop"]["q"] = Value::Null;
+        assert!(compare(&run, &golden)[0].contains("missing"));
+    }
+
+    /// Labels are compared exactly (a status, a branch's name, a flag, the verdict); free
+    /// text is not.
+    #[test]
+    fn compare_catches_a_changed_label_and_ignores_notes() {
+        let golden = serde_json::json!({
+            "fit": {"status": "converged"},
+            "unstable_at_start": [{"branch": "mode_2", "beyond_table": false, "omega": 3.0}],
+            "table4": {"flight_basis": "0.8 x", "cases": [{"turbulence_note": "none"}]}
+        });
+        assert!(compare(&golden, &golden).is_empty());
+        let mut run = golden.clone();
+        run["table4"]["flight_basis"] = serde_json::json!("another text");
+        run["table4"]["cases"][0]["turbulence_note"] = serde_json::json!("another note");
+        assert!(compare(&run, &golden).is_empty());
+        run["fit"]["status"] = serde_json::json!("at_bound");
+        let problems = compare(&run, &golden);
+        assert_eq!(problems.len(), 1, "{problems:?}");
+        assert!(problems[0].contains(".fit.status") && problems[0].contains("at_bound"), "{problems:?}");
+        let mut run = golden.clone();
+        run["unstable_at_start"][0]["branch"] = serde_json::json!("mode_1");
+        run["unstable_at_start"][0]["beyond_table"] = serde_json::json!(true);
+        assert_eq!(compare(&run, &golden).len(), 2);
+        let mut run = golden.clone();
+        run["unstable_at_start"][0].as_object_mut().unwrap().remove("branch");
         assert!(compare(&run, &golden)[0].contains("missing"));
     }
 
