@@ -81,14 +81,15 @@ pub const MAX_LAGS: usize = 100;
 
 fn parse_lags(text: &str) -> Result<Lags, String> {
     let number = |t: &str| -> Result<usize, String> {
-        let n: usize = t.trim().parse().map_err(|_| format!("'{t}' is not a whole number of lags"))?;
+        let n = crate::limits::whole(t).ok_or_else(|| format!("'{t}' is not a whole number of lags"))?;
         if n == 0 {
             return Err("the number of lags must be at least 1".into());
         }
         if n > MAX_LAGS {
             return Err(format!(
-                "{n} lags is more than the limit of {MAX_LAGS} (MAX_LAGS in crates/asero-cli/src/args.rs: lags need \
-                 2 (n_k - 1) equations per term, and real tabulations have 6-30 k)"
+                "{} lags is more than the limit of {MAX_LAGS} (MAX_LAGS in crates/asero-cli/src/args.rs: lags need \
+                 2 (n_k - 1) equations per term, and real tabulations have 6-30 k)",
+                t.trim()
             ));
         }
         Ok(n)

@@ -137,14 +137,45 @@ fn run(cli: Cli) -> Result<()> {
     }
 }
 
+/// A clap error of [`study_report`]'s arguments as one line: `--flag: why` (the value
+/// parser's own message) where clap names the argument, else clap's first line without its
+/// `error: ` prefix (the usage hint, `For more information, try '--help'`, is the command
+/// line's, not a library caller's).
+fn argument_error(e: clap::Error) -> String {
+    use clap::error::{ContextKind, ContextValue};
+    let flag = match e.get(ContextKind::InvalidArg) {
+        Some(ContextValue::String(s)) => s.split_whitespace().next().map(str::to_string),
+        _ => None,
+    };
+    let why = std::error::Error::source(&e).map(|s| s.to_string());
+    match (flag, why) {
+        (Some(flag), Some(why)) => format!("{flag}: {why}"),
+        _ => {
+            let text = e.to_string();
+            let line = text.lines().next().unwrap_or_default();
+            line.strip_prefix("error: ").unwrap_or(line).to_string()
+        }
+    }
+}
+
+/// `--jobs`'s value parser: `text` as a number of threads, `1..=MAX_JOBS` (1024), or the
+/// message that says why not (for callers that take the number elsewhere, such as the
+/// Python module's `jobs=`).
+pub fn parse_jobs(text: &str) -> std::result::Result<usize, String> {
+    limits::jobs(text)
+}
+
 /// The report of `asero study ARGS --json` as a JSON value (docs/study-format.md), without
 /// printing it: `args` are the arguments after `study`; notes and warnings go to stderr as
 /// the command writes them, progress reports never. The cases run on a pool of `jobs`
-/// threads (`None`: one per core) made for this call. An error is the command's message
-/// (argument errors in clap's words).
+/// threads (`None`: one per core; `Some(n)` within `--jobs`'s `1..=MAX_JOBS`, [`parse_jobs`])
+/// made for this call. An error is the command's message (argument errors in clap's words).
 pub fn study_report(args: &[String], jobs: Option<usize>) -> std::result::Result<serde_json::Value, String> {
+    if let Some(n) = jobs {
+        limits::jobs(&n.to_string()).map_err(|e| format!("jobs: {e}"))?;
+    }
     let argv = ["asero", "--quiet", "study"].into_iter().map(String::from).chain(args.iter().cloned());
-    let cli = Cli::try_parse_from(argv).map_err(|e| e.to_string().trim_end().to_string())?;
+    let cli = Cli::try_parse_from(argv).map_err(argument_error)?;
     let Command::Study(study_args) = cli.command else { unreachable!("the subcommand given is study") };
     if study_args.json {
         return Err("--json: the report is returned, not printed".into());

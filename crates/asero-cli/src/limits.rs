@@ -215,11 +215,12 @@ pub fn mach(text: &str) -> Result<f64, String> {
 
 /// clap value parser of `asero study --repetitions`: `1..=`[`MAX_REPETITIONS`].
 pub fn repetitions(text: &str) -> Result<usize, String> {
-    let n: usize = text.trim().parse().map_err(|_| format!("'{text}' is not a whole number of repetitions"))?;
+    let n = whole(text).ok_or_else(|| format!("'{text}' is not a whole number of repetitions"))?;
     if n == 0 || n > MAX_REPETITIONS {
         return Err(format!(
-            "{n} repetitions is outside 1..={MAX_REPETITIONS} (the limit MAX_REPETITIONS: the mean time per root \
-             extraction settles within a few hundred; raise the constant in {FILE} for more)"
+            "{} repetitions is outside 1..={MAX_REPETITIONS} (the limit MAX_REPETITIONS: the mean time per root \
+             extraction settles within a few hundred; raise the constant in {FILE} for more)",
+            text.trim()
         ));
     }
     Ok(n)
@@ -227,7 +228,7 @@ pub fn repetitions(text: &str) -> Result<usize, String> {
 
 /// clap value parser of the global `--jobs`: `1..=`[`MAX_JOBS`] threads.
 pub fn jobs(text: &str) -> Result<usize, String> {
-    let n: usize = text.trim().parse().map_err(|_| {
+    let n = whole(text).ok_or_else(|| {
         format!("'{text}' is not a whole number of threads (1 runs serially; leave --jobs out for one per core)")
     })?;
     if n == 0 {
@@ -235,19 +236,34 @@ pub fn jobs(text: &str) -> Result<usize, String> {
     }
     if n > MAX_JOBS {
         return Err(format!(
-            "{n} threads is more than the limit of {MAX_JOBS} (MAX_JOBS: far above the cores of one machine; raise \
-             the constant in {FILE} for more)"
+            "{} threads is more than the limit of {MAX_JOBS} (MAX_JOBS: far above the cores of one machine; raise \
+             the constant in {FILE} for more)",
+            text.trim()
         ));
     }
     Ok(n)
 }
 
+/// `text` (trimmed) as a whole number, `None` if it is not one; digits beyond `usize` read
+/// as `usize::MAX`, above every limit here, so that the caller's message says the number is
+/// too large (quoting the text) rather than that it is no number.
+pub fn whole(text: &str) -> Option<usize> {
+    match text.trim().parse::<usize>() {
+        Ok(n) => Some(n),
+        Err(e) if *e.kind() == std::num::IntErrorKind::PosOverflow => Some(usize::MAX),
+        Err(_) => None,
+    }
+}
+
 /// clap value parser of a count that must be at least 1 (`--eliminate-up-to`,
-/// `--eliminate-highest`); the model bounds it from above.
+/// `--eliminate-highest`) and at most [`MAX_MODES`]; the model bounds it more closely.
 pub fn at_least_one(text: &str) -> Result<usize, String> {
-    let n: usize = text.trim().parse().map_err(|_| format!("'{text}' is not a whole number"))?;
+    let n = whole(text).ok_or_else(|| format!("'{text}' is not a whole number"))?;
     if n == 0 {
         return Err("0: at least one mode must be eliminated".into());
+    }
+    if n > MAX_MODES {
+        return Err(format!("{} is more than the modes of any model (MAX_MODES = {MAX_MODES})", text.trim()));
     }
     Ok(n)
 }
@@ -278,5 +294,12 @@ mod tests {
         assert!(jobs("two").unwrap_err().starts_with("'two' is not a whole number of threads"));
         assert!(jobs("-1").unwrap_err().starts_with("'-1' is not a whole number of threads"));
         assert!(jobs("5000").unwrap_err().contains("MAX_JOBS"));
+        // Digits beyond usize are a number too large, quoted as given, not "no number".
+        let huge = "1000000000000000000000000000000";
+        assert!(jobs(huge).unwrap_err().starts_with(&format!("{huge} threads is more than the limit")));
+        assert!(repetitions(huge).unwrap_err().starts_with(&format!("{huge} repetitions is outside")));
+        assert!(at_least_one(huge).unwrap_err().starts_with(&format!("{huge} is more than the modes of any model")));
+        assert_eq!(at_least_one("1000"), Ok(1000), "MAX_MODES itself: the model bounds it");
+        assert_eq!((whole(" 7 "), whole("-1"), whole("1e3"), whole("")), (Some(7), None, None, None));
     }
 }

@@ -5,6 +5,7 @@
 
 use crate::errors::{StudyError, error};
 use pyo3::prelude::*;
+use pyo3::types::{PyBool, PyInt};
 use std::path::PathBuf;
 
 /// `--flag value` for a number: Rust's shortest representation that reads back exactly.
@@ -14,17 +15,33 @@ fn number(args: &mut Vec<String>, flag: &str, x: Option<f64>) {
     }
 }
 
+/// A whole-number argument (`eliminate_up_to`, `lags`, `repetitions`, `jobs`) as decimal
+/// text for the command's parser, which checks its range and names its flag: a Python `int`
+/// of any size. Refused here, naming the argument: a `bool` (an `int` to Python, not a
+/// count), anything else that is not an `int`, a negative number (PyO3's conversion to an
+/// unsigned integer would raise an `OverflowError` that names nothing).
+fn whole(py: Python<'_>, x: &Bound<'_, PyAny>, name: &str) -> PyResult<String> {
+    let refuse = |why: String| error::<StudyError>(py, &format!("{name}: {why}"), None, Some(name.into()));
+    if x.is_instance_of::<PyBool>() || !x.is_instance_of::<PyInt>() {
+        return Err(refuse(format!("{} is not an int", x.repr()?)));
+    }
+    if x.lt(0)? {
+        return Err(refuse(format!("{x} is negative")));
+    }
+    Ok(x.str()?.to_string())
+}
+
 /// The study of a model file (`None`: the default fighter wing with its gains and sweep) as
 /// the dict of `asero study --json`: a speed sweep (`density`, `v_max`, `v_min`) or a `q`
 /// sweep (`velocity`, `q_max`, `q_min`), `eliminate_up_to`, `constraints` (`"regular"`,
 /// `"special"`: the seed's second half, or a constraint set as the CLI takes it), `gains`
-/// (a flat list, row by row, for the closed loop), `lags` (the fit's), `repetitions` (Table
+/// (a flat list, row by row, for the closed loop), `lags` (the fit's), `repetitions` (default 200, the command's; Table
 /// 3's timing), `pk_check`, and `jobs` (threads for the cases; `None`: one per core).
 /// Notes and warnings go to stderr as the command writes them; errors raise
 /// `asero.StudyError` with the command's message.
 #[pyfunction]
 #[pyo3(signature = (model = None, *, density = None, v_max = None, v_min = None, velocity = None, q_max = None,
-    q_min = None, eliminate_up_to = None, constraints = None, gains = None, lags = None, repetitions = 200,
+    q_min = None, eliminate_up_to = None, constraints = None, gains = None, lags = None, repetitions = None,
     pk_check = true, jobs = None))]
 #[allow(clippy::too_many_arguments)]
 pub fn study<'py>(
@@ -36,13 +53,13 @@ pub fn study<'py>(
     velocity: Option<f64>,
     q_max: Option<f64>,
     q_min: Option<f64>,
-    eliminate_up_to: Option<usize>,
+    eliminate_up_to: Option<&Bound<'py, PyAny>>,
     constraints: Option<String>,
     gains: Option<Vec<f64>>,
-    lags: Option<usize>,
-    repetitions: usize,
+    lags: Option<&Bound<'py, PyAny>>,
+    repetitions: Option<&Bound<'py, PyAny>>,
     pk_check: bool,
-    jobs: Option<usize>,
+    jobs: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let mut args: Vec<String> = Vec::new();
     if let Some(m) = &model {
@@ -55,7 +72,7 @@ pub fn study<'py>(
     number(&mut args, "--q-max", q_max);
     number(&mut args, "--q-min", q_min);
     if let Some(n) = eliminate_up_to {
-        args.extend(["--eliminate-up-to".into(), n.to_string()]);
+        args.push(format!("--eliminate-up-to={}", whole(py, n, "eliminate_up_to")?));
     }
     if let Some(c) = constraints {
         args.extend(["--constraints".into(), c]);
@@ -68,18 +85,32 @@ pub fn study<'py>(
         args.extend(["--gains".into(), list.join(",")]);
     }
     if let Some(l) = lags {
-        args.extend(["--lags".into(), l.to_string()]);
+        args.push(format!("--lags={}", whole(py, l, "lags")?));
     }
-    args.extend(["--repetitions".into(), repetitions.to_string()]);
+    // Left out, the command's default: 200.
+    if let Some(r) = repetitions {
+        args.push(format!("--repetitions={}", whole(py, r, "repetitions")?));
+    }
     if !pk_check {
         args.push("--no-pk-check".into());
     }
-    if jobs == Some(0) {
-        return Err(error::<StudyError>(py, "jobs: must be at least 1", None, Some("jobs".into())));
-    }
+    let jobs = match jobs {
+        None => None,
+        Some(j) => Some(
+            asero_cli::parse_jobs(&whole(py, j, "jobs")?)
+                .map_err(|e| error::<StudyError>(py, &format!("jobs: {e}"), None, Some("jobs".into())))?,
+        ),
+    };
     let report = py.detach(|| asero_cli::study_report(&args, jobs));
     match report {
         Ok(v) => crate::convert::json(py, &v),
+        // An argument the command refused (`--lags: why`): named as this function's
+        // keyword, and no file's fault.
+        Err(message) if message.starts_with("--") => {
+            let end = message.find([' ', ':']).unwrap_or(message.len());
+            let name = message[..end].trim_start_matches('-').replace('-', "_");
+            Err(error::<StudyError>(py, &format!("{name}{}", &message[end..]), None, Some(name.clone())))
+        }
         Err(message) => Err(error::<StudyError>(py, &message, model.as_deref(), None)),
     }
 }

@@ -163,6 +163,27 @@ def test_bad_sweeps(ase):
     raises(asero.FlutterError, lambda: asero.flutter(ase, density=1.0, v_max=1e308), match="overflow")
 
 
+def test_bad_study_counts(fixtures):
+    # Whole-number arguments: a bool, a non-int and a negative number refused here, naming
+    # the argument; a huge int is the command's "more than the limit", not an OverflowError.
+    model = fixtures / "typical-section-2dof.ron"
+    for name in ["lags", "eliminate_up_to", "repetitions", "jobs"]:
+        for bad in [True, 2.5, "3", -1]:
+            raises(asero.StudyError, lambda: asero.study(model, density=1.0, v_max=4.0, **{name: bad}), field=name)
+    for name, match in [("lags", "more than the limit"), ("repetitions", "outside 1..="), ("jobs", "more than the limit")]:
+        e = raises(asero.StudyError, lambda: asero.study(model, density=1.0, v_max=4.0, **{name: 10**30}),
+                   field=name, match=match)
+        assert str(e).startswith(f"{name}: {10**30} ") and "--help" not in str(e), str(e)
+    raises(asero.StudyError, lambda: asero.study(model, density=1.0, v_max=4.0, lags=0), field="lags",
+           match="^lags: the number of lags must be at least 1$")
+    raises(asero.StudyError, lambda: asero.study(model, density=-1.0, v_max=4.0), field="density")
+    raises(asero.StudyError, lambda: asero.study(model, density=1.0, v_max=4.0, eliminate_up_to=10**30),
+           field="eliminate_up_to", match=f"^eliminate_up_to: {10**30} is more than the modes of any model")
+    raises(asero.StudyError, lambda: asero.study(model, density=1.0, v_max=4.0, eliminate_up_to=5),
+           field="eliminate_up_to", match="the model has 2 modes")
+    raises(asero.StudyError, lambda: asero.study(model, density=1.0, v_max=4.0, jobs=0), field="jobs")
+
+
 def test_bad_imports(fixtures, tmp_path):
     op4 = fixtures / "op4" / "ha145b.op4"
     raises(asero.ImportOp4Error, lambda: asero.import_op4(op4, [0.1, 0.2], 65.616), file=op4)

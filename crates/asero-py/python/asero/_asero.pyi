@@ -165,7 +165,7 @@ def study(
     constraints: Optional[str] = None,
     gains: Optional[Sequence[float]] = None,
     lags: Optional[int] = None,
-    repetitions: int = 200,
+    repetitions: Optional[int] = None,
     pk_check: bool = True,
     jobs: Optional[int] = None,
 ) -> dict[str, Any]:
