@@ -13,7 +13,7 @@ use crate::table::{Align, Table};
 use crate::vgf_table::{MODEL_UNITS, unit_names};
 use anyhow::{Result, bail};
 use asero_flutter::kmethod::KDiagnostics;
-use asero_flutter::pk::{ExcludedCrossing, Exclusion, FlutterError, PkDiagnostics};
+use asero_flutter::pk::{ExcludedCrossing, Exclusion, FlutterError, PkDiagnostics, Tracking};
 use asero_flutter::vgf::VgfTable;
 use asero_flutter::{
     Direction, DivergencePoint, FlutterPoint, FlutterSearch, LocusSettings, SearchDiagnostics, SearchError, Status,
@@ -183,6 +183,10 @@ pub struct FlutterReport {
     /// p-k: per branch with roots above the table, their speed range (once per branch).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub beyond_table: Option<Vec<asero_flutter::pk::BeyondTableRange>>,
+    /// p-k and k: the steps accepted as ambiguous (what flags the status), where and
+    /// between which roots.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ambiguous: Option<Vec<AmbiguousStep>>,
     /// Roots already unstable at the first point of the sweep (`branch`, `re` in 1/s,
     /// `omega` in rad/s, `hz`): an instability the range does not show as a crossing.
     pub unstable_at_start: Vec<UnstableRoot>,
@@ -216,6 +220,7 @@ impl FlutterReport {
             beyond_range: Some(r.beyond_range.clone()),
             excluded: None,
             beyond_table: None,
+            ambiguous: None,
             unstable_at_start: r.unstable_at_start.clone(),
             status: r.status,
             diagnostics: Counters::StateSpace(r.diagnostics.clone()),
@@ -239,6 +244,10 @@ impl FlutterReport {
             beyond_range: None,
             excluded: Some(r.excluded.clone()),
             beyond_table: Some(r.beyond_table.clone()),
+            ambiguous: Some(ambiguous_steps(r.branches.iter().map(|b| {
+                let points = b.points.iter().map(|p| (p.velocity, p.q, p.omega, p.damping_g, p.tracking));
+                (b.label.as_str(), points.collect())
+            }))),
             unstable_at_start: r.unstable_at_start.clone(),
             status: r.status,
             diagnostics: Counters::Pk(r.diagnostics),
@@ -260,6 +269,10 @@ impl FlutterReport {
             beyond_range: None,
             excluded: Some(r.excluded.clone()),
             beyond_table: None,
+            ambiguous: Some(ambiguous_steps(r.branches.iter().map(|b| {
+                let points = b.points.iter().map(|p| (p.velocity, p.q, p.omega, p.damping_g, p.tracking));
+                (b.label.as_str(), points.collect())
+            }))),
             unstable_at_start: r.unstable_at_start.clone(),
             status: r.status,
             diagnostics: Counters::K(r.diagnostics),
@@ -337,6 +350,9 @@ impl FlutterReport {
             )
             .unwrap();
         }
+        for line in self.ambiguous.iter().flatten().map(|a| a.line(&speed_unit)) {
+            writeln!(s, "{line}").unwrap();
+        }
         match &self.diagnostics {
             Counters::StateSpace(st) => {
                 writeln!(
@@ -412,6 +428,81 @@ impl FlutterReport {
         }
         s.push_str(&t.render());
     }
+}
+
+/// A step of a p-k or k-method tracking accepted as ambiguous (still not acceptable at the
+/// smallest step: a jump of the branch's solution, as where a p-k pair's oscillatory
+/// solution ends on the real axis, or branches crossing too closely to tell apart): the
+/// branch, the speed and `q` on either side, and its root's frequency (rad/s) and damping
+/// `g` there (`g` is `null` in JSON, infinite, for a real root). These are what make the
+/// status `flagged`.
+#[derive(Serialize, Clone, Debug, PartialEq)]
+pub struct AmbiguousStep {
+    /// The branch.
+    pub branch: String,
+    /// Speed before and after the step.
+    pub velocity_from: f64,
+    /// See `velocity_from`.
+    pub velocity_to: f64,
+    /// Dynamic pressure before and after the step.
+    pub q_from: f64,
+    /// See `q_from`.
+    pub q_to: f64,
+    /// The root's frequency before and after, rad/s.
+    pub omega_from: f64,
+    /// See `omega_from`.
+    pub omega_to: f64,
+    /// The root's damping `g` before and after.
+    pub g_from: f64,
+    /// See `g_from`.
+    pub g_to: f64,
+}
+
+impl AmbiguousStep {
+    /// The text's line for this step (`speed_unit` with its leading space, or empty).
+    fn line(&self, speed_unit: &str) -> String {
+        let root = |omega: f64, g: f64| {
+            if g.is_finite() { format!("omega = {} rad/s, g = {}", sig(omega), sig(g)) } else { "a real root".into() }
+        };
+        format!(
+            "ambiguous step: branch {} between V = {} and {}{speed_unit} (q = {} to {}), from {} to {}: not \
+             resolved at the smallest step (the branch's solution jumps, or branches pass too close to tell apart)",
+            self.branch,
+            sig(self.velocity_from),
+            sig(self.velocity_to),
+            sig(self.q_from),
+            sig(self.q_to),
+            root(self.omega_from, self.g_from),
+            root(self.omega_to, self.g_to)
+        )
+    }
+}
+
+/// The ambiguous steps of branches given as `(label, [(V, q, ω, g, tracking)])` in their
+/// tracking order: each point marked [`Tracking::Ambiguous`] with the one before it.
+fn ambiguous_steps<'a>(
+    branches: impl Iterator<Item = (&'a str, Vec<(f64, f64, f64, f64, Tracking)>)>,
+) -> Vec<AmbiguousStep> {
+    let mut out = Vec::new();
+    for (label, points) in branches {
+        for w in points.windows(2) {
+            let ((v0, q0, w0, g0, _), (v1, q1, w1, g1, t)) = (w[0], w[1]);
+            if t == Tracking::Ambiguous {
+                out.push(AmbiguousStep {
+                    branch: label.to_string(),
+                    velocity_from: v0,
+                    velocity_to: v1,
+                    q_from: q0,
+                    q_to: q1,
+                    omega_from: w0,
+                    omega_to: w1,
+                    g_from: g0,
+                    g_to: g1,
+                });
+            }
+        }
+    }
+    out
 }
 
 /// One line per root unstable at the start of a sweep (the report's text, the study's).

@@ -134,6 +134,47 @@ fn flutter_json_finds_the_reference_point_and_writes_loci() {
     }
 }
 
+/// A `flagged` p-k status says where: every step accepted as ambiguous is listed (JSON
+/// `ambiguous`, text `ambiguous step:`) with its branch and the roots on either side. On
+/// the Goland wing mode 1's p-k pair ends on the real axis near 558 ft/s: its oscillatory
+/// solution (heavily damped) jumps to a real root.
+#[test]
+fn a_flagged_status_says_which_steps_are_ambiguous() {
+    let args = ["flutter", &fixture("goland.ron"), "--method", "pk", "--density", "0.002378", "--v-max", "700"];
+    let (ok, out, err) = asero(&[&args[..], &["--json"]].concat());
+    assert!(ok, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let steps = v["diagnostics"]["ambiguous_steps"].as_u64().unwrap() as usize;
+    let list = v["ambiguous"].as_array().unwrap();
+    assert_eq!(v["status"], "flagged");
+    assert!(steps > 0 && list.len() >= steps, "each ambiguous step flags at least one branch: {steps}, {list:?}");
+    let a = &list[0];
+    assert_eq!(a["branch"], "mode_1");
+    let (v0, v1) = (a["velocity_from"].as_f64().unwrap(), a["velocity_to"].as_f64().unwrap());
+    assert!(550.0 < v0 && v0 < v1 && v1 < 570.0, "{a}");
+    assert!(a["g_from"].as_f64().unwrap() < 0.0 && a["g_to"].is_null(), "a damped pair onto a real root: {a}");
+    let (ok, text, _) = asero(&args);
+    assert!(ok);
+    let lines: Vec<&str> =
+        text.lines().filter(|l| l.starts_with("ambiguous step: branch mode_1 between V = ")).collect();
+    assert_eq!(lines.len(), list.len(), "{text}");
+    assert!(lines[0].contains("ft/s") && lines[0].ends_with("to tell apart)"), "{}", lines[0]);
+    // A converged solution lists none.
+    let (ok, out, _) = asero(&[
+        "flutter",
+        &fixture("typical-section-2dof.ron"),
+        "--method",
+        "k",
+        "--density",
+        "1",
+        "--v-max",
+        "4",
+        "--json",
+    ]);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert!(ok && v["status"] == "converged" && v["ambiguous"].as_array().unwrap().is_empty(), "{v}");
+}
+
 #[test]
 fn roots_are_labelled() {
     let (ok, out, err) =
