@@ -187,6 +187,9 @@ pub struct FlutterReport {
     /// between which roots.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub ambiguous: Option<Vec<AmbiguousStep>>,
+    /// State space: the steps forced at the minimum size (what flags the status), where.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub forced: Option<Vec<asero_flutter::ForcedStep>>,
     /// Roots already unstable at the first point of the sweep (`branch`, `re` in 1/s,
     /// `omega` in rad/s, `hz`): an instability the range does not show as a crossing.
     pub unstable_at_start: Vec<UnstableRoot>,
@@ -221,6 +224,7 @@ impl FlutterReport {
             excluded: None,
             beyond_table: None,
             ambiguous: None,
+            forced: Some(r.forced.clone()),
             unstable_at_start: r.unstable_at_start.clone(),
             status: r.status,
             diagnostics: Counters::StateSpace(r.diagnostics.clone()),
@@ -248,6 +252,7 @@ impl FlutterReport {
                 let points = b.points.iter().map(|p| (p.velocity, p.q, p.omega, p.damping_g, p.tracking));
                 (b.label.as_str(), points.collect())
             }))),
+            forced: None,
             unstable_at_start: r.unstable_at_start.clone(),
             status: r.status,
             diagnostics: Counters::Pk(r.diagnostics),
@@ -273,6 +278,7 @@ impl FlutterReport {
                 let points = b.points.iter().map(|p| (p.velocity, p.q, p.omega, p.damping_g, p.tracking));
                 (b.label.as_str(), points.collect())
             }))),
+            forced: None,
             unstable_at_start: r.unstable_at_start.clone(),
             status: r.status,
             diagnostics: Counters::K(r.diagnostics),
@@ -352,6 +358,19 @@ impl FlutterReport {
         }
         for line in self.ambiguous.iter().flatten().map(|a| a.line(&speed_unit)) {
             writeln!(s, "{line}").unwrap();
+        }
+        for f in self.forced.iter().flatten() {
+            writeln!(
+                s,
+                "forced step: {}between V = {} and {}{speed_unit} (q = {} to {}): the roots did not match \
+                 unambiguously at the smallest step; a branch may have switched roots there",
+                if f.lead_in { "on the lead-in from q = 0 (not in the locus), " } else { "" },
+                sig(f.from.velocity),
+                sig(f.to.velocity),
+                sig(f.from.q),
+                sig(f.to.q)
+            )
+            .unwrap();
         }
         match &self.diagnostics {
             Counters::StateSpace(st) => {

@@ -167,6 +167,20 @@ impl SearchDiagnostics {
     }
 }
 
+/// A step accepted at the minimum size although the roots did not match unambiguously
+/// (one of [`SearchDiagnostics::forced_steps`]): where it was, so that a `flagged` status
+/// says which part of the locus to check.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ForcedStep {
+    /// The flight condition before the step.
+    pub from: LocusPoint,
+    /// The flight condition after it.
+    pub to: LocusPoint,
+    /// On a lead-in (the gains from zero, or `q = 0` to the start of the sweep), which the
+    /// locus does not record, rather than on the sweep.
+    pub lead_in: bool,
+}
+
 /// The result of a flutter search.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct FlutterSearch {
@@ -188,6 +202,10 @@ pub struct FlutterSearch {
     pub status: Status,
     /// The counters behind the status.
     pub diagnostics: SearchDiagnostics,
+    /// Where the forced steps were, in the order taken (as many as
+    /// `diagnostics.forced_steps`).
+    #[serde(default)]
+    pub forced: Vec<ForcedStep>,
 }
 
 /// Labels the roots of a system at `q = 0` by the block of the state vector that is
@@ -288,6 +306,7 @@ struct Tracker<'a, F: SystemFamily + ?Sized> {
     omega_ref: f64,
     eigen_solves: usize,
     forced_steps: usize,
+    forced: Vec<ForcedStep>,
 }
 
 /// The cost matrix with any non-finite entry (an overflow of roots near `f64::MAX`: the
@@ -523,7 +542,8 @@ pub fn flutter_search_with_progress<F: SystemFamily + ?Sized>(
 ) -> Result<FlutterSearch, SearchError> {
     sweep.validate()?;
     let (lo, hi) = sweep.bounds();
-    let mut tracker = Tracker { family, settings, omega_ref: 1.0, eigen_solves: 0, forced_steps: 0 };
+    let mut tracker =
+        Tracker { family, settings, omega_ref: 1.0, eigen_solves: 0, forced_steps: 0, forced: Vec::new() };
     // Labels at q = 0, at the sweep's first speed.
     let v0 = match sweep {
         Sweep::DynamicPressure { velocity, .. } => velocity,
@@ -676,6 +696,7 @@ pub fn flutter_search_with_progress<F: SystemFamily + ?Sized>(
         unstable_at_start,
         status: diagnostics.status(),
         diagnostics,
+        forced: tracker.forced,
     })
 }
 
@@ -735,6 +756,8 @@ fn advance<F: SystemFamily + ?Sized>(
         }
         if !ok {
             tracker.forced_steps += 1;
+            let at = |f: FlightCondition| LocusPoint { q: f.q, velocity: f.velocity, density: f.density };
+            tracker.forced.push(ForcedStep { from: at(state.flight), to: at(flight), lead_in: leg == Leg::LeadIn });
         }
         let moved = values
             .iter()
@@ -1006,8 +1029,14 @@ mod tests {
         let settings = LocusSettings::default();
         let sweep = Sweep::DynamicPressure { velocity: 1.0, q_min: 0.0, q_max: 0.3 };
         let (left, right) = (root_at(0.02), root_at(0.25));
-        let mut tracker =
-            Tracker { family: &Negative, settings: &settings, omega_ref: 0.01, eigen_solves: 0, forced_steps: 0 };
+        let mut tracker = Tracker {
+            family: &Negative,
+            settings: &settings,
+            omega_ref: 0.01,
+            eigen_solves: 0,
+            forced_steps: 0,
+            forced: Vec::new(),
+        };
         let (p, lambda, converged) = refine(&mut tracker, &sweep, &left, &right, 0, &settings).unwrap();
         assert!(
             converged && (p - 0.1).abs() < 1e-12 && lambda.re.abs() < 1e-12 && (lambda.im - 1.0).abs() < 1e-12,

@@ -232,3 +232,40 @@ fn a_rigid_body_mode_is_labelled_by_its_name() {
     assert_eq!(origins.iter().filter(|o| ***o == Origin::Mode("roll".into())).count(), 2, "{origins:?}");
     assert_eq!(origins.iter().filter(|o| ***o == Origin::Mode("bend".into())).count(), 2, "{origins:?}");
 }
+
+/// Every forced step is listed where it was (`FlutterSearch::forced`, the `flagged`
+/// status's reason, located): crossing branches with the step control made unable to
+/// resolve them (a minimum step of 2 % of the range and a tolerance on the prediction far
+/// below the roots' movement), so that steps are forced. Each forced step of the sweep
+/// ends at a recorded point of the locus (a forced step is accepted), and the list is as
+/// long as the counter.
+#[test]
+fn forced_steps_are_listed_where_they_were() {
+    let fam = Synthetic {
+        names: vec!["rising".into(), "falling".into()],
+        stiffness: Box::new(|q| {
+            Mat::from_fn(2, 2, |i, j| {
+                if i != j {
+                    0.0
+                } else if i == 0 {
+                    (1.0 + q).powi(2)
+                } else {
+                    (3.0 - q).powi(2)
+                }
+            })
+        }),
+        damping: Mat::from_fn(2, 2, |i, j| if i == j { 0.01 } else { 0.0 }),
+    };
+    let settings = LocusSettings { min_step_fraction: 0.02, max_relative_change: 1e-4, ..LocusSettings::default() };
+    let r = flutter_search(&fam, sweep(1.8), &settings).unwrap();
+    assert!(r.diagnostics.forced_steps > 0, "{:?}", r.diagnostics);
+    assert_eq!(r.forced.len(), r.diagnostics.forced_steps);
+    assert_eq!(r.status, asero_model::Status::Flagged);
+    for f in r.forced.iter().filter(|f| !f.lead_in) {
+        assert!(f.from.q < f.to.q && f.to.q <= 1.8, "{f:?}");
+        assert!(r.locus.points.contains(&f.to) && r.locus.points.contains(&f.from), "{f:?} not on the locus");
+    }
+    // The default settings force none here (the first test), and list none.
+    let r = flutter_search(&fam, sweep(1.8), &LocusSettings::default()).unwrap();
+    assert!(r.forced.is_empty() && r.diagnostics.forced_steps == 0);
+}

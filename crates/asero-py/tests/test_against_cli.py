@@ -104,6 +104,8 @@ def test_ha145b_flutter_equals_the_cli(cli, fixtures):
             close([a[k] for k in ("q", "velocity", "omega", "k")], [b[k] for k in ("q", "velocity", "omega", "k")])
         assert [d["branch"] for d in mine["divergence"]] == [d["branch"] for d in theirs["divergence"]]
         assert mine["diagnostics"] == theirs["diagnostics"]
+        if method == "statespace":
+            assert mine["forced"] == theirs["forced"] == []
 
 
 def test_flutter_of_a_fit_and_its_loci(fixtures):
