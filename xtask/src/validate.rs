@@ -151,37 +151,48 @@ fn root() -> PathBuf {
 /// point) is no figure: a number in one file and `null` in the other is reported as
 /// missing or new.
 pub fn figures(v: &Value) -> Vec<(String, f64, Kind)> {
-    fn walk(v: &Value, path: &str, table4: bool, out: &mut Vec<(String, f64, Kind)>) {
-        match v {
-            Value::Object(m) => {
-                for (k, x) in m {
-                    if k == "timing" {
-                        continue;
-                    }
-                    let p = format!("{path}.{k}");
-                    let kind = match k.as_str() {
-                        "q" | "omega" | "velocity" => Some(Kind::Value),
-                        k if table4 && TABLE4_VALUES.contains(&k) => Some(Kind::Value),
-                        k if table4 && TABLE4_ERRORS.contains(&k) => Some(Kind::Error),
-                        _ => None,
-                    };
-                    match (x, kind) {
-                        (Value::Number(n), Some(kind)) => out.push((p, n.as_f64().unwrap(), kind)),
-                        _ => walk(x, &p, table4 || (path.is_empty() && k == "table4"), out),
-                    }
-                }
-            }
-            Value::Array(a) => {
-                for (i, x) in a.iter().enumerate() {
-                    walk(x, &format!("{path}[{i}]"), table4, out);
-                }
-            }
-            _ => {}
-        }
-    }
     let mut out = Vec::new();
-    walk(v, "", false, &mut out);
+    walk(v, "", false, &mut |p, k, x, table4| {
+        let kind = match k {
+            "q" | "omega" | "velocity" => Some(Kind::Value),
+            k if table4 && TABLE4_VALUES.contains(&k) => Some(Kind::Value),
+            k if table4 && TABLE4_ERRORS.contains(&k) => Some(Kind::Error),
+            _ => None,
+        };
+        match (x, kind) {
+            (Value::Number(n), Some(kind)) => {
+                out.push((p.to_string(), n.as_f64().unwrap(), kind));
+                true
+            }
+            _ => false,
+        }
+    });
     out
+}
+
+/// Visits every `(path, key, value)` of a study's JSON outside `timing`, depth first, with
+/// whether it lies under the top-level `table4`; a value `take` keeps (returns `true` for)
+/// is not descended into.
+fn walk(v: &Value, path: &str, table4: bool, take: &mut dyn FnMut(&str, &str, &Value, bool) -> bool) {
+    match v {
+        Value::Object(m) => {
+            for (k, x) in m {
+                if k == "timing" {
+                    continue;
+                }
+                let p = format!("{path}.{k}");
+                if !take(&p, k, x, table4) {
+                    walk(x, &p, table4 || (path.is_empty() && k == "table4"), take);
+                }
+            }
+        }
+        Value::Array(a) => {
+            for (i, x) in a.iter().enumerate() {
+                walk(x, &format!("{path}[{i}]"), table4, take);
+            }
+        }
+        _ => {}
+    }
 }
 
 /// The keys compared as labels, exactly: what a result *is* rather than its size — a
@@ -216,32 +227,14 @@ const LABELS: &[&str] = &[
 /// The compared labels of a study's JSON ([`LABELS`]): `(path, value as JSON text)` for
 /// every string or boolean under one of those keys, outside `timing`.
 pub fn labels(v: &Value) -> Vec<(String, String)> {
-    fn walk(v: &Value, path: &str, out: &mut Vec<(String, String)>) {
-        match v {
-            Value::Object(m) => {
-                for (k, x) in m {
-                    if k == "timing" {
-                        continue;
-                    }
-                    let p = format!("{path}.{k}");
-                    match x {
-                        Value::String(_) | Value::Bool(_) if LABELS.contains(&k.as_str()) => {
-                            out.push((p, x.to_string()))
-                        }
-                        _ => walk(x, &p, out),
-                    }
-                }
-            }
-            Value::Array(a) => {
-                for (i, x) in a.iter().enumerate() {
-                    walk(x, &format!("{path}[{i}]"), out);
-                }
-            }
-            _ => {}
-        }
-    }
     let mut out = Vec::new();
-    walk(v, "", &mut out);
+    walk(v, "", false, &mut |p, k, x, _| {
+        let label = matches!(x, Value::String(_) | Value::Bool(_)) && LABELS.contains(&k);
+        if label {
+            out.push((p.to_string(), x.to_string()));
+        }
+        label
+    });
     out
 }
 

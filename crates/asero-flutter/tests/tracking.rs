@@ -59,10 +59,9 @@ fn sweep(q_max: f64) -> Sweep {
     Sweep::DynamicPressure { velocity: 1.0, q_min: 0.0, q_max }
 }
 
-#[test]
-fn crossing_branches_keep_their_labels() {
-    // Uncoupled: ω₁ = 1 + q and ω₂ = 3 − q cross at q = 1; eigenvectors tell them apart.
-    let fam = Synthetic {
+/// Uncoupled: ω₁ = 1 + q and ω₂ = 3 − q cross at q = 1; eigenvectors tell them apart.
+fn crossing_pair() -> Synthetic {
+    Synthetic {
         names: vec!["rising".into(), "falling".into()],
         stiffness: Box::new(|q| {
             Mat::from_fn(2, 2, |i, j| {
@@ -76,7 +75,12 @@ fn crossing_branches_keep_their_labels() {
             })
         }),
         damping: Mat::from_fn(2, 2, |i, j| if i == j { 0.01 } else { 0.0 }),
-    };
+    }
+}
+
+#[test]
+fn crossing_branches_keep_their_labels() {
+    let fam = crossing_pair();
     let r = flutter_search(&fam, sweep(1.8), &LocusSettings::default()).unwrap();
     let rising = branch(&r, "rising").roots.last().unwrap();
     let falling = branch(&r, "falling").roots.last().unwrap();
@@ -234,28 +238,14 @@ fn a_rigid_body_mode_is_labelled_by_its_name() {
 }
 
 /// Every forced step is listed where it was (`FlutterSearch::forced`, the `flagged`
-/// status's reason, located): crossing branches with the step control made unable to
+/// status's reason, located): the crossing pair above with the step control made unable to
 /// resolve them (a minimum step of 2 % of the range and a tolerance on the prediction far
 /// below the roots' movement), so that steps are forced. Each forced step of the sweep
 /// ends at a recorded point of the locus (a forced step is accepted), and the list is as
 /// long as the counter.
 #[test]
 fn forced_steps_are_listed_where_they_were() {
-    let fam = Synthetic {
-        names: vec!["rising".into(), "falling".into()],
-        stiffness: Box::new(|q| {
-            Mat::from_fn(2, 2, |i, j| {
-                if i != j {
-                    0.0
-                } else if i == 0 {
-                    (1.0 + q).powi(2)
-                } else {
-                    (3.0 - q).powi(2)
-                }
-            })
-        }),
-        damping: Mat::from_fn(2, 2, |i, j| if i == j { 0.01 } else { 0.0 }),
-    };
+    let fam = crossing_pair();
     let settings = LocusSettings { min_step_fraction: 0.02, max_relative_change: 1e-4, ..LocusSettings::default() };
     let r = flutter_search(&fam, sweep(1.8), &settings).unwrap();
     assert!(r.diagnostics.forced_steps > 0, "{:?}", r.diagnostics);
