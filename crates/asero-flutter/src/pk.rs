@@ -36,7 +36,8 @@
 //! `|Im p(0)| b/V ≥ 0`, an iteration that has seen only negative residuals for 12 trials
 //! tries `k = 0` next: the root there is real (consistent) or the bracket is found (near a
 //! pair's split on the real axis the oscillatory solution vanishes at a fold of the
-//! residual, and the secant steps would wander to the iteration limit). The damping is Nastran's `g = 2 Re p / |Im p|`
+//! residual, and the secant steps would wander to the iteration limit). The damping is
+//! Nastran's `g = 2 Re p / |Im p|`
 //! (the PK method's `p = ω (γ ± i)`, `g = 2γ`); for a real root it is `±∞` and the root
 //! is marked [`RootKind::Real`]. `Q_I / k` and `Q` between the tabulated `k` come from
 //! [`Interpolation`] (module `interp`: natural cubic spline by default); `k` above the

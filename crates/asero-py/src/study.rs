@@ -35,8 +35,9 @@ fn whole(py: Python<'_>, x: &Bound<'_, PyAny>, name: &str) -> PyResult<String> {
 /// the dict of `asero study --json`: a speed sweep (`density`, `v_max`, `v_min`) or a `q`
 /// sweep (`velocity`, `q_max`, `q_min`), `eliminate_up_to`, `constraints` (`"regular"`,
 /// `"special"`: the seed's second half, or a constraint set as the CLI takes it), `gains`
-/// (a flat list, row by row, for the closed loop), `lags` (the fit's), `repetitions` (default 200, the command's; Table
-/// 3's timing), `pk_check`, and `jobs` (threads for the cases; `None`: one per core).
+/// (a flat list, row by row, for the closed loop), `lags` (the fit's), `repetitions` (Table
+/// 3's timing; `None`: the command's 200), `pk_check`, and `jobs` (threads for the cases;
+/// `None`: one per core).
 /// Notes and warnings go to stderr as the command writes them; errors raise
 /// `asero.StudyError` with the command's message.
 #[pyfunction]
