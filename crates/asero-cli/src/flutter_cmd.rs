@@ -13,7 +13,7 @@ use crate::table::{Align, Table};
 use crate::vgf_table::{MODEL_UNITS, unit_names};
 use anyhow::{Result, bail};
 use asero_flutter::kmethod::KDiagnostics;
-use asero_flutter::pk::{ExcludedCrossing, Exclusion, FlutterError, PkDiagnostics, Tracking};
+use asero_flutter::pk::{AmbiguousStep, ExcludedCrossing, Exclusion, FlutterError, PkDiagnostics};
 use asero_flutter::vgf::VgfTable;
 use asero_flutter::{
     Direction, DivergencePoint, FlutterPoint, FlutterSearch, LocusSettings, SearchDiagnostics, SearchError, Status,
@@ -248,10 +248,7 @@ impl FlutterReport {
             beyond_range: None,
             excluded: Some(r.excluded.clone()),
             beyond_table: Some(r.beyond_table.clone()),
-            ambiguous: Some(ambiguous_steps(r.branches.iter().map(|b| {
-                let points = b.points.iter().map(|p| (p.velocity, p.q, p.omega, p.damping_g, p.tracking));
-                (b.label.as_str(), points.collect())
-            }))),
+            ambiguous: Some(r.ambiguous_steps()),
             forced: None,
             unstable_at_start: r.unstable_at_start.clone(),
             status: r.status,
@@ -274,10 +271,7 @@ impl FlutterReport {
             beyond_range: None,
             excluded: Some(r.excluded.clone()),
             beyond_table: None,
-            ambiguous: Some(ambiguous_steps(r.branches.iter().map(|b| {
-                let points = b.points.iter().map(|p| (p.velocity, p.q, p.omega, p.damping_g, p.tracking));
-                (b.label.as_str(), points.collect())
-            }))),
+            ambiguous: Some(r.ambiguous_steps()),
             forced: None,
             unstable_at_start: r.unstable_at_start.clone(),
             status: r.status,
@@ -356,7 +350,7 @@ impl FlutterReport {
             )
             .unwrap();
         }
-        for line in self.ambiguous.iter().flatten().map(|a| a.line(&speed_unit)) {
+        for line in self.ambiguous.iter().flatten().map(|a| ambiguous_line(a, &speed_unit)) {
             writeln!(s, "{line}").unwrap();
         }
         for f in self.forced.iter().flatten() {
@@ -449,79 +443,22 @@ impl FlutterReport {
     }
 }
 
-/// A step of a p-k or k-method tracking accepted as ambiguous (still not acceptable at the
-/// smallest step: a jump of the branch's solution, as where a p-k pair's oscillatory
-/// solution ends on the real axis, or branches crossing too closely to tell apart): the
-/// branch, the speed and `q` on either side, and its root's frequency (rad/s) and damping
-/// `g` there (`g` is `null` in JSON, infinite, for a real root). These are what make the
-/// status `flagged`.
-#[derive(Serialize, Clone, Debug, PartialEq)]
-pub struct AmbiguousStep {
-    /// The branch.
-    pub branch: String,
-    /// Speed before and after the step.
-    pub velocity_from: f64,
-    /// See `velocity_from`.
-    pub velocity_to: f64,
-    /// Dynamic pressure before and after the step.
-    pub q_from: f64,
-    /// See `q_from`.
-    pub q_to: f64,
-    /// The root's frequency before and after, rad/s.
-    pub omega_from: f64,
-    /// See `omega_from`.
-    pub omega_to: f64,
-    /// The root's damping `g` before and after.
-    pub g_from: f64,
-    /// See `g_from`.
-    pub g_to: f64,
-}
-
-impl AmbiguousStep {
-    /// The text's line for this step (`speed_unit` with its leading space, or empty).
-    fn line(&self, speed_unit: &str) -> String {
-        let root = |omega: f64, g: f64| {
-            if g.is_finite() { format!("omega = {} rad/s, g = {}", sig(omega), sig(g)) } else { "a real root".into() }
-        };
-        format!(
-            "ambiguous step: branch {} between V = {} and {}{speed_unit} (q = {} to {}), from {} to {}: not \
-             resolved at the smallest step (the branch's solution jumps, or branches pass too close to tell apart)",
-            self.branch,
-            sig(self.velocity_from),
-            sig(self.velocity_to),
-            sig(self.q_from),
-            sig(self.q_to),
-            root(self.omega_from, self.g_from),
-            root(self.omega_to, self.g_to)
-        )
-    }
-}
-
-/// The ambiguous steps of branches given as `(label, [(V, q, ω, g, tracking)])` in their
-/// tracking order: each point marked [`Tracking::Ambiguous`] with the one before it.
-fn ambiguous_steps<'a>(
-    branches: impl Iterator<Item = (&'a str, Vec<(f64, f64, f64, f64, Tracking)>)>,
-) -> Vec<AmbiguousStep> {
-    let mut out = Vec::new();
-    for (label, points) in branches {
-        for w in points.windows(2) {
-            let ((v0, q0, w0, g0, _), (v1, q1, w1, g1, t)) = (w[0], w[1]);
-            if t == Tracking::Ambiguous {
-                out.push(AmbiguousStep {
-                    branch: label.to_string(),
-                    velocity_from: v0,
-                    velocity_to: v1,
-                    q_from: q0,
-                    q_to: q1,
-                    omega_from: w0,
-                    omega_to: w1,
-                    g_from: g0,
-                    g_to: g1,
-                });
-            }
-        }
-    }
-    out
+/// The text's line for an ambiguous step (`speed_unit` with its leading space, or empty).
+fn ambiguous_line(a: &AmbiguousStep, speed_unit: &str) -> String {
+    let root = |omega: f64, g: f64| {
+        if g.is_finite() { format!("omega = {} rad/s, g = {}", sig(omega), sig(g)) } else { "a real root".into() }
+    };
+    format!(
+        "ambiguous step: branch {} between V = {} and {}{speed_unit} (q = {} to {}), from {} to {}: not resolved \
+         at the smallest step (the branch's solution jumps, or branches pass too close to tell apart)",
+        a.branch,
+        sig(a.velocity_from),
+        sig(a.velocity_to),
+        sig(a.q_from),
+        sig(a.q_to),
+        root(a.omega_from, a.g_from),
+        root(a.omega_to, a.g_to)
+    )
 }
 
 /// One line per root unstable at the start of a sweep (the report's text, the study's).

@@ -689,6 +689,17 @@ pub fn k_method(model: &Model, sweep: Sweep, settings: &KSettings) -> Result<KRe
     })
 }
 
+impl KResult {
+    /// The steps accepted as ambiguous, branch by branch (what makes the status
+    /// `flagged`): where, and the branch's root (its frequency and required damping `g`) on
+    /// either side, in the branches' order of decreasing `k`.
+    pub fn ambiguous_steps(&self) -> Vec<tracking::AmbiguousStep> {
+        tracking::ambiguous_steps(self.branches.iter().map(|b| {
+            (b.label.as_str(), b.points.iter().map(|p| (p.velocity, p.q, p.omega, p.damping_g, p.tracking)).collect())
+        }))
+    }
+}
+
 /// The branches whose first physical point in the range (lowest speed, or lowest `q` at
 /// fixed speed) needs positive structural damping, `g > 2·`[`crate::START_TOLERANCE`]:
 /// unstable where they enter the range, with `Re p ≈ g ω / 2`.

@@ -131,7 +131,7 @@ use serde::{Deserialize, Serialize};
 pub use crate::crossing::{ExcludedCrossing, Exclusion};
 pub use crate::error::FlutterError;
 pub use crate::interp::Interpolation;
-pub use crate::tracking::{Tracking, TrackingSettings};
+pub use crate::tracking::{AmbiguousStep, Tracking, TrackingSettings};
 
 /// Settings of [`pk_flutter`].
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -343,6 +343,16 @@ pub struct PkResult {
     pub status: Status,
     /// The counters behind the status.
     pub diagnostics: PkDiagnostics,
+}
+
+impl PkResult {
+    /// The steps accepted as ambiguous, branch by branch (what makes the status
+    /// `flagged`): where, and the branch's root on either side.
+    pub fn ambiguous_steps(&self) -> Vec<AmbiguousStep> {
+        crate::tracking::ambiguous_steps(self.branches.iter().map(|b| {
+            (b.label.as_str(), b.points.iter().map(|p| (p.velocity, p.q, p.omega, p.damping_g, p.tracking)).collect())
+        }))
+    }
 }
 
 /// Trials of the `k` iteration after which, if every residual so far was negative, the

@@ -91,6 +91,63 @@ pub enum Tracking {
     Ambiguous,
 }
 
+/// A step of a p-k or k-method tracking accepted as [`Tracking::Ambiguous`] (still not
+/// acceptable at the smallest step: a jump of the branch's solution, as where a p-k pair's
+/// oscillatory solution ends on the real axis, or branches crossing too closely to tell
+/// apart): the branch, the speed and `q` on either side, and its root's frequency (rad/s)
+/// and damping `g` there (`±∞`, `null` in JSON, for a real root). These steps are what make
+/// a p-k or k status `flagged` ([`crate::pk::PkResult::ambiguous_steps`],
+/// [`crate::kmethod::KResult::ambiguous_steps`]).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct AmbiguousStep {
+    /// The branch.
+    pub branch: String,
+    /// Speed before the step.
+    pub velocity_from: f64,
+    /// Speed after the step.
+    pub velocity_to: f64,
+    /// Dynamic pressure before the step.
+    pub q_from: f64,
+    /// Dynamic pressure after the step.
+    pub q_to: f64,
+    /// The root's frequency before the step, rad/s.
+    pub omega_from: f64,
+    /// The root's frequency after the step, rad/s.
+    pub omega_to: f64,
+    /// The root's damping `g` before the step.
+    pub g_from: f64,
+    /// The root's damping `g` after the step.
+    pub g_to: f64,
+}
+
+/// One branch point as [`ambiguous_steps`] reads it: `(V, q, ω, g, tracking)`.
+pub(crate) type StepPoint = (f64, f64, f64, f64, Tracking);
+
+/// The ambiguous steps of branches given as `(label, points)` in their tracking order: each
+/// point marked [`Tracking::Ambiguous`] with the one before it.
+pub(crate) fn ambiguous_steps<'a>(branches: impl Iterator<Item = (&'a str, Vec<StepPoint>)>) -> Vec<AmbiguousStep> {
+    let mut out = Vec::new();
+    for (label, points) in branches {
+        for w in points.windows(2) {
+            let ((v0, q0, w0, g0, _), (v1, q1, w1, g1, t)) = (w[0], w[1]);
+            if t == Tracking::Ambiguous {
+                out.push(AmbiguousStep {
+                    branch: label.to_string(),
+                    velocity_from: v0,
+                    velocity_to: v1,
+                    q_from: q0,
+                    q_to: q1,
+                    omega_from: w0,
+                    omega_to: w1,
+                    g_from: g0,
+                    g_to: g1,
+                });
+            }
+        }
+    }
+    out
+}
+
 /// `n + 1` equally spaced values from `a` to `b` (the ends exact).
 pub(crate) fn linspace(a: f64, b: f64, n: usize) -> Vec<f64> {
     (0..=n).map(|i| if i == n { b } else { a + (b - a) * i as f64 / n as f64 }).collect()

@@ -85,7 +85,8 @@ fn locus<'py>(py: Python<'py>, l: &asero_flutter::Locus) -> PyResult<Bound<'py, 
 /// default fit of `asero flutter` made now from a model), `"pk"` or `"k"` (tabulated `Q(ik)`,
 /// open loop). Returns a dict: `method`, `status`, `flutter`, `divergence`,
 /// `unstable_at_start`, `diagnostics`, state space `beyond_range` and `forced`, p-k and k
-/// `excluded` (the CLI's JSON entries, without the p-k check) and
+/// `excluded` and `ambiguous`, p-k `beyond_table` (the CLI's JSON entries, without the p-k
+/// check) and
 /// `loci` (state space: `q`, `velocity`, `density` arrays and `branches`, label to
 /// complex roots; p-k and k: the branches' points).
 #[pyfunction]
@@ -193,6 +194,8 @@ pub fn flutter<'py>(
             out.set_item("flutter", convert::json(py, &r.flutter)?)?;
             out.set_item("divergence", divergence(py, &model, &r.divergence)?)?;
             out.set_item("excluded", convert::json(py, &r.excluded)?)?;
+            out.set_item("beyond_table", convert::json(py, &r.beyond_table)?)?;
+            out.set_item("ambiguous", convert::json(py, &r.ambiguous_steps())?)?;
             out.set_item("unstable_at_start", convert::json(py, &r.unstable_at_start)?)?;
             out.set_item("diagnostics", convert::json(py, &r.diagnostics)?)?;
             out.set_item("loci", convert::json(py, &r.branches)?)?;
@@ -205,6 +208,7 @@ pub fn flutter<'py>(
             out.set_item("flutter", convert::json(py, &r.flutter)?)?;
             out.set_item("divergence", pyo3::types::PyList::empty(py))?;
             out.set_item("excluded", convert::json(py, &r.excluded)?)?;
+            out.set_item("ambiguous", convert::json(py, &r.ambiguous_steps())?)?;
             out.set_item("unstable_at_start", convert::json(py, &r.unstable_at_start)?)?;
             out.set_item("diagnostics", convert::json(py, &r.diagnostics)?)?;
             out.set_item("loci", convert::json(py, &r.branches)?)?;

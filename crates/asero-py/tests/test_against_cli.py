@@ -106,6 +106,9 @@ def test_ha145b_flutter_equals_the_cli(cli, fixtures):
         assert mine["diagnostics"] == theirs["diagnostics"]
         if method == "statespace":
             assert mine["forced"] == theirs["forced"] == []
+        else:
+            assert mine["beyond_table"] == theirs["beyond_table"] and len(mine["beyond_table"]) > 0
+            assert mine["ambiguous"] == theirs["ambiguous"]
 
 
 def test_flutter_of_a_fit_and_its_loci(fixtures):
@@ -131,6 +134,17 @@ def test_k_method_matches_cli(cli, fixtures):
     assert len(mine["flutter"]) == len(theirs["flutter"])
     for a, b in zip(mine["flutter"], theirs["flutter"]):
         close([a[k] for k in ("q", "velocity", "omega")], [b[k] for k in ("q", "velocity", "omega")])
+    assert mine["ambiguous"] == theirs["ambiguous"] and mine["status"] == theirs["status"]
+
+
+def test_pk_ambiguous_steps_match_cli(cli, fixtures):
+    # Goland's mode 1 near 558 ft/s (docs/flutter-format.md): the step that flags the status.
+    path = fixtures / "goland.ron"
+    theirs = cli("flutter", path, "--density", 0.002378, "--v-max", 700, "--method", "pk", "--json")
+    mine = asero.flutter(asero.Model.load(path), density=0.002378, v_max=700.0, method="pk")
+    assert mine["status"] == theirs["status"] == "flagged"
+    assert mine["ambiguous"] == theirs["ambiguous"] and mine["ambiguous"][0]["branch"] == "mode_1"
+    assert mine["ambiguous"][0]["g_to"] is None
 
 
 def test_samples_match_cli(cli, tmp_path):
