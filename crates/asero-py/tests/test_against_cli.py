@@ -206,10 +206,12 @@ def test_study_matches_cli(cli, fixtures):
 def test_study_errors_are_the_commands():
     with pytest.raises(asero.StudyError, match="no-such-file.ron"):
         asero.study("no-such-file.ron", density=1.0, v_max=10.0)
-    with pytest.raises(asero.StudyError, match="eliminate-up-to"):
+    # The command's argument errors, named by this function's keywords.
+    with pytest.raises(asero.StudyError, match="^eliminate_up_to: 0: at least one mode") as e:
         asero.study(None, eliminate_up_to=0)
+    assert e.value.field == "eliminate_up_to" and e.value.file is None
     with pytest.raises(asero.StudyError) as e:
         asero.study(None, density=float("nan"), v_max=10.0)
-    assert "density" in str(e.value)
+    assert "density" in str(e.value) and e.value.field == "density"
     with pytest.raises(asero.StudyError, match="jobs"):
         asero.study(None, jobs=0)
