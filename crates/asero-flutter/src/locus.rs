@@ -137,6 +137,12 @@ pub struct Locus {
     pub branches: Vec<Branch>,
 }
 
+impl From<FlightCondition> for LocusPoint {
+    fn from(f: FlightCondition) -> LocusPoint {
+        LocusPoint { q: f.q, velocity: f.velocity, density: f.density }
+    }
+}
+
 /// The counters of a search: what it cost and what went wrong. Their verdict,
 /// [`SearchDiagnostics::status`], is [`FlutterSearch::status`].
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -305,7 +311,7 @@ struct Tracker<'a, F: SystemFamily + ?Sized> {
     settings: &'a LocusSettings,
     omega_ref: f64,
     eigen_solves: usize,
-    forced_steps: usize,
+    /// The forced steps so far (their number is `SearchDiagnostics::forced_steps`).
     forced: Vec<ForcedStep>,
 }
 
@@ -542,8 +548,7 @@ pub fn flutter_search_with_progress<F: SystemFamily + ?Sized>(
 ) -> Result<FlutterSearch, SearchError> {
     sweep.validate()?;
     let (lo, hi) = sweep.bounds();
-    let mut tracker =
-        Tracker { family, settings, omega_ref: 1.0, eigen_solves: 0, forced_steps: 0, forced: Vec::new() };
+    let mut tracker = Tracker { family, settings, omega_ref: 1.0, eigen_solves: 0, forced: Vec::new() };
     // Labels at q = 0, at the sweep's first speed.
     let v0 = match sweep {
         Sweep::DynamicPressure { velocity, .. } => velocity,
@@ -602,7 +607,7 @@ pub fn flutter_search_with_progress<F: SystemFamily + ?Sized>(
     let mut points = Vec::new();
     let mut history: Vec<(f64, FlightCondition, Vec<c64>)> = Vec::new();
     let mut record = |s: &State| {
-        points.push(LocusPoint { q: s.flight.q, velocity: s.flight.velocity, density: s.flight.density });
+        points.push(s.flight.into());
         for i in 0..n {
             branches[i].roots.push(s.values[i]);
         }
@@ -684,7 +689,7 @@ pub fn flutter_search_with_progress<F: SystemFamily + ?Sized>(
     divergence.sort_by(|x, y| x.q.total_cmp(&y.q));
     let diagnostics = SearchDiagnostics {
         eigen_solves: tracker.eigen_solves,
-        forced_steps: tracker.forced_steps,
+        forced_steps: tracker.forced.len(),
         unconverged_refinements: unconverged,
         truncated,
     };
@@ -755,9 +760,8 @@ fn advance<F: SystemFamily + ?Sized>(
             continue;
         }
         if !ok {
-            tracker.forced_steps += 1;
-            let at = |f: FlightCondition| LocusPoint { q: f.q, velocity: f.velocity, density: f.density };
-            tracker.forced.push(ForcedStep { from: at(state.flight), to: at(flight), lead_in: leg == Leg::LeadIn });
+            let (from, to) = (state.flight.into(), flight.into());
+            tracker.forced.push(ForcedStep { from, to, lead_in: leg == Leg::LeadIn });
         }
         let moved = values
             .iter()
@@ -1029,14 +1033,8 @@ mod tests {
         let settings = LocusSettings::default();
         let sweep = Sweep::DynamicPressure { velocity: 1.0, q_min: 0.0, q_max: 0.3 };
         let (left, right) = (root_at(0.02), root_at(0.25));
-        let mut tracker = Tracker {
-            family: &Negative,
-            settings: &settings,
-            omega_ref: 0.01,
-            eigen_solves: 0,
-            forced_steps: 0,
-            forced: Vec::new(),
-        };
+        let mut tracker =
+            Tracker { family: &Negative, settings: &settings, omega_ref: 0.01, eigen_solves: 0, forced: Vec::new() };
         let (p, lambda, converged) = refine(&mut tracker, &sweep, &left, &right, 0, &settings).unwrap();
         assert!(
             converged && (p - 0.1).abs() < 1e-12 && lambda.re.abs() < 1e-12 && (lambda.im - 1.0).abs() < 1e-12,
