@@ -16,8 +16,8 @@ use asero_flutter::kmethod::KDiagnostics;
 use asero_flutter::pk::{AmbiguousStep, ExcludedCrossing, Exclusion, FlutterError, PkDiagnostics};
 use asero_flutter::vgf::VgfTable;
 use asero_flutter::{
-    Direction, DivergencePoint, FlutterPoint, FlutterSearch, LocusSettings, SearchDiagnostics, SearchError, Status,
-    Sweep, SweepProgress, UnstableRoot, flutter_search_with_progress,
+    Direction, DivergencePoint, FlutterPoint, FlutterSearch, ForcedLeg, LocusSettings, SearchDiagnostics, SearchError,
+    Status, Sweep, SweepProgress, UnstableRoot, flutter_search_with_progress,
 };
 use asero_model::Model;
 use asero_statespace::Assembler;
@@ -353,18 +353,8 @@ impl FlutterReport {
         for line in self.ambiguous.iter().flatten().map(|a| ambiguous_line(a, &speed_unit)) {
             writeln!(s, "{line}").unwrap();
         }
-        for f in self.forced.iter().flatten() {
-            writeln!(
-                s,
-                "forced step: {}between V = {} and {}{speed_unit} (q = {} to {}): the roots did not match \
-                 unambiguously at the smallest step; a branch may have switched roots there",
-                if f.lead_in { "on the lead-in from q = 0 (not in the locus), " } else { "" },
-                sig(f.from.velocity),
-                sig(f.to.velocity),
-                sig(f.from.q),
-                sig(f.to.q)
-            )
-            .unwrap();
+        for line in self.forced.iter().flatten().map(|f| forced_line(f, &speed_unit)) {
+            writeln!(s, "{line}").unwrap();
         }
         match &self.diagnostics {
             Counters::StateSpace(st) => {
@@ -441,6 +431,37 @@ impl FlutterReport {
         }
         s.push_str(&t.render());
     }
+}
+
+/// The text line of one forced step: where it was (on the sweep between two speeds; on a
+/// lead-in, which the locus does not record, between two `q` or two fractions of the gains).
+fn forced_line(f: &asero_flutter::ForcedStep, speed_unit: &str) -> String {
+    let where_ = match f.leg {
+        ForcedLeg::Sweep => format!(
+            "between V = {} and {}{speed_unit} (q = {} to {})",
+            sig(f.from.velocity),
+            sig(f.to.velocity),
+            sig(f.from.q),
+            sig(f.to.q)
+        ),
+        ForcedLeg::PressureLeadIn => format!(
+            "on the lead-in from q = 0 at V = {}{speed_unit} (not in the locus), between q = {} and {}",
+            sig(f.from.velocity),
+            sig(f.from.q),
+            sig(f.to.q)
+        ),
+        ForcedLeg::GainLeadIn { from, to } => format!(
+            "on the lead-in of the gains at q = 0, V = {}{speed_unit} (not in the locus), between {} and {} of \
+             their values",
+            sig(f.from.velocity),
+            sig(from),
+            sig(to)
+        ),
+    };
+    format!(
+        "forced step: {where_}: the roots did not match unambiguously at the smallest step; a branch may have \
+         switched roots there"
+    )
 }
 
 /// The text's line for an ambiguous step (`speed_unit` with its leading space, or empty).
@@ -687,4 +708,31 @@ pub fn run_one(args: &FlutterArgs) -> Result<(FlutterReport, Vec<PathBuf>)> {
         }
     }
     finish(args, &model, report, Some(&r))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use asero_flutter::{ForcedStep, LocusPoint};
+
+    fn point(q: f64, velocity: f64) -> LocusPoint {
+        LocusPoint { q, velocity, density: 1.0 }
+    }
+
+    /// Each leg says where its step was in the parameter that moved: the speeds on the
+    /// sweep, `q` on the pressure lead-in, the gains' fractions on their lead-in (whose
+    /// flight condition does not move).
+    #[test]
+    fn a_forced_step_names_what_moved() {
+        let at = |from, to, leg| forced_line(&ForcedStep { from, to, leg }, " ft/s");
+        let sweep = at(point(10.0, 100.0), point(12.1, 110.0), ForcedLeg::Sweep);
+        assert!(sweep.starts_with("forced step: between V = 100 and 110 ft/s (q = 10 to 12.1): "), "{sweep}");
+        let q = at(point(0.0, 100.0), point(5.0, 100.0), ForcedLeg::PressureLeadIn);
+        assert!(q.contains("lead-in from q = 0 at V = 100 ft/s (not in the locus), between q = 0 and 5:"), "{q}");
+        let gains = at(point(0.0, 100.0), point(0.0, 100.0), ForcedLeg::GainLeadIn { from: 0.25, to: 0.375 });
+        assert!(
+            gains.contains("gains at q = 0, V = 100 ft/s (not in the locus), between 0.25 and 0.375 of"),
+            "{gains}"
+        );
+    }
 }

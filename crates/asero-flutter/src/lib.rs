@@ -88,8 +88,8 @@ pub use asero_model::Status;
 pub use asero_statespace::{ClosedLoop, SystemFamily};
 pub use error::SearchError;
 pub use locus::{
-    Branch, FlutterSearch, ForcedStep, Locus, LocusPoint, LocusSettings, Origin, SearchDiagnostics, SweepProgress,
-    flutter_search, flutter_search_with_progress, label_roots, roots_at,
+    Branch, FlutterSearch, ForcedLeg, ForcedStep, Locus, LocusPoint, LocusSettings, Origin, SearchDiagnostics,
+    SweepProgress, flutter_search, flutter_search_with_progress, label_roots, roots_at,
 };
 pub use pk_check::{
     CheckNote, Crossing, CrossingKind, PkCheck, PkCheckDiagnostics, PkCheckPoint, PkCheckSettings, pk_check,

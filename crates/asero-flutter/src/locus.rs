@@ -182,9 +182,29 @@ pub struct ForcedStep {
     pub from: LocusPoint,
     /// The flight condition after it.
     pub to: LocusPoint,
-    /// On a lead-in (the gains from zero, or `q = 0` to the start of the sweep), which the
-    /// locus does not record, rather than on the sweep.
-    pub lead_in: bool,
+    /// Which leg of the search it was on; the lead-ins are not recorded in the locus.
+    pub leg: ForcedLeg,
+}
+
+/// The leg of the search a [`ForcedStep`] was on (JSON: `{"kind": "sweep"}`,
+/// `{"kind": "pressure_lead_in"}`, `{"kind": "gain_lead_in", "from": 0.5, "to": 0.75}`).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum ForcedLeg {
+    /// The recorded sweep: both ends are points of the locus.
+    Sweep,
+    /// The lead-in from `q = 0` to the start of the sweep, at the sweep's first speed (the
+    /// step's ends give the dynamic pressures).
+    PressureLeadIn,
+    /// The lead-in of a closed loop's gains from zero to their values, at `q = 0` and the
+    /// sweep's first speed (both ends of the step are that flight condition): between these
+    /// fractions of the gains.
+    GainLeadIn {
+        /// The fraction of the gains before the step.
+        from: f64,
+        /// The fraction after it.
+        to: f64,
+    },
 }
 
 /// The result of a flutter search.
@@ -513,7 +533,10 @@ impl<F: SystemFamily + ?Sized> Tracker<'_, F> {
 /// halves on demand.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Leg {
-    LeadIn,
+    /// The gains from zero (the parameter is their fraction).
+    Gains,
+    /// `q = 0` to the start of the sweep (the parameter is `q`).
+    Pressure,
     Sweep,
 }
 
@@ -576,7 +599,7 @@ pub fn flutter_search_with_progress<F: SystemFamily + ?Sized>(
     // Gains from zero to their value at q = 0 (closed loops are labelled by their open loop).
     if family.has_feedback() {
         let path = |t: f64| Ok((f0, family.system_with_gain_fraction(f0, t).map_err(SearchError::system)?));
-        advance(&mut tracker, &path, &mut state, &mut slope, 1.0, Leg::LeadIn, &mut sink, &mut None)?;
+        advance(&mut tracker, &path, &mut state, &mut slope, 1.0, Leg::Gains, &mut sink, &mut None)?;
         slope = None;
     }
     // From q = 0 to the start of the sweep (a q-sweep at the first speed).
@@ -587,7 +610,7 @@ pub fn flutter_search_with_progress<F: SystemFamily + ?Sized>(
             let f = FlightCondition::new(q, v0)?;
             Ok((f, family.system(f).map_err(SearchError::system)?))
         };
-        advance(&mut tracker, &path, &mut state, &mut slope, q_start, Leg::LeadIn, &mut sink, &mut None)?;
+        advance(&mut tracker, &path, &mut state, &mut slope, q_start, Leg::Pressure, &mut sink, &mut None)?;
     }
     // The sweep proper.
     state.p = lo;
@@ -722,12 +745,12 @@ fn advance<F: SystemFamily + ?Sized>(
     let start = state.p;
     let range = end - start;
     let h_max = match leg {
-        Leg::LeadIn => range,
+        Leg::Gains | Leg::Pressure => range,
         Leg::Sweep => settings.max_step_fraction * range,
     };
     let h_min = settings.min_step_fraction * range;
     let mut h = match leg {
-        Leg::LeadIn => range,
+        Leg::Gains | Leg::Pressure => range,
         Leg::Sweep => range / settings.initial_steps as f64,
     };
     let mut accepted = 0;
@@ -761,7 +784,12 @@ fn advance<F: SystemFamily + ?Sized>(
         }
         if !ok {
             let (from, to) = (state.flight.into(), flight.into());
-            tracker.forced.push(ForcedStep { from, to, lead_in: leg == Leg::LeadIn });
+            let leg = match leg {
+                Leg::Gains => ForcedLeg::GainLeadIn { from: state.p, to: p_new },
+                Leg::Pressure => ForcedLeg::PressureLeadIn,
+                Leg::Sweep => ForcedLeg::Sweep,
+            };
+            tracker.forced.push(ForcedStep { from, to, leg });
         }
         let moved = values
             .iter()

@@ -251,11 +251,52 @@ fn forced_steps_are_listed_where_they_were() {
     assert!(r.diagnostics.forced_steps > 0, "{:?}", r.diagnostics);
     assert_eq!(r.forced.len(), r.diagnostics.forced_steps);
     assert_eq!(r.status, asero_model::Status::Flagged);
-    for f in r.forced.iter().filter(|f| !f.lead_in) {
+    for f in r.forced.iter().filter(|f| f.leg == ForcedLeg::Sweep) {
         assert!(f.from.q < f.to.q && f.to.q <= 1.8, "{f:?}");
         assert!(r.locus.points.contains(&f.to) && r.locus.points.contains(&f.from), "{f:?} not on the locus");
     }
     // The default settings force none here (the first test), and list none.
     let r = flutter_search(&fam, sweep(1.8), &LocusSettings::default()).unwrap();
     assert!(r.forced.is_empty() && r.diagnostics.forced_steps == 0);
+}
+
+/// The crossing pair reached by a closed loop's gains rather than by `q`: the system at
+/// gain fraction `t` is the pair at `q = 1.8 t` (the sweep itself then changes nothing).
+struct GainCrossing(Synthetic);
+
+impl SystemFamily for GainCrossing {
+    type Error = StateSpaceError;
+    fn system(&self, flight: FlightCondition) -> Result<StateSpace, StateSpaceError> {
+        self.system_with_gain_fraction(flight, 1.0)
+    }
+    fn system_with_gain_fraction(&self, flight: FlightCondition, fraction: f64) -> Result<StateSpace, StateSpaceError> {
+        let mut sys = self.0.system(FlightCondition::new(1.8 * fraction, flight.velocity)?)?;
+        sys.flight = flight;
+        Ok(sys)
+    }
+    fn has_feedback(&self) -> bool {
+        true
+    }
+    fn semichord(&self) -> f64 {
+        1.0
+    }
+    fn k_max(&self) -> f64 {
+        1e9
+    }
+}
+
+/// A forced step on the gains' lead-in says so and where: between which fractions of the
+/// gains (in `0..=1`, increasing), at `q = 0` and the sweep's first speed — not the
+/// uninformative `V = v0 to v0, q = 0 to 0` of the flight conditions alone.
+#[test]
+fn forced_steps_on_the_gain_lead_in_give_the_gain_fractions() {
+    let fam = GainCrossing(crossing_pair());
+    let settings = LocusSettings { min_step_fraction: 0.02, max_relative_change: 1e-4, ..LocusSettings::default() };
+    let r = flutter_search(&fam, sweep(1.0), &settings).unwrap();
+    assert!(!r.forced.is_empty(), "{:?}", r.diagnostics);
+    for f in &r.forced {
+        let ForcedLeg::GainLeadIn { from, to } = f.leg else { panic!("{f:?} is not on the gains' lead-in") };
+        assert!((0.0..1.0).contains(&from) && from < to && to <= 1.0, "{f:?}");
+        assert!(f.from.q == 0.0 && f.to.q == 0.0 && f.from.velocity == 1.0 && f.to.velocity == 1.0, "{f:?}");
+    }
 }
