@@ -53,7 +53,8 @@ fn batch_sh_runs_every_case_and_gathers_one_table() {
         println!("skipped: bash is not installed (docs/scaling/batch.sh is a bash script)");
         return;
     }
-    let dir = std::env::temp_dir().join(format!("asero-cli-batch-script-{}", std::process::id()));
+    let tmp = tempfile::Builder::new().prefix("asero-cli-batch-script-").tempdir().unwrap();
+    let dir = tmp.path();
     std::fs::create_dir_all(dir.join("models")).unwrap();
     let samples = ["typical-section-3dof", "typical-section-ase"];
     for s in samples {
@@ -64,7 +65,7 @@ fn batch_sh_runs_every_case_and_gathers_one_table() {
     let list = dir.join("cases.txt");
     std::fs::write(&list, "# the two SI sections\nmodels/typical-section-3dof.ron\n\nmodels/typical-section-ase.ron\n")
         .unwrap();
-    let out = batch(&dir, &list);
+    let out = batch(dir, &list);
     let (stdout, stderr) = (String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
     let gathered = have("jq") || have("python3");
     assert_eq!(out.status.success(), gathered, "{stdout}\n{stderr}");
@@ -105,11 +106,10 @@ fn batch_sh_runs_every_case_and_gathers_one_table() {
 
     // A missing model fails its case only: the others still run, and the status says so.
     std::fs::write(&list, "models/typical-section-3dof.ron\nmodels/missing.ron\n").unwrap();
-    let out = batch(&dir, &list);
+    let out = batch(dir, &list);
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{stderr}");
     assert!(stderr.contains("FAILED 0002-missing") && stderr.contains("missing.ron"), "{stderr}");
     assert!(results.join("0001-typical-section-3dof.json").is_file());
     assert!(!results.join("0002-missing.json").exists());
-    std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -13,15 +13,16 @@ fn asero(args: &[&str]) -> (bool, String, String) {
     (out.status.success(), String::from_utf8_lossy(&out.stdout).into(), String::from_utf8_lossy(&out.stderr).into())
 }
 
-fn temp_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("asero-build-test-{name}-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
+/// A fresh directory for one test, removed with everything in it when the guard drops
+/// (`tempfile`: a unique name, so tests of one run never share it).
+fn temp_dir(name: &str) -> tempfile::TempDir {
+    tempfile::Builder::new().prefix(&format!("asero-build-test-{name}-")).tempdir().unwrap()
 }
 
 #[test]
 fn build_writes_the_library_model() {
-    let dir = temp_dir("ok");
+    let tmp = temp_dir("ok");
+    let dir = tmp.path();
     for ext in ["ron", "json"] {
         let out = dir.join(format!("fighter.{ext}"));
         let (ok, stdout, err) = asero(&["build", "fixtures/planform/fighter-wing.ron", "--out", out.to_str().unwrap()]);
@@ -36,12 +37,12 @@ fn build_writes_the_library_model() {
         // print floats to round-trip).
         assert_eq!(written, asero_wing::Samples::fighter_wing());
     }
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
 fn a_bad_planform_names_the_file_and_the_field() {
-    let dir = temp_dir("bad");
+    let tmp = temp_dir("bad");
+    let dir = tmp.path();
     let text = std::fs::read_to_string(root().join("fixtures/planform/fighter-wing.ron")).unwrap();
     let bad = dir.join("bad.ron");
     std::fs::write(&bad, text.replacen("hinge: 0.75", "hinge: 1.2", 1)).unwrap();
@@ -56,5 +57,4 @@ fn a_bad_planform_names_the_file_and_the_field() {
     assert!(!out.exists(), "no output is written on an error");
     let (ok, _, err) = asero(&["build", "no/such/planform.ron", "--out", out.to_str().unwrap()]);
     assert!(!ok && err.contains("no/such/planform.ron: cannot read"), "{err}");
-    std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -7,7 +7,7 @@
 //! command's first write fails with `BrokenPipe` however fast it runs.
 
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output, Stdio};
 
 const BIN: &str = env!("CARGO_BIN_EXE_asero");
@@ -16,10 +16,10 @@ fn fixture(name: &str) -> String {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures").join(name).to_string_lossy().into()
 }
 
-fn temp_dir(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("asero-cli-{tag}-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
+/// A fresh directory for one test, removed with everything in it when the guard drops
+/// (`tempfile`: a unique name, so tests of one run never share it).
+fn temp_dir(tag: &str) -> tempfile::TempDir {
+    tempfile::Builder::new().prefix(&format!("asero-cli-{tag}-")).tempdir().unwrap()
 }
 
 /// A pipe without a reader: the stdin of `asero --version`, which has exited. A probe
@@ -63,7 +63,8 @@ fn closed_stderr(args: &[&str], env: &[(&str, &str)]) -> Output {
 #[test]
 fn closed_stdout_ends_quietly_with_141() {
     let model = fixture("typical-section-2dof.ron");
-    let dir = temp_dir("closed-stdout");
+    let tmp = temp_dir("closed-stdout");
+    let dir = tmp.path();
     let built = dir.join("wing.ron");
     let planform = fixture("planform/fighter-wing.ron");
     let fit = ["--lags", "2"];
@@ -95,7 +96,6 @@ fn closed_stdout_ends_quietly_with_141() {
         // nothing about the closed pipe, and no panic.
         assert!(!err.contains("panicked") && !err.contains("error"), "{args:?}: {err}");
     }
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]

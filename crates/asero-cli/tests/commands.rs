@@ -1,7 +1,7 @@
 //! The numerical commands end to end: `fit`, `ss`, `roots`, `flutter`, on the shipped
 //! fixtures, and their bad-input errors.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
 /// The `--loci` CSV's header (docs/flutter-format.md, "V-g-f tables").
@@ -17,15 +17,16 @@ fn asero(args: &[&str]) -> (bool, String, String) {
     (out.status.success(), String::from_utf8_lossy(&out.stdout).into(), String::from_utf8_lossy(&out.stderr).into())
 }
 
-fn temp_dir(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("asero-cli-{tag}-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
+/// A fresh directory for one test, removed with everything in it when the guard drops
+/// (`tempfile`: a unique name, so tests of one run never share it).
+fn temp_dir(tag: &str) -> tempfile::TempDir {
+    tempfile::Builder::new().prefix(&format!("asero-cli-{tag}-")).tempdir().unwrap()
 }
 
 #[test]
 fn fit_json_and_fit_file_round_trip_into_ss() {
-    let dir = temp_dir("fit");
+    let tmp = temp_dir("fit");
+    let dir = tmp.path();
     let fit = dir.join("fit.ron");
     let model = fixture("typical-section-ase.ron");
     let (ok, out, err) = asero(&["fit", &model, "--lags", "4", "--out", fit.to_str().unwrap(), "--json"]);
@@ -64,12 +65,12 @@ fn fit_json_and_fit_file_round_trip_into_ss() {
     assert_eq!(n, 13);
     assert_eq!(saved["partition"][2]["name"], "x_a");
     assert_eq!(saved["outputs"].as_array().unwrap().len(), 2);
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
 fn flutter_json_finds_the_reference_point_and_writes_loci() {
-    let dir = temp_dir("flutter");
+    let tmp = temp_dir("flutter");
+    let dir = tmp.path();
     let loci = dir.join("loci.csv");
     let (ok, out, err) = asero(&[
         "flutter",
@@ -98,7 +99,7 @@ fn flutter_json_finds_the_reference_point_and_writes_loci() {
     let csv = std::fs::read_to_string(&loci).unwrap();
     assert!(csv.starts_with(VGF_CSV_HEADER), "{}", csv.lines().next().unwrap());
     assert!(csv.lines().count() > 100);
-    std::fs::remove_dir_all(&dir).unwrap();
+    std::fs::remove_dir_all(dir).unwrap();
     // The frequency-domain methods report their status with the counters behind it, and
     // find the same point on the tabulated data (the Hodges–Pierce reference above; the
     // sample's 2-DOF tables are dense enough for 2e-3).
@@ -188,7 +189,8 @@ fn roots_are_labelled() {
 #[test]
 fn bad_input_is_a_clear_error() {
     let model = fixture("typical-section-ase.ron");
-    let dir = temp_dir("bad");
+    let tmp = temp_dir("bad");
+    let dir = tmp.path();
     let other_fit = dir.join("other.ron");
     let other_fit = other_fit.to_str().unwrap();
     let (ok, _, err) = asero(&["fit", &fixture("typical-section-2dof.ron"), "--out", other_fit]);
@@ -210,12 +212,12 @@ fn bad_input_is_a_clear_error() {
         assert!(err.contains(needle), "{args:?}: '{err}' lacks '{needle}'");
         assert!(!err.contains("panicked"), "{err}");
     }
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
 fn systems_and_fits_export_to_matlab_numpy_and_csv() {
-    let dir = temp_dir("export");
+    let tmp = temp_dir("export");
+    let dir = tmp.path();
     let model = fixture("typical-section-ase.ron");
     for (ext, magic) in
         [("mat", &b"MATLAB 5.0 MAT-file"[..]), ("npz", &b"PK\x03\x04"[..]), ("csv", &b"matrix,row,col,value"[..])]
@@ -233,5 +235,4 @@ fn systems_and_fits_export_to_matlab_numpy_and_csv() {
     }
     let (ok, _, err) = asero(&["fit", &model, "--out", dir.join("fit.txt").to_str().unwrap()]);
     assert!(!ok && err.contains("fit.txt") && err.contains(".ron or .json"), "{err}");
-    std::fs::remove_dir_all(&dir).unwrap();
 }

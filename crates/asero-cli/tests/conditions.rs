@@ -13,10 +13,10 @@ fn fixture(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures").join(name)
 }
 
-fn temp_dir(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("asero-cli-{tag}-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
+/// A fresh directory for one test, removed with everything in it when the guard drops
+/// (`tempfile`: a unique name, so tests of one run never share it).
+fn temp_dir(tag: &str) -> tempfile::TempDir {
+    tempfile::Builder::new().prefix(&format!("asero-cli-{tag}-")).tempdir().unwrap()
 }
 
 /// The typical section (SI) with its tables declared at Mach `mach` (and, with `second`,
@@ -57,8 +57,9 @@ fn lowest_onset(report: &serde_json::Value) -> f64 {
 
 #[test]
 fn the_matched_point_is_where_a_plain_run_flutters_at_mach_times_a() {
-    let dir = temp_dir("matched");
-    let model = section_at(&dir, 0.95, None, true);
+    let tmp = temp_dir("matched");
+    let dir = tmp.path();
+    let model = section_at(dir, 0.95, None, true);
     let (ok, out, err) = asero(&[
         "flutter",
         &model,
@@ -101,9 +102,10 @@ fn the_matched_point_is_where_a_plain_run_flutters_at_mach_times_a() {
 
 #[test]
 fn a_range_without_a_sign_change_says_so() {
-    let dir = temp_dir("matched-none");
+    let tmp = temp_dir("matched-none");
+    let dir = tmp.path();
     // Mach 0.5: M a is far below the flutter speed at every altitude.
-    let model = section_at(&dir, 0.5, None, true);
+    let model = section_at(dir, 0.5, None, true);
     let (ok, out, err) = asero(&["flutter", &model, "--matched-point", "--altitude", "0:4km:2km", "--lags", "4"]);
     assert!(ok, "{err}");
     assert!(
@@ -115,8 +117,9 @@ fn a_range_without_a_sign_change_says_so() {
 
 #[test]
 fn altitudes_eas_and_density_lists_are_conditions() {
-    let dir = temp_dir("conditions");
-    let model = section_at(&dir, 0.0, None, true);
+    let tmp = temp_dir("conditions");
+    let dir = tmp.path();
+    let model = section_at(dir, 0.0, None, true);
     let (ok, out, err) = asero(&[
         "flutter",
         &model,
@@ -155,8 +158,9 @@ fn altitudes_eas_and_density_lists_are_conditions() {
 
 #[test]
 fn each_mach_set_of_a_list_is_run() {
-    let dir = temp_dir("mach-list");
-    let model = section_at(&dir, 0.3, Some(0.6), true);
+    let tmp = temp_dir("mach-list");
+    let dir = tmp.path();
+    let model = section_at(dir, 0.3, Some(0.6), true);
     let (ok, out, err) = asero(&[
         "flutter",
         &model,
@@ -183,13 +187,14 @@ fn each_mach_set_of_a_list_is_run() {
 
 #[test]
 fn bad_conditions_are_clear_errors() {
-    let dir = temp_dir("conditions-bad");
-    let no_units = section_at(&dir, 0.0, None, false);
+    let tmp = temp_dir("conditions-bad");
+    let dir = tmp.path();
+    let no_units = section_at(dir, 0.0, None, false);
     let (ok, _, err) = asero(&["flutter", &no_units, "--altitude", "0", "--v-max", "400"]);
     assert!(!ok && err.contains("needs the model's unit system") && err.contains("units: si"), "{err}");
     let (ok, _, err) = asero(&["flutter", &no_units, "--density", "1.2", "--eas", "--v-max", "400"]);
     assert!(!ok && err.contains("--eas needs the model's unit system"), "{err}");
-    let model = section_at(&dir, 0.0, None, true);
+    let model = section_at(dir, 0.0, None, true);
     for bad in ["nan", "90km", "1e308", "0:1e9:1", "5 miles", "10:0:1", ""] {
         let (ok, _, err) = asero(&["flutter", &model, "--altitude", bad, "--v-max", "400"]);
         assert!(!ok && err.contains("altitude"), "{bad}: {err}");

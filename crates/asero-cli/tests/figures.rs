@@ -4,7 +4,7 @@
 //! checked to show the data of interest and not much more, and its axis labels checked to
 //! carry units. docs/plots.md lists the figures.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output};
 
 fn fixture(name: &str) -> String {
@@ -21,10 +21,10 @@ fn json(out: &Output) -> serde_json::Value {
     serde_json::from_slice(&out.stdout).expect("JSON on stdout")
 }
 
-fn temp_dir(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("asero-figures-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
+/// A fresh directory for one test, removed with everything in it when the guard drops
+/// (`tempfile`: a unique name, so tests of one run never share it).
+fn temp_dir(tag: &str) -> tempfile::TempDir {
+    tempfile::Builder::new().prefix(&format!("asero-figures-{tag}-")).tempdir().unwrap()
 }
 
 /// One panel of a figure as its SVG's metadata states it.
@@ -98,7 +98,8 @@ fn has_unit(label: &str) -> bool {
 
 #[test]
 fn fit_term_figures() {
-    let dir = temp_dir("fit");
+    let tmp = temp_dir("fit");
+    let dir = tmp.path().join("out");
     let v = json(&asero(&[
         "fit",
         &fixture("typical-section-ase.ron"),
@@ -121,12 +122,12 @@ fn fit_term_figures() {
             assert!(has_unit(&panel.x_label) && has_unit(&panel.y_label), "{panel:?}");
         }
     }
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
 fn fit_lag_sweep_figures() {
-    let dir = temp_dir("fit-lags");
+    let tmp = temp_dir("fit-lags");
+    let dir = tmp.path().join("out");
     let model = fixture("typical-section-2dof.ron");
     let args =
         ["fit", &model, "--lags", "1..4", "--density", "1", "--v-max", "4", "--plot", dir.to_str().unwrap(), "--json"];
@@ -151,12 +152,12 @@ fn fit_lag_sweep_figures() {
         assert_eq!(panel.series.len(), 2);
         shows(panel.x, 1.0, 4.0, "fit-lags-flutter");
     }
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
 fn study_figures() {
-    let dir = temp_dir("study");
+    let tmp = temp_dir("study");
+    let dir = tmp.path().join("out");
     let v = json(&asero(&[
         "study",
         &fixture("typical-section-3dof.ron"),
@@ -195,13 +196,13 @@ fn study_figures() {
         let (lo, hi) = min_max(n);
         assert!(panel.x.0 <= lo && panel.x.1 >= hi, "{panel:?}");
     }
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
 fn special_constraint_study_figures() {
     // Figs. 5-8 (special block) and regular vs special side by side, against the JSON.
-    let dir = temp_dir("study-special");
+    let tmp = temp_dir("study-special");
+    let dir = tmp.path().join("out");
     let v = json(&asero(&[
         "study",
         &fixture("typical-section-3dof.ron"),
@@ -249,12 +250,12 @@ fn special_constraint_study_figures() {
         shows(panel.y, lo, hi, method);
     }
     assert!(!dir.join("study-special-closed-loop.svg").exists(), "no --gains, no closed loop");
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
 fn response_figures() {
-    let dir = temp_dir("response");
+    let tmp = temp_dir("response");
+    let dir = tmp.path().join("out");
     let v = json(&asero(&[
         "response",
         &fixture("typical-section-ase.ron"),
@@ -299,12 +300,12 @@ fn response_figures() {
         shows(p[0].x, 0.0, t_end, f);
         assert!(has_unit(&p[0].x_label) && has_unit(&p[0].y_label), "{f}: {} / {}", p[0].x_label, p[0].y_label);
     }
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
 fn root_locus_figure() {
-    let dir = temp_dir("locus");
+    let tmp = temp_dir("locus");
+    let dir = tmp.path().join("out");
     let csv = dir.with_extension("csv");
     let v = json(&asero(&[
         "flutter",
@@ -363,6 +364,4 @@ fn root_locus_figure() {
         assert!(m.2.contains("m/s") && m.2.contains("Hz"), "{}", m.2);
     }
     assert!(has_unit(&panel.x_label) && has_unit(&panel.y_label), "{panel:?}");
-    std::fs::remove_dir_all(&dir).unwrap();
-    std::fs::remove_file(&csv).unwrap();
 }

@@ -139,8 +139,8 @@ fn sample_command_lists_writes_and_rejects() {
     assert_eq!(asero_model::Model::from_ron_str(&out).unwrap(), asero_aero::Samples::typical_section_2dof());
     let (ok, _, err) = asero(&["sample", "no-such-sample"]);
     assert!(!ok && err.contains("unknown sample 'no-such-sample'") && err.contains("goland"), "{err}");
-    let dir = std::env::temp_dir().join(format!("asero-sample-test-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let tmp = tempfile::Builder::new().prefix("asero-sample-test-").tempdir().unwrap();
+    let dir = tmp.path();
     let out_path = dir.join("s.json");
     let (ok, _, err) = asero(&["sample", "goland", "--out", out_path.to_str().unwrap()]);
     assert!(ok, "{err}");
@@ -149,5 +149,4 @@ fn sample_command_lists_writes_and_rejects() {
     let (ok, _, err) = asero(&["sample", "goland", "--out", dir.join("s.txt").to_str().unwrap()]);
     assert!(!ok && err.contains("s.txt"), "{err}");
     assert!(!dir.join("s.txt").exists(), "no output on error");
-    std::fs::remove_dir_all(&dir).unwrap();
 }

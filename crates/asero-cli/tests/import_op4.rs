@@ -18,10 +18,10 @@ fn asero(args: &[&str]) -> (bool, String, String) {
     (out.status.success(), String::from_utf8_lossy(&out.stdout).into(), String::from_utf8_lossy(&out.stderr).into())
 }
 
-fn temp_dir(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("asero-cli-op4-{tag}-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
+/// A fresh directory for one test, removed with everything in it when the guard drops
+/// (`tempfile`: a unique name, so tests of one run never share it).
+fn temp_dir(tag: &str) -> tempfile::TempDir {
+    tempfile::Builder::new().prefix(&format!("asero-cli-op4-{tag}-")).tempdir().unwrap()
 }
 
 /// The script's expectations for one of its files.
@@ -98,7 +98,8 @@ fn check_model(model: &Model, e: &Value) {
 
 #[test]
 fn each_stacked_file_imports_to_the_scripts_tables() {
-    let dir = temp_dir("tables");
+    let tmp = temp_dir("tables");
+    let dir = tmp.path();
     for file in ["op4_stacked_records.op4", "op4_stacked_side.op4", "op4_stacked_per_mach.op4"] {
         let e = expected(file);
         for ext in ["ron", "json"] {
@@ -123,12 +124,12 @@ fn each_stacked_file_imports_to_the_scripts_tables() {
             assert!(stdout.contains("gust 'vertical': per unit gust angle"), "{stdout}");
         }
     }
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
 fn the_report_says_what_was_dropped_and_what_is_missing() {
-    let dir = temp_dir("report");
+    let tmp = temp_dir("report");
+    let dir = tmp.path();
     let e = expected("op4_stacked_records.op4");
     let (ok, stdout, stderr) = import(&reference("op4_stacked_records.op4"), &script_args(&e), &dir.join("m.ron"));
     assert!(ok, "{stderr}");
@@ -161,7 +162,6 @@ fn the_report_says_what_was_dropped_and_what_is_missing() {
     assert!(ok, "{stderr}");
     assert!(stdout.contains("control 'tab': column 5, no mass coupling, actuator a0 = 1000000, a1 = 30000, a2 = 300"));
     assert!(stdout.contains("units not given (--units)"), "{stdout}");
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 /// `asero import-op4` on `file` with `args` fails with status 1, each needle on stderr, the
@@ -169,7 +169,8 @@ fn the_report_says_what_was_dropped_and_what_is_missing() {
 fn refused(file: &Path, args: &[String], needles: &[&str]) -> String {
     // A fresh folder per call (tests run in parallel), never beside the fixtures.
     static CALLS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
-    let dir = temp_dir(&format!("refused-{}", CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed)));
+    let tmp = temp_dir(&format!("refused-{}", CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed)));
+    let dir = tmp.path();
     let out = dir.join("model.ron");
     let (ok, stdout, stderr) = import(file, args, &out);
     assert!(!ok, "accepted: {stdout}");
@@ -180,8 +181,8 @@ fn refused(file: &Path, args: &[String], needles: &[&str]) -> String {
     }
     assert_eq!(stderr.lines().count(), 1, "one line: {stderr}");
     assert!(!out.exists(), "{} written", out.display());
-    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0, "a file left in {}", dir.display());
-    std::fs::remove_dir_all(&dir).unwrap();
+    assert_eq!(std::fs::read_dir(dir).unwrap().count(), 0, "a file left in {}", dir.display());
+    std::fs::remove_dir_all(dir).unwrap();
     stderr
 }
 
@@ -209,7 +210,8 @@ fn a_validation_message_is_printed_once() {
 
 #[test]
 fn bad_files_are_refused_naming_the_file_matrix_and_position() {
-    let dir = temp_dir("bad");
+    let tmp = temp_dir("bad");
+    let dir = tmp.path();
     let e = expected("op4_stacked_records.op4");
     let args = script_args(&e);
     let text = std::fs::read_to_string(reference("op4_stacked_records.op4")).unwrap();
@@ -278,7 +280,6 @@ fn bad_files_are_refused_naming_the_file_matrix_and_position() {
     std::fs::write(&bin, &side[..side.len() - 30]).unwrap();
     let side_args = script_args(&expected("op4_stacked_side.op4"));
     refused(&bin, &side_args, &[&format!("{}: byte", bin.display()), "(matrix QHHL)", "ends early"]);
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
@@ -365,7 +366,8 @@ fn import_beyond_the_model_limits_writes_nothing() {
         Op4Matrix::complex("QHH", n, 3 * n, Form::Rectangular, Precision::Double, q),
     ];
     let options = WriteOptions { layout: Layout::Sparse, ..WriteOptions::new(Encoding::Ascii) };
-    let dir = temp_dir("too-many-modes");
+    let tmp = temp_dir("too-many-modes");
+    let dir = tmp.path();
     let file = dir.join("big.op4");
     std::fs::write(&file, op4::write(&matrices, &options).unwrap()).unwrap();
     let out = dir.join("big.ron");
@@ -388,5 +390,4 @@ fn import_beyond_the_model_limits_writes_nothing() {
     assert!(!ok, "the import must fail");
     assert!(err.contains("big.op4: 1001 modes is more than the limit of 1000 (MAX_MODES"), "{err}");
     assert!(!out.exists(), "no model file is written");
-    std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -3,7 +3,7 @@
 //! numeric flag range-checked as it is parsed, and no output written over an input.
 //! Each error names the limit, the field or the range.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output};
 
 fn fixture(name: &str) -> String {
@@ -18,10 +18,10 @@ fn stderr(out: &Output) -> String {
     String::from_utf8_lossy(&out.stderr).into()
 }
 
-fn temp_dir(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("asero-cli-limits-{tag}-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
+/// A fresh directory for one test, removed with everything in it when the guard drops
+/// (`tempfile`: a unique name, so tests of one run never share it).
+fn temp_dir(tag: &str) -> tempfile::TempDir {
+    tempfile::Builder::new().prefix(&format!("asero-cli-limits-{tag}-")).tempdir().unwrap()
 }
 
 /// Runs `args`, expects failure with `status` and every needle in stderr, and no panic.
@@ -37,7 +37,8 @@ fn fails(args: &[&str], status: i32, needles: &[&str]) {
 
 #[test]
 fn out_equal_to_input_is_refused() {
-    let dir = temp_dir("out");
+    let tmp = temp_dir("out");
+    let dir = tmp.path();
     let model = dir.join("m.ron");
     std::fs::copy(fixture("typical-section-2dof.ron"), &model).unwrap();
     let original = std::fs::read(&model).unwrap();
@@ -79,12 +80,12 @@ fn out_equal_to_input_is_refused() {
     // Another path is fine.
     let other = dir.join("fit.ron");
     assert!(asero(&["fit", m, "--lags", "2", "--out", other.to_str().unwrap()]).status.success());
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
 fn device_input_is_refused() {
-    let dir = temp_dir("device");
+    let tmp = temp_dir("device");
+    let dir = tmp.path();
     let zero = dir.join("zero.ron");
     std::os::unix::fs::symlink("/dev/zero", &zero).unwrap();
     let z = zero.to_str().unwrap();
@@ -107,12 +108,12 @@ fn device_input_is_refused() {
     if Command::new("mkfifo").arg(&fifo).status().is_ok_and(|s| s.success()) {
         fails(&["check", fifo.to_str().unwrap()], 1, &["is a FIFO", refused]);
     }
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
 fn oversized_input_is_refused_before_reading() {
-    let dir = temp_dir("big");
+    let tmp = temp_dir("big");
+    let dir = tmp.path();
     let big = dir.join("big.ron");
     // Sparse: 257 MiB of length, no disk blocks.
     std::fs::File::create(&big).unwrap().set_len(257 << 20).unwrap();
@@ -121,17 +122,17 @@ fn oversized_input_is_refused_before_reading() {
         1,
         &["big.ron: its size, 269484032 bytes,", "limit of 268435456 bytes (256 MiB)", "MAX_INPUT_BYTES", "limits.rs"],
     );
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 /// The 2-DOF section's model (the sample, as JSON) with `extra_gusts` more gusts (each a
 /// column of Q) and, with `n_tables`, that many tables.
 fn wide_model(extra_gusts: usize, n_tables: Option<usize>) -> String {
-    let dir = temp_dir("wide-src");
+    let tmp = temp_dir("wide-src");
+    let dir = tmp.path();
     let json = dir.join("m.json");
     assert!(asero(&["sample", "typical-section-2dof", "--out", json.to_str().unwrap()]).status.success());
     let mut m: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
-    std::fs::remove_dir_all(&dir).unwrap();
+    std::fs::remove_dir_all(dir).unwrap();
     for i in 0..extra_gusts {
         m["gusts"].as_array_mut().unwrap().push(serde_json::json!({ "name": format!("g{i}") }));
     }
@@ -158,7 +159,8 @@ fn wide_model(extra_gusts: usize, n_tables: Option<usize>) -> String {
 
 #[test]
 fn model_sizes_and_lag_states_are_limited() {
-    let dir = temp_dir("sizes");
+    let tmp = temp_dir("sizes");
+    let dir = tmp.path();
     let write = |name: &str, text: String| {
         let p = dir.join(name);
         std::fs::write(&p, text).unwrap();
@@ -186,7 +188,6 @@ fn model_sizes_and_lag_states_are_limited() {
     fails(&["fit", &model, "--roots", &roots.join(",")], 1, &["101 lag coefficients", "limit of 100 lags (MAX_LAGS"]);
     fails(&["fit", &model, "--lags", "99999999999"], 2, &["limit of 100 (MAX_LAGS"]);
     fails(&["fit", &model, "--lags", "1..99999999999"], 2, &["limit of 100 (MAX_LAGS"]);
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]

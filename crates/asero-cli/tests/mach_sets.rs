@@ -1,7 +1,7 @@
 //! `--mach` on a model with several Mach sets: the set is picked, a fit file remembers its
 //! Mach number and is refused for another set, a Mach number the model lacks is named.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
 fn asero(args: &[&str]) -> (bool, String, String) {
@@ -9,10 +9,10 @@ fn asero(args: &[&str]) -> (bool, String, String) {
     (out.status.success(), String::from_utf8_lossy(&out.stdout).into(), String::from_utf8_lossy(&out.stderr).into())
 }
 
-fn temp_dir(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("asero-cli-{tag}-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
+/// A fresh directory for one test, removed with everything in it when the guard drops
+/// (`tempfile`: a unique name, so tests of one run never share it).
+fn temp_dir(tag: &str) -> tempfile::TempDir {
+    tempfile::Builder::new().prefix(&format!("asero-cli-{tag}-")).tempdir().unwrap()
 }
 
 /// The typical section with a second Mach set (Mach 0.7: the same tables scaled by 1.3, so
@@ -44,8 +44,9 @@ fn max_term_error(json: &str) -> f64 {
 
 #[test]
 fn mach_picks_the_set_and_a_fit_file_remembers_it() {
-    let dir = temp_dir("mach-sets");
-    let (two, alone) = models(&dir);
+    let tmp = temp_dir("mach-sets");
+    let dir = tmp.path();
+    let (two, alone) = models(dir);
     // Without --mach: the first set, with a note naming the sets.
     let (ok, _, err) = asero(&["fit", &two, "--lags", "4", "--json"]);
     assert!(ok, "{err}");
@@ -75,8 +76,9 @@ fn mach_picks_the_set_and_a_fit_file_remembers_it() {
 
 #[test]
 fn a_mach_number_the_model_lacks_is_named() {
-    let dir = temp_dir("mach-lacks");
-    let (two, _) = models(&dir);
+    let tmp = temp_dir("mach-lacks");
+    let dir = tmp.path();
+    let (two, _) = models(dir);
     let (ok, _, err) = asero(&["fit", &two, "--mach", "0.9", "--lags", "4"]);
     assert!(!ok && err.contains("no Mach set at Mach 0.9") && err.contains("0, 0.7"), "{err}");
     let (ok, _, err) = asero(&["fit", &two, "--mach", "0,0.7", "--lags", "4"]);

@@ -3,7 +3,7 @@
 //! content, output errors that name the path given, files with a byte-order mark,
 //! `sample --list`, `check --json`, and one `... written to PATH` line per file written.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
 fn fixture(name: &str) -> String {
@@ -15,10 +15,10 @@ fn asero(args: &[&str]) -> (bool, String, String) {
     (out.status.success(), String::from_utf8_lossy(&out.stdout).into(), String::from_utf8_lossy(&out.stderr).into())
 }
 
-fn temp_dir(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("asero-polish-{tag}-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
+/// A fresh directory for one test, removed with everything in it when the guard drops
+/// (`tempfile`: a unique name, so tests of one run never share it).
+fn temp_dir(tag: &str) -> tempfile::TempDir {
+    tempfile::Builder::new().prefix(&format!("asero-polish-{tag}-")).tempdir().unwrap()
 }
 
 /// The 2-DOF section with its modes renamed (`h` → `plunge`, `alpha` → `alpha`), written
@@ -88,7 +88,8 @@ fn the_study_header_is_words_with_units_not_debug_text() {
 
 #[test]
 fn numbers_are_significant_digits_with_an_exponent_where_needed() {
-    let dir = temp_dir("numbers");
+    let tmp = temp_dir("numbers");
+    let dir = tmp.path();
     // A last table at k = 1e99 (the model file allows magnitudes up to 1e100): `{}` would
     // print it as 100 digits.
     let text = std::fs::read_to_string(fixture("typical-section-2dof.ron")).unwrap();
@@ -114,14 +115,14 @@ fn numbers_are_significant_digits_with_an_exponent_where_needed() {
             assert!(digits <= 6, "{word} in\n{out}");
         }
     }
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
 fn tables_are_sized_to_long_names() {
-    let dir = temp_dir("tables");
+    let tmp = temp_dir("tables");
+    let dir = tmp.path();
     let long = "first_bending_mode_of_the_outboard_wing_panel";
-    let model = renamed_section(&dir, long);
+    let model = renamed_section(dir, long);
     let (ok, out, err) = asero(&["roots", &model, "--lags", "2", "--q", "1", "--velocity", "2"]);
     assert!(ok, "{err}");
     let lines: Vec<&str> = out.lines().collect();
@@ -139,12 +140,12 @@ fn tables_are_sized_to_long_names() {
     assert!(rows[1].trim_start().starts_with(long), "{matrix}");
     let ends = header_ends(rows[0], &[long, "alpha", "gust"]);
     assert_right_aligned(&rows[1..], &ends, matrix);
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
 fn an_output_in_a_missing_folder_names_the_path_given() {
-    let dir = temp_dir("nosuchdir");
+    let tmp = temp_dir("nosuchdir");
+    let dir = tmp.path();
     let out = dir.join("nosuchdir").join("fit.ron");
     let (ok, stdout, err) =
         asero(&["fit", &fixture("typical-section-2dof.ron"), "--lags", "2", "--out", out.to_str().unwrap()]);
@@ -185,12 +186,12 @@ fn an_output_in_a_missing_folder_names_the_path_given() {
     assert!(!ok);
     assert!(err.contains(&format!("{}: cannot write", out.display())) && err.contains("is not a folder"), "{err}");
     assert!(!err.contains(".tmp"), "{err}");
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
 fn files_with_a_byte_order_mark_read_and_utf16_is_named() {
-    let dir = temp_dir("bom");
+    let tmp = temp_dir("bom");
+    let dir = tmp.path();
     let (_, plain, _) = asero(&["check", &fixture("two-mode-example.json")]);
     for name in ["two-mode-example.json", "two-mode-example.ron"] {
         let mut bytes = vec![0xEF, 0xBB, 0xBF];
@@ -221,7 +222,6 @@ fn files_with_a_byte_order_mark_read_and_utf16_is_named() {
     let (ok, _, err) = asero(&["check", path.to_str().unwrap()]);
     assert!(!ok);
     assert!(err.contains("utf16.json") && err.contains("UTF-16 little-endian") && err.contains("UTF-8"), "{err}");
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
@@ -292,7 +292,8 @@ fn check_json_is_the_summary_as_data() {
 
 #[test]
 fn every_file_written_is_named_once_on_stdout() {
-    let dir = temp_dir("written");
+    let tmp = temp_dir("written");
+    let dir = tmp.path();
     let model = fixture("typical-section-ase.ron");
     let p = |name: &str| dir.join(name).to_string_lossy().into_owned();
     let flight = ["--q", "2000", "--velocity", "150"];
@@ -344,5 +345,4 @@ fn every_file_written_is_named_once_on_stdout() {
     assert!(ok, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(v["out"], p("fit2.ron"));
-    std::fs::remove_dir_all(&dir).unwrap();
 }

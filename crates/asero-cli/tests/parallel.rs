@@ -5,7 +5,7 @@
 //! command line; bad `--jobs` values and bad batch entries are refused naming the value or
 //! the file.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output};
 
 fn asero(args: &[&str]) -> Output {
@@ -27,10 +27,10 @@ fn fixture(name: &str) -> String {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures").join(name).to_string_lossy().into_owned()
 }
 
-fn temp_dir(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("asero-cli-parallel-{tag}-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
+/// A fresh directory for one test, removed with everything in it when the guard drops
+/// (`tempfile`: a unique name, so tests of one run never share it).
+fn temp_dir(tag: &str) -> tempfile::TempDir {
+    tempfile::Builder::new().prefix(&format!("asero-cli-parallel-{tag}-")).tempdir().unwrap()
 }
 
 /// `args` with `--jobs 1` and with `--jobs 2`: stdout and stderr byte for byte the same.
@@ -82,8 +82,9 @@ fn several_flight_conditions_are_the_same_on_one_thread_and_two() {
 
 #[test]
 fn several_models_print_what_each_prints_alone_in_the_order_given() {
-    let dir = temp_dir("models");
-    let models = mass_cases(&dir, &[1.0, 1.2, 0.8]);
+    let tmp = temp_dir("models");
+    let dir = tmp.path();
+    let models = mass_cases(dir, &[1.0, 1.2, 0.8]);
     let refs: Vec<&str> = models.iter().map(String::as_str).collect();
     let args = [&["flutter"][..], &refs, &SWEEP].concat();
     let out = serial_equals_parallel(&args);
@@ -133,13 +134,13 @@ fn several_models_print_what_each_prints_alone_in_the_order_given() {
     for (x, y) in b.as_array().unwrap().iter().zip(entries) {
         assert_eq!(x["report"], y["report"]);
     }
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
 fn each_model_writes_its_own_files() {
-    let dir = temp_dir("files");
-    let models = mass_cases(&dir, &[1.0, 1.2]);
+    let tmp = temp_dir("files");
+    let dir = tmp.path();
+    let models = mass_cases(dir, &[1.0, 1.2]);
     let loci = dir.join("vgf.csv").to_string_lossy().into_owned();
     let out =
         ok(&["flutter", &models[0], &models[1], "--loci", &loci, "--density", "1", "--v-max", "4", "--lags", "4"]);
@@ -157,13 +158,13 @@ fn each_model_writes_its_own_files() {
     let err = text(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{err}");
     assert!(err.contains(&models[0]) && err.contains(&twin) && err.contains("'mass-1'"), "{err}");
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
 fn bad_models_in_a_batch_are_named_before_any_work() {
-    let dir = temp_dir("bad");
-    let models = mass_cases(&dir, &[1.0]);
+    let tmp = temp_dir("bad");
+    let dir = tmp.path();
+    let models = mass_cases(dir, &[1.0]);
     let list = dir.join("cases.txt");
     std::fs::write(&list, format!("{}\n# next one is missing\nnot-there.ron\n", models[0])).unwrap();
     let list = list.to_string_lossy().into_owned();
@@ -181,7 +182,6 @@ fn bad_models_in_a_batch_are_named_before_any_work() {
     // Neither a model nor --batch.
     let out = asero(&["flutter", "--density", "1", "--v-max", "4"]);
     assert_eq!(out.status.code(), Some(2));
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]

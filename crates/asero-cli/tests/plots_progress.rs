@@ -4,7 +4,7 @@
 //! none on a piped stderr or with `--quiet`, plain lines with `ASERO_PROGRESS=plain`.
 //! Small fixtures and short ranges keep each run well under a second.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output};
 
 fn fixture(name: &str) -> String {
@@ -22,10 +22,10 @@ fn asero(args: &[&str], env: &[(&str, &str)]) -> Output {
     out
 }
 
-fn temp_dir(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("asero-plots-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
+/// A fresh directory for one test, removed with everything in it when the guard drops
+/// (`tempfile`: a unique name, so tests of one run never share it).
+fn temp_dir(tag: &str) -> tempfile::TempDir {
+    tempfile::Builder::new().prefix(&format!("asero-plots-{tag}-")).tempdir().unwrap()
 }
 
 /// asero-plot's palette as SVG colours: a polyline stroked in one of them is a series.
@@ -107,7 +107,8 @@ fn json(out: &Output) -> serde_json::Value {
 
 #[test]
 fn flutter_statespace_plots_one_line_per_branch() {
-    let dir = temp_dir("flutter");
+    let tmp = temp_dir("flutter");
+    let dir = tmp.path().join("out");
     let d = dir.to_str().unwrap();
     let model = fixture("typical-section-2dof.ron");
     // The CSV of --loci lists every branch: the independent count of series.
@@ -148,15 +149,14 @@ fn flutter_statespace_plots_one_line_per_branch() {
         let svg = read_svg(&dir.join(format!("{stem}.svg")));
         assert_eq!(png_size(&dir.join(format!("{stem}.png"))), (svg.width, svg.height), "{stem}");
     }
-    std::fs::remove_dir_all(&dir).unwrap();
-    std::fs::remove_file(&loci).unwrap();
 }
 
 #[test]
 fn flutter_pk_and_k_plot_damping_and_frequency() {
     let model = fixture("typical-section-2dof.ron");
     for method in ["pk", "k"] {
-        let dir = temp_dir(method);
+        let tmp = temp_dir(method);
+        let dir = tmp.path().join("out");
         let out = asero(
             &[
                 "flutter",
@@ -181,14 +181,14 @@ fn flutter_pk_and_k_plot_damping_and_frequency() {
         assert_eq!(svg.series, 4, "{method}");
         assert!(svg.circles > 4, "{method}");
         assert!(!dir.join("damping-frequency.png").exists(), "--plot-format svg writes no PNG");
-        std::fs::remove_dir_all(&dir).unwrap();
     }
 }
 
 #[test]
 fn fit_plots_the_chosen_terms_with_points_and_curve() {
     let model = fixture("typical-section-ase.ron");
-    let dir = temp_dir("fit");
+    let tmp = temp_dir("fit");
+    let dir = tmp.path().join("out");
     let d = dir.to_str().unwrap();
     // Default: the diagonal terms of the structural block (2 modes).
     let out = asero(&["fit", &model, "--plot", d, "--json"], &[]);
@@ -213,13 +213,13 @@ fn fit_plots_the_chosen_terms_with_points_and_curve() {
         std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into()).collect();
     files.sort();
     assert_eq!(files, ["fit-0-1.png", "fit-1-2.png"]);
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
 fn fit_lag_sweep_plots_errors_and_flutter_for_both_root_modes() {
     let model = fixture("typical-section-2dof.ron");
-    let dir = temp_dir("fit-lags");
+    let tmp = temp_dir("fit-lags");
+    let dir = tmp.path().join("out");
     let d = dir.to_str().unwrap();
     let files = |dir: &Path| -> Vec<String> {
         let mut f: Vec<String> =
@@ -258,7 +258,6 @@ fn fit_lag_sweep_plots_errors_and_flutter_for_both_root_modes() {
             assert!(text.contains("optimized roots (gradient)") && text.contains("fixed roots"), "{f}");
         }
         assert_eq!(png_size(&dir.join("fit-lags-flutter.png")), (1600, 600));
-        std::fs::remove_dir_all(&dir).unwrap();
     }
 }
 
@@ -278,7 +277,8 @@ fn fit_plot_terms_errors_name_the_term() {
 #[test]
 fn study_plots_bars_per_method_and_reports_fit_errors() {
     let model = fixture("typical-section-3dof.ron");
-    let dir = temp_dir("study");
+    let tmp = temp_dir("study");
+    let dir = tmp.path().join("out");
     let args = [
         "study",
         &model,
@@ -339,7 +339,6 @@ fn study_plots_bars_per_method_and_reports_fit_errors() {
         // The default number of lags, min(6, n_k - 1), on the section's 8 tables.
         assert_eq!(f["aero_states"], 6);
     }
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]

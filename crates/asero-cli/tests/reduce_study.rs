@@ -37,8 +37,8 @@ fn reduce_writes_fewer_states_and_names_the_eliminated_modes() {
         assert_eq!(names, ["mode 9", "mode 10"], "{sel:?} {method}");
     }
     // --out writes the same JSON.
-    let dir = std::env::temp_dir().join(format!("asero-reduce-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let tmp = tempfile::Builder::new().prefix("asero-reduce-").tempdir().unwrap();
+    let dir = tmp.path();
     let path = dir.join("red.json");
     let out = asero(
         &[
@@ -51,7 +51,6 @@ fn reduce_writes_fewer_states_and_names_the_eliminated_modes() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let red: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
     assert_eq!(n_states(&red), n_states(&full) - 6);
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]

@@ -50,7 +50,8 @@ fn json_figures_are_the_library_figures() {
 
 #[test]
 fn csv_and_plots_are_written() {
-    let dir = std::env::temp_dir().join(format!("asero-response-{}", std::process::id()));
+    let tmp = tempfile::Builder::new().prefix("asero-response-").tempdir().unwrap();
+    let dir = tmp.path();
     let csv = dir.join("csv");
     let plots = dir.join("plots");
     let out = asero(
@@ -70,7 +71,6 @@ fn csv_and_plots_are_written() {
     assert!(plots.join("bode-gust.svg").exists() && plots.join("bode-flap.svg").exists());
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(text.contains("Continuous turbulence") && text.contains("Discrete 1-cos gusts"), "{text}");
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]

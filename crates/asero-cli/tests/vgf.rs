@@ -3,7 +3,7 @@
 //! a damped model names the flag to use; HA145B's divergence is named alike by every
 //! method.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
 fn fixture(name: &str) -> String {
@@ -15,8 +15,9 @@ fn asero(args: &[&str]) -> (bool, String, String) {
     (out.status.success(), String::from_utf8_lossy(&out.stdout).into(), String::from_utf8_lossy(&out.stderr).into())
 }
 
-fn temp_file(tag: &str) -> PathBuf {
-    std::env::temp_dir().join(format!("asero-cli-vgf-{tag}-{}.csv", std::process::id()))
+/// A fresh directory for one test, removed with everything in it when the guard drops.
+fn temp_dir(tag: &str) -> tempfile::TempDir {
+    tempfile::Builder::new().prefix(&format!("asero-cli-vgf-{tag}-")).tempdir().unwrap()
 }
 
 /// The 2-DOF section over its flutter speed (2.18 b ω_α).
@@ -31,7 +32,8 @@ fn number(cell: &str) -> Option<f64> {
 fn text_csv_and_json_are_one_vgf_table_for_every_method() {
     let model = fixture("typical-section-2dof.ron");
     for method in ["statespace", "pk", "k"] {
-        let loci = temp_file(method);
+        let tmp = temp_dir(method);
+        let loci = tmp.path().join("loci.csv");
         let base =
             [&["flutter", model.as_str(), "--method", method, "--lags", "6", "--no-pk-check"][..], &SWEEP].concat();
         let (ok, text, err) = asero(&[&base[..], &["--vgf", "--loci", loci.to_str().unwrap()]].concat());
@@ -146,7 +148,8 @@ fn the_vgf_figure_of_every_method_draws_its_oscillatory_branches_in_the_range_of
     let model = fixture("ha145b.ron");
     let (v_min, v_max) = (1000.0, 20000.0);
     for method in ["statespace", "pk", "k"] {
-        let dir = std::env::temp_dir().join(format!("asero-cli-vgf-plot-{method}-{}", std::process::id()));
+        let tmp = temp_dir(&format!("plot-{method}"));
+        let dir = tmp.path().join("plots");
         let args = [
             "flutter",
             &model,
