@@ -8,7 +8,7 @@
 use asero_io::op4::{self, Encoding, Form, Op4Matrix, Precision, WriteOptions};
 use asero_io::qhh::{ComplexMatrix, join_side_by_side, qhh_tables, split_side_by_side};
 use asero_io::{Complex64, ImportError, ImportNames, import_op4};
-use asero_model::{Format, Model, ModelError};
+use asero_model::{Format, Model, ModelError, Units};
 use std::path::PathBuf;
 
 /// HA145B's reduced frequencies, in the order of QHHL's tables (fixtures/op4/README.md).
@@ -29,6 +29,9 @@ fn ha145b_matrices() -> Vec<Op4Matrix> {
 fn ha145b() -> Model {
     let mut m = import_op4(&ha145b_matrices(), &ImportNames::nastran(), &K, SEMICHORD, 0.0).unwrap();
     m.name = NAME.into();
+    // The deck's units (`--units in_slinch`): inch, lbf·s²/in, second; its reference density
+    // 1.1468e-7 lbf·s²/in⁴ is sea level's 1.225 kg/m³.
+    m.units = Some(Units::InSlinch);
     m
 }
 
@@ -104,7 +107,7 @@ fn one_matrix_per_k_imports_like_side_by_side() {
     assert_eq!(qhh_tables(&per_k, "QHH", 7).unwrap(), tables);
     let names = ImportNames { aero: "qhh".into(), ..ImportNames::nastran() };
     let mut model = import_op4(&per_k, &names, &K, SEMICHORD, 0.0).unwrap();
-    model.name = NAME.into();
+    (model.name, model.units) = (NAME.into(), Some(Units::InSlinch));
     assert_eq!(model, ha145b());
     // Joining the tables again gives QHHL back.
     assert_eq!(join_side_by_side("QHHL", &tables, Precision::Double).unwrap(), *q);
