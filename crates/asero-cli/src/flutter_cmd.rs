@@ -293,15 +293,24 @@ impl FlutterReport {
             writeln!(s, "{line}").unwrap();
         }
         self.flutter_table(&mut s);
+        // Unit names with their leading space, or nothing in model units (the table's header
+        // says `model units` once).
+        let unit = |name: &str| if name == MODEL_UNITS { String::new() } else { format!(" {name}") };
+        let [velocity_unit, _, pressure_unit] = self.units;
+        let (speed_unit, q_unit) = (unit(velocity_unit), unit(pressure_unit));
         for Checked { point: d, tracked_branch, .. } in &self.divergence {
             let what = if d.direction == Direction::Destabilizing { "onset" } else { "end" };
             let tracked = tracked_branch.as_ref().map_or(String::new(), |t| format!(" (tracked as {t})"));
-            writeln!(s, "divergence {what}: branch {}{tracked} at q = {}, V = {}", d.branch, sig(d.q), sig(d.velocity))
-                .unwrap();
+            writeln!(
+                s,
+                "divergence {what}: branch {}{tracked} at q = {}{q_unit}, V = {}{speed_unit}",
+                d.branch,
+                sig(d.q),
+                sig(d.velocity)
+            )
+            .unwrap();
         }
         self.pk_check_lines(&mut s);
-        let [velocity_unit, _, _] = self.units;
-        let speed_unit = if velocity_unit == MODEL_UNITS { String::new() } else { format!(" {velocity_unit}") };
         for e in self.excluded.iter().flatten() {
             let why = match e.reason {
                 Exclusion::BeyondTable { k_wanted } => {
@@ -313,7 +322,7 @@ impl FlutterReport {
             };
             writeln!(
                 s,
-                "not flutter: branch {} changes damping sign at V = {}{speed_unit}, q = {} ({why})",
+                "not flutter: branch {} changes damping sign at V = {}{speed_unit}, q = {}{q_unit} ({why})",
                 e.branch,
                 sig(e.velocity),
                 sig(e.q)
@@ -340,7 +349,7 @@ impl FlutterReport {
         for f in self.beyond_range.iter().flatten() {
             writeln!(
                 s,
-                "beyond the tabulated k (not flutter: the fit extrapolates): branch {} crosses at q = {}, \
+                "beyond the tabulated k (not flutter: the fit extrapolates): branch {} crosses at q = {}{q_unit}, \
                  omega = {} rad/s ({} Hz), k = {}",
                 f.branch,
                 sig(f.q),
