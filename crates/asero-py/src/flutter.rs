@@ -86,9 +86,8 @@ fn locus<'py>(py: Python<'py>, l: &asero_flutter::Locus) -> PyResult<Bound<'py, 
 /// open loop). Returns a dict: `method`, `status`, `flutter`, `divergence`,
 /// `unstable_at_start`, `diagnostics`, state space `beyond_range` and `forced`, p-k and k
 /// `excluded` and `ambiguous`, p-k `beyond_table` (the CLI's JSON entries, without the p-k
-/// check) and
-/// `loci` (state space: `q`, `velocity`, `density` arrays and `branches`, label to
-/// complex roots; p-k and k: the branches' points).
+/// check) and `loci` (state space: `q`, `velocity`, `density` arrays and `branches`, label
+/// to complex roots; p-k and k: the branches' points).
 #[pyfunction]
 #[pyo3(signature = (model_or_fit, *, density = None, v_max = None, v_min = None, velocity = None, q_max = None,
     q_min = 0.0, method = "statespace", gains = None, omega_max = None))]
