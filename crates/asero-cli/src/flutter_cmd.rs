@@ -7,10 +7,11 @@
 use crate::acquire::{gains_for, prepare};
 use crate::args::{FitSource, PlotArgs, SweepArgs};
 use crate::conditions::sea_level_density;
+use crate::numbers::MODEL_UNITS;
 use crate::numbers::sig;
 use crate::pk_check::PkCheckReport;
 use crate::table::{Align, Table};
-use crate::vgf_table::{MODEL_UNITS, unit_names};
+use crate::vgf_table::unit_names;
 use anyhow::{Result, bail};
 use asero_flutter::kmethod::KDiagnostics;
 use asero_flutter::pk::{AmbiguousStep, ExcludedCrossing, Exclusion, FlutterError, PkDiagnostics};
@@ -310,7 +311,7 @@ impl FlutterReport {
             )
             .unwrap();
         }
-        self.pk_check_lines(&mut s);
+        self.pk_check_lines(&mut s, &speed_unit, &q_unit);
         for e in self.excluded.iter().flatten() {
             let why = match e.reason {
                 Exclusion::BeyondTable { k_wanted } => {
@@ -359,10 +360,10 @@ impl FlutterReport {
             )
             .unwrap();
         }
-        for line in self.ambiguous.iter().flatten().map(|a| ambiguous_line(a, &speed_unit)) {
+        for line in self.ambiguous.iter().flatten().map(|a| ambiguous_line(a, &speed_unit, &q_unit)) {
             writeln!(s, "{line}").unwrap();
         }
-        for line in self.forced.iter().flatten().map(|f| forced_line(f, &speed_unit)) {
+        for line in self.forced.iter().flatten().map(|f| forced_line(f, &speed_unit, &q_unit)) {
             writeln!(s, "{line}").unwrap();
         }
         match &self.diagnostics {
@@ -444,17 +445,17 @@ impl FlutterReport {
 
 /// The text line of one forced step: where it was (on the sweep between two speeds; on a
 /// lead-in, which the locus does not record, between two `q` or two fractions of the gains).
-fn forced_line(f: &asero_flutter::ForcedStep, speed_unit: &str) -> String {
+fn forced_line(f: &asero_flutter::ForcedStep, speed_unit: &str, q_unit: &str) -> String {
     let where_ = match f.leg {
         ForcedLeg::Sweep => format!(
-            "between V = {} and {}{speed_unit} (q = {} to {})",
+            "between V = {} and {}{speed_unit} (q = {} to {}{q_unit})",
             sig(f.from.velocity),
             sig(f.to.velocity),
             sig(f.from.q),
             sig(f.to.q)
         ),
         ForcedLeg::PressureLeadIn => format!(
-            "on the lead-in from q = 0 at V = {}{speed_unit} (not in the locus), between q = {} and {}",
+            "on the lead-in from q = 0 at V = {}{speed_unit} (not in the locus), between q = {} and {}{q_unit}",
             sig(f.from.velocity),
             sig(f.from.q),
             sig(f.to.q)
@@ -473,14 +474,15 @@ fn forced_line(f: &asero_flutter::ForcedStep, speed_unit: &str) -> String {
     )
 }
 
-/// The text's line for an ambiguous step (`speed_unit` with its leading space, or empty).
-fn ambiguous_line(a: &AmbiguousStep, speed_unit: &str) -> String {
+/// The text's line for an ambiguous step (`speed_unit` and `q_unit` with their leading
+/// space, or empty).
+fn ambiguous_line(a: &AmbiguousStep, speed_unit: &str, q_unit: &str) -> String {
     let root = |omega: f64, g: f64| {
         if g.is_finite() { format!("omega = {} rad/s, g = {}", sig(omega), sig(g)) } else { "a real root".into() }
     };
     format!(
-        "ambiguous step: branch {} between V = {} and {}{speed_unit} (q = {} to {}), from {} to {}: not resolved \
-         at the smallest step (the branch's solution jumps, or branches pass too close to tell apart)",
+        "ambiguous step: branch {} between V = {} and {}{speed_unit} (q = {} to {}{q_unit}), from {} to {}: not \
+         resolved at the smallest step (the branch's solution jumps, or branches pass too close to tell apart)",
         a.branch,
         sig(a.velocity_from),
         sig(a.velocity_to),
@@ -553,7 +555,7 @@ impl FlutterReport {
     }
 
     /// The p-k check lines of the text, after the points.
-    fn pk_check_lines(&self, s: &mut String) {
+    fn pk_check_lines(&self, s: &mut String, speed_unit: &str, q_unit: &str) {
         let mut checks = self.checks().peekable();
         if checks.peek().is_none() {
             return;
@@ -561,7 +563,7 @@ impl FlutterReport {
         writeln!(s, "p-k check on the tabulated Q(ik) (differences: p-k relative to state space):").unwrap();
         for (name, check) in checks {
             match check {
-                Some(c) => writeln!(s, "  {name}: {}", c.text()).unwrap(),
+                Some(c) => writeln!(s, "  {name}: {}", c.text(speed_unit, q_unit)).unwrap(),
                 None => writeln!(s, "  {name}: not done (closed loop: the p-k method here is open loop)").unwrap(),
             }
         }
@@ -733,11 +735,14 @@ mod tests {
     /// flight condition does not move).
     #[test]
     fn a_forced_step_names_what_moved() {
-        let at = |from, to, leg| forced_line(&ForcedStep { from, to, leg }, " ft/s");
+        let at = |from, to, leg| forced_line(&ForcedStep { from, to, leg }, " ft/s", " lbf/ft^2");
         let sweep = at(point(10.0, 100.0), point(12.1, 110.0), ForcedLeg::Sweep);
-        assert!(sweep.starts_with("forced step: between V = 100 and 110 ft/s (q = 10 to 12.1): "), "{sweep}");
+        assert!(sweep.starts_with("forced step: between V = 100 and 110 ft/s (q = 10 to 12.1 lbf/ft^2): "), "{sweep}");
         let q = at(point(0.0, 100.0), point(5.0, 100.0), ForcedLeg::PressureLeadIn);
-        assert!(q.contains("lead-in from q = 0 at V = 100 ft/s (not in the locus), between q = 0 and 5:"), "{q}");
+        assert!(
+            q.contains("lead-in from q = 0 at V = 100 ft/s (not in the locus), between q = 0 and 5 lbf/ft^2:"),
+            "{q}"
+        );
         let gains = at(point(0.0, 100.0), point(0.0, 100.0), ForcedLeg::GainLeadIn { from: 0.25, to: 0.375 });
         assert!(
             gains.contains("gains at q = 0, V = 100 ft/s (not in the locus), between 0.25 and 0.375 of"),

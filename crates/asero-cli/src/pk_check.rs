@@ -73,15 +73,17 @@ impl PkCheckReport {
         Some(parameter?.abs().max(self.omega_diff_pct?.abs()))
     }
 
-    /// The printed line (without the point's name).
-    pub fn text(&self) -> String {
+    /// The printed line (without the point's name); `speed_unit` and `pressure_unit` are
+    /// printed after the speed and the pressure as given (with their leading space, or empty
+    /// where the surrounding text names the units once).
+    pub fn text(&self, speed_unit: &str, pressure_unit: &str) -> String {
         let tail = || {
             format!("{}{}", self.status, self.note.map(|n| format!(" ({})", self.note_text(&n))).unwrap_or_default())
         };
         match (self.q, self.velocity, self.omega, self.k) {
             // A real root (divergence): no frequency to compare.
             (Some(q), Some(v), Some(0.0), Some(_)) => format!(
-                "q = {} ({:+.3} %), V = {} ({:+.3} %), a real root: {}",
+                "q = {}{pressure_unit} ({:+.3} %), V = {}{speed_unit} ({:+.3} %), a real root: {}",
                 sig(q),
                 self.q_diff_pct.unwrap_or(0.0),
                 sig(v),
@@ -89,7 +91,8 @@ impl PkCheckReport {
                 tail()
             ),
             (Some(q), Some(v), Some(w), Some(k)) => format!(
-                "q = {} ({:+.3} %), V = {} ({:+.3} %), omega = {} rad/s = {} Hz ({:+.3} %), k = {}: {}",
+                "q = {}{pressure_unit} ({:+.3} %), V = {}{speed_unit} ({:+.3} %), omega = {} rad/s = {} Hz ({:+.3} %), \
+                 k = {}: {}",
                 sig(q),
                 self.q_diff_pct.unwrap_or(0.0),
                 sig(v),
@@ -181,4 +184,36 @@ pub fn check(model: &Model, sweep: Sweep, crossing: Crossing) -> Result<PkCheckR
         CrossingKind::Divergence => 0.0,
     };
     Ok(PkCheckReport::of(&c, &sweep, state_space_k))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The units given follow the speed and the pressure (a flutter point and a real root),
+    /// and nothing is added where none is given (model units: the table's header says so).
+    #[test]
+    fn the_line_gives_q_and_v_their_units() {
+        let check = |omega: f64| PkCheckReport {
+            q: Some(9.26271),
+            velocity: Some(12709.8),
+            omega: Some(omega),
+            k: Some(0.100118),
+            q_diff_pct: Some(-0.15),
+            velocity_diff_pct: Some(-0.075),
+            omega_diff_pct: Some(0.131),
+            status: Status::Converged,
+            note: None,
+            speed_sweep: true,
+            state_space_k: 0.1,
+        };
+        let flutter = check(19.393).text(" in/s", " psi");
+        assert!(flutter.starts_with("q = 9.26271 psi (-0.150 %), V = 12709.8 in/s (-0.075 %), omega = 19.393 rad/s"));
+        assert!(
+            check(0.0)
+                .text(" in/s", " psi")
+                .starts_with("q = 9.26271 psi (-0.150 %), V = 12709.8 in/s (-0.075 %), a real root")
+        );
+        assert!(check(19.393).text("", "").starts_with("q = 9.26271 (-0.150 %), V = 12709.8 (-0.075 %), omega"));
+    }
 }

@@ -2,13 +2,10 @@
 //! (`--loci`), from one [`VgfTable`]; `--json` serializes the same value
 //! (docs/flutter-format.md, "V-g-f tables").
 
-use crate::numbers::sig;
+use crate::numbers::{MODEL_UNITS, sig};
 use asero_flutter::vgf::{GDefinition, VgfPoint, VgfTable};
 use asero_model::Model;
 use std::fmt::Write as _;
-
-/// The unit name of a model that states no unit system.
-pub const MODEL_UNITS: &str = "model units";
 
 /// The unit names of a model's speed, density and pressure: its unit system's symbols, or
 /// `model units` when the model states none.

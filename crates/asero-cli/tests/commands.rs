@@ -159,7 +159,14 @@ fn a_flagged_status_says_which_steps_are_ambiguous() {
     let lines: Vec<&str> =
         text.lines().filter(|l| l.starts_with("ambiguous step: branch mode_1 between V = ")).collect();
     assert_eq!(lines.len(), list.len(), "{text}");
-    assert!(lines[0].contains("ft/s") && lines[0].ends_with("to tell apart)"), "{}", lines[0]);
+    // Both the speeds and the pressures carry the model's units (Goland's are ft/s, lbf/ft^2).
+    assert!(
+        lines[0].contains(" ft/s (q = ")
+            && lines[0].contains(" lbf/ft^2), from ")
+            && lines[0].ends_with("to tell apart)"),
+        "{}",
+        lines[0]
+    );
     // A converged solution lists none.
     let (ok, out, _) = asero(&[
         "flutter",

@@ -330,7 +330,10 @@ impl StudyReport {
         .unwrap();
         writeln!(s, "full model, open loop:   {}", self.point(self.full.open_loop)).unwrap();
         if let Some(Some(c)) = &self.pk_check {
-            writeln!(s, "  p-k check (tabulated Q(ik), p-k relative to state space): {}", c.text()).unwrap();
+            let u = Quantities::of(self.units);
+            let [speed, pressure] = [u.velocity, u.pressure].map(|name| format!(" {name}"));
+            writeln!(s, "  p-k check (tabulated Q(ik), p-k relative to state space): {}", c.text(&speed, &pressure))
+                .unwrap();
         }
         if let Some(c) = self.full.closed_loop {
             writeln!(s, "full model, closed loop: {}", self.point(c)).unwrap();
