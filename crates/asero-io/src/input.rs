@@ -166,10 +166,11 @@ mod tests {
 
     #[test]
     fn a_file_over_the_limit_is_refused() {
-        let p = std::env::temp_dir().join(format!("asero-io-input-{}.txt", std::process::id()));
-        std::fs::write(&p, b"0123456789").unwrap();
-        assert!(matches!(read_bytes(&p, 9), Err(InputError::TooLarge { limit: 9, .. })));
-        assert_eq!(read_text(&p, 10).unwrap(), "0123456789");
-        std::fs::remove_file(&p).unwrap();
+        // A unique file, removed when `file` is dropped (whether the test passes or not).
+        let file = tempfile::NamedTempFile::new().unwrap();
+        let p = file.path();
+        std::fs::write(p, b"0123456789").unwrap();
+        assert!(matches!(read_bytes(p, 9), Err(InputError::TooLarge { limit: 9, .. })));
+        assert_eq!(read_text(p, 10).unwrap(), "0123456789");
     }
 }

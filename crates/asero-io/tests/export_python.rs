@@ -5,7 +5,7 @@
 use asero_io::export;
 use asero_rfa::{ConstraintSet, Method, RationalApproximation};
 use asero_statespace::{BlockEntry, FlightCondition, Loop, ModeStates, SystemFile};
-use std::path::PathBuf;
+use std::path::Path;
 use std::process::Command;
 
 fn system() -> SystemFile {
@@ -61,15 +61,20 @@ fn python_available() -> bool {
     ok
 }
 
-/// Writes `bytes` to a fresh temporary file and returns its path.
-fn temp_file(stem: &str, ext: &str, bytes: &[u8]) -> PathBuf {
-    let path = std::env::temp_dir().join(format!("asero-export-{stem}-{}.{ext}", std::process::id()));
-    std::fs::write(&path, bytes).unwrap();
-    path
+/// Writes `bytes` to a fresh temporary file (a unique name ending `.ext`, removed when the
+/// returned value is dropped, whether the test passes or not).
+fn temp_file(stem: &str, ext: &str, bytes: &[u8]) -> tempfile::NamedTempFile {
+    let file = tempfile::Builder::new()
+        .prefix(&format!("asero-export-{stem}-"))
+        .suffix(&format!(".{ext}"))
+        .tempfile()
+        .unwrap();
+    std::fs::write(file.path(), bytes).unwrap();
+    file
 }
 
 /// Runs `script` (with `MAT` and `NPZ` bound to the paths) and asserts it succeeds.
-fn run_python(mat: &PathBuf, npz: &PathBuf, script: &str) {
+fn run_python(mat: &Path, npz: &Path, script: &str) {
     let prelude = format!(
         "import scipy.io, numpy as np\nMAT = {:?}\nNPZ = {:?}\n\
          def eq(a, b, shape):\n    b = np.array(b, dtype=float).reshape(shape)\n    \
@@ -80,8 +85,6 @@ fn run_python(mat: &PathBuf, npz: &PathBuf, script: &str) {
         npz.display().to_string()
     );
     let out = Command::new("python3").args(["-c", &format!("{prelude}{script}\nprint('ok')")]).output().unwrap();
-    let _ = std::fs::remove_file(mat);
-    let _ = std::fs::remove_file(npz);
     assert!(
         out.status.success(),
         "python failed:\n{}\n{}",
@@ -125,7 +128,7 @@ fn scipy_and_numpy_read_the_system() {
         A = s.A,
         B = s.B,
     );
-    run_python(&mat, &npz, &script);
+    run_python(mat.path(), npz.path(), &script);
 }
 
 #[test]
@@ -163,5 +166,5 @@ fn scipy_and_numpy_read_the_fit() {
         R = f.R,
         k = f.k,
     );
-    run_python(&mat, &npz, &script);
+    run_python(mat.path(), npz.path(), &script);
 }
