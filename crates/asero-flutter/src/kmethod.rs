@@ -65,7 +65,7 @@ use crate::modes::{label_modes, mat};
 use crate::root1d::{MAX_BRENT, brent};
 use crate::sweep::Sweep;
 use crate::tracking::{
-    self, Candidate, Effort, Pred, Root, Step, Tracking, TrackingSettings, continuation, interpolate, linspace,
+    self, Candidate, Effort, Pred, Root, Tracking, TrackingSettings, continuation, interpolate, linspace,
 };
 use crate::types::{Direction, FlutterPoint, UnstableRoot, unstable};
 use asero_model::FieldError;
@@ -189,8 +189,15 @@ pub struct KBranch {
 /// Counters of a k-method solution.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct KDiagnostics {
-    /// Steps accepted as [`Tracking::Ambiguous`].
+    /// Steps accepted as [`Tracking::Ambiguous`] where a branch so marked is inside the
+    /// swept range (its speed, or `q` at fixed speed, at either end of the step or between
+    /// them): what flags the status.
     pub ambiguous_steps: usize,
+    /// Steps accepted as ambiguous where every branch so marked is outside the swept range
+    /// (the k grid gives each branch the speeds its `k` asks for, beyond the range too):
+    /// counted, neither listed nor flagging the status, since no reported point or
+    /// in-range root depends on them.
+    pub ambiguous_steps_outside_range: usize,
     /// Eigenvalue problems solved, lead-in and refinement included.
     pub eigen_solves: usize,
 }
@@ -598,7 +605,12 @@ pub fn k_method(model: &Model, sweep: Sweep, settings: &KSettings) -> Result<KRe
                 continue;
             }
             let (g0, g1) = (p0.damping_g, p1.damping_g);
-            if !(g0 * g1 < 0.0 || (g1 == 0.0 && g0 != 0.0)) {
+            // Unstable beyond round-off, with the start's tolerance (`g > 2 START_TOLERANCE`,
+            // as `unstable_at_start`): at a density so small that the aerodynamic forces
+            // are below round-off, `g` is noise of either sign (about 1e-16), and its sign
+            // changes made rows of onsets and ends at `q ≈ 1e-296` (density 1e-300).
+            let is_unstable = |g: f64| unstable(0.5 * g, 1.0, 1.0);
+            if is_unstable(g0) == is_unstable(g1) {
                 continue;
             }
             let (a, z) = (&steps[j], &steps[j + 1]);
@@ -611,8 +623,10 @@ pub fn k_method(model: &Model, sweep: Sweep, settings: &KSettings) -> Result<KRe
                 };
                 assigned(cands, &preds, floor, t).swap_remove(b)
             };
-            let k_star = if g1 == 0.0 {
-                Some(z.s)
+            // Where `g` does not change sign, the end that is not unstable has `0 ≤ g ≤ 2e-9`:
+            // the crossing is that step, to the tolerance (no bracket for Brent).
+            let k_star = if g0 * g1 >= 0.0 {
+                Some(if is_unstable(g0) { z.s } else { a.s })
             } else {
                 let mut f = |k: f64| {
                     let p = point(solve_at(k, &mut solves).value, k);
@@ -674,8 +688,18 @@ pub fn k_method(model: &Model, sweep: Sweep, settings: &KSettings) -> Result<KRe
     }
     flutter.sort_by(|x: &FlutterPoint, y| x.q.total_cmp(&y.q));
     mark_restabilization(&mut flutter, |f| f.q);
-    let ambiguous_steps = steps.iter().filter(|s: &&Step<()>| s.ambiguous()).count();
-    let diagnostics = KDiagnostics { ambiguous_steps, eigen_solves: solves };
+    let in_range =
+        |b: &KBranch, j: usize| step_in_range(&sweep, param(&sweep, &b.points[j - 1]), param(&sweep, &b.points[j]));
+    let ambiguous: Vec<bool> = (1..steps.len())
+        .filter(|&j| steps[j].ambiguous())
+        .map(|j| (0..n).any(|b| steps[j].flagged[b] && in_range(&branches[b], j)))
+        .collect();
+    let ambiguous_steps = ambiguous.iter().filter(|&&inside| inside).count();
+    let diagnostics = KDiagnostics {
+        ambiguous_steps,
+        ambiguous_steps_outside_range: ambiguous.len() - ambiguous_steps,
+        eigen_solves: solves,
+    };
     let unstable_at_start = unstable_at_start(&sweep, &branches);
     Ok(KResult {
         sweep,
@@ -690,14 +714,35 @@ pub fn k_method(model: &Model, sweep: Sweep, settings: &KSettings) -> Result<KRe
 }
 
 impl KResult {
-    /// The steps accepted as ambiguous, branch by branch (what makes the status
-    /// `flagged`): where, and the branch's root (its frequency and required damping `g`) on
+    /// The steps accepted as ambiguous inside the swept range, branch by branch (what makes
+    /// the status `flagged`; [`KDiagnostics::ambiguous_steps_outside_range`] counts the
+    /// others): where, and the branch's root (its frequency and required damping `g`) on
     /// either side, in the branches' order of decreasing `k`.
     pub fn ambiguous_steps(&self) -> Vec<tracking::AmbiguousStep> {
-        tracking::ambiguous_steps(self.branches.iter().map(|b| {
+        let steps = tracking::ambiguous_steps(self.branches.iter().map(|b| {
             (b.label.as_str(), b.points.iter().map(|p| (p.velocity, p.q, p.omega, p.damping_g, p.tracking)).collect())
-        }))
+        }));
+        let ends = |a: &tracking::AmbiguousStep| match self.sweep {
+            Sweep::Velocity { .. } => (a.velocity_from, a.velocity_to),
+            Sweep::DynamicPressure { .. } => (a.q_from, a.q_to),
+        };
+        steps.into_iter().filter(|a| step_in_range(&self.sweep, ends(a).0, ends(a).1)).collect()
     }
+}
+
+/// The swept parameter of a k-method point: its speed, or `q` at fixed speed.
+fn param(sweep: &Sweep, p: &KPoint) -> f64 {
+    match sweep {
+        Sweep::Velocity { .. } => p.velocity,
+        Sweep::DynamicPressure { .. } => p.q,
+    }
+}
+
+/// Whether a step of a branch from parameter `a` to `b` meets the swept range. A point
+/// without a physical speed (NaN) counts as inside: where it is cannot be told.
+fn step_in_range(sweep: &Sweep, a: f64, b: f64) -> bool {
+    let (lo, hi) = sweep.bounds();
+    !(a.max(b) < lo || a.min(b) > hi)
 }
 
 /// The branches whose first physical point in the range (lowest speed, or lowest `q` at
@@ -705,10 +750,7 @@ impl KResult {
 /// unstable where they enter the range, with `Re p ≈ g ω / 2`.
 fn unstable_at_start(sweep: &Sweep, branches: &[KBranch]) -> Vec<UnstableRoot> {
     let (s_min, s_max) = sweep.bounds();
-    let param = |p: &KPoint| match sweep {
-        Sweep::Velocity { .. } => p.velocity,
-        Sweep::DynamicPressure { .. } => p.q,
-    };
+    let param = |p: &KPoint| param(sweep, p);
     branches
         .iter()
         .filter_map(|br| {

@@ -21,7 +21,9 @@
 //! separate them, and either assignment describes the same pair.)
 //!
 //! **Flutter points** are sign changes of `Re λ` of a complex branch (`Im λ > 0`; the
-//! conjugate is not counted twice) from `≤ 0` to `> 0` (onset) or back (end of a hump),
+//! conjugate is not counted twice) from stable to unstable (onset) or back (end of a hump),
+//! unstable meaning `Re λ > START_TOLERANCE · max(|λ|, ω_ref)` as at the start of the sweep
+//! (round-off on the axis, an undamped structure at `q = 0`, is no crossing),
 //! refined by Newton's method on the bordered eigenproblem in `(p, λ, v)` with the
 //! analytic sensitivity `dλ/dp` (see `refine`: one small LU per iteration instead of an
 //! eigen-solve), confirmed by an eigenvalue solve at the result, with Brent's method (the
@@ -655,18 +657,37 @@ pub fn flutter_search_with_progress<F: SystemFamily + ?Sized>(
     let mut divergence = Vec::new();
     let mut unconverged = 0;
     let tol = settings.real_tolerance;
+    // A root is unstable when `Re λ` exceeds the start's round-off tolerance (`unstable`,
+    // `START_TOLERANCE`): an undamped structure's roots at `q = 0`, or every root at a
+    // density so small that the aerodynamic terms are below round-off, lie at `|Re λ| ≈
+    // 1e-15 |λ|` with either sign, and a sign change of that noise is no crossing (it made
+    // flutter `end` rows at `q = 0` of every undamped mode in a `q` sweep from 0).
+    let omega_ref = tracker.omega_ref;
+    let is_unstable = |z: c64| unstable(z.re, z.norm(), omega_ref);
     for i in 0..n {
         for s in 1..history.len() {
             let (a, bb) = (history[s - 1].2[i], history[s].2[i]);
             let real_a = a.im.abs() <= tol * a.norm().max(1.0);
             let real_b = bb.im.abs() <= tol * bb.norm().max(1.0);
-            let crosses = (a.re <= 0.0) != (bb.re <= 0.0);
-            if !crosses {
+            if is_unstable(a) == is_unstable(bb) {
                 continue;
             }
-            let direction = if bb.re > 0.0 { Direction::Destabilizing } else { Direction::Stabilizing };
+            let direction = if is_unstable(bb) { Direction::Destabilizing } else { Direction::Stabilizing };
+            // Where `Re λ` does not change sign, the end that is not unstable lies within the
+            // tolerance above the axis (`0 < Re λ ≤ START_TOLERANCE · |λ|`, a damping ratio
+            // under 1e-9): the crossing is that point, to the tolerance; there is no
+            // bracket to refine.
+            let bracketed = (a.re <= 0.0) != (bb.re <= 0.0);
+            let crossing = |tracker: &mut Tracker<'_, F>| -> Result<(f64, c64, bool), SearchError> {
+                if bracketed {
+                    refine(tracker, &sweep, &history[s - 1], &history[s], i, settings)
+                } else {
+                    let at = if is_unstable(a) { &history[s] } else { &history[s - 1] };
+                    Ok((at.0, at.2[i], true))
+                }
+            };
             if real_a && real_b {
-                let (p, _, converged) = refine(&mut tracker, &sweep, &history[s - 1], &history[s], i, settings)?;
+                let (p, _, converged) = crossing(&mut tracker)?;
                 unconverged += usize::from(!converged);
                 let f = sweep.flight(p)?;
                 divergence.push(DivergencePoint {
@@ -677,7 +698,7 @@ pub fn flutter_search_with_progress<F: SystemFamily + ?Sized>(
                     direction,
                 });
             } else if a.im > 0.0 && bb.im > 0.0 {
-                let (p, lambda, converged) = refine(&mut tracker, &sweep, &history[s - 1], &history[s], i, settings)?;
+                let (p, lambda, converged) = crossing(&mut tracker)?;
                 unconverged += usize::from(!converged);
                 let f = sweep.flight(p)?;
                 let omega = lambda.im;

@@ -140,6 +140,13 @@ fn pk_and_k_flutter_points_of_ha145b_agree_and_lie_where_their_tables_change_sig
     let k = k_method(&model, sweep, &KSettings::default()).unwrap();
     let (p, q) = (&pk.flutter[0], &k.flutter[0]);
     assert_eq!(p.branch, q.branch);
+    // The k grid takes the high modes to speeds far above the range (1e9 in/s), where
+    // their tracking has ambiguous steps: counted apart, not listed, not flagging the status
+    // (before, they flagged every HA145B k solution); the listed steps all meet the range.
+    assert!(k.diagnostics.ambiguous_steps_outside_range > 0, "{:?}", k.diagnostics);
+    let listed = k.ambiguous_steps();
+    assert!(listed.iter().all(|a| a.velocity_from.min(a.velocity_to) <= 20000.0), "{listed:?}");
+    assert_eq!(k.status == asero_model::Status::Flagged, k.diagnostics.ambiguous_steps > 0);
     for (what, a, b) in [("V", p.velocity, q.velocity), ("omega", p.omega, q.omega), ("q", p.q, q.q)] {
         assert!((a / b - 1.0).abs() < 1e-3, "{what}: p-k {a}, k {b}");
     }

@@ -111,3 +111,50 @@ fn an_overflowing_flight_condition_is_a_typed_error() {
         pk_flutter(&big, Sweep::Velocity { density: 1.0, v_min: 0.5, v_max: 4.0 }, &PkSettings::default()).unwrap_err();
     assert!(e.to_string().contains("overflow"), "{e}");
 }
+
+/// An undamped structure's roots lie on the imaginary axis at `q = 0`, and at a density so
+/// small that the aerodynamic terms fall below round-off every root stays there: `Re λ` is
+/// then round-off (about `1e-15 |λ|`, either sign), and its sign changes are not crossings.
+/// They made flutter `end` rows at `q = 0` (or 1e-13) of every undamped mode in a `q` sweep
+/// from 0, and rows of onsets and ends at `q ≈ 1e-296` in a speed sweep at density 1e-300.
+#[test]
+fn round_off_on_the_axis_is_not_a_crossing() {
+    let model = asero_aero::Samples::typical_section_2dof();
+    assert!(model.damping.is_none(), "the sample is undamped");
+    let fit = asero_rfa::fit_model(&model, &asero_rfa::FitSettings::default()).unwrap();
+    let asm = Assembler::new(&model, &fit.approximation).unwrap();
+    // q from 0 at V = 2: the flutter onset near q = 2.4 (Theodorsen's U/(b ω_α) = 2.18 at
+    // density 1) is the one crossing; nothing at the start, where every root is neutral.
+    let r = flutter_search(
+        &asm,
+        Sweep::DynamicPressure { velocity: 2.0, q_min: 0.0, q_max: 4.0 },
+        &LocusSettings::default(),
+    )
+    .unwrap();
+    assert!(r.flutter.iter().all(|f| f.q > 0.1), "{:?}", r.flutter);
+    assert!(r.divergence.iter().all(|d| d.q > 0.1), "{:?}", r.divergence);
+    assert!(r.unstable_at_start.is_empty(), "{:?}", r.unstable_at_start);
+    // The one real crossing is still found.
+    assert_eq!(r.flutter.len(), 1, "{:?}", r.flutter);
+    // At density 1e-300 the aerodynamic forces are 1e-300 of the structure's: no crossing.
+    let r =
+        flutter_search(&asm, Sweep::Velocity { density: 1e-300, v_min: 0.5, v_max: 4.0 }, &LocusSettings::default())
+            .unwrap();
+    assert!(r.flutter.is_empty() && r.divergence.is_empty() && r.beyond_range.is_empty(), "{:?}", r.flutter);
+}
+
+/// The k method at density 1e-300: `g` is round-off (either sign) on every branch, and
+/// its sign changes are no neutral points (on the Goland wing they were onset and end rows
+/// of mode 2 at `q ≈ 6e-296`).
+#[test]
+fn the_k_method_finds_no_crossing_in_round_off() {
+    let model = asero_model::Model::from_ron_str(include_str!("../../../fixtures/goland.ron")).unwrap();
+    let sweep = Sweep::Velocity { density: 1e-300, v_min: 50.0, v_max: 1000.0 };
+    let k = k_method(&model, sweep, &KSettings::default()).unwrap();
+    assert!(k.flutter.is_empty() && k.unstable_at_start.is_empty(), "{:?}", k.flutter);
+    // At sea level the flutter onset (p-k 449.4 ft/s, docs/validation.md; Goland 450)
+    // is still a crossing.
+    let sea_level = Sweep::Velocity { density: 0.002378, v_min: 50.0, v_max: 1000.0 };
+    let k = k_method(&model, sea_level, &KSettings::default()).unwrap();
+    assert!(k.flutter.iter().any(|f| (f.velocity / 449.4 - 1.0).abs() < 0.01), "{:?}", k.flutter);
+}
