@@ -340,7 +340,7 @@ impl Beam {
         let mut omega = Vec::with_capacity(count);
         match self.root {
             Root::Clamped => {
-                let (w2, x) = generalized_eigen(&kc, &sub(&m))?;
+                let (w2, x) = generalized_eigen(&kc, &sub(&m), count)?;
                 for p in 0..count {
                     omega.push(w2[p].max(0.0).sqrt());
                     for (i, &d) in interior.iter().enumerate() {
@@ -364,7 +364,7 @@ impl Beam {
                     shapes[(d, 0)] = r[d] * scale;
                 }
                 if count > 1 {
-                    let (w2, v) = generalized_eigen(&kc, &mc)?;
+                    let (w2, v) = generalized_eigen(&kc, &mc, count - 1)?;
                     for p in 0..count - 1 {
                         omega.push(w2[p].max(0.0).sqrt());
                         let c: f64 = (0..interior.len()).map(|i| emr[i] * v[(i, p)]).sum();
@@ -414,28 +414,96 @@ fn fix_sign(shapes: &mut Mat<f64>, p: usize, m: &Mat<f64>) {
     }
 }
 
-/// Eigenvalues (ascending) and `M`-normalized eigenvectors of `K x = λ M x`, `M`
-/// symmetric positive definite: Cholesky `M = L Lᵀ`, the symmetric eigen-solve of
-/// `L⁻¹ K L⁻ᵀ`, `X = L⁻ᵀ U`. Signs: largest mass-weighted component positive.
-fn generalized_eigen(k: &Mat<f64>, m: &Mat<f64>) -> Result<(Vec<f64>, Mat<f64>), BeamError> {
-    use faer::linalg::triangular_solve::{solve_lower_triangular_in_place, solve_upper_triangular_in_place};
+/// The `count` smallest eigenvalues (ascending) and their `M`-normalized eigenvectors of
+/// `K x = λ M x`, `K` and `M` symmetric positive definite, each from whichever of two
+/// symmetric eigen-solves resolves it better:
+///
+/// - the direct form: Cholesky `M = L Lᵀ`, `L⁻¹ K L⁻ᵀ u = λ u`, `x = L⁻ᵀ u`; its `λ_p`
+///   come out to `n u λ_max` absolute (a backward-stable solve), `n u λ_max / λ_p`
+///   relative: the high modes well, the low ones poorly when `K` spans many orders (on the
+///   default fighter wing's planform, the root station's bending stiffness raised from
+///   2.5e6 to 1e14 moved the first `ω²` by 2e-4, to 1e16 the fourth mode's `ω` by 2 %, and
+///   from 1e18 some `ω²` came out negative: 0 Hz modes);
+/// - the inverse form: Cholesky `K = R Rᵀ`, `R⁻¹ M R⁻ᵀ y = μ y` with `μ = 1/λ`, `x = R⁻ᵀ y /
+///   √μ`; `λ_p` to `n u λ_p / λ_1` relative: the low modes well, whatever the stiffest
+///   element.
+///
+/// A requested mode that neither resolves to [`MAX_OMEGA2_ERROR`] relative by these bounds
+/// (or has no positive `λ` in either) is [`BeamError::Unresolved`]. Signs: largest
+/// mass-weighted component positive.
+fn generalized_eigen(k: &Mat<f64>, m: &Mat<f64>, count: usize) -> Result<(Vec<f64>, Mat<f64>), BeamError> {
     let n = m.nrows();
-    let llt = m.llt(faer::Side::Lower).map_err(|_| BeamError::MassNotPositiveDefinite)?;
+    assert!(k.nrows() == n && (1..=n).contains(&count), "generalized_eigen: shapes");
+    let tolerance = n as f64 * f64::EPSILON;
+    let direct = symmetric_pencil(k, m).ok_or(BeamError::MassNotPositiveDefinite)?;
+    let lambda_direct = |p: usize| direct.0[p];
+    let lambda_max = lambda_direct(n - 1);
+    // K fails its Cholesky factorization only in an extreme property range (a restrained
+    // beam with positive stiffness has K positive definite): then the direct form alone.
+    let inverse = symmetric_pencil(m, k);
+    let mut lambda = Vec::with_capacity(count);
+    let mut x = Mat::<f64>::zeros(n, count);
+    for p in 0..count {
+        let mut best = (f64::INFINITY, f64::NAN);
+        if lambda_direct(p) > 0.0 {
+            best = (tolerance * lambda_max / lambda_direct(p), lambda_direct(p));
+            x.col_mut(p).copy_from(direct.1.col(p));
+        }
+        if let Some((mu, y)) = &inverse {
+            // μ ascending: the p-th smallest λ is the p-th largest μ.
+            let (mu_p, mu_max) = (mu[n - 1 - p], mu[n - 1]);
+            let bound = tolerance * mu_max / mu_p;
+            if mu_p > 0.0 && bound < best.0 {
+                best = (bound, 1.0 / mu_p);
+                let scale = 1.0 / mu_p.sqrt();
+                for i in 0..n {
+                    x[(i, p)] = y[(i, n - 1 - p)] * scale;
+                }
+            }
+        }
+        let (bound, value) = best;
+        if bound.is_nan() || bound > MAX_OMEGA2_ERROR {
+            return Err(BeamError::Unresolved {
+                mode: p + 1,
+                omega2: value,
+                bound,
+                limit: MAX_OMEGA2_ERROR,
+                omega2_min: lambda.first().copied().unwrap_or(value),
+            });
+        }
+        lambda.push(value);
+        fix_sign(&mut x, p, m);
+    }
+    Ok((lambda, x))
+}
+
+/// Eigenvalues (ascending) and `B`-normalized eigenvectors of `A x = λ B x` by Cholesky
+/// `B = L Lᵀ` and the symmetric eigen-solve of `L⁻¹ A L⁻ᵀ`; `None` when `B` is not positive
+/// definite or the solve fails.
+fn symmetric_pencil(a: &Mat<f64>, b: &Mat<f64>) -> Option<(Vec<f64>, Mat<f64>)> {
+    use faer::linalg::triangular_solve::{solve_lower_triangular_in_place, solve_upper_triangular_in_place};
+    let n = b.nrows();
+    let llt = b.llt(faer::Side::Lower).ok()?;
     let l = llt.L();
-    let mut x = k.clone();
+    let mut x = a.clone();
     solve_lower_triangular_in_place(l, x.as_mut(), faer::Par::Seq);
     let mut c = x.transpose().to_owned();
     solve_lower_triangular_in_place(l, c.as_mut(), faer::Par::Seq);
     let c = Mat::<f64>::from_fn(n, n, |i, j| 0.5 * (c[(i, j)] + c[(j, i)]));
-    let eig = c.self_adjoint_eigen(faer::Side::Lower).map_err(|_| BeamError::EigenSolve)?;
-    let lambda: Vec<f64> = (0..n).map(|i| eig.S()[i]).collect();
-    let mut modes = eig.U().to_owned();
-    solve_upper_triangular_in_place(l.transpose(), modes.as_mut(), faer::Par::Seq);
-    for p in 0..n {
-        fix_sign(&mut modes, p, m);
-    }
-    Ok((lambda, modes))
+    let eig = c.self_adjoint_eigen(faer::Side::Lower).ok()?;
+    let values: Vec<f64> = (0..n).map(|i| eig.S()[i]).collect();
+    let mut vectors = eig.U().to_owned();
+    solve_upper_triangular_in_place(l.transpose(), vectors.as_mut(), faer::Par::Seq);
+    Some((values, vectors))
 }
+
+/// The largest relative error bound of a requested mode's `ω²` that [`Beam::modes`]
+/// accepts, the smaller of `n u λ_max / λ_p` and `n u λ_p / λ_1` (`n` dofs, `u` the unit
+/// round-off): `ω` then to 5e-7, below the six digits the summaries print. The smaller of
+/// the two is at most `n u √(λ_max / λ_1)`, so only a beam whose `ω²` span more than about
+/// 1e16 (with 100 dofs) can fail, and only in its middle modes; the default fighter
+/// wing's span 4.5e7.
+pub const MAX_OMEGA2_ERROR: f64 = 1e-6;
 
 impl Modes {
     /// Number of modes.

@@ -103,4 +103,31 @@ pub enum BeamError {
     /// The symmetric eigen-solve did not converge.
     #[error("the symmetric eigen-solve of the beam did not converge")]
     EigenSolve,
+    /// A requested mode's `ω²` is not resolved in double precision: its error bound (from
+    /// the residual of `K x = ω² M x`) exceeds [`crate::MAX_OMEGA2_ERROR`] of it (or the
+    /// computed `ω²` is not positive), because the beam's properties span too many orders
+    /// of magnitude.
+    #[error(
+        "elastic mode {mode}: {}; the beam's stiffness or inertia spans too many orders of magnitude for double \
+         precision (the lowest omega^2 of the discretized beam is {omega2_min:.4e} 1/s^2)",
+        if *bound == f64::INFINITY {
+            "the eigen-solve found no positive omega^2 (the stiffness matrix is not positive definite in double \
+             precision)"
+                .to_string()
+        } else {
+            format!("omega^2 = {omega2:.4e} 1/s^2 is resolved only to {bound:.1e} relative (more than {limit:e})")
+        }
+    )]
+    Unresolved {
+        /// The elastic mode, from 1.
+        mode: usize,
+        /// Its computed `ω²`.
+        omega2: f64,
+        /// The bound on its relative error (infinite for a computed `ω² ≤ 0`).
+        bound: f64,
+        /// The limit, [`crate::MAX_OMEGA2_ERROR`].
+        limit: f64,
+        /// The smallest computed `ω²` of the discretized beam.
+        omega2_min: f64,
+    },
 }

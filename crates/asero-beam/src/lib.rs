@@ -41,5 +41,5 @@
 mod beam;
 mod error;
 
-pub use beam::{Beam, BeamMatrices, DOFS_PER_NODE, Modes, PointMass, Root, Section, Shape};
+pub use beam::{Beam, BeamMatrices, DOFS_PER_NODE, MAX_OMEGA2_ERROR, Modes, PointMass, Root, Section, Shape};
 pub use error::BeamError;

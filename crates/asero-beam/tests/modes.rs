@@ -299,3 +299,49 @@ fn bad_input_is_a_typed_error_naming_the_field() {
     let b = Beam { nodes: vec![0.0], sections: vec![], point_masses: vec![], root: Root::Clamped };
     assert!(matches!(b.check(), Err(BeamError::TooFewNodes { count: 1 })));
 }
+
+/// A uniform cantilever of 20 elements with its first element `factor` times stiffer in
+/// bending and torsion.
+fn stiff_root(factor: f64, root: Root) -> Beam {
+    let mut beam = Beam::uniform(0.0, L, 20, section(), root);
+    beam.sections[0].bending_stiffness *= factor;
+    beam.sections[0].torsional_stiffness *= factor;
+    beam
+}
+
+/// A root element far stiffer than the rest is rigid for the low modes: the beam is then a
+/// cantilever of length 0.95 L clamped at y = 0.05 L (Euler–Bernoulli, to the
+/// discretization and, at 1e3 times, the element's remaining flexibility: 2e-3 bounds both
+/// here). At 1e20 times the direct eigen-solve gave negative `ω²` (0 Hz modes); the low
+/// modes are now resolved, and asking for every mode, whose middle ones no double-precision
+/// solve resolves, is a typed error, not a model.
+#[test]
+fn a_rigid_root_segment_is_resolved_or_refused() {
+    let short = euler_bernoulli(1.875_104_069) / 0.95f64.powi(2);
+    for factor in [1e3, 1e20] {
+        let modes = stiff_root(factor, Root::Clamped).modes(3).unwrap();
+        assert!((modes.omega[0] / short - 1.0).abs() < 2e-3, "{factor}: {} against {short}", modes.omega[0]);
+    }
+    // The rigid segment's limit is the same at 1e12 and 1e20 (converged to round-off: the
+    // inverse form resolves the low modes whatever the stiffest element).
+    let (a, b) = (stiff_root(1e12, Root::Clamped).modes(3).unwrap(), stiff_root(1e20, Root::Clamped).modes(3).unwrap());
+    for p in 0..3 {
+        assert!((a.omega[p] / b.omega[p] - 1.0).abs() < 1e-9, "mode {p}: {} vs {}", a.omega[p], b.omega[p]);
+    }
+    // Stiffness graded over 30 orders of magnitude, element by element: its ω² fill the
+    // whole range, and the middle ones no double-precision solve resolves.
+    for root in [Root::Clamped, Root::FreeInRoll { roll_inertia: 0.0 }] {
+        let mut beam = Beam::uniform(0.0, L, 20, section(), root);
+        for (e, s) in beam.sections.iter_mut().enumerate() {
+            s.bending_stiffness *= 10f64.powf(1.5 * e as f64);
+            s.torsional_stiffness *= 10f64.powf(1.5 * e as f64);
+        }
+        let all = beam.nodes.len() * DOFS_PER_NODE - 3 + usize::from(matches!(root, Root::FreeInRoll { .. }));
+        match beam.modes(all) {
+            Err(BeamError::Unresolved { mode, bound, limit, .. }) => {
+                assert!(mode >= 1 && bound > limit, "{mode} {bound} {limit}")
+            }
+            other => panic!("{root:?}: expected Unresolved, got {:?}", other.map(|m| m.omega)),
+        }
+    }
+}
