@@ -147,3 +147,39 @@ fn study_rejects_too_many_eliminated_modes() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("11 modes") && err.contains("at least one must be retained"), "{err}");
 }
+
+/// On the Goland wing the five highest modes, with the first held still, diverge statically
+/// near q = 341 lbf/ft² (their K̄_ee = K_ee + q Ā0_ee is singular there), inside a sea-level
+/// sweep to 1000 ft/s: residualizing them is undefined at that q. The error says so (it
+/// blamed rigid-body modes, which the wing has none of, and printed the names as a debug
+/// list), names the case, and how to leave it out.
+#[test]
+fn a_case_whose_residualization_is_undefined_says_why_and_how_to_leave_it_out() {
+    let out = asero(&["study", "fixtures/goland.ron", "--density", "0.002377", "--v-max", "1000"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success() && out.stdout.is_empty(), "{err}");
+    let line = err.lines().find(|l| l.starts_with("error: ")).expect("an error line");
+    for part in [
+        "in the study's case ",
+        "(5 eliminated); --eliminate-up-to 4 leaves it out: ",
+        "cannot residualize modes 'mode_2', 'mode_3', 'mode_4', 'mode_5', 'mode_6' at q = ",
+        "diverge statically",
+    ] {
+        assert!(line.contains(part), "{part}: {line}");
+    }
+    assert!(!line.contains("rigid-body") && !line.contains("[\""), "{line}");
+    // Without that case the study runs.
+    let out = asero(&[
+        "study",
+        "fixtures/goland.ron",
+        "--density",
+        "0.002377",
+        "--v-max",
+        "1000",
+        "--eliminate-up-to",
+        "4",
+        "--repetitions",
+        "1",
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+}

@@ -29,14 +29,33 @@ pub enum ReduceError {
         /// Number of retained modes of the system.
         n_modes: usize,
     },
-    /// Residualization of modes whose stiffness block `K̄_ee` is singular.
+    /// Residualization of modes with zero stiffness (rigid-body modes: their rows of
+    /// `K̄_ee` vanish).
     #[error(
-        "cannot residualize modes {modes:?}: K̄_ee is singular at q = {q} (rigid-body modes have zero stiffness); truncate them instead"
+        "cannot residualize {}: K̄_ee is singular at q = {q} (they have zero stiffness: rigid-body modes); truncate \
+         them instead",
+        names(modes)
     )]
     RigidBodyModes {
-        /// The offending modes (all eliminated modes when no single one is to blame).
+        /// The modes with zero stiffness.
         modes: Vec<String>,
         /// The dynamic pressure of the check.
+        q: f64,
+    },
+    /// Residualization where `K̄_ee = K_ee + q Ā0_ee` (structural plus aerodynamic
+    /// stiffness of the eliminated modes) is singular although no mode lacks stiffness: the
+    /// eliminated modes, with the retained ones held still, diverge statically at this `q`,
+    /// and static or dynamic residualization is undefined there.
+    #[error(
+        "cannot residualize {} at q = {q}: their stiffness with its aerodynamic part, K̄_ee, is singular there (the \
+         eliminated modes, the retained ones held still, diverge statically at this q; residualization is \
+         undefined at it); truncate them, or eliminate fewer",
+        names(modes)
+    )]
+    SingularStiffness {
+        /// The eliminated modes.
+        modes: Vec<String>,
+        /// The dynamic pressure.
         q: f64,
     },
     /// `X_22 = K̄_ee + D̄_e E_s,e` of dynamic residualization (Eq. 23) is singular.
@@ -77,4 +96,10 @@ pub enum ReduceError {
     /// The state-space layer rejected the flight condition or the assembly.
     #[error(transparent)]
     StateSpace(#[from] StateSpaceError),
+}
+
+/// `modes 'a', 'b'` or `mode 'a'`: mode names as the error messages list them.
+fn names(modes: &[String]) -> String {
+    let list: Vec<String> = modes.iter().map(|m| format!("'{m}'")).collect();
+    format!("{} {}", if modes.len() == 1 { "mode" } else { "modes" }, list.join(", "))
 }

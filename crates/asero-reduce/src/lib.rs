@@ -37,7 +37,9 @@
 //! [`StateSpace::closed_loop`] (Eq. 25, with `D̃`).
 //!
 //! Rigid-body modes (zero stiffness, singular `K̄_ee`) cannot be residualized
-//! ([`ReduceError::RigidBodyModes`]); they may be truncated.
+//! ([`ReduceError::RigidBodyModes`]); they may be truncated. Nor can modes at a `q` where
+//! their stiffness with its aerodynamic part, `K̄_ee`, is singular (the eliminated modes
+//! diverge there with the retained ones held still: [`ReduceError::SingularStiffness`]).
 //!
 //! ```
 //! use asero_reduce::{Method, ReductionSpec, Selection, reduce};

@@ -194,14 +194,16 @@ fn stiffness_inverse(sys: &StateSpace, split: &Split) -> Result<Mat<f64>, Reduce
             .flat_map(|i| disp.iter().map(move |&j| (i, j)))
             .map(|(i, j)| sys.A[(ve[i], j)].abs())
             .fold(0.0, f64::max);
-        let mut rigid: Vec<String> = (0..ne)
+        let rigid: Vec<String> = (0..ne)
             .filter(|&i| disp.iter().all(|&j| sys.A[(ve[i], j)].abs() <= 1e-12 * kmax.max(f64::MIN_POSITIVE)))
             .map(|i| sys.partition.modes[split.eliminated[i]].name.clone())
             .collect();
         if rigid.is_empty() {
-            rigid = split.eliminated.iter().map(|&p| sys.partition.modes[p].name.clone()).collect();
+            let modes = split.eliminated.iter().map(|&p| sys.partition.modes[p].name.clone()).collect();
+            ReduceError::SingularStiffness { modes, q: sys.flight.q }
+        } else {
+            ReduceError::RigidBodyModes { modes: rigid, q: sys.flight.q }
         }
-        ReduceError::RigidBodyModes { modes: rigid, q: sys.flight.q }
     })
 }
 

@@ -157,6 +157,15 @@ fn pair<F: SystemFamily + Copy>(
     Ok(Flutter { open, closed })
 }
 
+/// The context of a reduced case's error: which case, and how to leave it out.
+fn in_case(case: &str, n: usize) -> String {
+    if n > 1 {
+        format!("in the study's case {case}; --eliminate-up-to {} leaves it out", n - 1)
+    } else {
+        format!("in the study's case {case}")
+    }
+}
+
 fn method_name(m: Method) -> &'static str {
     match m {
         Method::Truncation => "truncation",
@@ -399,7 +408,8 @@ impl Case {
                 let fam = reduced(inp, n, METHODS[j])?;
                 let indices = fam.eliminated(inp.rest.velocity)?;
                 let case = format!("{} ({n} eliminated)", method_name(METHODS[j]));
-                (pair(&fam, sweep, gains, &case, &mut unstable)?, indices)
+                let flutter = pair(&fam, sweep, gains, &case, &mut unstable).with_context(|| in_case(&case, n))?;
+                (flutter, indices)
             }
             Case::SpecialFull { n } => {
                 let f = fit(n);
@@ -414,7 +424,9 @@ impl Case {
                     format!("eliminating the {n} highest modes by {}, special constraints", method_name(METHODS[j]))
                 })?;
                 let case = format!("{} ({n} eliminated, special constraints)", method_name(METHODS[j]));
-                (pair(&fam, sweep, f.gains.as_ref(), &case, &mut unstable)?, f.indices.clone())
+                let flutter =
+                    pair(&fam, sweep, f.gains.as_ref(), &case, &mut unstable).with_context(|| in_case(&case, n))?;
+                (flutter, f.indices.clone())
             }
         };
         Ok(CaseResult { flutter, unstable, indices })
