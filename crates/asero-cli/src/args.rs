@@ -79,6 +79,17 @@ pub enum Lags {
 /// a typo can ask for (docs/limits.md).
 pub const MAX_LAGS: usize = 100;
 
+/// An output folder (`--plot`, `--csv`): refused at once when a file that is not a folder
+/// has its name, so that the work is not done first (the folder itself is made when the
+/// results are written, so that a run that fails writes nothing).
+pub fn output_folder(text: &str) -> Result<PathBuf, String> {
+    let path = PathBuf::from(text);
+    match std::fs::metadata(&path) {
+        Ok(m) if !m.is_dir() => Err(format!("{text} exists and is not a folder")),
+        _ => Ok(path),
+    }
+}
+
 fn parse_lags(text: &str) -> Result<Lags, String> {
     let number = |t: &str| -> Result<usize, String> {
         let n = crate::limits::whole(t).ok_or_else(|| format!("'{t}' is not a whole number of lags"))?;
@@ -235,7 +246,7 @@ impl SweepArgs {
 pub struct PlotArgs {
     /// Write plots into this folder (created if missing); the file names per command are
     /// in docs/plots.md.
-    #[arg(long, value_name = "DIR")]
+    #[arg(long, value_name = "DIR", value_parser = output_folder)]
     pub plot: Option<PathBuf>,
     /// The image formats of --plot.
     #[arg(long, value_enum, default_value_t = PlotFormat::Both, value_name = "svg|png|both")]

@@ -78,7 +78,7 @@ pub struct ResponseArgs {
     pub json: bool,
     /// Write CSV files into this folder: frequency-response.csv, turbulence.csv,
     /// one-minus-cosine.csv (peaks) and one-minus-cosine-H<i>.csv (time histories).
-    #[arg(long, value_name = "DIR")]
+    #[arg(long, value_name = "DIR", value_parser = crate::args::output_folder)]
     pub csv: Option<PathBuf>,
     /// Plots (Bode plots per input, 1-cos time histories per output).
     #[command(flatten)]

@@ -308,3 +308,27 @@ fn roots_far_from_the_tables_are_warned_about() {
     let out = asero(&["fit", &fixture("typical-section-2dof.ron"), "--roots", "0.05,0.3"]);
     assert!(!stderr(&out).contains("--roots"), "{}", stderr(&out));
 }
+
+/// An output folder whose name a file already has is refused as the flag is parsed (usage
+/// error, status 2), before any work: the study and the response computed for seconds and
+/// then failed, printing nothing.
+#[test]
+fn an_output_folder_that_is_a_file_is_refused_before_the_work() {
+    let tmp = temp_dir("folder");
+    let file = tmp.path().join("afile");
+    std::fs::write(&file, b"x").unwrap();
+    let file = file.to_string_lossy().to_string();
+    let model = fixture("typical-section-ase.ron");
+    fails(&["study", &model, "--plot", &file], 2, &["--plot <DIR>", "exists and is not a folder"]);
+    fails(
+        &["flutter", &model, "--density", "1", "--v-max", "4", "--plot", &file],
+        2,
+        &["--plot <DIR>", "not a folder"],
+    );
+    fails(
+        &["response", &model, "--velocity", "2", "--density", "1", "--csv", &file],
+        2,
+        &["--csv <DIR>", "not a folder"],
+    );
+    assert_eq!(std::fs::read(&file).unwrap(), b"x", "the file is left alone");
+}
