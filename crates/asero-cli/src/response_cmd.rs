@@ -231,7 +231,9 @@ pub fn run(args: &ResponseArgs) -> Result<()> {
             let sys = build(&GustInput::Realizations(vec![(col, gust.generator(flight.velocity))]))?;
             let r =
                 asero_response::one_minus_cosine(&sys, &gust, &TimeSettings { dt: args.dt, duration: args.duration })
-                    .with_context(|| format!("1-cos gust H = {h}"))?;
+                    .with_context(|| {
+                    format!("1-cos gust H = {h} (set by --gust-gradients; --dt and --duration set its record)")
+                })?;
             discrete.push(r);
         }
     }

@@ -80,7 +80,11 @@ fn bad_input_is_refused_with_the_reason() {
         (&["--gust-gradients=nan"], "must be a positive length"),
         (&["--gust-velocity", "0"], "non-zero"),
         (&["--dt", "0"], "positive time step"),
-        (&["--dt", "1e-300"], "steps"),
+        (&["--dt", "1e-300"], "this step gives"),
+        // A gust so long that the default step (from the fastest root) needs too many: the
+        // message says the step is the default one, and the flags that set it.
+        (&["--gust-gradients", "1e6"], "the default step, 40 samples per period of the fastest root"),
+        (&["--gust-gradients", "1e6"], "(set by --gust-gradients; --dt and --duration set its record)"),
         (&["--duration", "1e308"], "1e308"),
         (&["--omega-min", "10", "--omega-max", "5"], "below"),
         (&["--gust", "nosuch"], "no such gust"),

@@ -267,7 +267,23 @@ pub fn one_minus_cosine(
     };
     let steps_in_gust = (tg / dt_req).ceil().max(1.0);
     if steps_in_gust > MAX_STEPS as f64 {
-        return Err(setting("dt", dt_req, &format!("gives more than {MAX_STEPS} steps in the gust")));
+        let chosen = if settings.dt.is_some() {
+            "this step".to_string()
+        } else {
+            format!(
+                "the default step, {SAMPLES_PER_PERIOD} samples per period of the fastest root ({} rad/s),",
+                asero_model::field::number(fastest)
+            )
+        };
+        return Err(setting(
+            "dt",
+            dt_req,
+            &format!(
+                "{chosen} gives {steps_in_gust:.3e} steps in the gust, which lasts {} s (at most {MAX_STEPS}): \
+                 raise dt or shorten the gust",
+                asero_model::field::number(tg)
+            ),
+        ));
     }
     let dt = tg / steps_in_gust;
     let n_gust = steps_in_gust as usize;
