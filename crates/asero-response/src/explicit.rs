@@ -29,6 +29,10 @@ pub struct Explicit {
     pub outputs: Vec<String>,
     /// State names: `xi.<mode>`, `xi_dot.<mode>`, `x_a[i]`, `x_c[i]`, `x_g[i]`.
     pub states: Vec<String>,
+    /// Whether each state is structural or an aerodynamic lag (`xi`, `xi_dot`, `x_a`),
+    /// not an actuator's or a gust filter's: the states whose columns set the scale of
+    /// "zero" in the search for free integrators ([`SchurForm::new`]).
+    pub physical: Vec<bool>,
 }
 
 pub(crate) fn to_na(m: &faer::Mat<f64>) -> DMatrix<f64> {
@@ -67,14 +71,16 @@ impl Explicit {
             states[m.displacement] = format!("xi.{}", m.name);
             states[m.velocity] = format!("xi_dot.{}", m.name);
         }
+        let mut physical = vec![true; n];
         for b in &sys.partition.blocks {
             if matches!(b.kind, BlockKind::Aero | BlockKind::Control | BlockKind::Gust) {
                 for k in 0..b.len {
                     states[b.start + k] = format!("{}[{k}]", b.kind.name());
+                    physical[b.start + k] = b.kind == BlockKind::Aero;
                 }
             }
         }
-        Ok(Explicit { M, Bu, Bw, C, Du, Dw, outputs, states })
+        Ok(Explicit { M, Bu, Bw, C, Du, Dw, outputs, states, physical })
     }
 
     /// Number of states.
@@ -84,8 +90,12 @@ impl Explicit {
 }
 
 /// The relative size below which an entry of `M` counts as zero when looking for free
-/// integrators: 1e-12 of the largest entry (round-off of the assembly is ~1e-16 of it;
-/// a rigid-body mode's aerodynamic stiffness from a fit is exactly zero or at round-off).
+/// integrators: 1e-12 of the largest entry in the columns of the structural and lag
+/// states (round-off of the assembly is ~1e-16 of it; a rigid-body mode's aerodynamic
+/// stiffness from a fit is exactly zero or at round-off). The actuators' and gust filters'
+/// columns are left out of that scale: a gust filter's `sigma` of 1e20 or a scale length of
+/// 1e-6 made every structural state look free beside them (`inf (free integrator ...)` on
+/// every output of a stiff, stable structure).
 pub const INTEGRATOR_TOLERANCE: f64 = 1e-12;
 
 /// The stability margin of the stationary response: every kept root must have
@@ -129,7 +139,9 @@ impl SchurForm {
     /// The Schur form of `ex.M` after removing free integrators.
     pub fn new(ex: &Explicit) -> Result<SchurForm, ResponseError> {
         let n = ex.n_states();
-        let scale = ex.M.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        let column_max = |j: usize| ex.M.column(j).iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        let physical = (0..n).filter(|&j| ex.physical[j]).map(column_max).fold(0.0f64, f64::max);
+        let scale = if physical > 0.0 { physical } else { (0..n).map(column_max).fold(0.0f64, f64::max) };
         let tiny = INTEGRATOR_TOLERANCE * scale;
         let mut kept: Vec<usize> = (0..n).collect();
         let mut integrators = Vec::new();

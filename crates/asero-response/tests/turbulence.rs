@@ -5,7 +5,7 @@ mod common;
 
 use asero_response::quadrature::{Tolerance, integrate, integrate_half_line};
 use asero_response::{Figure, Infinite, TurbulenceSettings, continuous_turbulence, frequency_response};
-use asero_statespace::StateSpace;
+use asero_statespace::{FlightCondition, StateSpace};
 use std::f64::consts::PI;
 
 /// The Kronrod and Gauss constants: the 15-point rule is exact for degree ≤ 22 and the
@@ -197,4 +197,39 @@ fn bad_settings_and_forms_are_errors() {
     let fast = asero_statespace::FlightCondition::from_density(1.225, 420.0).unwrap();
     let e = continuous_turbulence(&asm.assemble(fast).unwrap(), &TurbulenceSettings::default()).unwrap_err();
     assert!(e.to_string().contains("no stationary response") && e.to_string().contains("Hz"), "{e}");
+}
+
+/// The response is linear in the filter's `σ`: every finite figure of σ = 1e20 is 1e20 times
+/// that of σ = 1 (to round-off; the N₀ figures, ratios of two RMS, unchanged), and nothing
+/// becomes a free integrator. Before, the search for free integrators measured "zero"
+/// against the largest entry of the state matrix, the filter's `σ`-scaled coupling, so that
+/// every state of the section looked free and every output read `inf (free integrator ..)`.
+#[test]
+fn figures_scale_with_the_filters_sigma() {
+    let mut model = asero_aero::Samples::typical_section_ase();
+    let flight = FlightCondition::from_density(1.225, 60.0).unwrap();
+    let run = |m: &asero_model::Model| {
+        continuous_turbulence(&common::assembler(m).assemble(flight).unwrap(), &TurbulenceSettings::default()).unwrap()
+    };
+    let base = run(&model);
+    let Some(asero_model::GustFilter::Dryden { scale_length, .. }) = model.gusts[0].filter else {
+        panic!("the section's gust has a Dryden filter")
+    };
+    model.gusts[0].filter = Some(asero_model::GustFilter::Dryden { sigma: 1e20, scale_length });
+    let big = run(&model);
+    assert!(big.integrators.is_empty(), "{:?}", big.integrators);
+    let mut compared = 0;
+    for (a, b) in base.outputs.iter().zip(&big.outputs) {
+        assert_eq!(a.rms.value().is_some(), b.rms.value().is_some(), "{}: {:?} vs {:?}", a.name, a.rms, b.rms);
+        if let (Some(x), Some(y)) = (a.rms.value(), b.rms.value()) {
+            // 1e-9: the two Lyapunov solutions' round-off (balanced Schur forms, ~1e-12),
+            // with margin.
+            assert!((y / (1e20 * x) - 1.0).abs() < 1e-9, "{}: {x} and {y}", a.name);
+            compared += 1;
+        }
+        if let (Some(x), Some(y)) = (a.n0_hz.value(), b.n0_hz.value()) {
+            assert!((y / x - 1.0).abs() < 1e-9, "{}: N0 {x} and {y}", a.name);
+        }
+    }
+    assert!(compared >= 2, "the displacements at least");
 }
