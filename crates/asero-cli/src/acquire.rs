@@ -169,9 +169,9 @@ pub fn parse_constraints(text: &str, model: &Model) -> Result<ConstraintSet> {
         return Ok(ConstraintSet::Special { eliminated });
     }
     let path = Path::new(t);
-    let format = Format::from_path(path).with_context(|| {
-        format!("--constraints {text}: expected regular, special:<modes>, or a constraint-set file (.ron or .json)")
-    })?;
+    let Ok(format) = Format::from_path(path) else {
+        bail!("--constraints {text}: expected regular, special:<modes>, or a constraint-set file (.ron or .json)")
+    };
     let body = crate::files::read_text(path)?;
     asero_model::parse::from_str(&body, format).with_context(|| format!("{}", path.display()))
 }
@@ -180,8 +180,13 @@ pub fn parse_constraints(text: &str, model: &Model) -> Result<ConstraintSet> {
 pub fn load_fit(path: &Path, model: &Model) -> Result<RationalApproximation> {
     let format = Format::from_path(path).with_context(|| format!("{}", path.display()))?;
     let text = crate::files::read_text(path)?;
-    let a: RationalApproximation =
-        asero_model::parse::from_str(&text, format).with_context(|| format!("{}", path.display()))?;
+    let a: RationalApproximation = asero_model::parse::from_str(&text, format).with_context(|| {
+        // A model file given as the fit is the likely slip: its fields are not a fit's.
+        let model_file = text.contains("modes") && text.contains("stiffness");
+        let hint =
+            if model_file { " (this looks like a model file: --fit takes what `asero fit --out` writes)" } else { "" };
+        format!("{}: not a fit file{hint}", path.display())
+    })?;
     if a.aero_states() > MAX_AERO_STATES {
         bail!(
             "{}: {} aerodynamic states is more than the limit of {MAX_AERO_STATES} (MAX_AERO_STATES in {}: the \
@@ -192,6 +197,7 @@ pub fn load_fit(path: &Path, model: &Model) -> Result<RationalApproximation> {
         );
     }
     let data = AeroData::from_model(model).with_context(|| format!("model '{}'", model.name))?;
+    a.validate().with_context(|| format!("{}: not a valid fit", path.display()))?;
     a.check_against(&data).with_context(|| format!("{}: does not match the model '{}'", path.display(), model.name))?;
     Ok(a)
 }

@@ -101,6 +101,10 @@ pub struct LagSweep {
     pub sweep: Option<Sweep>,
     /// One entry per `n_L`, increasing.
     pub fits: Vec<LagFit>,
+    /// The model's unit system, for the flutter parameter's column header (`None`:
+    /// "model units", no unit shown).
+    #[serde(skip)]
+    pub units: Option<asero_model::Units>,
 }
 
 /// Fits `model` once per `n_L` of `range` with `options` otherwise; with `sweep`, also
@@ -136,7 +140,15 @@ pub fn run(
         reporter.tick(fits.len() as u64, &format!("n_L = {lags}"));
     }
     reporter.finish(&format!("{} fits", fits.len()))?;
-    Ok(LagSweep { format: "asero-fit-lag-sweep", version: 1, model: model.name.clone(), roots, sweep, fits })
+    Ok(LagSweep {
+        format: "asero-fit-lag-sweep",
+        version: 1,
+        model: model.name.clone(),
+        roots,
+        sweep,
+        fits,
+        units: model.units,
+    })
 }
 
 /// The entry of one fit, without flutter.
@@ -213,12 +225,20 @@ impl LagSweep {
         writeln!(s, "lag roots         {}", self.roots.replace('_', "-")).unwrap();
         // The flutter parameter: V_f in a speed sweep, q_f in a q sweep (the speed is fixed).
         let speed = matches!(self.sweep, Some(Sweep::Velocity { .. }));
-        let (param, dparam) = if speed { ("V_f", "pk dV_f %") } else { ("q_f", "pk dq_f %") };
+        let u = crate::numbers::Quantities::of(self.units);
+        let with_unit = |name: &str, unit: &str| {
+            if unit == crate::numbers::MODEL_UNITS { name.to_string() } else { format!("{name} {unit}") }
+        };
+        let (param, dparam) = if speed {
+            (with_unit("V_f", u.velocity), "pk dV_f %")
+        } else {
+            (with_unit("q_f", u.pressure), "pk dq_f %")
+        };
         if let Some(sweep) = &self.sweep {
             writeln!(
                 s,
-                "flutter           first onset in {}; p-k differences: 100 (pk - ss) / ss",
-                crate::labels::sweep_text(sweep)
+                "flutter           first onset in the {}; p-k differences: 100 (pk - ss) / ss",
+                crate::numbers::sweep(sweep, self.units)
             )
             .unwrap();
         }
@@ -231,7 +251,7 @@ impl LagSweep {
         ];
         if self.sweep.is_some() {
             columns.extend([
-                (param, Align::Right),
+                (param.as_str(), Align::Right),
                 ("omega_f rad/s", Align::Right),
                 ("f_f Hz", Align::Right),
                 (dparam, Align::Right),
@@ -276,10 +296,13 @@ impl LagSweep {
             parts.push(format!("p-k {st}"));
         }
         if let Some(d) = &f.divergence {
+            let u = crate::numbers::Quantities::of(self.units);
+            let unit =
+                |name: &str| if name == crate::numbers::MODEL_UNITS { String::new() } else { format!(" {name}") };
             let at = if matches!(self.sweep, Some(Sweep::Velocity { .. })) {
-                format!("V = {}", sig(d.velocity))
+                format!("V = {}{}", sig(d.velocity), unit(u.velocity))
             } else {
-                format!("q = {}", sig(d.q))
+                format!("q = {}{}", sig(d.q), unit(u.pressure))
             };
             parts.push(format!("divergence at {at} ({})", d.branch));
         }

@@ -137,6 +137,12 @@ fn the_table_has_flutter_columns_with_a_range() {
     let (ok, out, err) = asero(&["fit", &model, "--lags", "2..3", "--velocity", "2", "--q-max", "4"]);
     assert!(ok, "{err}");
     assert!(out.contains("q_f") && out.contains("pk dq_f %") && !out.contains("V_f"), "{out}");
+    // A model with units names them: the header's V_f and the sweep line (Goland: ft/s,
+    // slug/ft^3); the 2-DOF section above states none, so no unit is shown.
+    let goland = fixture("goland.ron");
+    let (ok, out, err) = asero(&["fit", &goland, "--lags", "2..3", "--density", "0.002378", "--v-max", "700"]);
+    assert!(ok, "{err}");
+    assert!(out.contains(" V_f ft/s ") && out.contains("to 700 ft/s at density 0.002378 slug/ft^3"), "{out}");
 }
 
 #[test]

@@ -332,3 +332,20 @@ fn an_output_folder_that_is_a_file_is_refused_before_the_work() {
     );
     assert_eq!(std::fs::read(&file).unwrap(), b"x", "the file is left alone");
 }
+
+/// A model file given as `--fit` says it looks like one (it printed only the parser's
+/// complaint about a Rust type's fields); a `--constraints` word that is neither a set nor a
+/// file name with an extension gets the flag's own message, not "unknown model file format".
+#[test]
+fn a_wrong_fit_or_constraints_argument_says_what_was_expected() {
+    let model = fixture("two-mode-example.ron");
+    fails(
+        &["flutter", &model, "--fit", &model, "--density", "1.2", "--v-max", "20"],
+        1,
+        &["not a fit file (this looks like a model file: --fit takes what `asero fit --out` writes)"],
+    );
+    let out = asero(&["fit", &model, "--constraints", "weird"]);
+    let err = stderr(&out);
+    assert!(!out.status.success() && err.contains("--constraints weird: expected regular, special:<modes>"), "{err}");
+    assert!(!err.contains("model file format"), "{err}");
+}

@@ -209,7 +209,10 @@ impl RationalApproximation {
         check("E", &self.E, na, nq)?;
         for (m, &r) in self.R.iter().enumerate() {
             if !(r.is_finite() && r < 0.0) {
-                return Err(mismatch(format!("R[{m}]"), format!("value {r} must be negative and finite")));
+                return Err(mismatch(
+                    format!("R[{m}]"),
+                    format!("value {} must be negative and finite", asero_model::field::number(r)),
+                ));
             }
         }
         if self.method == Method::MinimumState {
@@ -218,7 +221,10 @@ impl RationalApproximation {
                     if self.R[a] == self.R[b] {
                         return Err(mismatch(
                             format!("R[{b}]"),
-                            format!("repeats R[{a}] = {}; minimum-state roots are distinct", self.R[a]),
+                            format!(
+                                "repeats R[{a}] = {}; minimum-state roots are distinct",
+                                asero_model::field::number(self.R[a])
+                            ),
                         ));
                     }
                 }
@@ -238,7 +244,10 @@ impl RationalApproximation {
             if !(k.is_finite() && k >= 0.0) || (l > 0 && k <= self.k[l - 1]) {
                 return Err(mismatch(
                     format!("k[{l}]"),
-                    format!("value {k}: the k list must be finite, non-negative and increasing"),
+                    format!(
+                        "value {}: the k list must be finite, non-negative and increasing",
+                        asero_model::field::number(k)
+                    ),
                 ));
             }
         }
