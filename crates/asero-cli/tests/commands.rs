@@ -203,8 +203,14 @@ fn bad_input_is_a_clear_error() {
     let (ok, _, err) = asero(&["fit", &fixture("typical-section-2dof.ron"), "--out", other_fit]);
     assert!(ok, "{err}");
     let not_a_fit = fixture("two-mode-example.ron");
+    let goland = fixture("goland.ron");
     let cases: Vec<(Vec<&str>, &str)> = vec![
         (vec!["ss", &model, "--q", "100", "--velocity", "50", "--gains", "1,2,3"], "gains: 3 values given, expected 2"),
+        // A model without controls or sensors has no loop to close.
+        (
+            vec!["roots", &goland, "--q", "100", "--velocity", "300", "--gains", "1"],
+            "gains: 1 values given, but the model has no feedback loop to close (0 control inputs, 0 sensors)",
+        ),
         (vec!["ss", &model, "--q", "100", "--velocity", "0"], "velocity = 0"),
         (vec!["ss", &model, "--q", "-1", "--velocity", "10"], "q = -1"),
         (vec!["flutter", &model, "--velocity", "100", "--q-max", "0"], "empty or reversed"),

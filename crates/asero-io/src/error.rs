@@ -12,7 +12,10 @@ use thiserror::Error;
 #[non_exhaustive]
 pub enum ImportError {
     /// No matrix of that name in the file.
-    #[error("{role}: no matrix named '{name}' in the file (it has: {})", available.join(", "))]
+    #[error(
+        "{role}: no matrix named '{name}' in the file ({})",
+        if available.is_empty() { "it has none".to_string() } else { format!("it has: {}", available.join(", ")) }
+    )]
     Missing {
         /// `mass`, `stiffness`, `damping` or `aero`.
         role: &'static str,

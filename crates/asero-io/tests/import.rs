@@ -141,6 +141,9 @@ fn import_errors_name_the_matrix() {
 
     let e = err(&ms, &ImportNames { mass: "MAA".into(), ..names.clone() }, &K);
     assert_eq!(e.to_string(), "mass: no matrix named 'MAA' in the file (it has: KHH, MHH, QHHL)");
+    // A file without matrices says so (it printed "(it has: )").
+    let e = err(&[], &names, &K);
+    assert_eq!(e.to_string(), "mass: no matrix named 'MHH' in the file (it has none)");
 
     let e = err(&ms, &ImportNames { mass: "QHHL".into(), ..names.clone() }, &K);
     assert!(matches!(e, ImportError::Shape { role: "mass", expected: (10, 10), found: (10, 70), .. }), "{e}");

@@ -55,7 +55,16 @@ pub enum StateSpaceError {
         q: f64,
     },
     /// Gains of the wrong size.
-    #[error("gains: {found} values given, expected {expected} ({inputs} inputs x {outputs} outputs, row by row)")]
+    #[error(
+        "gains: {found} values given, {}",
+        if *expected == 0 {
+            format!(
+                "but the model has no feedback loop to close ({inputs} control inputs, {outputs} sensors): give no gains"
+            )
+        } else {
+            format!("expected {expected} ({inputs} inputs x {outputs} outputs, row by row)")
+        }
+    )]
     GainLength {
         /// `n_u · n_y`.
         expected: usize,
