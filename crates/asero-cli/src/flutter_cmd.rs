@@ -574,7 +574,7 @@ impl FlutterReport {
     pub fn add_pk_checks(&mut self, model: &asero_model::Model, closed: bool) -> Result<()> {
         let sweep = self.sweep;
         let check = |c: asero_flutter::Crossing| -> Result<Option<PkCheckReport>> {
-            if closed { Ok(None) } else { Ok(Some(crate::pk_check::check(model, sweep, c)?)) }
+            if closed { Ok(None) } else { Ok(Some(crate::pk_check::check(model, sweep, c))) }
         };
         for f in &mut self.flutter {
             f.pk_check = Some(check((&f.point).into())?);

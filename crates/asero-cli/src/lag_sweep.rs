@@ -185,7 +185,7 @@ fn flutter_of(model: &Model, fit: &Fit, sweep: Sweep, entry: &mut LagFit) -> Res
         }
     });
     let Some(f) = r.flutter.iter().find(|f| f.direction == Direction::Destabilizing) else { return Ok(()) };
-    let check = crate::pk_check::check(model, sweep, f.into())?;
+    let check = crate::pk_check::check(model, sweep, f.into());
     entry.flutter = Some(LagFlutter {
         branch: f.branch.clone(),
         q: f.q,

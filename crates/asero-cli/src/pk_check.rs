@@ -5,7 +5,6 @@
 //! two methods differ by more than [`WARN_PCT`] with the likely cause.
 
 use crate::numbers::{sig, sig_digits};
-use anyhow::{Context, Result};
 use asero_flutter::pk::RootKind;
 use asero_flutter::{CheckNote, Crossing, CrossingKind, PkCheck, PkCheckSettings, Status, Sweep, pk_check};
 use asero_model::Model;
@@ -39,6 +38,9 @@ pub struct PkCheckReport {
     pub status: Status,
     /// Why the status is not `converged` (`null` when it is).
     pub note: Option<CheckNote>,
+    /// Why the check could not be done at all (the p-k solve's error; `null` when it was
+    /// done). The state-space point stands; the text and a warning say the check is missing.
+    pub error: Option<String>,
     /// Whether the sweep is in speed (else in `q`): which difference is the parameter's.
     #[serde(skip)]
     speed_sweep: bool,
@@ -61,7 +63,26 @@ impl PkCheckReport {
             omega_diff_pct: p.map(|p| p.omega_diff_pct),
             status: c.status,
             note: c.note,
+            error: None,
             speed_sweep,
+            state_space_k,
+        }
+    }
+
+    /// The entry of a check that could not be done (`error`: why).
+    fn failed(error: String, sweep: &Sweep, state_space_k: f64) -> PkCheckReport {
+        PkCheckReport {
+            q: None,
+            velocity: None,
+            omega: None,
+            k: None,
+            q_diff_pct: None,
+            velocity_diff_pct: None,
+            omega_diff_pct: None,
+            status: Status::NotConverged,
+            note: None,
+            error: Some(error),
+            speed_sweep: matches!(sweep, Sweep::Velocity { .. }),
             state_space_k,
         }
     }
@@ -103,11 +124,14 @@ impl PkCheckReport {
                 sig(k),
                 tail()
             ),
-            _ => format!(
-                "no p-k point: {} ({})",
-                self.status,
-                self.note.map(|n| self.note_text(&n)).unwrap_or_else(|| "no reason given".into())
-            ),
+            _ => match &self.error {
+                Some(e) => format!("not done: {e}"),
+                None => format!(
+                    "no p-k point: {} ({})",
+                    self.status,
+                    self.note.map(|n| self.note_text(&n)).unwrap_or_else(|| "no reason given".into())
+                ),
+            },
         }
     }
 
@@ -117,6 +141,11 @@ impl PkCheckReport {
     /// beyond it (the fit extrapolates there), or else too few lags for a fit of
     /// `aero_states` lag states.
     pub fn warning(&self, what: &str, k_max: f64, aero_states: usize) -> Option<String> {
+        if let Some(e) = &self.error {
+            return Some(format!(
+                "warning: p-k check of the {what}: not done: {e}; the state-space point stands unchecked"
+            ));
+        }
         let problem = match (self.note, self.largest_diff()) {
             (Some(n), _) => self.note_text(&n),
             (None, Some(d)) if d > WARN_PCT => {
@@ -177,13 +206,17 @@ impl PkCheckReport {
 }
 
 /// The p-k check of `crossing` (a point of a state-space search of `model` over `sweep`).
-pub fn check(model: &Model, sweep: Sweep, crossing: Crossing) -> Result<PkCheckReport> {
-    let c = pk_check(model, sweep, crossing, &PkCheckSettings::default()).context("p-k check")?;
+/// A p-k solve that fails (an overflowing eigenproblem, say) makes an entry with its
+/// `error`, not a failed command: the state-space result it would check is complete.
+pub fn check(model: &Model, sweep: Sweep, crossing: Crossing) -> PkCheckReport {
     let state_space_k = match crossing.kind {
         CrossingKind::Flutter => crossing.omega * model.semichord / crossing.velocity,
         CrossingKind::Divergence => 0.0,
     };
-    Ok(PkCheckReport::of(&c, &sweep, state_space_k))
+    match pk_check(model, sweep, crossing, &PkCheckSettings::default()) {
+        Ok(c) => PkCheckReport::of(&c, &sweep, state_space_k),
+        Err(e) => PkCheckReport::failed(e.to_string(), &sweep, state_space_k),
+    }
 }
 
 #[cfg(test)]
@@ -204,6 +237,7 @@ mod tests {
             omega_diff_pct: Some(0.131),
             status: Status::Converged,
             note: None,
+            error: None,
             speed_sweep: true,
             state_space_k: 0.1,
         };
@@ -215,5 +249,20 @@ mod tests {
                 .starts_with("q = 9.26271 psi (-0.150 %), V = 12709.8 in/s (-0.075 %), a real root")
         );
         assert!(check(19.393).text("", "").starts_with("q = 9.26271 (-0.150 %), V = 12709.8 (-0.075 %), omega"));
+    }
+
+    /// A check that could not be done is an entry with its error, a text line and a
+    /// warning that say so, not a failed command.
+    #[test]
+    fn a_failed_check_is_reported_not_fatal() {
+        let sweep = Sweep::Velocity { density: 1.0, v_min: 1.0, v_max: 2.0 };
+        let c = PkCheckReport::failed("the model and the sweep overflow the eigen-solve".into(), &sweep, 0.1);
+        assert_eq!(c.text(" m/s", " Pa"), "not done: the model and the sweep overflow the eigen-solve");
+        let w = c.warning("flutter onset of branch a", 1.0, 4).expect("a warning");
+        assert!(w.contains("not done: the model and the sweep overflow") && w.contains("stands unchecked"), "{w}");
+        let json = serde_json::to_value(&c).unwrap();
+        assert_eq!(json["status"], "not_converged");
+        assert_eq!(json["error"], "the model and the sweep overflow the eigen-solve");
+        assert!(json["q"].is_null());
     }
 }

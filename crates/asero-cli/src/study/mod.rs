@@ -709,7 +709,7 @@ fn full_pk_check(inp: &Inputs, full: &Flutter) -> Result<Option<PkCheckReport>> 
         kind: CrossingKind::Flutter,
         direction: Direction::Destabilizing,
     };
-    let check = crate::pk_check::check(&inp.model, inp.sweep, crossing)?;
+    let check = crate::pk_check::check(&inp.model, inp.sweep, crossing);
     let what = "full model's open-loop flutter point";
     if let Some(w) = check.warning(what, inp.model.k_max(), inp.quality.aero_states) {
         crate::terminal::errln(&w)?;
