@@ -435,12 +435,12 @@ fn generalized_eigen(k: &Mat<f64>, m: &Mat<f64>, count: usize) -> Result<(Vec<f6
     let n = m.nrows();
     assert!(k.nrows() == n && (1..=n).contains(&count), "generalized_eigen: shapes");
     let tolerance = n as f64 * f64::EPSILON;
-    let direct = symmetric_pencil(k, m).ok_or(BeamError::MassNotPositiveDefinite)?;
+    let direct = symmetric_pencil(k, m)?;
     let lambda_direct = |p: usize| direct.0[p];
     let lambda_max = lambda_direct(n - 1);
     // K fails its Cholesky factorization only in an extreme property range (a restrained
     // beam with positive stiffness has K positive definite): then the direct form alone.
-    let inverse = symmetric_pencil(m, k);
+    let inverse = symmetric_pencil(m, k).ok();
     let mut lambda = Vec::with_capacity(count);
     let mut x = Mat::<f64>::zeros(n, count);
     for p in 0..count {
@@ -478,30 +478,32 @@ fn generalized_eigen(k: &Mat<f64>, m: &Mat<f64>, count: usize) -> Result<(Vec<f6
 }
 
 /// Eigenvalues (ascending) and `B`-normalized eigenvectors of `A x = λ B x` by Cholesky
-/// `B = L Lᵀ` and the symmetric eigen-solve of `L⁻¹ A L⁻ᵀ`; `None` when `B` is not positive
-/// definite or the solve fails.
-fn symmetric_pencil(a: &Mat<f64>, b: &Mat<f64>) -> Option<(Vec<f64>, Mat<f64>)> {
+/// `B = L Lᵀ` and the symmetric eigen-solve of `L⁻¹ A L⁻ᵀ`:
+/// [`BeamError::MassNotPositiveDefinite`] when `B` is not positive definite (the errors
+/// name `B` the mass: for the inverse form the caller discards them),
+/// [`BeamError::EigenSolve`] when the solve fails.
+fn symmetric_pencil(a: &Mat<f64>, b: &Mat<f64>) -> Result<(Vec<f64>, Mat<f64>), BeamError> {
     use faer::linalg::triangular_solve::{solve_lower_triangular_in_place, solve_upper_triangular_in_place};
     let n = b.nrows();
-    let llt = b.llt(faer::Side::Lower).ok()?;
+    let llt = b.llt(faer::Side::Lower).map_err(|_| BeamError::MassNotPositiveDefinite)?;
     let l = llt.L();
     let mut x = a.clone();
     solve_lower_triangular_in_place(l, x.as_mut(), faer::Par::Seq);
     let mut c = x.transpose().to_owned();
     solve_lower_triangular_in_place(l, c.as_mut(), faer::Par::Seq);
     let c = Mat::<f64>::from_fn(n, n, |i, j| 0.5 * (c[(i, j)] + c[(j, i)]));
-    let eig = c.self_adjoint_eigen(faer::Side::Lower).ok()?;
+    let eig = c.self_adjoint_eigen(faer::Side::Lower).map_err(|_| BeamError::EigenSolve)?;
     let values: Vec<f64> = (0..n).map(|i| eig.S()[i]).collect();
     let mut vectors = eig.U().to_owned();
     solve_upper_triangular_in_place(l.transpose(), vectors.as_mut(), faer::Par::Seq);
-    Some((values, vectors))
+    Ok((values, vectors))
 }
 
 /// The largest relative error bound of a requested mode's `ω²` that [`Beam::modes`]
 /// accepts, the smaller of `n u λ_max / λ_p` and `n u λ_p / λ_1` (`n` dofs, `u` the unit
 /// round-off): `ω` then to 5e-7, below the six digits the summaries print. The smaller of
 /// the two is at most `n u √(λ_max / λ_1)`, so only a beam whose `ω²` span more than about
-/// 1e16 (with 100 dofs) can fail, and only in its middle modes; the default fighter
+/// 2e15 (with 100 dofs) can fail, and only in its middle modes; the default fighter
 /// wing's span 4.5e7.
 pub const MAX_OMEGA2_ERROR: f64 = 1e-6;
 
