@@ -102,7 +102,9 @@ impl Length {
 
     /// As written, with the unit (the model's for a bare number): `5 km`, `3000 m`.
     fn written(self, units: Units) -> String {
-        format!("{} {}", crate::limits::number(self.value), self.unit_name(units))
+        // Six significant digits as the tables print them (`10000 ft`; the limits' own
+        // formatting printed `1e4 ft` in the report's header).
+        format!("{} {}", crate::numbers::sig(self.value), self.unit_name(units))
     }
 }
 
@@ -321,6 +323,16 @@ fn velocity_sweep(sweep: &SweepArgs, density: f64) -> Result<Sweep> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// An altitude is written as the tables write numbers (it read `1e4 ft` in headers).
+    #[test]
+    fn altitudes_are_written_in_plain_digits() {
+        let h = |text: &str| parse_altitudes(text).unwrap()[0].written(Units::FtSlug);
+        assert_eq!(h("10000"), "10000 ft");
+        assert_eq!(h("36089ft"), "36089 ft");
+        assert_eq!(h("11km"), "11 km");
+        assert_eq!(h("0.5km"), "0.5 km");
+    }
 
     #[test]
     fn altitudes_parse_with_units_and_ranges() {

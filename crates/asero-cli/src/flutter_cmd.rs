@@ -7,8 +7,8 @@
 use crate::acquire::{gains_for, prepare};
 use crate::args::{FitSource, PlotArgs, SweepArgs};
 use crate::conditions::sea_level_density;
-use crate::numbers::MODEL_UNITS;
 use crate::numbers::sig;
+use crate::numbers::{MODEL_UNITS, unit_suffix};
 use crate::pk_check::PkCheckReport;
 use crate::table::{Align, Table};
 use crate::vgf_table::unit_names;
@@ -296,9 +296,8 @@ impl FlutterReport {
         self.flutter_table(&mut s);
         // Unit names with their leading space, or nothing in model units (the table's header
         // says `model units` once).
-        let unit = |name: &str| if name == MODEL_UNITS { String::new() } else { format!(" {name}") };
         let [velocity_unit, _, pressure_unit] = self.units;
-        let (speed_unit, q_unit) = (unit(velocity_unit), unit(pressure_unit));
+        let (speed_unit, q_unit) = (unit_suffix(velocity_unit), unit_suffix(pressure_unit));
         for Checked { point: d, tracked_branch, .. } in &self.divergence {
             let what = if d.direction == Direction::Destabilizing { "onset" } else { "end" };
             let tracked = tracked_branch.as_ref().map_or(String::new(), |t| format!(" (tracked as {t})"));

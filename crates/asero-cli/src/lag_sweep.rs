@@ -4,7 +4,7 @@
 //! table, or with `--json` a [`LagSweep`] (docs/fit-format.md, "The lag sweep").
 
 use crate::args::{FitMethodArg, FitOptions, Lags, RootSearchArg};
-use crate::numbers::{sig, sig_digits};
+use crate::numbers::{sig, sig_digits, unit_suffix};
 use crate::table::{Align, Table};
 use anyhow::{Context, Result};
 use asero_flutter::{CheckNote, Direction, LocusSettings, Sweep, flutter_search};
@@ -226,13 +226,10 @@ impl LagSweep {
         // The flutter parameter: V_f in a speed sweep, q_f in a q sweep (the speed is fixed).
         let speed = matches!(self.sweep, Some(Sweep::Velocity { .. }));
         let u = crate::numbers::Quantities::of(self.units);
-        let with_unit = |name: &str, unit: &str| {
-            if unit == crate::numbers::MODEL_UNITS { name.to_string() } else { format!("{name} {unit}") }
-        };
         let (param, dparam) = if speed {
-            (with_unit("V_f", u.velocity), "pk dV_f %")
+            (format!("V_f{}", unit_suffix(u.velocity)), "pk dV_f %")
         } else {
-            (with_unit("q_f", u.pressure), "pk dq_f %")
+            (format!("q_f{}", unit_suffix(u.pressure)), "pk dq_f %")
         };
         if let Some(sweep) = &self.sweep {
             writeln!(
@@ -297,12 +294,10 @@ impl LagSweep {
         }
         if let Some(d) = &f.divergence {
             let u = crate::numbers::Quantities::of(self.units);
-            let unit =
-                |name: &str| if name == crate::numbers::MODEL_UNITS { String::new() } else { format!(" {name}") };
             let at = if matches!(self.sweep, Some(Sweep::Velocity { .. })) {
-                format!("V = {}{}", sig(d.velocity), unit(u.velocity))
+                format!("V = {}{}", sig(d.velocity), unit_suffix(u.velocity))
             } else {
-                format!("q = {}{}", sig(d.q), unit(u.pressure))
+                format!("q = {}{}", sig(d.q), unit_suffix(u.pressure))
             };
             parts.push(format!("divergence at {at} ({})", d.branch));
         }

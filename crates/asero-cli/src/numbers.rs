@@ -92,6 +92,12 @@ pub struct Quantities {
 /// What a unit is called when the model does not state its unit system.
 pub const MODEL_UNITS: &str = "model units";
 
+/// A unit as printed after a number: with its leading space, or nothing in model units
+/// (where a table's header or legend says `model units` once).
+pub fn unit_suffix(unit: &str) -> String {
+    if unit == MODEL_UNITS { String::new() } else { format!(" {unit}") }
+}
+
 impl Quantities {
     /// The symbols of `units` (`None`: every one [`MODEL_UNITS`]).
     pub fn of(units: Option<Units>) -> Quantities {
