@@ -342,7 +342,7 @@ impl Beam {
             Root::Clamped => {
                 let (w2, x) = generalized_eigen(&kc, &sub(&m), count)?;
                 for p in 0..count {
-                    omega.push(w2[p].max(0.0).sqrt());
+                    omega.push(w2[p].sqrt());
                     for (i, &d) in interior.iter().enumerate() {
                         shapes[(d, p)] = x[(i, p)];
                     }
@@ -366,7 +366,7 @@ impl Beam {
                 if count > 1 {
                     let (w2, v) = generalized_eigen(&kc, &mc, count - 1)?;
                     for p in 0..count - 1 {
-                        omega.push(w2[p].max(0.0).sqrt());
+                        omega.push(w2[p].sqrt());
                         let c: f64 = (0..interior.len()).map(|i| emr[i] * v[(i, p)]).sum();
                         for d in 0..n_full {
                             shapes[(d, p + 1)] = -r[d] * scale * c;

@@ -605,12 +605,11 @@ pub fn k_method(model: &Model, sweep: Sweep, settings: &KSettings) -> Result<KRe
                 continue;
             }
             let (g0, g1) = (p0.damping_g, p1.damping_g);
-            // Unstable beyond round-off, with the start's tolerance (`g > 2 START_TOLERANCE`,
-            // as `unstable_at_start`): at a density so small that the aerodynamic forces
-            // are below round-off, `g` is noise of either sign (about 1e-16), and its sign
+            // Unstable beyond round-off, with the start's tolerance (`g_unstable`, as
+            // `unstable_at_start`): at a density so small that the aerodynamic forces are
+            // below round-off, `g` is noise of either sign (about 1e-16), and its sign
             // changes made rows of onsets and ends at `q ≈ 1e-296` (density 1e-300).
-            let is_unstable = |g: f64| unstable(0.5 * g, 1.0, 1.0);
-            if is_unstable(g0) == is_unstable(g1) {
+            if g_unstable(g0) == g_unstable(g1) {
                 continue;
             }
             let (a, z) = (&steps[j], &steps[j + 1]);
@@ -626,7 +625,7 @@ pub fn k_method(model: &Model, sweep: Sweep, settings: &KSettings) -> Result<KRe
             // Where `g` does not change sign, the end that is not unstable has `0 ≤ g ≤ 2e-9`:
             // the crossing is that step, to the tolerance (no bracket for Brent).
             let k_star = if g0 * g1 >= 0.0 {
-                Some(if is_unstable(g0) { z.s } else { a.s })
+                Some(if g_unstable(g0) { z.s } else { a.s })
             } else {
                 let mut f = |k: f64| {
                     let p = point(solve_at(k, &mut solves).value, k);
@@ -730,6 +729,12 @@ impl KResult {
     }
 }
 
+/// Whether a k-method root needing structural damping `g` is unstable beyond round-off:
+/// `g / 2 > START_TOLERANCE` (`Re p ≈ g ω / 2`, the state-space test with unit scale).
+fn g_unstable(g: f64) -> bool {
+    unstable(0.5 * g, 1.0, 1.0)
+}
+
 /// The swept parameter of a k-method point: its speed, or `q` at fixed speed.
 fn param(sweep: &Sweep, p: &KPoint) -> f64 {
     match sweep {
@@ -759,7 +764,7 @@ fn unstable_at_start(sweep: &Sweep, branches: &[KBranch]) -> Vec<UnstableRoot> {
                 .iter()
                 .filter(|p| p.kind == KRootKind::Oscillatory && (s_min..=s_max).contains(&param(p)))
                 .min_by(|a, b| param(a).total_cmp(&param(b)))?;
-            unstable(0.5 * first.damping_g, 1.0, 1.0)
+            g_unstable(first.damping_g)
                 .then(|| UnstableRoot::new(&br.label, 0.5 * first.damping_g * first.omega, first.omega, first.k, false))
         })
         .collect()
