@@ -198,16 +198,23 @@ pub struct KDiagnostics {
     /// counted, neither listed nor flagging the status, since no reported point or
     /// in-range root depends on them.
     pub ambiguous_steps_outside_range: usize,
+    /// Fixed speed: branches whose stability at the sweep's start `q_min` could not be
+    /// decided (the classical k-method's speed at the start's density passes the fixed
+    /// speed between two grid points, but the refinement found no point there; see
+    /// [`KResult::unstable_at_start`]):
+    /// flags the status. Always 0 at fixed density, where the start is read off the scan.
+    pub start_undetermined: usize,
     /// Eigenvalue problems solved, lead-in and refinement included.
     pub eigen_solves: usize,
 }
 
 impl KDiagnostics {
     /// The verdict of these counters: [`Status::Flagged`] when steps were accepted as
-    /// ambiguous (`ambiguous_steps > 0`), else [`Status::Converged`] (the k-method has no
+    /// ambiguous (`ambiguous_steps > 0`) or a branch's stability at the start could not be
+    /// decided (`start_undetermined > 0`), else [`Status::Converged`] (the k-method has no
     /// iteration that can fail to converge: each `k` is one eigen-solve).
     pub fn status(&self) -> Status {
-        if self.ambiguous_steps > 0 { Status::Flagged } else { Status::Converged }
+        if self.ambiguous_steps > 0 || self.start_undetermined > 0 { Status::Flagged } else { Status::Converged }
     }
 }
 
@@ -224,8 +231,12 @@ pub struct KResult {
     pub flutter: Vec<FlutterPoint>,
     /// Crossings not reported, with the reason.
     pub excluded: Vec<ExcludedCrossing>,
-    /// Branches already unstable (`g > 0`) at their first physical point in the range (the
-    /// lowest speed, or the lowest `q` at fixed speed).
+    /// Branches already unstable at the start of the sweep. Fixed density: `g > 0` at the
+    /// branch's first physical point in the range (its lowest speed). Fixed speed: the
+    /// fixed-speed form's `damping_g` is an aerodynamic ratio without stability meaning, so
+    /// the start `q_min` is decided by the classical k-method at the density
+    /// `2 q_min / V²`, `g > 0` at the `k` where the branch's speed is `V` (in vacuo, `q_min =
+    /// 0`, every root is neutral: `g = 0`).
     pub unstable_at_start: Vec<UnstableRoot>,
     /// The verdict, from the counters by [`KDiagnostics::status`]: `flagged` if steps were
     /// ambiguous, else `converged`.
@@ -532,30 +543,8 @@ pub fn k_method(model: &Model, sweep: Sweep, settings: &KSettings) -> Result<KRe
     let mut solves = 0usize;
     let (formulation, steps, floor) = match sweep {
         Sweep::Velocity { density, .. } => {
-            let c_of = |k: f64| 0.5 * density * (sys.b / k).powi(2);
-            // In vacuo at the first k, labelled by mode.
-            let cands = sys.nu(grid[0], 0.0, &mut solves);
-            let modes = label_modes(sys.model, &cands.iter().map(|c| c.vector.clone()).collect::<Vec<_>>());
-            let mut first: Vec<Option<Root<()>>> = vec![None; n];
-            for (c, &m) in cands.into_iter().zip(&modes) {
-                first[m] = Some(Root { value: c.value, vector: c.vector, ambiguity: 0.0, extra: () });
-            }
-            let first: Vec<Root<()>> = first.into_iter().map(|r| r.expect("one root per mode")).collect();
-            let mut floor = 1e-3 * first.iter().map(|r| r.value.norm()).fold(0.0, f64::max);
-            if floor.is_nan() || floor <= 0.0 {
-                floor = 1e-3;
-            }
-            let k0 = grid[0];
-            let lead_grid = linspace(0.0, c_of(k0), settings.lead_in_steps);
-            let mut lead = |c: f64, preds: &[Pred], _: Option<usize>, _: Effort| {
-                assigned(sys.nu(k0, c, &mut solves), preds, floor, t)
-            };
-            let start =
-                continuation(&lead_grid, first, t, floor, &[Effort::Robust], &mut lead).pop().expect("a step").roots;
-            let mut scan = |k: f64, preds: &[Pred], _: Option<usize>, _: Effort| {
-                assigned(sys.nu(k, c_of(k), &mut solves), preds, floor, t)
-            };
-            (KFormulation::FixedDensity, continuation(&grid, start, t, floor, &[Effort::Robust], &mut scan), floor)
+            let (steps, floor) = density_scan(&sys, &grid, density, settings, &mut solves);
+            (KFormulation::FixedDensity, steps, floor)
         }
         Sweep::DynamicPressure { velocity, .. } => {
             let cands = sys.z(grid[0], velocity, &mut solves);
@@ -694,12 +683,18 @@ pub fn k_method(model: &Model, sweep: Sweep, settings: &KSettings) -> Result<KRe
         .map(|j| (0..n).any(|b| steps[j].flagged[b] && in_range(&branches[b], j)))
         .collect();
     let ambiguous_steps = ambiguous.iter().filter(|&&inside| inside).count();
+    let (unstable_at_start, undetermined) = match sweep {
+        Sweep::Velocity { .. } => (unstable_at_start(&sweep, &branches), 0),
+        Sweep::DynamicPressure { velocity, q_min, .. } => {
+            unstable_at_fixed_speed_start(&sys, settings, &grid, velocity, q_min, &mut solves)
+        }
+    };
     let diagnostics = KDiagnostics {
         ambiguous_steps,
         ambiguous_steps_outside_range: ambiguous.len() - ambiguous_steps,
+        start_undetermined: undetermined,
         eigen_solves: solves,
     };
-    let unstable_at_start = unstable_at_start(&sweep, &branches);
     Ok(KResult {
         sweep,
         formulation,
@@ -770,6 +765,168 @@ fn unstable_at_start(sweep: &Sweep, branches: &[KBranch]) -> Vec<UnstableRoot> {
         .collect()
 }
 
+/// The classical k-method's scan at fixed `density` over `grid`: a lead-in from `ρ = 0`
+/// (in vacuo, labelled by mode) at the first `k`, then `k` down the grid. The steps (one
+/// root per mode, in the model's order) and the tracking's floor.
+fn density_scan(
+    sys: &KSystem<'_>,
+    grid: &[f64],
+    density: f64,
+    settings: &KSettings,
+    solves: &mut usize,
+) -> (Vec<tracking::Step<()>>, f64) {
+    let t = &settings.tracking;
+    let n = sys.n;
+    let c_of = |k: f64| 0.5 * density * (sys.b / k).powi(2);
+    // In vacuo at the first k, labelled by mode.
+    let cands = sys.nu(grid[0], 0.0, solves);
+    let modes = label_modes(sys.model, &cands.iter().map(|c| c.vector.clone()).collect::<Vec<_>>());
+    let mut first: Vec<Option<Root<()>>> = vec![None; n];
+    for (c, &m) in cands.into_iter().zip(&modes) {
+        first[m] = Some(Root { value: c.value, vector: c.vector, ambiguity: 0.0, extra: () });
+    }
+    let first: Vec<Root<()>> = first.into_iter().map(|r| r.expect("one root per mode")).collect();
+    let mut floor = 1e-3 * first.iter().map(|r| r.value.norm()).fold(0.0, f64::max);
+    if floor.is_nan() || floor <= 0.0 {
+        floor = 1e-3;
+    }
+    let k0 = grid[0];
+    let lead_grid = linspace(0.0, c_of(k0), settings.lead_in_steps);
+    let mut lead =
+        |c: f64, preds: &[Pred], _: Option<usize>, _: Effort| assigned(sys.nu(k0, c, solves), preds, floor, t);
+    let start = continuation(&lead_grid, first, t, floor, &[Effort::Robust], &mut lead).pop().expect("a step").roots;
+    let mut scan =
+        |k: f64, preds: &[Pred], _: Option<usize>, _: Effort| assigned(sys.nu(k, c_of(k), solves), preds, floor, t);
+    (continuation(grid, start, t, floor, &[Effort::Robust], &mut scan), floor)
+}
+
+/// Fixed speed: the branches unstable at the start `q_min` of the sweep, and how many could
+/// not be decided. The fixed-speed form's `damping_g` has no stability meaning, so the
+/// start is the classical k-method's scan ([`density_scan`]) at the start's density
+/// `ρ = 2 q_min / V²`: on each branch, every grid step across which its speed passes `V`
+/// is refined to the `k` where it equals `V` ([`g_in_bracket`]), and the branch is
+/// unstable where one of these has `g > 2·`[`crate::START_TOLERANCE`] (`Re p ≈ g ω / 2`),
+/// undecided where a step passes `V` but no point is found. A branch whose speed does not
+/// reach `V` on the grid (its `k` there lies beyond the table) is not judged, as at fixed
+/// density, where a branch without a point in the range is not. At `q_min = 0` (in vacuo, no viscous damping: the
+/// k-method refuses it) every root is neutral and nothing is solved.
+fn unstable_at_fixed_speed_start(
+    sys: &KSystem<'_>,
+    s: &KSettings,
+    grid: &[f64],
+    v: f64,
+    q_min: f64,
+    solves: &mut usize,
+) -> (Vec<UnstableRoot>, usize) {
+    if q_min <= 0.0 {
+        return (Vec::new(), 0);
+    }
+    let rho = 2.0 * q_min / (v * v);
+    let (steps, _) = density_scan(sys, grid, rho, s, solves);
+    let mut unstable = Vec::new();
+    let mut undetermined = 0;
+    for b in 0..sys.n {
+        let points: Vec<KPoint> = steps.iter().map(|st| density_point(st.roots[b].value, st.s, rho, sys.b)).collect();
+        let mut worst: Option<KPoint> = None;
+        let (mut bracketed, mut decided) = (false, false);
+        for j in 0..points.len().saturating_sub(1) {
+            let (p0, p1) = (&points[j], &points[j + 1]);
+            let osc = p0.kind == KRootKind::Oscillatory && p1.kind == KRootKind::Oscillatory;
+            if !(osc && (p0.velocity - v) * (p1.velocity - v) < 0.0) {
+                continue;
+            }
+            bracketed = true;
+            let Some(at) = g_in_bracket(sys, s, v, rho, (p1.k, p0.k), p0.omega, &steps[j].roots[b].vector, solves)
+            else {
+                continue;
+            };
+            decided = true;
+            if g_unstable(at.damping_g) && worst.as_ref().is_none_or(|w| at.damping_g > w.damping_g) {
+                worst = Some(at);
+            }
+        }
+        match worst {
+            Some(at) => unstable.push(UnstableRoot::new(
+                &sys.model.modes[b],
+                0.5 * at.damping_g * at.omega,
+                at.omega,
+                at.k,
+                false,
+            )),
+            None if bracketed && !decided => undetermined += 1,
+            None => {}
+        }
+    }
+    (unstable, undetermined)
+}
+
+/// The classical (fixed-density) k-method's point of a branch at density `rho` where its
+/// speed is `v`, for `k` in `bracket` (across which the speed passes `v`), by Brent's
+/// method; the branch is the root nearest `omega_guess²` and `vector`
+/// ([`tracking::cost`]). `None` when the speed is not bracketed there or `g` is not finite.
+#[allow(clippy::too_many_arguments)]
+fn g_in_bracket(
+    sys: &KSystem<'_>,
+    s: &KSettings,
+    v: f64,
+    rho: f64,
+    (ka, kb): (f64, f64),
+    omega_guess: f64,
+    vector: &[Complex64],
+    solves: &mut usize,
+) -> Option<KPoint> {
+    let pred = Pred {
+        value: Complex64::new(omega_guess * omega_guess, 0.0),
+        vector: vector.to_vec(),
+        movement: None,
+        last_regime: 0,
+    };
+    let floor = 1e-3 * omega_guess * omega_guess;
+    let mut branch_point = |k: f64| {
+        let cands = sys.nu(k, 0.5 * rho * (sys.b / k).powi(2), solves);
+        let best = cands
+            .iter()
+            .min_by(|x, y| {
+                tracking::cost(&pred, x, floor, s.tracking.mac_weight).total_cmp(&tracking::cost(
+                    &pred,
+                    y,
+                    floor,
+                    s.tracking.mac_weight,
+                ))
+            })
+            .expect("n ≥ 1");
+        density_point(best.value, k, rho, sys.b)
+    };
+    let (pa, pb) = (branch_point(ka), branch_point(kb));
+    let (ha, hb) = (pa.velocity - v, pb.velocity - v);
+    if !(ha * hb < 0.0) {
+        return None;
+    }
+    let mut h = |k: f64| branch_point(k).velocity - v;
+    let k = brent(&mut h, ka, kb, ha, hb, 1e-12, MAX_BRENT)?.x;
+    let p = branch_point(k);
+    p.damping_g.is_finite().then_some(p)
+}
+
+/// [`g_in_bracket`] within ±5 %, then ±20 %, of `k_guess` (not above the table).
+#[allow(clippy::too_many_arguments)]
+fn g_at_speed(
+    sys: &KSystem<'_>,
+    s: &KSettings,
+    v: f64,
+    rho: f64,
+    k_guess: f64,
+    omega_guess: f64,
+    vector: &[Complex64],
+    solves: &mut usize,
+) -> Option<KPoint> {
+    let k_top = sys.q.k_max();
+    [0.05, 0.2].into_iter().find_map(|w| {
+        let bracket = (k_guess * (1.0 - w), (k_guess * (1.0 + w)).min(k_top));
+        g_in_bracket(sys, s, v, rho, bracket, omega_guess, vector, solves)
+    })
+}
+
 /// Direction of a fixed-speed neutral point `(k_f, q_f)`: the fixed-density k-method's `g`
 /// of the branch at the `k` where its speed equals `V`, at `ρ_f (1 − δ)` and `ρ_f (1 + δ)`.
 /// `None` when the speed cannot be matched or `g` does not change sign.
@@ -783,47 +940,9 @@ fn side(
     solves: &mut usize,
 ) -> Option<Direction> {
     let rho_f = p.density;
-    let pred = [Pred {
-        value: Complex64::new(p.omega * p.omega, 0.0),
-        vector: root.vector.clone(),
-        movement: None,
-        last_regime: 0,
-    }];
-    let floor = 1e-3 * p.omega * p.omega;
-    let k_top = sys.q.k_max();
-    let g_at = |rho: f64, solves: &mut usize| -> Option<f64> {
-        let branch_point = |k: f64, solves: &mut usize| {
-            let cands = sys.nu(k, 0.5 * rho * (sys.b / k).powi(2), solves);
-            let best = cands
-                .iter()
-                .min_by(|x, y| {
-                    tracking::cost(&pred[0], x, floor, s.tracking.mac_weight).total_cmp(&tracking::cost(
-                        &pred[0],
-                        y,
-                        floor,
-                        s.tracking.mac_weight,
-                    ))
-                })
-                .expect("n ≥ 1");
-            density_point(best.value, k, rho, sys.b)
-        };
-        for w in [0.05, 0.2] {
-            let (ka, kb) = (k_f * (1.0 - w), (k_f * (1.0 + w)).min(k_top));
-            let (pa, pb) = (branch_point(ka, solves), branch_point(kb, solves));
-            let (ha, hb) = (pa.velocity - v, pb.velocity - v);
-            let straddles = ha * hb < 0.0;
-            if !straddles {
-                continue;
-            }
-            let mut h = |k: f64| branch_point(k, solves).velocity - v;
-            let k = brent(&mut h, ka, kb, ha, hb, 1e-12, MAX_BRENT)?.x;
-            let g = branch_point(k, solves).damping_g;
-            return g.is_finite().then_some(g);
-        }
-        None
-    };
-    let g_minus = g_at(rho_f * (1.0 - s.density_perturbation), solves)?;
-    let g_plus = g_at(rho_f * (1.0 + s.density_perturbation), solves)?;
+    let mut g_at = |rho: f64| g_at_speed(sys, s, v, rho, k_f, p.omega, &root.vector, solves).map(|q| q.damping_g);
+    let g_minus = g_at(rho_f * (1.0 - s.density_perturbation))?;
+    let g_plus = g_at(rho_f * (1.0 + s.density_perturbation))?;
     if g_minus < 0.0 && g_plus > 0.0 {
         Some(Direction::Destabilizing)
     } else if g_minus > 0.0 && g_plus < 0.0 {

@@ -158,3 +158,29 @@ fn the_k_method_finds_no_crossing_in_round_off() {
     let k = k_method(&model, sea_level, &KSettings::default()).unwrap();
     assert!(k.flutter.iter().any(|f| (f.velocity / 449.4 - 1.0).abs() < 0.01), "{:?}", k.flutter);
 }
+
+/// The k method at fixed speed: its `damping_g` there (`Im z / Re z`) is an aerodynamic
+/// ratio, not a stability measure, so the start of a `q` sweep is judged by the classical
+/// k-method at the start's density. On the Goland wing at 448.159 ft/s the p-k method
+/// (the independent reference here) has the mode-2 onset near q = 240.6 lbf/ft^2: from
+/// q = 0 nothing is unstable at the start (the code before reported mode_1 with
+/// `Re p = 1811 1/s`), from 300 mode 2 and only it is, from 230 none.
+#[test]
+fn the_fixed_speed_k_method_judges_the_start_by_its_density() {
+    let model = asero_model::Model::from_ron_str(include_str!("../../../fixtures/goland.ron")).unwrap();
+    let v = 448.159;
+    let from = |q_min: f64| Sweep::DynamicPressure { velocity: v, q_min, q_max: 400.0 };
+    let pk = pk_flutter(&model, from(0.0), &PkSettings::default()).unwrap();
+    let onset = pk.flutter.iter().find(|f| f.direction == asero_flutter::Direction::Destabilizing).expect("an onset");
+    assert!(onset.q > 230.0 && onset.q < 300.0, "{:?}", pk.flutter);
+    for (q_min, expect) in [(0.0, vec![]), (230.0, vec![]), (300.0, vec![onset.branch.clone()])] {
+        let k = k_method(&model, from(q_min), &KSettings::default()).unwrap();
+        let labels: Vec<String> = k.unstable_at_start.iter().map(|u| u.branch.clone()).collect();
+        assert_eq!(labels, expect, "q_min {q_min}: {:?}", k.unstable_at_start);
+        assert_eq!(k.diagnostics.start_undetermined, 0, "q_min {q_min}");
+        assert!(k.unstable_at_start.iter().all(|u| u.re > 0.0 && u.omega > 0.0));
+        let p = pk_flutter(&model, from(q_min), &PkSettings::default()).unwrap();
+        let pk_labels: Vec<String> = p.unstable_at_start.iter().map(|u| u.branch.clone()).collect();
+        assert_eq!(labels, pk_labels, "q_min {q_min}: the p-k method's start");
+    }
+}
