@@ -311,6 +311,11 @@ fn warn(r: &Report) -> Result<()> {
                     roots[0].0,
                     roots[0].1
                 ))?,
+                TimeWarning::Lengthened { requested, used } => crate::terminal::errln(&format!(
+                    "warning: 1-cos H = {h}: --duration {} s ends before the gust (2H/V = {} s): the record was lengthened to the gust",
+                    sig_digits(*requested, 4),
+                    sig_digits(*used, 4)
+                ))?,
                 TimeWarning::NotSettled { output, ratio } => {
                     unsettled.push(format!("{output} ({:.0} %)", 100.0 * ratio))
                 }

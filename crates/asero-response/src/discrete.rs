@@ -133,7 +133,8 @@ pub struct TimeSettings {
     pub dt: Option<f64>,
     /// Record length from the gust's start, s (default: the gust plus three times the
     /// longest natural period `2π/|λ|` of the stable roots, so that the slowest mode has
-    /// had time to respond; at least twice the gust).
+    /// had time to respond; at least twice the gust). A record shorter than the gust is
+    /// lengthened to it, with [`TimeWarning::Lengthened`].
     pub duration: Option<f64>,
 }
 
@@ -172,6 +173,15 @@ pub enum TimeWarning {
         omega: f64,
         /// Samples per its period.
         samples_per_period: f64,
+    },
+    /// The record asked for ([`TimeSettings::duration`]) ends before the gust does: it was
+    /// lengthened to the gust (`2H/V`, rounded up to a step), since the response during
+    /// the gust is what a record must hold.
+    Lengthened {
+        /// The duration asked for, s.
+        requested: f64,
+        /// The record's length, s.
+        used: f64,
     },
     /// The system has roots that are not stable: the response grows.
     Unstable {
@@ -319,6 +329,9 @@ pub fn one_minus_cosine(
         ));
     }
     let steps = (steps_f as usize).max(n_gust);
+    if settings.duration.is_some() && (steps_f as usize) < n_gust {
+        warnings.push(TimeWarning::Lengthened { requested: duration, used: n_gust as f64 * dt });
+    }
     let phi = (&ex.M * dt).exp();
     if phi.iter().any(|v| !v.is_finite()) {
         return Err(ResponseError::Form { what: format!("exp(M dt) overflows at dt = {dt:.3e} s") });

@@ -144,9 +144,20 @@ fn bad_gusts_and_steps_are_errors_or_warnings() {
     // A step of one gust length: exact samples, but far too coarse for the elastic modes.
     let r = one_minus_cosine(&sys, &gust, &TimeSettings { dt: Some(0.05), duration: Some(1.0) }).unwrap();
     assert!(r.warnings.iter().any(|w| matches!(w, TimeWarning::CoarseStep { .. })), "{:?}", r.warnings);
-    // The default step: no coarse-step warning.
+    // The default step: no coarse-step warning, nor a lengthened record.
     let r = one_minus_cosine(&sys, &gust, &TimeSettings::default()).unwrap();
     assert!(!r.warnings.iter().any(|w| matches!(w, TimeWarning::CoarseStep { .. })), "{:?}", r.warnings);
+    assert!(!r.warnings.iter().any(|w| matches!(w, TimeWarning::Lengthened { .. })), "{:?}", r.warnings);
+    // A record asked to end before the gust does is lengthened to the gust, and says so.
+    let tg = gust.duration(flight.velocity);
+    let r = one_minus_cosine(&sys, &gust, &TimeSettings { dt: None, duration: Some(1e-9) }).unwrap();
+    let used = r.warnings.iter().find_map(|w| match w {
+        TimeWarning::Lengthened { requested, used } if *requested == 1e-9 => Some(*used),
+        _ => None,
+    });
+    // The gust ends on a step (the step is rounded down so that it does): to round-off.
+    assert!(used.is_some_and(|u| (u / tg - 1.0).abs() < 1e-12), "{used:?} against 2H/V = {tg}: {:?}", r.warnings);
+    assert!((r.time.last().copied().unwrap() / tg - 1.0).abs() < 1e-12);
     // The filtered form is not a 1-cos system.
     assert!(one_minus_cosine(&asm.assemble(flight).unwrap(), &gust, &TimeSettings::default()).is_err());
     // Beyond flutter the response grows: said so.

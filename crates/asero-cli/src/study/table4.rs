@@ -408,12 +408,13 @@ fn verdict(s: Option<f64>, d: Option<f64>, infinite: [usize; 3]) -> String {
 /// Counts of the 1-cos warnings, as notes.
 fn warning_notes(full: &[FullResponses], cases: &[GustCase]) -> Vec<String> {
     let all = full.iter().flat_map(|f| f.warnings.iter()).chain(cases.iter().flat_map(|c| c.warnings.iter()));
-    let (mut unstable, mut coarse, mut unsettled) = (0, 0, std::collections::BTreeSet::new());
+    let (mut unstable, mut coarse, mut lengthened, mut unsettled) = (0, 0, 0, std::collections::BTreeSet::new());
     let mut n_unsettled = 0;
     for w in all {
         match &w.warning {
             TimeWarning::Unstable { .. } => unstable += 1,
             TimeWarning::CoarseStep { .. } => coarse += 1,
+            TimeWarning::Lengthened { .. } => lengthened += 1,
             TimeWarning::NotSettled { output, .. } => {
                 n_unsettled += 1;
                 unsettled.insert(output.clone());
@@ -427,6 +428,11 @@ fn warning_notes(full: &[FullResponses], cases: &[GustCase]) -> Vec<String> {
     if coarse > 0 {
         notes
             .push(format!("{coarse} 1-cos response(s) with a coarse time step (a peak between samples may be missed)"));
+    }
+    if lengthened > 0 {
+        notes.push(format!(
+            "{lengthened} 1-cos record(s) lengthened to the gust (the record asked for ended before it)"
+        ));
     }
     if n_unsettled > 0 {
         let names: Vec<String> = unsettled.into_iter().collect();
