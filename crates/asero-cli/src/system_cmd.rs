@@ -135,6 +135,8 @@ pub fn run_roots(args: &RootsArgs) -> Result<()> {
                 re: l.re,
                 im: l.im,
                 frequency: l.norm(),
+                omega: l.im.abs(),
+                hz: l.im.abs() / (2.0 * std::f64::consts::PI),
                 damping_ratio: damping_ratio(*l),
             })
             .collect(),
@@ -156,8 +158,14 @@ pub struct LabelledRoot {
     pub re: f64,
     /// Imaginary part, rad/s.
     pub im: f64,
-    /// `|λ|`, rad/s.
+    /// `|λ|`, rad/s: the undamped natural frequency of a complex pair, the magnitude of a
+    /// real root (the text's `|lambda|` column).
     pub frequency: f64,
+    /// `|Im λ|`, rad/s: the damped frequency (0 for a real root), as the flutter tables'
+    /// `omega`.
+    pub omega: f64,
+    /// `omega` in Hz (the text's `Hz` column).
+    pub hz: f64,
     /// `ζ = −Re λ / |λ|`.
     pub damping_ratio: f64,
 }
@@ -206,7 +214,7 @@ impl RootsReport {
                 sig(r.re),
                 sig(r.im),
                 sig(r.frequency),
-                sig(r.im.abs() / (2.0 * std::f64::consts::PI)),
+                sig(r.hz),
                 sig_digits(r.damping_ratio, 5),
             ]);
         }

@@ -191,6 +191,21 @@ fn roots_are_labelled() {
     for label in ["h", "alpha", "lag 1", "lag 4"] {
         assert!(out.lines().any(|l| l.starts_with(&format!("{label} "))), "no root labelled {label}:\n{out}");
     }
+    // --json: each root's fields are the definitions of docs/flutter-format.md (to round-off).
+    let (ok, out, err) =
+        asero(&["roots", &fixture("typical-section-2dof.ron"), "--lags", "4", "--q", "1", "--velocity", "2", "--json"]);
+    assert!(ok, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let roots = v["roots"].as_array().unwrap();
+    assert!(roots.iter().any(|r| r["im"].as_f64().unwrap() != 0.0), "{v}");
+    for r in roots {
+        let f = |k: &str| r[k].as_f64().unwrap_or_else(|| panic!("{k} in {r}"));
+        let tol = 1e-14 * f("frequency").max(1.0);
+        assert!((f("frequency") - f("re").hypot(f("im"))).abs() <= tol, "{r}");
+        assert!((f("omega") - f("im").abs()).abs() <= tol, "{r}");
+        assert!((f("hz") * 2.0 * std::f64::consts::PI - f("omega")).abs() <= tol, "{r}");
+        assert!((f("damping_ratio") + f("re") / f("frequency")).abs() <= 1e-14, "{r}");
+    }
 }
 
 #[test]
