@@ -182,6 +182,21 @@ fn settings(args: &ImportOp4Args) -> Result<ImportSettings> {
             args.controls.join(", ")
         ),
     };
+    // One OP4 matrix named for two roles is a slip of the command line (M = K makes every
+    // mode 1 rad/s), not a model.
+    let roles = [
+        ("--mass", Some(&args.mass)),
+        ("--stiffness", Some(&args.stiffness)),
+        ("--damping", args.damping.as_ref()),
+        ("--aero", Some(&args.aero)),
+        ("--gust-matrix", args.gust_matrix.as_ref()),
+    ];
+    for (i, (flag, name)) in roles.iter().enumerate() {
+        let Some(name) = name else { continue };
+        if let Some((other, _)) = roles[i + 1..].iter().find(|(_, n)| n.is_some_and(|n| n == *name)) {
+            bail!("{flag} and {other} both name the matrix {name}: each role needs its own matrix of the file");
+        }
+    }
     let names = ImportNames {
         mass: args.mass.clone(),
         stiffness: args.stiffness.clone(),

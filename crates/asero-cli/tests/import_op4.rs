@@ -295,6 +295,10 @@ fn counts_that_do_not_match_the_file_are_refused_naming_the_matrices() {
         &one_mach,
         &[&format!("{name}: aero: 8 matrices named QHH (each 5 x 5)"), "8 tables of 5 columns", "4 tables were given"],
     );
+    // One matrix for two roles: a slip of the command line, refused before the file is read.
+    let mass = args[args.iter().position(|x| x == "--mass").unwrap() + 1].clone();
+    let same = with(&args, "--stiffness", &mass);
+    refused(&file, &same, &[&format!("--mass and --stiffness both name the matrix {mass}")]);
     // Three Mach numbers for a file of two.
     let three = with(&args, "--mach", "0.5,0.8,0.9");
     refused(&file, &three, &["12 tables were given (Mach 0.5: 4 k, Mach 0.8: 4 k, Mach 0.9: 4 k)"]);
