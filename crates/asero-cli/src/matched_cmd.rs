@@ -216,6 +216,14 @@ fn grid(args: &FlutterArgs) -> Result<Vec<Length>> {
 
 /// One Mach number's analysis.
 fn analyse(args: &FlutterArgs, model: &Model, units: Units, mach: f64, grid: &[Length]) -> Result<MatchedReport> {
+    if !(mach > 0.0) {
+        // The matched speed M a is zero: there is no speed at which to match.
+        let from = if args.fit.options.mach.is_empty() { "the model's aero.mach" } else { "--mach" };
+        bail!(
+            "Mach {} (from {from}): the matched point needs a positive Mach number (the flight speed is M a); give --mach M",
+            sig(mach)
+        );
+    }
     let searcher = Searcher::new(args, model, mach)?;
     let unit = grid[0].unit;
     let at = |h: f64| atmosphere(Length { value: h, unit }, args.conditions.altitude_kind, units);
