@@ -318,7 +318,17 @@ impl FlutterReport {
                 }
                 Exclusion::NotConverged => "the k iteration did not converge there".to_string(),
                 Exclusion::RefinementFailed => "the refinement could not evaluate the branch".to_string(),
-                Exclusion::DirectionUndetermined => "the unstable side could not be determined".to_string(),
+                Exclusion::DirectionUndetermined => {
+                    writeln!(
+                        s,
+                        "neutral point of undecided direction: branch {} at V = {}{speed_unit}, q = {}{q_unit} (the k method cannot tell its unstable side; --method pk decides it)",
+                        e.branch,
+                        sig(e.velocity),
+                        sig(e.q)
+                    )
+                    .unwrap();
+                    continue;
+                }
             };
             writeln!(
                 s,
@@ -399,7 +409,11 @@ impl FlutterReport {
 
     fn flutter_table(&self, s: &mut String) {
         if self.flutter.is_empty() {
-            if self.unstable_at_start.iter().all(|u| u.beyond_table) {
+            let undecided = self.excluded.iter().flatten().any(|e| e.reason == Exclusion::DirectionUndetermined);
+            if undecided && self.unstable_at_start.iter().all(|u| u.beyond_table) {
+                writeln!(s, "no flutter onset decided in range (a neutral point's direction is undecided: below)")
+                    .unwrap();
+            } else if self.unstable_at_start.iter().all(|u| u.beyond_table) {
                 writeln!(s, "no flutter in range").unwrap();
             } else {
                 writeln!(s, "no flutter crossing in range: the system is already unstable at its start (above)")
@@ -476,17 +490,29 @@ fn forced_line(f: &asero_flutter::ForcedStep, speed_unit: &str, q_unit: &str) ->
 /// The text's line for an ambiguous step (`speed_unit` and `q_unit` with their leading
 /// space, or empty).
 fn ambiguous_line(a: &AmbiguousStep, speed_unit: &str, q_unit: &str) -> String {
-    let root = |omega: f64, g: f64| {
-        if g.is_finite() { format!("omega = {} rad/s, g = {}", sig(omega), sig(g)) } else { "a real root".into() }
+    // A point without `g`: at fixed density a root without a real frequency (no `omega`
+    // either), at fixed speed (k method) a root without a positive `q` (its `omega` is
+    // `k V / b`).
+    let root = |omega: f64, g: f64| match (g.is_finite(), omega.is_finite()) {
+        (true, _) => format!("omega = {} rad/s, g = {}", sig(omega), sig(g)),
+        (false, true) => format!("a root at omega = {} rad/s without a positive q", sig(omega)),
+        (false, false) => "a real root".into(),
+    };
+    let speeds = if a.velocity_from == a.velocity_to {
+        format!("at V = {}{speed_unit}", sig(a.velocity_from))
+    } else {
+        format!("between V = {} and {}{speed_unit}", sig(a.velocity_from), sig(a.velocity_to))
+    };
+    let q = |q: f64| if q.is_finite() { sig(q) } else { "none".into() };
+    let pressures = if a.q_from.is_finite() || a.q_to.is_finite() {
+        format!(" (q = {} to {}{q_unit})", q(a.q_from), q(a.q_to))
+    } else {
+        String::new()
     };
     format!(
-        "ambiguous step: branch {} between V = {} and {}{speed_unit} (q = {} to {}{q_unit}), from {} to {}: not \
-         resolved at the smallest step (the branch's solution jumps, or branches pass too close to tell apart)",
+        "ambiguous step: branch {} {speeds}{pressures}, from {} to {}: not resolved at the smallest step (the \
+         branch's solution jumps, or branches pass too close to tell apart)",
         a.branch,
-        sig(a.velocity_from),
-        sig(a.velocity_to),
-        sig(a.q_from),
-        sig(a.q_to),
         root(a.omega_from, a.g_from),
         root(a.omega_to, a.g_to)
     )
@@ -727,6 +753,41 @@ mod tests {
 
     fn point(q: f64, velocity: f64) -> LocusPoint {
         LocusPoint { q, velocity, density: 1.0 }
+    }
+
+    /// An ambiguous step says what it has: a fixed speed once, `q` where defined, and a
+    /// k-method root without a positive `q` as such (it printed `q = NaN to NaN` and `a real
+    /// root` for a root with a frequency).
+    #[test]
+    fn an_ambiguous_step_prints_no_nan() {
+        let step = |v1: f64, q0: f64, q1: f64, w: f64, g: f64| AmbiguousStep {
+            branch: "mode 1".into(),
+            velocity_from: 20.0,
+            velocity_to: v1,
+            q_from: q0,
+            q_to: q1,
+            omega_from: w,
+            omega_to: w,
+            g_from: g,
+            g_to: g,
+        };
+        let fixed_speed = ambiguous_line(&step(20.0, f64::NAN, f64::NAN, 0.1, f64::NAN), " ft/s", " psi");
+        assert!(
+            fixed_speed.starts_with(
+                "ambiguous step: branch mode 1 at V = 20 ft/s, from a root at omega = 0.1 rad/s without a positive q to "
+            ),
+            "{fixed_speed}"
+        );
+        let half = ambiguous_line(&step(20.0, 1.5, f64::NAN, 0.1, 0.01), " ft/s", " psi");
+        assert!(half.contains("at V = 20 ft/s (q = 1.5 to none psi), from omega = 0.1 rad/s, g = 0.01 to "), "{half}");
+        let sweep = ambiguous_line(&step(21.0, 1.0, 2.0, f64::NAN, f64::NAN), " ft/s", " psi");
+        assert!(
+            sweep.contains("between V = 20 and 21 ft/s (q = 1 to 2 psi), from a real root to a real root"),
+            "{sweep}"
+        );
+        for line in [fixed_speed, half, sweep] {
+            assert!(!line.contains("NaN"), "{line}");
+        }
     }
 
     /// Each leg says where its step was in the parameter that moved: the speeds on the

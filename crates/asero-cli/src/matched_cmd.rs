@@ -216,7 +216,7 @@ fn grid(args: &FlutterArgs) -> Result<Vec<Length>> {
 
 /// One Mach number's analysis.
 fn analyse(args: &FlutterArgs, model: &Model, units: Units, mach: f64, grid: &[Length]) -> Result<MatchedReport> {
-    if !(mach > 0.0) {
+    if mach.is_nan() || mach <= 0.0 {
         // The matched speed M a is zero: there is no speed at which to match.
         let from = if args.fit.options.mach.is_empty() { "the model's aero.mach" } else { "--mach" };
         bail!(

@@ -18,8 +18,10 @@ pub enum Exclusion {
     /// The refinement could not evaluate the branch (k-method: a root without a real
     /// frequency inside the bracket).
     RefinementFailed,
-    /// k-method at fixed speed: the side of the matched point that is unstable could not
-    /// be determined.
+    /// k-method: the unstable side of the neutral point could not be determined (at fixed
+    /// speed by the density test at the matched point; at fixed density where the branch's
+    /// speed turns back across the crossing, so that `g` rising with `V` does not tell an
+    /// onset). A neutral point all the same: the p-k method decides its direction.
     DirectionUndetermined,
 }
 

@@ -33,7 +33,11 @@
 //!
 //! - [`Sweep::Velocity`] (fixed density): the classical V-g scan above. `k` runs from high
 //!   to low ([`KGrid`]), so `V` increases along each branch; flutter points whose speed lies
-//!   in `v_min ..= v_max` are reported with `q_f = ½ ρ V_f²`.
+//!   in `v_min ..= v_max` are reported with `q_f = ½ ρ V_f²`. A crossing is an onset where
+//!   `g` rises with `V`; where the branch's speed turns back across it (the k-method's loop
+//!   near a coalescence) that reading fails, and the neutral point is excluded as
+//!   [`Exclusion::DirectionUndetermined`] (counted in [`KDiagnostics::undecided_directions`],
+//!   which flags the status).
 //! - [`Sweep::DynamicPressure`] (fixed `V`, the density varies): at each `k` the frequency
 //!   is fixed, `ω = k V / b`, and the unknown is `q`:
 //!   `(K − ω² M) ξ = z Q(ik) ξ`, solved as `(K − ω² M)⁻¹ Q ξ = (1/z) ξ`. A real positive
@@ -204,17 +208,27 @@ pub struct KDiagnostics {
     /// [`KResult::unstable_at_start`]):
     /// flags the status. Always 0 at fixed density, where the start is read off the scan.
     pub start_undetermined: usize,
+    /// Fixed speed: branches whose start is not judged because their speed at the start's
+    /// density does not reach `V` on the grid (the `k` it needs lies beyond the table):
+    /// counted, not flagging (as a branch without a point in the range at fixed density);
+    /// the p-k method judges them.
+    pub start_not_judged: usize,
+    /// Neutral points in the range whose unstable side could not be determined
+    /// ([`Exclusion::DirectionUndetermined`] in [`KResult::excluded`]): flags the status.
+    pub undecided_directions: usize,
     /// Eigenvalue problems solved, lead-in and refinement included.
     pub eigen_solves: usize,
 }
 
 impl KDiagnostics {
     /// The verdict of these counters: [`Status::Flagged`] when steps were accepted as
-    /// ambiguous (`ambiguous_steps > 0`) or a branch's stability at the start could not be
-    /// decided (`start_undetermined > 0`), else [`Status::Converged`] (the k-method has no
+    /// ambiguous (`ambiguous_steps > 0`), a branch's stability at the start could not be
+    /// decided (`start_undetermined > 0`) or a neutral point's direction could not
+    /// (`undecided_directions > 0`), else [`Status::Converged`] (the k-method has no
     /// iteration that can fail to converge: each `k` is one eigen-solve).
     pub fn status(&self) -> Status {
-        if self.ambiguous_steps > 0 || self.start_undetermined > 0 { Status::Flagged } else { Status::Converged }
+        let flagged = self.ambiguous_steps > 0 || self.start_undetermined > 0 || self.undecided_directions > 0;
+        if flagged { Status::Flagged } else { Status::Converged }
     }
 }
 
@@ -636,10 +650,16 @@ pub fn k_method(model: &Model, sweep: Sweep, settings: &KSettings) -> Result<KRe
             let p = point(root.value, k_star);
             let (direction, in_range) = match sweep {
                 Sweep::Velocity { v_min, v_max, .. } => {
-                    // g rising with V is an onset.
+                    // g rising with V is an onset: `g ≈ 2 Re p / ω` to first order near the
+                    // neutral point, so `dg/dk = (dg/dV)(dV/dk)`. Where the branch's speed
+                    // turns back across the step (`V` falls as `k` falls: the k-method's loop
+                    // near a coalescence, `dV/dk ≈ 0`) that first-order reading fails: the
+                    // 2-DOF section at density 0.046 crosses there as an onset by p-k and state
+                    // space, an end by the rule. The direction is then not decided.
                     let rising = (g1 - g0) * (p1.velocity - p0.velocity) > 0.0;
+                    let turning = p1.velocity <= p0.velocity; // both finite: oscillatory points
                     (
-                        Some(if rising { Direction::Destabilizing } else { Direction::Stabilizing }),
+                        (!turning).then_some(if rising { Direction::Destabilizing } else { Direction::Stabilizing }),
                         (v_min..=v_max).contains(&p.velocity),
                     )
                 }
@@ -683,8 +703,8 @@ pub fn k_method(model: &Model, sweep: Sweep, settings: &KSettings) -> Result<KRe
         .map(|j| (0..n).any(|b| steps[j].flagged[b] && in_range(&branches[b], j)))
         .collect();
     let ambiguous_steps = ambiguous.iter().filter(|&&inside| inside).count();
-    let (unstable_at_start, undetermined) = match sweep {
-        Sweep::Velocity { .. } => (unstable_at_start(&sweep, &branches), 0),
+    let (unstable_at_start, undetermined, not_judged) = match sweep {
+        Sweep::Velocity { .. } => (unstable_at_start(&sweep, &branches), 0, 0),
         Sweep::DynamicPressure { velocity, q_min, .. } => {
             unstable_at_fixed_speed_start(&sys, settings, &grid, velocity, q_min, &mut solves)
         }
@@ -693,6 +713,8 @@ pub fn k_method(model: &Model, sweep: Sweep, settings: &KSettings) -> Result<KRe
         ambiguous_steps,
         ambiguous_steps_outside_range: ambiguous.len() - ambiguous_steps,
         start_undetermined: undetermined,
+        start_not_judged: not_judged,
+        undecided_directions: excluded.iter().filter(|e| e.reason == Exclusion::DirectionUndetermined).count(),
         eigen_solves: solves,
     };
     Ok(KResult {
@@ -800,8 +822,8 @@ fn density_scan(
     (continuation(grid, start, t, floor, &[Effort::Robust], &mut scan), floor)
 }
 
-/// Fixed speed: the branches unstable at the start `q_min` of the sweep, and how many could
-/// not be decided. The fixed-speed form's `damping_g` has no stability meaning, so the
+/// Fixed speed: the branches unstable at the start `q_min` of the sweep, how many could not
+/// be decided, and how many were not judged (their speed does not reach `V` on the grid). The fixed-speed form's `damping_g` has no stability meaning, so the
 /// start is the classical k-method's scan ([`density_scan`]) at the start's density
 /// `ρ = 2 q_min / V²`: on each branch, every grid step across which its speed passes `V`
 /// is refined to the `k` where it equals `V` ([`g_in_bracket`]), and the branch is
@@ -817,14 +839,14 @@ fn unstable_at_fixed_speed_start(
     v: f64,
     q_min: f64,
     solves: &mut usize,
-) -> (Vec<UnstableRoot>, usize) {
+) -> (Vec<UnstableRoot>, usize, usize) {
     if q_min <= 0.0 {
-        return (Vec::new(), 0);
+        return (Vec::new(), 0, 0);
     }
     let rho = 2.0 * q_min / (v * v);
     let (steps, _) = density_scan(sys, grid, rho, s, solves);
     let mut unstable = Vec::new();
-    let mut undetermined = 0;
+    let (mut undetermined, mut not_judged) = (0, 0);
     for b in 0..sys.n {
         let points: Vec<KPoint> = steps.iter().map(|st| density_point(st.roots[b].value, st.s, rho, sys.b)).collect();
         let mut worst: Option<KPoint> = None;
@@ -853,17 +875,19 @@ fn unstable_at_fixed_speed_start(
                 at.k,
                 false,
             )),
-            None if bracketed && !decided => undetermined += 1,
+            None if !bracketed => not_judged += 1,
+            None if !decided => undetermined += 1,
             None => {}
         }
     }
-    (unstable, undetermined)
+    (unstable, undetermined, not_judged)
 }
 
 /// The classical (fixed-density) k-method's point of a branch at density `rho` where its
 /// speed is `v`, for `k` in `bracket` (across which the speed passes `v`), by Brent's
 /// method; the branch is the root nearest `omega_guess²` and `vector`
-/// ([`tracking::cost`]). `None` when the speed is not bracketed there or `g` is not finite.
+/// ([`tracking::cost`]). `None` when the speed is not bracketed there, rises with `k`
+/// across the bracket (`ka < kb`), or `g` is not finite.
 #[allow(clippy::too_many_arguments)]
 fn g_in_bracket(
     sys: &KSystem<'_>,
@@ -899,7 +923,10 @@ fn g_in_bracket(
     };
     let (pa, pb) = (branch_point(ka), branch_point(kb));
     let (ha, hb) = (pa.velocity - v, pb.velocity - v);
-    if !(ha * hb < 0.0) {
+    // The speed must fall as `k` rises (`ka < kb`): where it rises the branch turns back in
+    // `V` (the k-method's loop near a coalescence) and its `g` is no reading of the damping
+    // at `V` (see the fixed-density direction in `k_method`).
+    if !(ha > 0.0 && hb < 0.0) {
         return None;
     }
     let mut h = |k: f64| branch_point(k).velocity - v;

@@ -184,3 +184,29 @@ fn the_fixed_speed_k_method_judges_the_start_by_its_density() {
         assert_eq!(labels, pk_labels, "q_min {q_min}: the p-k method's start");
     }
 }
+
+/// The k method's direction at fixed density is `g` rising with `V`, a first-order reading
+/// that fails where the branch's speed turns back across the crossing. On the 2-DOF section
+/// at density 0.046 the `alpha` branch crosses `g = 0` while its speed falls (8.9703 to
+/// 8.9530): the rule called it an `end`, where the p-k method (the reference) has an onset
+/// at V = 8.9666. The neutral point is now kept with its direction undecided, and flags.
+#[test]
+fn a_k_method_crossing_where_the_speed_turns_back_is_undecided() {
+    let model = asero_aero::Samples::typical_section_2dof();
+    let sweep = Sweep::Velocity { density: 0.046, v_min: 1.0, v_max: 20.0 };
+    let pk = pk_flutter(&model, sweep, &PkSettings::default()).unwrap();
+    let onset = pk.flutter.iter().find(|f| f.direction == asero_flutter::Direction::Destabilizing).expect("p-k onset");
+    let k = k_method(&model, sweep, &KSettings::default()).unwrap();
+    // Near the p-k onset (the k-method's neutral point is the p-k method's, to the two
+    // interpolations of the table: 1e-3).
+    let near = |v: f64| (v / onset.velocity - 1.0).abs() < 1e-3;
+    assert!(
+        !k.flutter.iter().any(|f| near(f.velocity) && f.direction == asero_flutter::Direction::Stabilizing),
+        "{:?}",
+        k.flutter
+    );
+    let undecided = k.excluded.iter().filter(|e| e.reason == asero_flutter::pk::Exclusion::DirectionUndetermined);
+    assert!(undecided.clone().any(|e| near(e.velocity)), "{:?} against p-k {}", k.excluded, onset.velocity);
+    assert_eq!(k.diagnostics.undecided_directions, undecided.count());
+    assert_eq!(k.status, asero_model::Status::Flagged);
+}
