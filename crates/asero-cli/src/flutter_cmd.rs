@@ -290,7 +290,7 @@ impl FlutterReport {
         if self.method != "statespace" {
             writeln!(s, "{} method on the tabulated Q(ik)", self.method).unwrap();
         }
-        for line in unstable_lines(&self.unstable_at_start) {
+        for line in unstable_lines(&self.unstable_at_start, self.method) {
             writeln!(s, "{line}").unwrap();
         }
         self.flutter_table(&mut s);
@@ -311,34 +311,7 @@ impl FlutterReport {
             .unwrap();
         }
         self.pk_check_lines(&mut s, &speed_unit, &q_unit);
-        for e in self.excluded.iter().flatten() {
-            let why = match e.reason {
-                Exclusion::BeyondTable { k_wanted } => {
-                    format!("its root asks for k = {} above the table", sig(k_wanted))
-                }
-                Exclusion::NotConverged => "the k iteration did not converge there".to_string(),
-                Exclusion::RefinementFailed => "the refinement could not evaluate the branch".to_string(),
-                Exclusion::DirectionUndetermined => {
-                    writeln!(
-                        s,
-                        "neutral point of undecided direction: branch {} at V = {}{speed_unit}, q = {}{q_unit} (the k method cannot tell its unstable side; --method pk decides it)",
-                        e.branch,
-                        sig(e.velocity),
-                        sig(e.q)
-                    )
-                    .unwrap();
-                    continue;
-                }
-            };
-            writeln!(
-                s,
-                "not flutter: branch {} changes damping sign at V = {}{speed_unit}, q = {}{q_unit} ({why})",
-                e.branch,
-                sig(e.velocity),
-                sig(e.q)
-            )
-            .unwrap();
-        }
+        self.excluded_lines(&mut s, &speed_unit, &q_unit);
         for b in self.beyond_table.iter().flatten() {
             let range = if b.v_min == b.v_max {
                 format!("V = {}{speed_unit}", sig(b.v_min))
@@ -405,6 +378,39 @@ impl FlutterReport {
             }
         }
         s
+    }
+
+    /// The p-k and k methods' crossings not called flutter, a line each (`speed_unit` and
+    /// `q_unit` with their leading space, or empty).
+    fn excluded_lines(&self, s: &mut String, speed_unit: &str, q_unit: &str) {
+        for e in self.excluded.iter().flatten() {
+            let why = match e.reason {
+                Exclusion::BeyondTable { k_wanted } => {
+                    format!("its root asks for k = {} above the table", sig(k_wanted))
+                }
+                Exclusion::NotConverged => "the k iteration did not converge there".to_string(),
+                Exclusion::RefinementFailed => "the refinement could not evaluate the branch".to_string(),
+                Exclusion::DirectionUndetermined => {
+                    writeln!(
+                        s,
+                        "neutral point of undecided direction: branch {} at V = {}{speed_unit}, q = {}{q_unit} (the k method cannot tell its unstable side; --method pk decides it)",
+                        e.branch,
+                        sig(e.velocity),
+                        sig(e.q)
+                    )
+                    .unwrap();
+                    continue;
+                }
+            };
+            writeln!(
+                s,
+                "not flutter: branch {} changes damping sign at V = {}{speed_unit}, q = {}{q_unit} ({why})",
+                e.branch,
+                sig(e.velocity),
+                sig(e.q)
+            )
+            .unwrap();
+        }
     }
 
     fn flutter_table(&self, s: &mut String) {
@@ -518,19 +524,30 @@ fn ambiguous_line(a: &AmbiguousStep, speed_unit: &str, q_unit: &str) -> String {
     )
 }
 
-/// One line per root unstable at the start of a sweep (the report's text, the study's).
-pub fn unstable_lines(roots: &[UnstableRoot]) -> Vec<String> {
+/// Why a root beyond the tabulated `k` is not flutter, by method: the state space's fit
+/// extrapolates there; p-k solves it with `Q` at the end of the table.
+fn beyond_table_reason(method: &str) -> &'static str {
+    if method == "statespace" { "the fit extrapolates there" } else { "solved with Q at the end of the table" }
+}
+
+/// One line per root unstable at the start of a sweep of `method` (`statespace`, `pk` or
+/// `k`; the report's text).
+pub fn unstable_lines(roots: &[UnstableRoot], method: &str) -> Vec<String> {
     roots
         .iter()
         .map(|u| {
+            let beyond = if u.beyond_table {
+                format!(" (beyond the tabulated k: {}; not flutter)", beyond_table_reason(method))
+            } else {
+                String::new()
+            };
             format!(
-                "unstable at the start of the sweep: branch {}, Re p = {} 1/s, omega = {} rad/s ({} Hz), k = {}{}",
+                "unstable at the start of the sweep: branch {}, Re p = {} 1/s, omega = {} rad/s ({} Hz), k = {}{beyond}",
                 u.branch,
                 sig(u.re),
                 sig(u.omega),
                 sig(u.hz),
                 sig(u.k),
-                if u.beyond_table { " (beyond the tabulated k: the fit extrapolates there; not flutter)" } else { "" }
             )
         })
         .collect()
@@ -538,21 +555,27 @@ pub fn unstable_lines(roots: &[UnstableRoot]) -> Vec<String> {
 
 /// The stderr warning for roots unstable at the start of a sweep within the tabulated `k`
 /// (printed with `--json` too): the sweep cannot show this instability as a crossing.
-/// Roots beyond the table get a note instead (the fit's extrapolation, like a crossing
-/// beyond the table).
-pub fn unstable_warning(roots: &[UnstableRoot], what: &str) -> Option<String> {
+/// Roots beyond the table get a note instead (like a crossing beyond the table). The
+/// gains are named only for the state space, the one method with a closed loop.
+pub fn unstable_warning(roots: &[UnstableRoot], what: &str, method: &str) -> Option<String> {
     let (inside, beyond): (Vec<&UnstableRoot>, Vec<&UnstableRoot>) = roots.iter().partition(|u| !u.beyond_table);
     let names = |list: &[&UnstableRoot]| list.iter().map(|u| u.branch.as_str()).collect::<Vec<_>>().join(", ");
+    let check = if method == "statespace" {
+        "the damping, the stiffness and the gains"
+    } else {
+        "the damping and the stiffness"
+    };
     if !inside.is_empty() {
         Some(format!(
             "warning: {what} is unstable at the start of the sweep ({} root(s) with Re p > 0: {}); \
-             this is not a crossing in the range: check the damping, the stiffness and the gains, or start the sweep lower",
+             this is not a crossing in the range: check {check}, or start the sweep lower",
             inside.len(),
             names(&inside)
         ))
     } else if !beyond.is_empty() {
         Some(format!(
-            "note: {what} has root(s) unstable at the start of the sweep beyond the tabulated k (the fit extrapolates there; not flutter): {}",
+            "note: {what} has root(s) unstable at the start of the sweep beyond the tabulated k ({}; not flutter): {}",
+            beyond_table_reason(method),
             names(&beyond)
         ))
     } else {
@@ -706,7 +729,7 @@ fn finish(
 /// `vgf`: the text also prints the V-g-f table (`--vgf`; JSON always has it).
 pub fn print_report(report: &FlutterReport, json: bool, vgf: bool, plotted: &[PathBuf]) -> std::io::Result<()> {
     use crate::terminal;
-    if let Some(w) = unstable_warning(&report.unstable_at_start, "the system") {
+    if let Some(w) = unstable_warning(&report.unstable_at_start, "the system", report.method) {
         terminal::errln(&w)?;
     }
     if json {

@@ -166,7 +166,9 @@ impl Outcome {
     pub fn json_warnings(&self) -> Result<()> {
         match self {
             Outcome::One { report, .. } => {
-                if let Some(w) = crate::flutter_cmd::unstable_warning(&report.unstable_at_start, "the system") {
+                if let Some(w) =
+                    crate::flutter_cmd::unstable_warning(&report.unstable_at_start, "the system", report.method)
+                {
                     crate::terminal::errln(&w)?;
                 }
                 Ok(())

@@ -637,6 +637,11 @@ pub fn k_method(model: &Model, sweep: Sweep, settings: &KSettings) -> Result<KRe
                 brent(&mut f, a.s, z.s, g0, g1, settings.refine_tolerance, MAX_BRENT).map(|r| r.x)
             };
             let Some(k_star) = k_star else {
+                // Listed where the step meets the range (a crossing far outside it, at
+                // q = 1e11 in a sweep to 80, is none of the user's business).
+                if !step_in_range(&sweep, param(&sweep, p0), param(&sweep, p1)) {
+                    continue;
+                }
                 excluded.push(ExcludedCrossing {
                     q: p0.q,
                     velocity: p0.velocity,

@@ -801,7 +801,8 @@ impl PkSystem<'_> {
     /// to divergence, and following the other would hide it (measured on HA145B: mode 1's
     /// pair splits near 17,500 in/s and its right root reaches zero at 19,767 in/s).
     /// The two are taken from all real roots of `A(0)` (a real root is consistent at
-    /// `k = 0` at once) within [`TrackingSettings::max_relative_jump`] of the prediction.
+    /// `k = 0` at once) within [`TrackingSettings::max_relative_jump`] of the prediction
+    /// plus the step's expected movement, of the branch's shape (MAC at least 1/2).
     fn less_stable_of_the_pair(
         &self,
         cond: FlightCondition,
@@ -812,10 +813,23 @@ impl PkSystem<'_> {
     ) -> Root<PkExtra> {
         let qat = self.q.eval(0.0).expect("k = 0 within the table");
         let reach = s.tracking.max_relative_jump * pred.value.norm().max(self.floor);
+        // The pair's other root lies across the point where the two met, which the linear
+        // prediction (its `Im p` clamped at 0) overshoots by up to the step's expected
+        // movement: the window is the reach plus that movement. On HA145B at 20,000 in/s the
+        // pair meets after q = 17.6 psi; at 18.4 psi its roots are -10.44 and -6.18 1/s, the
+        // prediction -9.36 and the reach 1.87, so the less stable root, the one that
+        // diverges at 22.4 psi, was out of reach and the divergence went unreported. Within
+        // the window a root of the pair has the branch's shape (MAC 0.9999 for both roots
+        // there); another mode's real root does not (at least 1/2 is asked).
+        let window = reach + pred.movement.unwrap_or(0.0);
         let best = self
             .candidates(&self.state(cond, Some(&qat)), solves)
             .into_iter()
-            .filter(|c| kind_of(c.value) == RootKind::Real && (c.value - pred.value).norm() <= reach)
+            .filter(|c| {
+                kind_of(c.value) == RootKind::Real
+                    && (c.value - pred.value).norm() <= window
+                    && tracking::mac(&pred.vector, &c.vector) >= 0.5
+            })
             .max_by(|x, y| x.value.re.total_cmp(&y.value.re));
         match best {
             Some(c) if c.value.re > root.value.re => Root {
@@ -1162,7 +1176,19 @@ pub fn pk_flutter(model: &Model, sweep: Sweep, settings: &PkSettings) -> Result<
                 excluded.push(ExcludedCrossing { q: c.q, velocity: c.velocity, k, branch: label, reason });
                 continue;
             }
-            match kind_of(root.value) {
+            // At a divergence `p → 0`, so `kind_of`'s test relative to `|p|` cannot tell a
+            // real root there (HA145B at 20,000 in/s: p = 3e-21 i at q = 22.4 psi, reported
+            // as flutter at 5e-22 Hz): a crossing between two real roots whose refined `Im p`
+            // is round-off against their magnitudes is a divergence.
+            let between_real =
+                kind_of(a.roots[b].value) == RootKind::Real && kind_of(z.roots[b].value) == RootKind::Real;
+            let scale = a.roots[b].value.norm().max(z.roots[b].value.norm());
+            let kind = if between_real && root.value.im.abs() <= 8.0 * f64::EPSILON * scale {
+                RootKind::Real
+            } else {
+                kind_of(root.value)
+            };
+            match kind {
                 RootKind::Real => divergence.push(DivergencePoint {
                     q: c.q,
                     velocity: c.velocity,

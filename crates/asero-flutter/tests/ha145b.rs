@@ -230,3 +230,29 @@ fn pk_continuation_matches_the_full_eigen_solve_on_ha145b() {
     }
     assert!(compared > 900, "{compared} points compared");
 }
+
+/// Divergence is static: a real root at `p = 0` makes `K − q Q(0)` singular, whatever the
+/// speed, so the fixed-speed p-k method must find mode 1's divergence at the same `q` as
+/// the fixed-density one (`½ ρ V_D²`). At 20,000 in/s it went unreported: where mode 1's
+/// pair met on the real axis the branch took the stable real root (the other, the one that
+/// diverges, lay outside the prediction's reach), and once found, the refined root at
+/// `p ≈ 3e-21 i` was called a flutter point at 5e-22 Hz.
+#[test]
+fn the_fixed_speed_pk_method_finds_the_static_divergence() {
+    let model = asero_model::Model::from_ron_str(include_str!("../../../fixtures/ha145b.ron")).unwrap();
+    let speed =
+        pk_flutter(&model, Sweep::Velocity { density: RHO, v_min: 1000.0, v_max: 20000.0 }, &PkSettings::default())
+            .unwrap();
+    let [reference] = speed.divergence.as_slice() else { panic!("one divergence: {:?}", speed.divergence) };
+    let fixed = pk_flutter(
+        &model,
+        Sweep::DynamicPressure { velocity: 20000.0, q_min: 0.0, q_max: 80.0 },
+        &PkSettings::default(),
+    )
+    .unwrap();
+    let [d] = fixed.divergence.as_slice() else { panic!("one divergence: {:?}", fixed.divergence) };
+    assert_eq!((d.branch.as_str(), d.direction), (reference.branch.as_str(), reference.direction));
+    // Both refined to 1e-12 relative in their parameter (`refine_tolerance`); 1e-9 in q.
+    assert!((d.q / reference.q - 1.0).abs() < 1e-9, "{} against {}", d.q, reference.q);
+    assert!(fixed.flutter.iter().all(|f| f.omega > 1e-3), "no flutter point at zero frequency: {:?}", fixed.flutter);
+}
