@@ -575,7 +575,9 @@ fn write_csv(dir: &Path, r: &Report) -> Result<Vec<String>> {
 fn figures(r: &Report) -> Vec<(String, Figure)> {
     let mut out = Vec::new();
     let f = &r.frequency_response;
-    let tag = format!("{} loop, V = {}", r.loop_, sig(r.flight.velocity));
+    let units = crate::numbers::Quantities::of(r.units);
+    let (speed, length) = (crate::numbers::unit_suffix(units.velocity), crate::numbers::unit_suffix(units.length));
+    let tag = format!("{} loop, V = {}{speed}", r.loop_, sig(r.flight.velocity));
     for (i, input) in f.inputs.iter().enumerate() {
         let mut mag = Vec::new();
         let mut phase = Vec::new();
@@ -617,14 +619,14 @@ fn figures(r: &Report) -> Vec<(String, Figure)> {
                 .iter()
                 .map(|t| {
                     Series::new(
-                        format!("H = {}", sig(t.gust.gradient)),
+                        format!("H = {}{length}", sig(t.gust.gradient)),
                         t.time.iter().zip(&t.values[o]).map(|(a, b)| (*a, *b)).collect(),
                         Style::Line,
                     )
                 })
                 .collect();
             let p = Panel::new("", "time t (s)", r.with_unit(name), Content::Lines(series));
-            let u = sig(r.one_minus_cosine[0].gust.amplitude);
+            let u = format!("{}{speed}", sig(r.one_minus_cosine[0].gust.amplitude));
             out.push((
                 format!("one-minus-cosine-{}", file_stem(name)),
                 Figure::new(format!("1-cos gust: {name}, U_ds = {u} ({tag})"), vec![p]),
