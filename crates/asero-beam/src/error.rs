@@ -14,7 +14,7 @@ pub enum BeamError {
         count: usize,
     },
     /// The node stations are not strictly increasing.
-    #[error("nodes[{index}]: y = {value} does not exceed the previous node's y = {previous}")]
+    #[error("nodes[{index}]: y = {} does not exceed the previous node's y = {}", num(*value), num(*previous))]
     NodesNotIncreasing {
         /// The offending node.
         index: usize,
@@ -32,7 +32,7 @@ pub enum BeamError {
         elements: usize,
     },
     /// A NaN or infinite number.
-    #[error("{field}: value {value} is not finite")]
+    #[error("{field}: value {} is not finite", num(*value))]
     NonFinite {
         /// The field.
         field: String,
@@ -40,7 +40,7 @@ pub enum BeamError {
         value: f64,
     },
     /// A number that must be positive (stiffness, mass per length) is not.
-    #[error("{field}: value {value} must be positive")]
+    #[error("{field}: value {} must be positive", num(*value))]
     NotPositive {
         /// The field.
         field: String,
@@ -48,7 +48,7 @@ pub enum BeamError {
         value: f64,
     },
     /// A number that must not be negative (a concentrated mass, a roll inertia) is.
-    #[error("{field}: value {value} must not be negative")]
+    #[error("{field}: value {} must not be negative", num(*value))]
     Negative {
         /// The field.
         field: String,
@@ -58,7 +58,7 @@ pub enum BeamError {
     /// An inertia about the elastic axis below what the mass and its offset imply
     /// (`I_θ ≥ m x²`: the inertia about the centre of mass cannot be negative; for a
     /// section it must be positive so that the mass matrix is positive definite).
-    #[error("{field}: inertia {inertia} about the elastic axis is below m x_cg² = {minimum} (the inertia about the centre of mass would be {})", inertia - minimum)]
+    #[error("{field}: inertia {} about the elastic axis is below m x_cg² = {} (the inertia about the centre of mass would be {})", num(*inertia), num(*minimum), num(inertia - minimum))]
     InertiaTooSmall {
         /// The field.
         field: String,
@@ -68,7 +68,7 @@ pub enum BeamError {
         minimum: f64,
     },
     /// A concentrated mass outside the beam.
-    #[error("point_masses[{index}].y: y = {y} is outside the beam [{root}, {tip}]")]
+    #[error("point_masses[{index}].y: y = {} is outside the beam [{}, {}]", num(*y), num(*root), num(*tip))]
     PointMassOutside {
         /// The point mass.
         index: usize,
@@ -88,7 +88,7 @@ pub enum BeamError {
         available: usize,
     },
     /// A station outside the beam, where the shape functions are undefined.
-    #[error("y = {y} is outside the beam [{root}, {tip}]")]
+    #[error("y = {} is outside the beam [{}, {}]", num(*y), num(*root), num(*tip))]
     OutsideBeam {
         /// The station asked for.
         y: f64,
@@ -130,4 +130,32 @@ pub enum BeamError {
         /// The smallest computed `ω²` of the discretized beam.
         omega2_min: f64,
     },
+}
+
+/// A number as a message shows it: as written (`0.5`, `-1`, `NaN`) where that is short, in
+/// exponent form (`1e-30`, `1e300`) where Rust's shortest round-trip digits run long (1e-30
+/// printed 32 characters). The rule of `asero_model::field::number`, which this crate,
+/// depending on no other asero crate, cannot call.
+fn num(x: f64) -> String {
+    let plain = format!("{x}");
+    if plain.len() <= 24 { plain } else { format!("{x:e}") }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Extreme values read as numbers, not as 32 digits of zeros.
+    #[test]
+    fn messages_write_extreme_numbers_in_exponent_form() {
+        let e =
+            BeamError::InertiaTooSmall { field: "sections[0].torsional_inertia".into(), inertia: 1e-30, minimum: 2.0 };
+        let m = e.to_string();
+        assert!(m.contains("inertia 1e-30 about") && m.contains("m x_cg² = 2 ("), "{m}");
+        let m = BeamError::NotPositive { field: "f".into(), value: -1e300 }.to_string();
+        assert_eq!(m, "f: value -1e300 must be positive");
+        let m = BeamError::NonFinite { field: "f".into(), value: f64::NAN }.to_string();
+        assert_eq!(m, "f: value NaN is not finite");
+        assert_eq!(num(0.25), "0.25");
+    }
 }
