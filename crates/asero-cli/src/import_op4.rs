@@ -92,7 +92,20 @@ pub struct KList(pub Vec<f64>);
 /// clap value parser of one `--k` list: comma-separated reduced frequencies, each in the
 /// range of [`crate::limits::REDUCED_FREQUENCY`].
 fn k_list(text: &str) -> Result<KList, String> {
-    text.split(',').map(crate::limits::reduced_frequency).collect::<Result<Vec<f64>, String>>().map(KList)
+    let k = text.split(',').map(crate::limits::reduced_frequency).collect::<Result<Vec<f64>, String>>()?;
+    // In the order of the file's tables, which a model keeps sorted: an unsorted list is
+    // said here, in the flag's words (the model's check named `aero[0].tables[2].k`).
+    if let Some(i) = (1..k.len()).find(|&i| k[i] <= k[i - 1]) {
+        return Err(format!(
+            "value {} (k = {}) does not exceed value {} (k = {}): the k of the file's tables, in increasing order \
+             without duplicates",
+            i + 1,
+            crate::limits::number(k[i]),
+            i,
+            crate::limits::number(k[i - 1])
+        ));
+    }
+    Ok(KList(k))
 }
 
 /// clap value parser of `--actuator a0,a1,a2` (the model's validation checks the ranges

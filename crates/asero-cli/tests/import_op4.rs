@@ -197,15 +197,26 @@ fn with(args: &[String], flag: &str, value: &str) -> Vec<String> {
 fn a_validation_message_is_printed_once() {
     let e = expected("op4_stacked_records.op4");
     let file = reference("op4_stacked_records.op4");
-    // Unsorted k: the model's validation, said once (it was said twice: as the import's
-    // message and again as its source).
-    let args = with(&script_args(&e), "--k", "0.001,0.3,0.1,0.6");
+    // An actuator the model refuses (a0 = 0): the model's validation, said once (it was
+    // said twice: as the import's message and again as its source).
+    let args = [script_args(&e), vec!["--actuator".into(), "0,1,1".into()]].concat();
     let stderr = refused(
         &file,
         &args,
-        &["the imported model is invalid: ", "aero[0].tables[2].k: k = 0.1 does not exceed the previous k = 0.3"],
+        &["the imported model is invalid: ", "controls[0].actuator.third_order.a0: value 0 is out of range"],
     );
     assert!(stderr.starts_with(&format!("error: {}: the imported model is invalid: ", file.display())), "{stderr}");
+    // Unsorted k is said in the flag's words, before the file is read (the model's check
+    // named aero[0].tables[2].k).
+    let args = with(&script_args(&e), "--k", "0.001,0.3,0.1,0.6");
+    let (ok, _, stderr) = import(&file, &args, &temp_dir("unsorted").path().join("m.ron"));
+    assert!(!ok);
+    assert!(
+        stderr.contains(
+            "'--k <K,K,...>': value 3 (k = 0.1) does not exceed value 2 (k = 0.3): the k of the file's tables"
+        ),
+        "{stderr}"
+    );
 }
 
 #[test]
