@@ -178,6 +178,10 @@ pub struct FlutterReport {
     /// State space: crossings above the tabulated `k` (the fit extrapolates there).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub beyond_range: Option<Vec<FlutterPoint>>,
+    /// State space: real roots that change sign through infinity (`M̄_s` singular), not
+    /// divergence.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub through_infinity: Option<Vec<DivergencePoint>>,
     /// p-k and k: crossings not reported, with the reason.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub excluded: Option<Vec<ExcludedCrossing>>,
@@ -222,6 +226,7 @@ impl FlutterReport {
             flutter: Checked::unchecked(&r.flutter),
             divergence: Checked::unchecked(&r.divergence),
             beyond_range: Some(r.beyond_range.clone()),
+            through_infinity: Some(r.through_infinity.clone()),
             excluded: None,
             beyond_table: None,
             ambiguous: None,
@@ -247,6 +252,7 @@ impl FlutterReport {
             flutter: Checked::unchecked(&r.flutter),
             divergence: Checked::unchecked(&r.divergence),
             beyond_range: None,
+            through_infinity: None,
             excluded: Some(r.excluded.clone()),
             beyond_table: Some(r.beyond_table.clone()),
             ambiguous: Some(r.ambiguous_steps()),
@@ -270,6 +276,7 @@ impl FlutterReport {
             flutter: Checked::unchecked(&r.flutter),
             divergence: Vec::new(),
             beyond_range: None,
+            through_infinity: None,
             excluded: Some(r.excluded.clone()),
             beyond_table: None,
             ambiguous: Some(r.ambiguous_steps()),
@@ -326,6 +333,18 @@ impl FlutterReport {
                 b.points,
                 sig(b.k_wanted_max),
                 sig(b.k_max)
+            )
+            .unwrap();
+        }
+        for d in self.through_infinity.iter().flatten() {
+            writeln!(
+                s,
+                "not divergence: branch {} changes sign through infinity at q = {}{q_unit}, V = {}{speed_unit} (the mass \
+                 matrix M_s + q (b/V)^2 A_s2 of the fit is singular there: its apparent mass cancels the structure's; \
+                 the model is not valid beyond)",
+                d.branch,
+                sig(d.q),
+                sig(d.velocity)
             )
             .unwrap();
         }

@@ -220,6 +220,14 @@ pub struct FlutterSearch {
     pub divergence: Vec<DivergencePoint>,
     /// Crossings above the frequency range of interest (not flutter: the fit extrapolates).
     pub beyond_range: Vec<FlutterPoint>,
+    /// Real roots that change sign through infinity, not through zero: the mass matrix
+    /// `M̄_s = M_s + q (b/V)² A_s2` in `Z` is singular there, and beyond it the model has a
+    /// real root far above the range of interest, of either sign. Not a divergence: the
+    /// fit's apparent mass `A_s2` cancels the structure's mass at this `q` and speed
+    /// (`q (b/V)²` large: a low speed at a high `q`). `q` is the first point of the
+    /// sweep past the singular one (the step's unstable end; steps there are forced to the
+    /// minimum size).
+    pub through_infinity: Vec<DivergencePoint>,
     /// Roots already unstable at the first point of the sweep (one per complex pair, the
     /// upper root; [`crate::START_TOLERANCE`]): they cross nothing in the range, so they are
     /// not in `flutter` or `divergence`.
@@ -655,6 +663,7 @@ pub fn flutter_search_with_progress<F: SystemFamily + ?Sized>(
     let mut flutter = Vec::new();
     let mut beyond = Vec::new();
     let mut divergence = Vec::new();
+    let mut through_infinity = Vec::new();
     let mut unconverged = 0;
     let tol = settings.real_tolerance;
     // A root is unstable when `Re λ` exceeds the start's round-off tolerance (`unstable`,
@@ -687,16 +696,37 @@ pub fn flutter_search_with_progress<F: SystemFamily + ?Sized>(
                 }
             };
             if real_a && real_b {
+                // A real root changes sign through zero (divergence) or through infinity,
+                // where `M̄_s = M_s + q (b/V)² A_s2` is singular. Through infinity both ends
+                // of the step lie far above the range of interest, on either side (HA145B at
+                // 3000 in/s: lag 6 from −1e10 to +1.4e8 1/s at q = 9.9 psi, which was the
+                // first "divergence", before the true one at 22.4 psi); through zero they
+                // cannot, since an accepted step moves a root by a fraction of `|λ|`. Such a
+                // step is not refined: there is no `Re λ = 0` to find, and the refinement
+                // would settle on another root. Its `q` is the step's unstable end.
+                let at = |h: &(f64, FlightCondition, Vec<c64>)| settings.omega_max.unwrap_or(k_max * h.1.velocity / b);
+                if a.norm() > at(&history[s - 1]) && bb.norm() > at(&history[s]) {
+                    let f = if is_unstable(bb) { history[s].1 } else { history[s - 1].1 };
+                    through_infinity.push(DivergencePoint {
+                        q: f.q,
+                        velocity: f.velocity,
+                        density: f.density,
+                        branch: branches[i].label.clone(),
+                        direction,
+                    });
+                    continue;
+                }
                 let (p, _, converged) = crossing(&mut tracker)?;
-                unconverged += usize::from(!converged);
                 let f = sweep.flight(p)?;
-                divergence.push(DivergencePoint {
+                let point = DivergencePoint {
                     q: f.q,
                     velocity: f.velocity,
                     density: f.density,
                     branch: branches[i].label.clone(),
                     direction,
-                });
+                };
+                unconverged += usize::from(!converged);
+                divergence.push(point);
             } else if a.im > 0.0 && bb.im > 0.0 {
                 let (p, lambda, converged) = crossing(&mut tracker)?;
                 unconverged += usize::from(!converged);
@@ -742,6 +772,7 @@ pub fn flutter_search_with_progress<F: SystemFamily + ?Sized>(
         flutter,
         divergence,
         beyond_range: beyond,
+        through_infinity,
         unstable_at_start,
         status: diagnostics.status(),
         diagnostics,

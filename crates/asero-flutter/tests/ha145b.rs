@@ -256,3 +256,33 @@ fn the_fixed_speed_pk_method_finds_the_static_divergence() {
     assert!((d.q / reference.q - 1.0).abs() < 1e-9, "{} against {}", d.q, reference.q);
     assert!(fixed.flutter.iter().all(|f| f.omega > 1e-3), "no flutter point at zero frequency: {:?}", fixed.flutter);
 }
+
+/// A real root through infinity is no divergence. At 3000 in/s and q up to 30 psi the
+/// fit's apparent mass makes `M̄_s = M_s + q (b/V)² A_s2` singular near q = 9.9 psi (the
+/// density there is about 19 times sea level's): lag 6 jumps from −1e10 to +1.4e8 1/s, and
+/// that was reported as the first divergence, before the static one at 22.4 psi that the
+/// p-k method (the reference) finds at every speed.
+#[test]
+fn a_root_through_infinity_is_not_a_divergence() {
+    let model = asero_model::Model::from_ron_str(include_str!("../../../fixtures/ha145b.ron")).unwrap();
+    let fit = fit_model(&model, &FitSettings::default()).unwrap();
+    let asm = Assembler::new(&model, &fit.approximation).unwrap();
+    let v = 3000.0;
+    let sweep = Sweep::DynamicPressure { velocity: v, q_min: 0.0, q_max: 30.0 };
+    let ss = flutter_search(&asm, sweep, &LocusSettings::default()).unwrap();
+    let pk = pk_flutter(&model, sweep, &PkSettings::default()).unwrap();
+    let [reference] = pk.divergence.as_slice() else { panic!("p-k: one divergence {:?}", pk.divergence) };
+    let [d] = ss.divergence.as_slice() else { panic!("state space: one divergence {:?}", ss.divergence) };
+    // Static divergence from the fit's A_s0 against p-k's Q(0): the fit's error at k = 0
+    // (its normalized error is 4e-3; 1 % bounds it).
+    assert!((d.q / reference.q - 1.0).abs() < 1e-2, "{} against p-k {}", d.q, reference.q);
+    let [t] = ss.through_infinity.as_slice() else { panic!("one root through infinity: {:?}", ss.through_infinity) };
+    assert!(t.q < d.q, "{t:?}");
+    // Z = diag(I, M̄_s, I, ...): det Z = det M̄_s changes sign just below the reported q
+    // (the first point past the singular one; the steps there are at the minimum size).
+    let det = |q: f64| {
+        let f = asero_statespace::FlightCondition::new(q, v).unwrap();
+        asm.assemble(f).unwrap().Z.determinant()
+    };
+    assert!(det(t.q) * det(0.99 * t.q) < 0.0, "det Z: {} at q = {}, {} at 0.99 q", det(t.q), t.q, det(0.99 * t.q));
+}

@@ -84,7 +84,8 @@ fn locus<'py>(py: Python<'py>, l: &asero_flutter::Locus) -> PyResult<Bound<'py, 
 /// `v_max / 20`) for a speed sweep. `method` is `"statespace"` (the fit given, or the
 /// default fit of `asero flutter` made now from a model), `"pk"` or `"k"` (tabulated `Q(ik)`,
 /// open loop). Returns a dict: `method`, `status`, `flutter`, `divergence`,
-/// `unstable_at_start`, `diagnostics`, state space `beyond_range` and `forced`, p-k and k
+/// `unstable_at_start`, `diagnostics`, state space `beyond_range`, `through_infinity` and
+/// `forced`, p-k and k
 /// `excluded` and `ambiguous`, p-k `beyond_table` (the CLI's JSON entries, without the p-k
 /// check) and `loci` (state space: `q`, `velocity`, `density` arrays and `branches`, label
 /// to complex roots; p-k and k: the branches' points).
@@ -172,6 +173,7 @@ pub fn flutter<'py>(
             out.set_item("flutter", convert::json(py, &r.flutter)?)?;
             out.set_item("divergence", divergence(py, &model, &r.divergence)?)?;
             out.set_item("beyond_range", convert::json(py, &r.beyond_range)?)?;
+            out.set_item("through_infinity", convert::json(py, &r.through_infinity)?)?;
             out.set_item("unstable_at_start", convert::json(py, &r.unstable_at_start)?)?;
             out.set_item("diagnostics", convert::json(py, &r.diagnostics)?)?;
             out.set_item("forced", convert::json(py, &r.forced)?)?;
