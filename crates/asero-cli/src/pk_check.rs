@@ -166,7 +166,8 @@ impl PkCheckReport {
                 CheckNote::NotConverged
                 | CheckNote::RefinementFailed
                 | CheckNote::OtherKind { .. }
-                | CheckNote::ZeroPressure,
+                | CheckNote::ZeroPressure
+                | CheckNote::PersistentZeroRoot,
             ) => {
                 return Some(format!("warning: p-k check of the {what}: {problem}"));
             }
@@ -201,6 +202,10 @@ impl PkCheckReport {
             CheckNote::ZeroPressure => {
                 "not checked: the crossing is at q = 0, the start of the sweep (no aerodynamics there)".into()
             }
+            CheckNote::PersistentZeroRoot => "not checked: the p-k equations have a root at p = 0 at every q (a \
+                 rigid-body mode the aerodynamics do not stiffen), which cannot be told from a divergence; \
+                 --method pk finds the divergence on its own branches"
+                .into(),
         }
     }
 }

@@ -425,7 +425,7 @@ pub(crate) struct PkSystem<'m> {
     b_rows: Vec<f64>,
     k_rows: Vec<f64>,
     q: TabulatedQ,
-    floor: f64,
+    pub(crate) floor: f64,
 }
 
 impl<'m> PkSystem<'m> {

@@ -185,6 +185,12 @@ pub enum CheckNote {
     /// The crossing is at zero dynamic pressure (the start of a sweep from `q = 0`, where
     /// the system is already unstable or restabilizes): there is no aerodynamics to check.
     ZeroPressure,
+    /// Divergence: the p-k root nearest zero is zero (to round-off) at the crossing and at
+    /// `s₀ (1 − max_offset)` alike, a rigid-body mode without aerodynamic stiffness (a free
+    /// roll: `K − q Q(0)` singular at every `q`), so the check cannot tell the crossing from
+    /// it. (The fighter wing's check "passed" its state-space divergence at +0.000 % on the
+    /// roll's `p = 0`, 10 % from the p-k method's own divergence.)
+    PersistentZeroRoot,
 }
 
 /// The p-k crossing found, and its differences from the state-space one.
@@ -321,6 +327,21 @@ pub fn pk_check(
     };
     let target = Pred { value: Complex64::new(0.0, omega0), vector: Vec::new(), movement: None, last_regime: 0 };
     let start: Solved = (s0, solve(s0, &target, &mut eigen_solves));
+    if crossing.kind == CrossingKind::Divergence {
+        // A root at p = 0 whatever the flight condition (a rigid-body mode the
+        // aerodynamics do not stiffen) is no divergence, and would "pass" any.
+        // Round-off: `|p|` within 1e-9 of the in-vacuo roots' scale (`floor`).
+        let zero = |p: Complex64| p.norm() <= 1e-9 * sys.floor;
+        let away = s0 * (1.0 - settings.max_offset).max(0.5);
+        if zero(start.1.value) && zero(solve(away, &target, &mut eigen_solves).value) {
+            return Ok(PkCheck {
+                point: None,
+                status: Status::NotConverged,
+                note: Some(CheckNote::PersistentZeroRoot),
+                diagnostics: PkCheckDiagnostics { eigen_solves, solves: 2 },
+            });
+        }
+    }
     // The unstable side is above s₀ for an onset: if Re p(s₀) > 0 the p-k onset lies below.
     let rising = crossing.direction == Direction::Destabilizing;
     let first = if (start.1.value.re > 0.0) == rising { -1.0 } else { 1.0 };

@@ -208,3 +208,41 @@ fn a_crossing_at_zero_pressure_is_not_checked_and_says_why() {
     assert_eq!(r.note, Some(CheckNote::ZeroPressure));
     assert!(r.point.is_none());
 }
+
+/// A root at `p = 0` at every `q` (the fighter wing's free roll: `K − q Q(0)` singular
+/// whatever `q`) is no divergence, and the check said so of any: the state-space
+/// divergence at 628,995 Pa "passed" at +0.000 % while the p-k method's own is at 701,953
+/// Pa. The check now says it cannot tell; on the Goland wing (no rigid-body mode) a
+/// divergence crossing is still checked against the p-k method's (the reference).
+#[test]
+fn a_rigid_body_zero_root_does_not_pass_a_divergence_check() {
+    let fighter = Model::from_ron_str(include_str!("../../../fixtures/fighter-wing.ron")).unwrap();
+    let sweep = Sweep::DynamicPressure { velocity: 300.0, q_min: 0.0, q_max: 800_000.0 };
+    let at = |q: f64| Crossing {
+        q,
+        velocity: 300.0,
+        omega: 0.0,
+        kind: CrossingKind::Divergence,
+        direction: Direction::Destabilizing,
+    };
+    let c = pk_check(&fighter, sweep, at(628_995.0), &PkCheckSettings::default()).unwrap();
+    assert_eq!(
+        (c.status, c.note, c.point.is_none()),
+        (Status::NotConverged, Some(CheckNote::PersistentZeroRoot), true)
+    );
+    let goland = Model::from_ron_str(include_str!("../../../fixtures/goland.ron")).unwrap();
+    let sweep = Sweep::DynamicPressure { velocity: 500.0, q_min: 0.0, q_max: 1200.0 };
+    let pk = pk_flutter(&goland, sweep, &PkSettings::default()).unwrap();
+    let [d] = pk.divergence.as_slice() else { panic!("{:?}", pk.divergence) };
+    // A state-space point 1 % off: the check finds the p-k divergence (same iterations:
+    // to their tolerances, 1e-9 relative).
+    let c = pk_check(
+        &goland,
+        sweep,
+        Crossing { q: 1.01 * d.q, velocity: 500.0, omega: 0.0, kind: CrossingKind::Divergence, direction: d.direction },
+        &PkCheckSettings::default(),
+    )
+    .unwrap();
+    let p = c.point.expect("a p-k divergence");
+    assert!((p.q / d.q - 1.0).abs() < 1e-9, "{} against {}", p.q, d.q);
+}
