@@ -515,13 +515,17 @@ fn forced_line(f: &asero_flutter::ForcedStep, speed_unit: &str, q_unit: &str) ->
 /// The text's line for an ambiguous step (`speed_unit` and `q_unit` with their leading
 /// space, or empty).
 fn ambiguous_line(a: &AmbiguousStep, speed_unit: &str, q_unit: &str) -> String {
-    // A point without `g`: at fixed density a root without a real frequency (no `omega`
-    // either), at fixed speed (k method) a root without a positive `q` (its `omega` is
-    // `k V / b`).
-    let root = |omega: f64, g: f64| match (g.is_finite(), omega.is_finite()) {
-        (true, _) => format!("omega = {} rad/s, g = {}", sig(omega), sig(g)),
-        (false, true) => format!("a root at omega = {} rad/s without a positive q", sig(omega)),
-        (false, false) => "a real root".into(),
+    // A point without a finite `g`: a real root (p-k, `g = ±∞`; the k method at fixed
+    // density, no real frequency), or at fixed speed (k method) a root without a positive
+    // `q` (no `q`; its `omega` is `k V / b`).
+    let root = |omega: f64, g: f64, q: f64| {
+        if g.is_finite() {
+            format!("omega = {} rad/s, g = {}", sig(omega), sig(g))
+        } else if q.is_nan() && omega.is_finite() {
+            format!("a root at omega = {} rad/s without a positive q", sig(omega))
+        } else {
+            "a real root".into()
+        }
     };
     let speeds = if a.velocity_from == a.velocity_to {
         format!("at V = {}{speed_unit}", sig(a.velocity_from))
@@ -538,8 +542,8 @@ fn ambiguous_line(a: &AmbiguousStep, speed_unit: &str, q_unit: &str) -> String {
         "ambiguous step: branch {} {speeds}{pressures}, from {} to {}: not resolved at the smallest step (the \
          branch's solution jumps, or branches pass too close to tell apart)",
         a.branch,
-        root(a.omega_from, a.g_from),
-        root(a.omega_to, a.g_to)
+        root(a.omega_from, a.g_from, a.q_from),
+        root(a.omega_to, a.g_to, a.q_to)
     )
 }
 
@@ -813,6 +817,9 @@ mod tests {
             g_from: g,
             g_to: g,
         };
+        // p-k: a real root has g = ±∞ and omega = 0, with its q.
+        let pk = ambiguous_line(&step(20.0, 1.0, 1.5, 0.0, f64::INFINITY), " ft/s", " psi");
+        assert!(pk.contains("(q = 1 to 1.5 psi), from a real root to a real root"), "{pk}");
         let fixed_speed = ambiguous_line(&step(20.0, f64::NAN, f64::NAN, 0.1, f64::NAN), " ft/s", " psi");
         assert!(
             fixed_speed.starts_with(

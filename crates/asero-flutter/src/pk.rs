@@ -1138,21 +1138,26 @@ pub fn pk_flutter(model: &Model, sweep: Sweep, settings: &PkSettings) -> Result<
     let mut excluded = Vec::new();
     for j in 0..steps.len() - 1 {
         for b in 0..n {
-            let (r0, r1) = (steps[j].roots[b].value.re, steps[j + 1].roots[b].value.re);
-            let direction = if r0 < 0.0 && r1 >= 0.0 {
-                Direction::Destabilizing
-            } else if r0 > 0.0 && r1 <= 0.0 {
-                Direction::Stabilizing
-            } else {
+            let (p0, p1) = (steps[j].roots[b].value, steps[j + 1].roots[b].value);
+            let (r0, r1) = (p0.re, p1.re);
+            // Unstable beyond round-off, as at the start (`unstable`, START_TOLERANCE): an
+            // undamped structure's roots at q = 0 have `Re p` of either sign at 1e-16 |p|,
+            // and that sign change made an `end` row at q = 0 (the 3-DOF section's alpha at
+            // 300 m/s), as it did in the state-space and k methods.
+            let (u0, u1) = (unstable(r0, p0.norm(), floor), unstable(r1, p1.norm(), floor));
+            if u0 == u1 {
                 continue;
-            };
+            }
+            let direction = if u1 { Direction::Destabilizing } else { Direction::Stabilizing };
             let (a, z) = (&steps[j], &steps[j + 1]);
             let mut f = |s: f64| {
                 let preds = interpolate(a, z, s);
                 sys.solve(sweep.condition(s), &preds, Some(b), refine, settings, &mut ws, &mut counts)[b].value.re
             };
-            let s_star = if r1 == 0.0 {
-                Some(z.s)
+            // Where the raw sign does not change, the end that is not unstable lies within the
+            // tolerance above the axis: the crossing is that point (no bracket for Brent).
+            let s_star = if r0 * r1 >= 0.0 {
+                Some(if u0 { z.s } else { a.s })
             } else {
                 brent(&mut f, a.s, z.s, r0, r1, settings.refine_tolerance, MAX_BRENT).map(|r| r.x)
             };

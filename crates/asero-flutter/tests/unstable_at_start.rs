@@ -210,3 +210,25 @@ fn a_k_method_crossing_where_the_speed_turns_back_is_undecided() {
     assert_eq!(k.diagnostics.undecided_directions, undecided.count());
     assert_eq!(k.status, asero_model::Status::Flagged);
 }
+
+/// The p-k method's crossings use the start's round-off tolerance too: in a `q` sweep from
+/// 0 of the undamped 3-DOF section at 300 m/s, alpha's `Re p` at q = 0 is round-off of
+/// either sign, and its sign change made an `end` row at q = 0. The onset of h (near
+/// 55,800 Pa, as the state-space method finds it within the fit's error) stays.
+#[test]
+fn the_pk_method_finds_no_crossing_in_round_off() {
+    let model = asero_aero::Samples::typical_section_3dof();
+    assert!(model.damping.is_none(), "the sample is undamped");
+    let sweep = Sweep::DynamicPressure { velocity: 300.0, q_min: 0.0, q_max: 300_000.0 };
+    let pk = pk_flutter(&model, sweep, &PkSettings::default()).unwrap();
+    assert!(pk.flutter.iter().all(|f| f.q > 1.0), "{:?}", pk.flutter);
+    assert!(pk.divergence.iter().all(|d| d.q > 1.0), "{:?}", pk.divergence);
+    let onset = pk.flutter.iter().find(|f| f.direction == asero_flutter::Direction::Destabilizing).expect("an onset");
+    let fit = asero_rfa::fit_model(&model, &asero_rfa::FitSettings::default()).unwrap();
+    let asm = Assembler::new(&model, &fit.approximation).unwrap();
+    let ss = flutter_search(&asm, sweep, &LocusSettings::default()).unwrap();
+    let s = ss.flutter.iter().find(|f| f.direction == asero_flutter::Direction::Destabilizing).expect("an onset");
+    // The two differ by the fit's error (its normalized error is below 1e-2 here): 5 %.
+    assert_eq!(s.branch, onset.branch);
+    assert!((s.q / onset.q - 1.0).abs() < 0.05, "state space {} against p-k {}", s.q, onset.q);
+}
