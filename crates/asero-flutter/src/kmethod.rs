@@ -205,8 +205,8 @@ pub struct KDiagnostics {
     /// Fixed speed: branches whose stability at the sweep's start `q_min` could not be
     /// decided (the classical k-method's speed at the start's density passes the fixed
     /// speed between two grid points, but the refinement found no point there; see
-    /// [`KResult::unstable_at_start`]):
-    /// flags the status. Always 0 at fixed density, where the start is read off the scan.
+    /// [`KResult::unstable_at_start`]): flags the status. Always 0 at fixed density, where
+    /// the start is read off the scan.
     pub start_undetermined: usize,
     /// Fixed speed: branches whose start is not judged because their speed at the start's
     /// density does not reach `V` on the grid (the `k` it needs lies beyond the table):
@@ -253,7 +253,8 @@ pub struct KResult {
     /// 0`, every root is neutral: `g = 0`).
     pub unstable_at_start: Vec<UnstableRoot>,
     /// The verdict, from the counters by [`KDiagnostics::status`]: `flagged` if steps were
-    /// ambiguous, else `converged`.
+    /// ambiguous, a fixed-speed start undecided or a neutral point's direction undecided,
+    /// else `converged`.
     pub status: Status,
     /// The counters behind the status.
     pub diagnostics: KDiagnostics,
@@ -828,15 +829,17 @@ fn density_scan(
 }
 
 /// Fixed speed: the branches unstable at the start `q_min` of the sweep, how many could not
-/// be decided, and how many were not judged (their speed does not reach `V` on the grid). The fixed-speed form's `damping_g` has no stability meaning, so the
-/// start is the classical k-method's scan ([`density_scan`]) at the start's density
-/// `ρ = 2 q_min / V²`: on each branch, every grid step across which its speed passes `V`
-/// is refined to the `k` where it equals `V` ([`g_in_bracket`]), and the branch is
-/// unstable where one of these has `g > 2·`[`crate::START_TOLERANCE`] (`Re p ≈ g ω / 2`),
-/// undecided where a step passes `V` but no point is found. A branch whose speed does not
-/// reach `V` on the grid (its `k` there lies beyond the table) is not judged, as at fixed
-/// density, where a branch without a point in the range is not. At `q_min = 0` (in vacuo, no viscous damping: the
-/// k-method refuses it) every root is neutral and nothing is solved.
+/// be decided, and how many were not judged (their speed does not reach `V` on the grid).
+///
+/// The fixed-speed form's `damping_g` has no stability meaning, so the start is the
+/// classical k-method's scan ([`density_scan`]) at the start's density `ρ = 2 q_min / V²`:
+/// on each branch, every grid step across which its speed passes `V` is refined to the `k`
+/// where it equals `V` ([`g_in_bracket`]), and the branch is unstable where one of these has
+/// `g > 2·`[`crate::START_TOLERANCE`] (`Re p ≈ g ω / 2`), undecided where a step passes `V`
+/// but no point is found. A branch whose speed does not reach `V` on the grid (its `k` there
+/// lies beyond the table) is not judged, as at fixed density a branch without a point in the
+/// range is not. At `q_min = 0` (in vacuo, and without viscous damping, which the k-method
+/// refuses) every root is neutral and nothing is solved.
 fn unstable_at_fixed_speed_start(
     sys: &KSystem<'_>,
     s: &KSettings,
