@@ -673,6 +673,9 @@ pub fn flutter_search_with_progress<F: SystemFamily + ?Sized>(
     // flutter `end` rows at `q = 0` of every undamped mode in a `q` sweep from 0).
     let omega_ref = tracker.omega_ref;
     let is_unstable = |z: c64| unstable(z.re, z.norm(), omega_ref);
+    // The upper end of the frequency range of interest at a speed (`--omega-max`, or the
+    // table's `k_max V / b`).
+    let omega_max_at = |velocity: f64| settings.omega_max.unwrap_or(k_max * velocity / b);
     for i in 0..n {
         for s in 1..history.len() {
             let (a, bb) = (history[s - 1].2[i], history[s].2[i]);
@@ -704,29 +707,21 @@ pub fn flutter_search_with_progress<F: SystemFamily + ?Sized>(
                 // cannot, since an accepted step moves a root by a fraction of `|λ|`. Such a
                 // step is not refined: there is no `Re λ = 0` to find, and the refinement
                 // would settle on another root. Its `q` is the step's unstable end.
-                let at = |h: &(f64, FlightCondition, Vec<c64>)| settings.omega_max.unwrap_or(k_max * h.1.velocity / b);
-                if a.norm() > at(&history[s - 1]) && bb.norm() > at(&history[s]) {
-                    let f = if is_unstable(bb) { history[s].1 } else { history[s - 1].1 };
-                    through_infinity.push(DivergencePoint {
-                        q: f.q,
-                        velocity: f.velocity,
-                        density: f.density,
-                        branch: branches[i].label.clone(),
-                        direction,
-                    });
-                    continue;
-                }
-                let (p, _, converged) = crossing(&mut tracker)?;
-                let f = sweep.flight(p)?;
-                let point = DivergencePoint {
+                let point = |f: FlightCondition| DivergencePoint {
                     q: f.q,
                     velocity: f.velocity,
                     density: f.density,
                     branch: branches[i].label.clone(),
                     direction,
                 };
+                let (f0, f1) = (history[s - 1].1, history[s].1);
+                if a.norm() > omega_max_at(f0.velocity) && bb.norm() > omega_max_at(f1.velocity) {
+                    through_infinity.push(point(if is_unstable(bb) { f1 } else { f0 }));
+                    continue;
+                }
+                let (p, _, converged) = crossing(&mut tracker)?;
                 unconverged += usize::from(!converged);
-                divergence.push(point);
+                divergence.push(point(sweep.flight(p)?));
             } else if a.im > 0.0 && bb.im > 0.0 {
                 let (p, lambda, converged) = crossing(&mut tracker)?;
                 unconverged += usize::from(!converged);
@@ -743,8 +738,7 @@ pub fn flutter_search_with_progress<F: SystemFamily + ?Sized>(
                     direction,
                     restabilizes_at_q: None,
                 };
-                let omega_max = settings.omega_max.unwrap_or(k_max * f.velocity / b);
-                if omega > omega_max { beyond.push(point) } else { flutter.push(point) }
+                if omega > omega_max_at(f.velocity) { beyond.push(point) } else { flutter.push(point) }
             }
         }
     }
