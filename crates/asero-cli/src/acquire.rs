@@ -81,7 +81,9 @@ pub fn fit_settings_from(options: &FitOptions, method: Option<FitMethodArg>, mod
         ))?;
     }
     let constraints = match &options.constraints {
-        None => ConstraintSet::Regular,
+        // Regular, with the rigid-body columns' damping matched at the lowest k: chosen by
+        // measurement against an independent divergence criterion (its docs).
+        None => ConstraintSet::for_model(model),
         Some(text) => parse_constraints(text, model)?,
     };
     let root_optimization = match (options.fixed_roots, options.optimize_roots) {

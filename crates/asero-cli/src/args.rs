@@ -53,9 +53,11 @@ pub struct FitOptions {
     /// optimizing them.
     #[arg(long, conflicts_with = "optimize_roots")]
     pub fixed_roots: bool,
-    /// Constraints of Eqs. (26)-(28): `regular` (default), `special:<modes>` (modes to be
-    /// eliminated, comma-separated, by name or 0-based index), or a constraint-set file
-    /// (.ron or .json).
+    /// Constraints of Eqs. (26)-(28): `regular` (the seed's: data match at k_max),
+    /// `special:<modes>` (modes to be eliminated, comma-separated, by name or 0-based index),
+    /// or a constraint-set file (.ron or .json). Default: regular, but a rigid-body mode's
+    /// column matches Im Q at the lowest tabulated k, its damping as k -> 0, which sets the
+    /// divergence of a free-free or free-rolling model (docs/fit-format.md).
     #[arg(long, value_name = "regular|special:<modes>|FILE")]
     pub constraints: Option<String>,
     /// The model's Mach set to use, for a model with several (`aero` a list of sets;

@@ -12,7 +12,9 @@ use crate::table::{Align, Table};
 use crate::terminal;
 use anyhow::{Context, Result, bail};
 use asero_model::{Format, Model};
-use asero_rfa::{AeroData, ConstraintSet, Fit, FitLimit, Method, Status, TermError};
+use asero_rfa::{
+    AeroData, Coefficient, ColumnSelection, ConstraintSet, Fit, FitLimit, Method, RowSelection, Status, TermError,
+};
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -253,6 +255,10 @@ pub struct FitReport {
     /// The column names of `Q` (text only).
     #[serde(skip)]
     pub columns: Vec<String>,
+    /// Whether `constraints` is the default for a model with rigid-body modes
+    /// ([`ConstraintSet::for_model`], not plain `regular`; text only).
+    #[serde(skip)]
+    pub rigid_body_default: bool,
 }
 
 impl FitReport {
@@ -305,6 +311,8 @@ impl FitReport {
             out: out.map(|p| p.display().to_string()),
             modes: model.modes.clone(),
             columns,
+            rigid_body_default: fit.approximation.constraints != ConstraintSet::Regular
+                && fit.approximation.constraints == ConstraintSet::for_model(model),
         }
     }
 
@@ -368,17 +376,56 @@ impl FitReport {
     }
 
     fn constraints_summary(&self) -> String {
-        match &self.constraints {
-            ConstraintSet::Regular => "regular (data match at k_max for every term)".into(),
-            ConstraintSet::Special { eliminated } => format!(
-                "special, eliminated modes: {}",
-                eliminated
-                    .iter()
-                    .map(|&i| self.modes.get(i).cloned().unwrap_or_else(|| i.to_string()))
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            ),
-            ConstraintSet::Custom { overrides, .. } => format!("custom ({} overrides)", overrides.len()),
+        let mut s = set_summary(&self.constraints, &self.modes, &self.columns);
+        if self.rigid_body_default {
+            s.push_str(
+                " (the default for rigid-body modes: their damping as k -> 0 sets the divergence; --constraints regular \
+                 for the seed's)",
+            );
+        }
+        s
+    }
+}
+
+/// One line for a constraint set: the preset, and each override in the modes' and
+/// columns' names (`regular; then A1 of the columns roll matched at k = 0.02`).
+fn set_summary(set: &ConstraintSet, modes: &[String], columns: &[String]) -> String {
+    let names = |list: &[usize], names: &[String]| {
+        list.iter().map(|&i| names.get(i).cloned().unwrap_or_else(|| i.to_string())).collect::<Vec<_>>().join(", ")
+    };
+    match set {
+        ConstraintSet::Regular => "regular (data match at k_max for every term)".into(),
+        ConstraintSet::Special { eliminated } => format!("special, eliminated modes: {}", names(eliminated, modes)),
+        ConstraintSet::Custom { base, overrides } => {
+            let mut s = set_summary(base, modes, columns);
+            for o in overrides {
+                let rows = match &o.rows {
+                    RowSelection::All => String::new(),
+                    RowSelection::Modes(m) => {
+                        format!(" in the row{} {}", if m.len() == 1 { "" } else { "s" }, names(m, modes))
+                    }
+                };
+                let cols = match &o.columns {
+                    ColumnSelection::All => "every column".to_string(),
+                    ColumnSelection::Structure => "the structural columns".to_string(),
+                    ColumnSelection::Controls => "the control columns".to_string(),
+                    ColumnSelection::Gusts => "the gust columns".to_string(),
+                    ColumnSelection::Modes(m) | ColumnSelection::Columns(m) => {
+                        format!("the column{} {}", if m.len() == 1 { "" } else { "s" }, names(m, columns))
+                    }
+                };
+                let rule = |c: &Coefficient| match c {
+                    Coefficient::MatchHighest => "matched at k_max".to_string(),
+                    Coefficient::MatchAt(k) => format!("matched at k = {}", sig(*k)),
+                    Coefficient::Zero => "zero".to_string(),
+                };
+                for (name, c) in [("A1", &o.a1), ("A2", &o.a2)] {
+                    if let Some(c) = c {
+                        write!(s, "; then {name} of {cols}{rows} {}", rule(c)).unwrap();
+                    }
+                }
+            }
+            s
         }
     }
 }

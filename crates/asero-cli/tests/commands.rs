@@ -264,3 +264,44 @@ fn systems_and_fits_export_to_matlab_numpy_and_csv() {
     let (ok, _, err) = asero(&["fit", &model, "--out", dir.join("fit.txt").to_str().unwrap()]);
     assert!(!ok && err.contains("fit.txt") && err.contains(".ron or .json"), "{err}");
 }
+
+/// Without `--constraints` a model with a rigid-body mode gets `A1` of that mode's column
+/// matched at the lowest `k` (`ConstraintSet::for_model`), said in the report; `regular`
+/// is the seed's set.
+#[test]
+fn the_default_constraints_of_a_model_with_a_rigid_body_mode_are_named_in_the_fit_report() {
+    let tmp = temp_dir("rigid");
+    let model = tmp.path().join("roll.ron");
+    let tables: Vec<String> = [0.0, 0.1, 0.5]
+        .iter()
+        .map(|&k: &f64| {
+            format!("(k: {k:?}, re: [[0.0, 0.1], [0.0, 0.3]], im: [[{:?}, 0.1], [0.2, {:?}]])", -0.5 * k, -k)
+        })
+        .collect();
+    std::fs::write(
+        &model,
+        format!(
+            "(name: \"roll\", semichord: 1.0, modes: [\"roll\", \"bend\"], mass: [[1.0, 0.0], [0.0, 1.0]], \
+             stiffness: [[0.0, 0.0], [0.0, 4.0]], aero: (mach: 0.0, tables: [{}]))",
+            tables.join(", ")
+        ),
+    )
+    .unwrap();
+    let model = model.to_str().unwrap();
+    let (ok, out, err) = asero(&["fit", model, "--lags", "1", "--fixed-roots"]);
+    assert!(ok, "{err}");
+    let line = out.lines().find(|l| l.starts_with("constraints")).unwrap();
+    assert!(line.contains("then A1 of the column roll matched at k = 0.1 (the default for rigid-body modes"), "{line}");
+    let (ok, out, err) = asero(&["fit", model, "--lags", "1", "--fixed-roots", "--json"]);
+    assert!(ok, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["constraints"]["custom"]["overrides"][0]["columns"]["modes"], serde_json::json!([0]));
+    assert_eq!(v["constraints"]["custom"]["overrides"][0]["a1"]["match_at"], 0.1);
+    let (ok, out, err) = asero(&["fit", model, "--lags", "1", "--fixed-roots", "--constraints", "regular"]);
+    assert!(ok, "{err}");
+    let line = out.lines().find(|l| l.starts_with("constraints")).unwrap();
+    assert_eq!(
+        line.split_whitespace().skip(1).collect::<Vec<_>>().join(" "),
+        "regular (data match at k_max for every term)"
+    );
+}

@@ -61,5 +61,5 @@ pub use model::{
 };
 pub use parse::Format;
 pub use status::Status;
-pub use structure::{natural_frequencies, natural_frequencies_squared};
+pub use structure::{RIGID_BODY_STIFFNESS, natural_frequencies, natural_frequencies_squared, rigid_body_modes};
 pub use validate::{K_ZERO_THRESHOLD, MIN_TABLES, ModelError, SYMMETRY_TOLERANCE};

@@ -32,3 +32,26 @@ pub fn natural_frequencies_squared(model: &Model) -> Vec<f64> {
 pub fn natural_frequencies(model: &Model) -> Vec<Option<f64>> {
     natural_frequencies_squared(model).into_iter().map(|w2| if w2 >= 0.0 { Some(w2.sqrt()) } else { None }).collect()
 }
+
+/// Relative size below which a stiffness row and column count as zero in
+/// [`rigid_body_modes`]: `1e-8` of the largest `|K_s|` entry, a natural frequency below
+/// `10⁻⁴` of the highest mode's in modal coordinates. Rigid-body modes from a normal-modes
+/// solution come out at `ω² ≈ 10⁻¹⁰ … 10⁻⁶` of the elastic ones' (round-off of the
+/// eigensolution), elastic modes of aircraft models within `10⁻⁶` of each other in `ω²`
+/// (a 0.1 Hz mode beside a 100 Hz one).
+pub const RIGID_BODY_STIFFNESS: f64 = 1e-8;
+
+/// The generalized coordinates that are rigid-body modes: those whose row and column of
+/// `K_s` vanish (every entry at most [`RIGID_BODY_STIFFNESS`] times the largest `|K_s|`),
+/// 0-based, ascending. This is the modal-coordinate test (a normal-modes solution's
+/// rigid-body modes, as Nastran's and `asero build`'s roll-sting wing have them); a
+/// singular `K_s` whose null space mixes coordinates (physical degrees of freedom joined
+/// only by springs) has no such coordinate and gives none. A structure without stiffness
+/// (`K_s = 0`) is all rigid-body modes.
+pub fn rigid_body_modes(model: &Model) -> Vec<usize> {
+    let n = model.n_modes();
+    let k = &model.stiffness;
+    let largest = k.iter().flatten().fold(0.0_f64, |m, x| m.max(x.abs()));
+    let limit = RIGID_BODY_STIFFNESS * largest;
+    (0..n).filter(|&j| (0..n).all(|i| k[i][j].abs() <= limit && k[j][i].abs() <= limit)).collect()
+}

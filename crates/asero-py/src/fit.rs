@@ -90,7 +90,8 @@ pub fn settings(
 fn constraint_set(py: Python<'_>, model: &Model, c: &Bound<'_, PyAny>) -> PyResult<ConstraintSet> {
     let bad = |msg: String| error::<FitError>(py, &msg, None, Some("constraints".into()));
     if c.is_none() {
-        return Ok(ConstraintSet::Regular);
+        // The CLI's default: regular, rigid-body columns' damping at the lowest k.
+        return Ok(ConstraintSet::for_model(model));
     }
     let tokens: Vec<String> = if let Ok(text) = c.extract::<String>() {
         match text.trim() {

@@ -8,7 +8,7 @@ use crate::fit::PyFit;
 use crate::model::PyModel;
 use asero_flutter::{ClosedLoop, LocusSettings, Sweep, flutter_search};
 use asero_model::Model;
-use asero_rfa::{FitSettings, RationalApproximation};
+use asero_rfa::{ConstraintSet, FitSettings, RationalApproximation};
 use asero_statespace::Assembler;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -138,7 +138,12 @@ pub fn flutter<'py>(
             };
             let approximation = match fit {
                 Some(a) => a,
-                None => crate::fit::run(py, &model, &FitSettings::default())?.approximation,
+                // The CLI's default fit (its constraints: ConstraintSet::for_model).
+                None => {
+                    let settings =
+                        FitSettings { constraints: ConstraintSet::for_model(&model), ..FitSettings::default() };
+                    crate::fit::run(py, &model, &settings)?.approximation
+                }
             };
             let asm = Assembler::new(&model, &approximation).map_err(|e| from::<FlutterError>(py, &e, None))?;
             let gains = match gains {

@@ -228,6 +228,42 @@ fn check_indices(list: &[usize], count: usize, what: &'static str, field: &str) 
 }
 
 impl ConstraintSet {
+    /// The default constraints for a model: [`ConstraintSet::Regular`], with `A_1` of the
+    /// structural columns of its rigid-body modes ([`asero_model::rigid_body_modes`])
+    /// matched at the lowest tabulated `k ≠ 0` instead of `k_max` (Eq. 27's free choice of
+    /// `k_g`), a [`ConstraintSet::Custom`] with one override; plain `Regular` for a model
+    /// without rigid-body modes or with one unsteady table.
+    ///
+    /// Why: a rigid-body mode's column has no aerodynamic stiffness to speak of (a free
+    /// roll: `Re Q(0)` is zero there), so near `p = 0` its aerodynamics are its damping
+    /// `Im Q(ik)/k` as `k → 0` — the roll damping of a wing on a roll sting. The state
+    /// space's static divergence is then where `det` of `K_s − q A_0` with that column
+    /// replaced by the fit's damping slope `A_1 + D(−R)⁻¹E` vanishes, which the seed's
+    /// regular match at `k_max` leaves to the least squares. Measured on the default model
+    /// (`asero flutter fixtures/fighter-wing.ron --velocity 300`): the regular fit's
+    /// divergence is 628,995 Pa, 10 % below the independent criterion with the tabulated
+    /// damping at `k = 0.02` (701,877 Pa) and the p-k method's 701,953 Pa; with this default
+    /// 702,045 Pa (+0.02 %), while its flutter point moves towards the p-k one (1.37 % →
+    /// 0.73 % in `q`) and the normalized fit error is unchanged (3.1425e-3 → 3.1424e-3).
+    /// The study, which reproduces the seed's example, gives `regular` explicitly.
+    pub fn for_model(model: &asero_model::Model) -> ConstraintSet {
+        let rigid = asero_model::rigid_body_modes(model);
+        let lowest =
+            model.aero.tables.iter().map(|t| t.k).filter(|&k| k > asero_model::K_ZERO_THRESHOLD).reduce(f64::min);
+        match lowest {
+            Some(k) if !rigid.is_empty() && k < model.k_max() => ConstraintSet::Custom {
+                base: Box::new(ConstraintSet::Regular),
+                overrides: vec![Override {
+                    rows: RowSelection::All,
+                    columns: ColumnSelection::Modes(rigid),
+                    a1: Some(Coefficient::MatchAt(k)),
+                    a2: None,
+                }],
+            },
+            _ => ConstraintSet::Regular,
+        }
+    }
+
     /// Resolves the set against the data: one [`TermConstraint`] per term, with every
     /// index and `k` checked. Errors name the field, e.g.
     /// `constraints.special.eliminated[1]` or `constraints.custom.overrides[0].a1`.

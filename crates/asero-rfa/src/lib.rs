@@ -16,7 +16,9 @@
 //! - [`AeroData`]: the tables `Q(ik_l)` (from a [`asero_model::Model`] or given directly);
 //! - [`FitSettings`]: method, [`Roots`] (default `γ_i = 1.7 k_max (i/(n_L+1))²`, see
 //!   [`default_roots`]), [`ConstraintSet`] (serde data: `regular`, `special(..)`,
-//!   `custom(..)`), [`Weighting`], iteration limits, [`RootOptimization`];
+//!   `custom(..)`; `FitSettings::default()` has the seed's `regular`, the CLI's default is
+//!   [`ConstraintSet::for_model`], which also matches rigid-body columns' damping at the
+//!   lowest `k`), [`Weighting`], iteration limits, [`RootOptimization`];
 //! - [`fit`] → [`Fit`]: a [`RationalApproximation`] (serde: the fit file) and a
 //!   [`FitReport`] with its [`Status`] (asero's one vocabulary, re-exported from
 //!   `asero-model`), the [`FitLimit`] it stopped on, work counters and [`ErrorReport`].

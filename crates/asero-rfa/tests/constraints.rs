@@ -188,3 +188,47 @@ fn a_fit_round_trips_through_ron_and_json_bit_for_bit() {
         }
     }
 }
+
+/// A two-mode model with stiffness `diag(k0, 4)` and tables at `k`.
+fn two_mode_model(k0: f64, k: &[f64]) -> asero_model::Model {
+    let tables: Vec<String> = k
+        .iter()
+        .map(|&k| format!("(k: {k:?}, re: [[0.0, 0.1], [0.2, 0.3]], im: [[{:?}, 0.1], [0.2, {:?}]])", -0.5 * k, -k))
+        .collect();
+    let text = format!(
+        "(name: \"two\", semichord: 1.0, modes: [\"roll\", \"bend\"], mass: [[1.0, 0.0], [0.0, 1.0]], stiffness: \
+         [[{k0:?}, 0.0], [0.0, 4.0]], aero: (mach: 0.0, tables: [{}]))",
+        tables.join(", ")
+    );
+    asero_model::Model::from_ron_str(&text).unwrap()
+}
+
+#[test]
+fn the_default_for_a_model_matches_the_rigid_body_columns_damping_at_the_lowest_k() {
+    let k = [0.0, 0.1, 0.5];
+    let rigid = two_mode_model(0.0, &k);
+    assert_eq!(asero_model::rigid_body_modes(&rigid), vec![0]);
+    let expected = ConstraintSet::Custom {
+        base: Box::new(ConstraintSet::Regular),
+        overrides: vec![Override {
+            rows: RowSelection::All,
+            columns: ColumnSelection::Modes(vec![0]),
+            a1: Some(Coefficient::MatchAt(0.1)),
+            a2: None,
+        }],
+    };
+    assert_eq!(ConstraintSet::for_model(&rigid), expected);
+    // Resolved: the roll column's A1 matches Im at k = 0.1, the other column's at k_max,
+    // A2 at k_max everywhere.
+    let data = AeroData::from_model(&rigid).unwrap();
+    let terms = expected.resolve(&data).unwrap();
+    for i in 0..2 {
+        assert_eq!(terms.get(i, 0).a1, Rule::Match { table: 1, k: 0.1 });
+        assert_eq!(terms.get(i, 1).a1, Rule::Match { table: 2, k: 0.5 });
+        assert_eq!(terms.get(i, 0).a2, Rule::Match { table: 2, k: 0.5 });
+    }
+    // Round-off stiffness of a normal-modes solution is still a rigid-body mode; a
+    // stiffness of 1e-7 of the largest (a frequency 3e-4 of the highest) is not.
+    assert_eq!(asero_model::rigid_body_modes(&two_mode_model(4e-9, &k)), vec![0]);
+    assert_eq!(ConstraintSet::for_model(&two_mode_model(4e-7, &k)), ConstraintSet::Regular);
+}

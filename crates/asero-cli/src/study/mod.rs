@@ -272,7 +272,9 @@ impl Inputs {
         }
         let special = args.fit.options.constraints.as_deref().map(str::trim) == Some("special");
         let mut regular_fit = args.fit.clone();
-        if special {
+        // The seed's example: regular constraints, not the commands' default (which
+        // matches rigid-body columns' damping at the lowest k, ConstraintSet::for_model).
+        if special || regular_fit.options.constraints.is_none() {
             regular_fit.options.constraints = Some("regular".into());
         }
         let (asm, quality) = assembler(&model, &regular_fit, &label)?;
