@@ -147,6 +147,11 @@ impl PkCheckReport {
             ));
         }
         let problem = match (self.note, self.largest_diff()) {
+            // How a converged point was found, not a problem: its difference counts.
+            (Some(CheckNote::ZeroRootCriterion), Some(d)) if d > WARN_PCT => {
+                format!("it differs from the state space by {} % (more than {WARN_PCT} %)", sig_digits(d, 4))
+            }
+            (Some(CheckNote::ZeroRootCriterion), _) => return None,
             (Some(n), _) => self.note_text(&n),
             (None, Some(d)) if d > WARN_PCT => {
                 format!("it differs from the state space by {} % (more than {WARN_PCT} %)", sig_digits(d, 4))
@@ -171,6 +176,10 @@ impl PkCheckReport {
             ) => {
                 return Some(format!("warning: p-k check of the {what}: {problem}"));
             }
+            Some(CheckNote::ZeroRootCriterion) => "the fit's damping of the rigid-body columns as k -> 0, which sets \
+                 this divergence: the default constraints match Im Q there at the lowest tabulated k, others (or a \
+                 --fit file fitted with others) leave it to the least squares (docs/fit-format.md)"
+                .to_string(),
             _ if self.state_space_k > k_max => format!(
                 "the state-space crossing's k = {} lies beyond the tabulated k_max = {}: the fit extrapolates there, the tables do not cover it",
                 sig(self.state_space_k),
@@ -202,9 +211,11 @@ impl PkCheckReport {
             CheckNote::ZeroPressure => {
                 "not checked: the crossing is at q = 0, the start of the sweep (no aerodynamics there)".into()
             }
-            CheckNote::PersistentZeroRoot => "not checked: the p-k equations have a root at p = 0 at every q (a \
-                 rigid-body mode the aerodynamics do not stiffen), which cannot be told from a divergence; \
-                 --method pk finds the divergence on its own branches"
+            CheckNote::PersistentZeroRoot => "not checked: the p-k equations have a root at p = 0 at every q, which \
+                 cannot be told from a divergence; --method pk finds the divergence on its own branches"
+                .into(),
+            CheckNote::ZeroRootCriterion => "where one more p-k root reaches p = 0: rigid-body modes the \
+                 aerodynamics do not stiffen have a root there at every q"
                 .into(),
         }
     }

@@ -120,3 +120,33 @@ fn the_study_checks_the_full_models_point() {
     let (off, _) = asero(&[&study[..], &["--repetitions", "1", "--json", "--no-pk-check"]].concat());
     assert!(!off.contains("pk_check"));
 }
+
+/// The divergence of a free-rolling wing with the seed's regular constraints: the p-k check
+/// finds the p-k divergence where one more root reaches `p = 0` (the roll's root is there
+/// at every `q`) and warns of the 11.6 % with its cause, the fit's roll damping as `k → 0`.
+#[test]
+fn a_divergence_beside_a_rigid_body_root_is_checked_and_its_cause_named() {
+    let (out, err) = asero(&[
+        "flutter",
+        &fixture("fighter-wing.ron"),
+        "--velocity",
+        "300",
+        "--q-max",
+        "8e5",
+        "--constraints",
+        "regular",
+        "--json",
+        "--quiet",
+    ]);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let [d] = v["divergence"].as_array().unwrap().as_slice() else { panic!("one divergence: {out}") };
+    let c = &d["pk_check"];
+    assert_eq!((c["status"].as_str(), c["note"].as_str()), (Some("converged"), Some("zero_root_criterion")), "{c}");
+    // The check's q against the state-space one, as reported (the state space here is the
+    // regular fit's, 10 % low: the p-k equations' own divergence lies above it).
+    let (q_pk, q_ss) = (c["q"].as_f64().unwrap(), d["q"].as_f64().unwrap());
+    assert!(rel(c["q_diff_pct"].as_f64().unwrap(), 100.0 * (q_pk - q_ss) / q_ss) < 1e-12);
+    assert!(q_pk > 1.05 * q_ss, "{q_pk} against {q_ss}");
+    let warning = err.lines().find(|l| l.contains("p-k check of the divergence")).expect("a warning");
+    assert!(warning.contains("damping of the rigid-body columns as k -> 0"), "{warning}");
+}

@@ -485,6 +485,41 @@ impl<'m> PkSystem<'m> {
         }
     }
 
+    /// The modes whose p-k columns vanish at `p = 0` whatever `q`: rigid-body modes
+    /// ([`asero_model::rigid_body_modes`]) whose column of `Re Q(0)` is zero too (every
+    /// entry at most `1e-12` of the largest `|Re Q(0)|`: round-off of the tables), a free
+    /// roll. Each puts a root at `p = 0` at every flight condition.
+    pub(crate) fn persistent_zero_columns(&self) -> Vec<usize> {
+        let Some(q0) = self.q.eval(0.0) else { return Vec::new() };
+        let n = self.n;
+        let largest =
+            (0..n).flat_map(|i| (0..n).map(move |j| (i, j))).fold(0.0f64, |a, (i, j)| a.max(q0.re[(i, j)].abs()));
+        asero_model::rigid_body_modes(self.model)
+            .into_iter()
+            .filter(|&j| (0..n).all(|i| q0.re[(i, j)].abs() <= 1e-12 * largest))
+            .collect()
+    }
+
+    /// The p-k equations' condition for one more root at `p = 0` when the columns `zero`
+    /// ([`PkSystem::persistent_zero_columns`]) already put one there each: `det` of
+    /// `K − q Re Q(0)` with each such column replaced by `B − q (b/V) (Im Q / k)(0)`, the
+    /// column of `T(p) = M p² + (B − q (b/V) Im Q/k) p + K − q Re Q` divided by `p` at
+    /// `p = 0` (at a real root the p-k `k` is 0). `T(p)`'s determinant is `p^m` times it
+    /// to first order, so its sign change is where a real root passes through zero.
+    pub(crate) fn zero_root_determinant(&self, cond: FlightCondition, zero: &[usize]) -> f64 {
+        let n = self.n;
+        let q0 = self.q.eval(0.0).expect("k = 0 lies in every validated table range");
+        let c = cond.q * self.b / cond.velocity;
+        Mat::<f64>::from_fn(n, n, |i, j| {
+            if zero.contains(&j) {
+                self.b_rows[i * n + j] - c * q0.im_over_k[(i, j)]
+            } else {
+                self.k_rows[i * n + j] - cond.q * q0.re[(i, j)]
+            }
+        })
+        .determinant()
+    }
+
     /// `A(k)` at the condition; `qat = None` is the aerodynamics-free matrix (`q = 0`).
     fn state(&self, cond: FlightCondition, qat: Option<&QAt>) -> Mat<f64> {
         let n = self.n;

@@ -30,6 +30,15 @@
 //! zero), the state-space `q` and `V` being the sweep's flight condition at `s₀`. For a speed sweep the density is the sweep's, so the `q` difference is about
 //! twice the `V` one; for a `q` sweep the speed is fixed and the `V` difference is zero.
 //!
+//! **Rigid-body modes.** Where modes that the aerodynamics do not stiffen (a free roll:
+//! zero columns of `K` and `Re Q(0)`) keep a p-k root at `p = 0` at every flight
+//! condition, the root nearest zero does not move and step 1 would "find" any divergence.
+//! A divergence is then where one more root reaches `p = 0`: the sign change of `det` of
+//! `K − q Re Q(0)` with those columns replaced by their damping `B − q (b/V) (Im Q/k)(0)`
+//! (the p-k equations' columns divided by `p`), looked for outward from `s₀` in the same
+//! steps and refined by Brent's method ([`CheckNote::ZeroRootCriterion`], status
+//! `converged`).
+//!
 //! A check that finds no sign change within the offset, whose `k` iteration does not
 //! converge at the crossing, or whose refinement fails has no point and the status
 //! [`Status::NotConverged`], with the reason in [`PkCheck::note`]. A crossing whose root
@@ -186,11 +195,17 @@ pub enum CheckNote {
     /// the system is already unstable or restabilizes): there is no aerodynamics to check.
     ZeroPressure,
     /// Divergence: the p-k root nearest zero is zero (to round-off) at the crossing and at
-    /// `s₀ (1 − max_offset)` alike, a rigid-body mode without aerodynamic stiffness (a free
-    /// roll: `K − q Q(0)` singular at every `q`), so the check cannot tell the crossing from
-    /// it. (The fighter wing's check "passed" its state-space divergence at +0.000 % on the
-    /// roll's `p = 0`, 10 % from the p-k method's own divergence.)
+    /// `s₀ (1 − max_offset)` alike, and no rigid-body column explains it
+    /// (`PkSystem::persistent_zero_columns` is empty), so the check cannot tell the crossing
+    /// from it. (The fighter wing's check once "passed" its state-space divergence at
+    /// +0.000 % on the roll's `p = 0`, 10 % from the p-k method's own divergence.)
     PersistentZeroRoot,
+    /// Divergence with rigid-body modes the aerodynamics do not stiffen (a free roll: the
+    /// p-k equations have a root at `p = 0` at every `q`): the point is where one more root
+    /// reaches `p = 0`, the sign change of `det` of `K − q Re Q(0)` with those modes'
+    /// columns replaced by their damping `B − q (b/V) (Im Q / k)(0)` (the p-k equations'
+    /// columns divided by `p`), refined by Brent's method; status `converged`.
+    ZeroRootCriterion,
 }
 
 /// The p-k crossing found, and its differences from the state-space one.
@@ -232,9 +247,12 @@ pub struct PkCheck {
     /// [`Status::Converged`]: a point, no note; [`Status::Flagged`]: a point with a note
     /// ([`CheckNote::BeyondTable`], [`CheckNote::OtherKind`]); [`Status::NotConverged`]:
     /// no point ([`CheckNote::NoCrossing`], [`CheckNote::NotConverged`],
-    /// [`CheckNote::RefinementFailed`], [`CheckNote::ZeroPressure`]).
+    /// [`CheckNote::RefinementFailed`], [`CheckNote::ZeroPressure`],
+    /// [`CheckNote::PersistentZeroRoot`]). A divergence of a model with rigid-body modes
+    /// the aerodynamics do not stiffen is `converged` with [`CheckNote::ZeroRootCriterion`].
     pub status: Status,
-    /// Why the status is not `converged`.
+    /// Why the status is not `converged`; with a `converged` point, how it was found
+    /// ([`CheckNote::ZeroRootCriterion`] only).
     pub note: Option<CheckNote>,
     /// The counters.
     pub diagnostics: PkCheckDiagnostics,
@@ -334,12 +352,13 @@ pub fn pk_check(
         let zero = |p: Complex64| p.norm() <= 1e-9 * sys.floor;
         let away = s0 * (1.0 - settings.max_offset).max(0.5);
         if zero(start.1.value) && zero(solve(away, &target, &mut eigen_solves).value) {
-            return Ok(PkCheck {
-                point: None,
-                status: Status::NotConverged,
-                note: Some(CheckNote::PersistentZeroRoot),
-                diagnostics: PkCheckDiagnostics { eigen_solves, solves: 2 },
-            });
+            let columns = sys.persistent_zero_columns();
+            let diagnostics = PkCheckDiagnostics { eigen_solves, solves: 2 };
+            if columns.is_empty() {
+                let note = Some(CheckNote::PersistentZeroRoot);
+                return Ok(PkCheck { point: None, status: Status::NotConverged, note, diagnostics });
+            }
+            return Ok(zero_root_check(sys, &sweep, s0, settings, &columns, diagnostics));
         }
     }
     // The unstable side is above s₀ for an onset: if Re p(s₀) > 0 the p-k onset lies below.
@@ -396,6 +415,67 @@ pub fn pk_check(
         }
     };
     Ok(PkCheck { point, status, note, diagnostics: PkCheckDiagnostics { solves, eigen_solves } })
+}
+
+/// The check of a divergence where rigid-body columns (`zero`) put a p-k root at `p = 0`
+/// at every flight condition: the sign change of [`PkSystem::zero_root_determinant`]
+/// (the p-k equations' condition for one more root there) looked for outward from `s₀` in
+/// the walk's steps and within its offset, then refined by Brent's method to
+/// `refine_tolerance`. A converged point carries [`CheckNote::ZeroRootCriterion`].
+fn zero_root_check(
+    sys: &PkSystem<'_>,
+    sweep: &Sweep,
+    s0: f64,
+    settings: &PkCheckSettings,
+    zero: &[usize],
+    diagnostics: PkCheckDiagnostics,
+) -> PkCheck {
+    let f = |s: f64| sys.zero_root_determinant(sweep.condition(s), zero);
+    let n = (settings.max_offset / settings.step - 1e-9).ceil() as usize;
+    let f0 = f(s0);
+    let (mut lo, mut hi) = (s0, s0);
+    let mut bracket = (f0 == 0.0).then_some((s0, f0, s0, f0));
+    'outward: for j in 1..=n {
+        if bracket.is_some() {
+            break;
+        }
+        let offset = (j as f64 * settings.step).min(settings.max_offset);
+        let inner = (j - 1) as f64 * settings.step;
+        for side in [-1.0, 1.0] {
+            let (a, b) = (s0 * (1.0 + side * inner), s0 * (1.0 + side * offset));
+            let (fa, fb) = (f(a), f(b));
+            (lo, hi) = (lo.min(b), hi.max(b));
+            if fa == 0.0 || fa.signum() != fb.signum() {
+                bracket = Some((a, fa, b, fb));
+                continue 'outward;
+            }
+        }
+    }
+    let point = bracket.and_then(|(a, fa, b, fb)| {
+        if fa == 0.0 {
+            return Some(a);
+        }
+        brent(f, a, b, fa, fb, settings.pk.refine_tolerance, MAX_BRENT).filter(|r| r.converged).map(|r| r.x)
+    });
+    let (point, status, note) = match (bracket, point) {
+        (None, _) => (None, Status::NotConverged, CheckNote::NoCrossing { min: lo, max: hi }),
+        (Some(_), None) => (None, Status::NotConverged, CheckNote::RefinementFailed),
+        (Some(_), Some(s)) => {
+            let (c, c0) = (sweep.condition(s), sweep.condition(s0));
+            let point = PkCheckPoint {
+                q: c.q,
+                velocity: c.velocity,
+                density: c.density,
+                omega: 0.0,
+                k: 0.0,
+                q_diff_pct: diff_pct(c.q, c0.q),
+                velocity_diff_pct: diff_pct(c.velocity, c0.velocity),
+                omega_diff_pct: 0.0,
+            };
+            (Some(point), Status::Converged, CheckNote::ZeroRootCriterion)
+        }
+    };
+    PkCheck { point, status, note: Some(note), diagnostics }
 }
 
 /// The check's verdict on the p-k root at the refined crossing.

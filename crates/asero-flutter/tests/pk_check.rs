@@ -211,9 +211,11 @@ fn a_crossing_at_zero_pressure_is_not_checked_and_says_why() {
 
 /// A root at `p = 0` at every `q` (the fighter wing's free roll: `K − q Q(0)` singular
 /// whatever `q`) is no divergence, and the check said so of any: the state-space
-/// divergence at 628,995 Pa "passed" at +0.000 % while the p-k method's own is at 701,953
-/// Pa. The check now says it cannot tell; on the Goland wing (no rigid-body mode) a
-/// divergence crossing is still checked against the p-k method's (the reference).
+/// divergence at 628,995 Pa (the seed's regular constraints) "passed" at +0.000 % while the
+/// p-k method's own is at 701,953 Pa. The check now finds where one more p-k root reaches
+/// `p = 0` (`CheckNote::ZeroRootCriterion`): the p-k method's divergence (the reference, a
+/// second way to the same condition: its real root's sign change, refined); on the Goland
+/// wing (no rigid-body mode) a divergence crossing is still checked by the walk.
 #[test]
 fn a_rigid_body_zero_root_does_not_pass_a_divergence_check() {
     let fighter = Model::from_ron_str(include_str!("../../../fixtures/fighter-wing.ron")).unwrap();
@@ -225,11 +227,18 @@ fn a_rigid_body_zero_root_does_not_pass_a_divergence_check() {
         kind: CrossingKind::Divergence,
         direction: Direction::Destabilizing,
     };
-    let c = pk_check(&fighter, sweep, at(628_995.0), &PkCheckSettings::default()).unwrap();
-    assert_eq!(
-        (c.status, c.note, c.point.is_none()),
-        (Status::NotConverged, Some(CheckNote::PersistentZeroRoot), true)
-    );
+    let pk = pk_flutter(&fighter, sweep, &PkSettings::default()).unwrap();
+    let [d] = pk.divergence.as_slice() else { panic!("{:?}", pk.divergence) };
+    for q in [628_995.0, 702_045.0] {
+        let c = pk_check(&fighter, sweep, at(q), &PkCheckSettings::default()).unwrap();
+        assert_eq!((c.status, c.note), (Status::Converged, Some(CheckNote::ZeroRootCriterion)));
+        let p = c.point.expect("a p-k divergence");
+        eprintln!("check from {q}: {} Pa; pk_flutter {} Pa", p.q, d.q);
+        // Both refined by Brent to refine_tolerance (1e-12 relative) on functions that
+        // vanish at the same q: 1e-9.
+        assert!((p.q / d.q - 1.0).abs() < 1e-9, "{} against {}", p.q, d.q);
+        assert!((p.q_diff_pct - 100.0 * (p.q - q) / q).abs() < 1e-9 && p.omega == 0.0);
+    }
     let goland = Model::from_ron_str(include_str!("../../../fixtures/goland.ron")).unwrap();
     let sweep = Sweep::DynamicPressure { velocity: 500.0, q_min: 0.0, q_max: 1200.0 };
     let pk = pk_flutter(&goland, sweep, &PkSettings::default()).unwrap();
