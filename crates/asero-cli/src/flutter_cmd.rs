@@ -538,9 +538,16 @@ fn ambiguous_line(a: &AmbiguousStep, speed_unit: &str, q_unit: &str) -> String {
     } else {
         String::new()
     };
+    // Well damped at both ends: no crossing can hide in the step, and the status is not
+    // flagged by it (asero_flutter::tracking::DAMPED_G).
+    let why = if a.damped {
+        "; well damped on both sides (g <= -0.1): no crossing there, the status is not flagged by it"
+    } else {
+        ""
+    };
     format!(
         "ambiguous step: branch {} {speeds}{pressures}, from {} to {}: not resolved at the smallest step (the \
-         branch's solution jumps, or branches pass too close to tell apart)",
+         branch's solution jumps, or branches pass too close to tell apart){why}",
         a.branch,
         root(a.omega_from, a.g_from, a.q_from),
         root(a.omega_to, a.g_to, a.q_to)
@@ -816,6 +823,7 @@ mod tests {
             omega_to: w,
             g_from: g,
             g_to: g,
+            damped: false,
         };
         // p-k: a real root has g = ±∞ and omega = 0, with its q.
         let pk = ambiguous_line(&step(20.0, 1.0, 1.5, 0.0, f64::INFINITY), " ft/s", " psi");

@@ -135,20 +135,22 @@ fn flutter_json_finds_the_reference_point_and_writes_loci() {
     }
 }
 
-/// A `flagged` p-k status says where: every step accepted as ambiguous is listed (JSON
-/// `ambiguous`, text `ambiguous step:`) with its branch and the roots on either side. On
-/// the Goland wing mode 1's p-k pair ends on the real axis near 558 ft/s: its oscillatory
-/// solution (heavily damped) jumps to a real root.
+/// Every step accepted as ambiguous is listed (JSON `ambiguous`, text `ambiguous step:`)
+/// with its branch and the roots on either side. On the Goland wing mode 1's p-k pair ends
+/// on the real axis near 558 ft/s: its oscillatory solution (heavily damped, g = -3.3)
+/// jumps to a real root. Well damped on both sides, those steps are `damped` and do not
+/// flag the status (`damped_ambiguous_steps`).
 #[test]
-fn a_flagged_status_says_which_steps_are_ambiguous() {
+fn ambiguous_steps_are_listed_and_well_damped_ones_do_not_flag() {
     let args = ["flutter", &fixture("goland.ron"), "--method", "pk", "--density", "0.002378", "--v-max", "700"];
     let (ok, out, err) = asero(&[&args[..], &["--json"]].concat());
     assert!(ok, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
-    let steps = v["diagnostics"]["ambiguous_steps"].as_u64().unwrap() as usize;
+    let steps = v["diagnostics"]["damped_ambiguous_steps"].as_u64().unwrap() as usize;
     let list = v["ambiguous"].as_array().unwrap();
-    assert_eq!(v["status"], "flagged");
-    assert!(steps > 0 && list.len() >= steps, "each ambiguous step flags at least one branch: {steps}, {list:?}");
+    assert_eq!((v["status"].as_str(), v["diagnostics"]["ambiguous_steps"].as_u64()), (Some("converged"), Some(0)));
+    assert!(steps > 0 && list.len() >= steps, "each ambiguous step marks at least one branch: {steps}, {list:?}");
+    assert!(list.iter().all(|a| a["damped"] == true), "{list:?}");
     let a = &list[0];
     assert_eq!(a["branch"], "mode_1");
     let (v0, v1) = (a["velocity_from"].as_f64().unwrap(), a["velocity_to"].as_f64().unwrap());
@@ -163,7 +165,7 @@ fn a_flagged_status_says_which_steps_are_ambiguous() {
     assert!(
         lines[0].contains(" ft/s (q = ")
             && lines[0].contains(" lbf/ft^2), from ")
-            && lines[0].ends_with("to tell apart)"),
+            && lines[0].ends_with("no crossing there, the status is not flagged by it"),
         "{}",
         lines[0]
     );

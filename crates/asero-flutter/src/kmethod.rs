@@ -195,8 +195,13 @@ pub struct KBranch {
 pub struct KDiagnostics {
     /// Steps accepted as [`Tracking::Ambiguous`] where a branch so marked is inside the
     /// swept range (its speed, or `q` at fixed speed, at either end of the step or between
-    /// them): what flags the status.
+    /// them), but for the benign ones below: what flags the status.
     pub ambiguous_steps: usize,
+    /// Steps accepted as ambiguous in the range with one branch so marked, well damped at
+    /// both ends ([`crate::pk::AmbiguousStep::damped`]): listed and counted, not flagging,
+    /// since no labels can swap and no crossing can hide there.
+    #[serde(default)]
+    pub damped_ambiguous_steps: usize,
     /// Steps accepted as ambiguous where every branch so marked is outside the swept range
     /// (the k grid gives each branch the speeds its `k` asks for, beyond the range too):
     /// counted, neither listed nor flagging the status, since no reported point or
@@ -704,11 +709,18 @@ pub fn k_method(model: &Model, sweep: Sweep, settings: &KSettings) -> Result<KRe
     mark_restabilization(&mut flutter, |f| f.q);
     let in_range =
         |b: &KBranch, j: usize| step_in_range(&sweep, param(&sweep, &b.points[j - 1]), param(&sweep, &b.points[j]));
-    let ambiguous: Vec<bool> = (1..steps.len())
+    // Per ambiguous step: whether a branch so marked is in the range, and whether the step
+    // is benign (one such branch, well damped at both ends: then it does not flag).
+    let ambiguous: Vec<(bool, bool)> = (1..steps.len())
         .filter(|&j| steps[j].ambiguous())
-        .map(|j| (0..n).any(|b| steps[j].flagged[b] && in_range(&branches[b], j)))
+        .map(|j| {
+            let marked: Vec<usize> = (0..n).filter(|&b| steps[j].flagged[b] && in_range(&branches[b], j)).collect();
+            let damped = tracking::benign_step(&marked, j, |b, i| branches[b].points[i].damping_g);
+            (!marked.is_empty(), damped)
+        })
         .collect();
-    let ambiguous_steps = ambiguous.iter().filter(|&&inside| inside).count();
+    let ambiguous_steps = ambiguous.iter().filter(|&&(inside, damped)| inside && !damped).count();
+    let damped_ambiguous_steps = ambiguous.iter().filter(|&&(inside, damped)| inside && damped).count();
     let (unstable_at_start, undetermined, not_judged) = match sweep {
         Sweep::Velocity { .. } => (unstable_at_start(&sweep, &branches), 0, 0),
         Sweep::DynamicPressure { velocity, q_min, .. } => {
@@ -717,7 +729,8 @@ pub fn k_method(model: &Model, sweep: Sweep, settings: &KSettings) -> Result<KRe
     };
     let diagnostics = KDiagnostics {
         ambiguous_steps,
-        ambiguous_steps_outside_range: ambiguous.len() - ambiguous_steps,
+        damped_ambiguous_steps,
+        ambiguous_steps_outside_range: ambiguous.iter().filter(|&&(inside, _)| !inside).count(),
         start_undetermined: undetermined,
         start_not_judged: not_judged,
         undecided_directions: excluded.iter().filter(|e| e.reason == Exclusion::DirectionUndetermined).count(),

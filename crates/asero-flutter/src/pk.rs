@@ -131,7 +131,7 @@ use serde::{Deserialize, Serialize};
 pub use crate::crossing::{ExcludedCrossing, Exclusion};
 pub use crate::error::FlutterError;
 pub use crate::interp::Interpolation;
-pub use crate::tracking::{AmbiguousStep, Tracking, TrackingSettings};
+pub use crate::tracking::{AmbiguousStep, DAMPED_G, Tracking, TrackingSettings};
 
 /// Settings of [`pk_flutter`].
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -265,8 +265,15 @@ pub struct PkDiagnostics {
     pub not_converged: usize,
     /// Points of the sweep with [`PointStatus::BeyondTable`].
     pub beyond_table: usize,
-    /// Steps accepted as [`Tracking::Ambiguous`].
+    /// Steps accepted as [`Tracking::Ambiguous`], but for the benign ones below: what flags
+    /// the status.
     pub ambiguous_steps: usize,
+    /// Steps accepted as ambiguous with one branch so marked, well damped at both ends
+    /// ([`AmbiguousStep::damped`], `g ≤ −`[`DAMPED_G`]): listed and counted, not flagging,
+    /// since no labels can swap and no crossing can hide there (typically a heavily damped
+    /// pair whose oscillatory p-k solution ends on the real axis).
+    #[serde(default)]
+    pub damped_ambiguous_steps: usize,
     /// Full eigenvalue problems solved, lead-in and refinement included (the labelling at
     /// `q = 0`, and the points solved the robust way).
     pub eigen_solves: usize,
@@ -282,8 +289,8 @@ pub struct PkDiagnostics {
 impl PkDiagnostics {
     /// The verdict of these counters: [`Status::NotConverged`] when a point of the sweep
     /// reached [`PkSettings::max_iterations`] (`not_converged > 0`); else
-    /// [`Status::Flagged`] when steps were accepted as ambiguous (`ambiguous_steps > 0`);
-    /// else [`Status::Converged`].
+    /// [`Status::Flagged`] when steps were accepted as ambiguous (`ambiguous_steps > 0`;
+    /// not `damped_ambiguous_steps`); else [`Status::Converged`].
     ///
     /// Points beyond the table do not flag the solution: a mode whose frequency is above
     /// the table's at low speed (`k = ω b / V` grows as `V` falls) is expected to be there;
@@ -1144,7 +1151,14 @@ pub fn pk_flutter(model: &Model, sweep: Sweep, settings: &PkSettings) -> Result<
             }
         }
     }
-    diagnostics.ambiguous_steps = steps.iter().filter(|s| s.ambiguous()).count();
+    // A step flags the status unless it is benign: one branch marked, well damped at both ends.
+    let (damped, flagging): (Vec<usize>, Vec<usize>) =
+        (1..steps.len()).filter(|&j| steps[j].ambiguous()).partition(|&j| {
+            let marked: Vec<usize> = (0..n).filter(|&b| steps[j].flagged[b]).collect();
+            tracking::benign_step(&marked, j, |b, i| branches[b].points[i].damping_g)
+        });
+    diagnostics.ambiguous_steps = flagging.len();
+    diagnostics.damped_ambiguous_steps = damped.len();
     let beyond_table: Vec<BeyondTableRange> = branches
         .iter()
         .filter_map(|br| {

@@ -97,7 +97,8 @@ pub enum Tracking {
 /// apart): the branch, the speed and `q` on either side, and its root's frequency (rad/s)
 /// and damping `g` there (`±∞`, `null` in JSON, for a real root). These steps are what make
 /// a p-k or k status `flagged` ([`crate::pk::PkResult::ambiguous_steps`],
-/// [`crate::kmethod::KResult::ambiguous_steps`]).
+/// [`crate::kmethod::KResult::ambiguous_steps`]), unless every branch so marked in the
+/// step is well damped at both ends ([`AmbiguousStep::damped`]).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct AmbiguousStep {
     /// The branch.
@@ -118,6 +119,35 @@ pub struct AmbiguousStep {
     pub g_from: f64,
     /// The root's damping `g` after the step.
     pub g_to: f64,
+    /// Whether the step is benign: this is the only branch marked in it (so no two branches
+    /// can have swapped labels there) and its root is well damped at both ends (`g ≤
+    /// −`[`DAMPED_G`], a stable real root included), so no crossing can hide in it either.
+    /// Such a step does not flag the status.
+    pub damped: bool,
+}
+
+/// The damping `g` at or below which an ambiguous step's root counts as well damped at an
+/// end ([`AmbiguousStep::damped`]). Such steps are at the smallest step, `1/1024` of the
+/// grid's (`max_halvings` 10): for a root to reach the axis and return inside one it would
+/// have to rise by 0.1 in `g` there, about 100 per grid step, where the fastest rise of any
+/// sample model's branch near the axis is 0.05 per grid step (measured with `--method pk
+/// --loci` on Goland, HA145B, the 2- and 3-DOF sections and the fighter wing: 0.016,
+/// 0.011, 0.034, 0.053 and 0.042 per step of range/100). The p-k method's steps of this
+/// kind are where a heavily damped pair's oscillatory solution ends on the real axis
+/// (Goland's mode 1 at 558 ft/s with `g = −3.3`, the 2-DOF section's `h` at `g = −2.6`).
+pub const DAMPED_G: f64 = 0.1;
+
+/// Whether a root with damping `g0` and `g1` at the ends of a step is well damped at both
+/// ([`DAMPED_G`]; `−∞` is a stable real root, NaN is not damped).
+pub(crate) fn well_damped(g0: f64, g1: f64) -> bool {
+    g0 <= -DAMPED_G && g1 <= -DAMPED_G
+}
+
+/// Whether an ambiguous step with the branches `marked` is benign
+/// ([`AmbiguousStep::damped`]): one branch marked, well damped at both ends (`g` of the
+/// branch at the step's two points, by `g_at(branch, point)`).
+pub(crate) fn benign_step(marked: &[usize], j: usize, g_at: impl Fn(usize, usize) -> f64) -> bool {
+    matches!(marked, &[b] if well_damped(g_at(b, j - 1), g_at(b, j)))
 }
 
 /// One branch point as [`ambiguous_steps`] reads it: `(V, q, ω, g, tracking)`.
@@ -126,9 +156,15 @@ pub(crate) type StepPoint = (f64, f64, f64, f64, Tracking);
 /// The ambiguous steps of branches given as `(label, points)` in their tracking order: each
 /// point marked [`Tracking::Ambiguous`] with the one before it.
 pub(crate) fn ambiguous_steps<'a>(branches: impl Iterator<Item = (&'a str, Vec<StepPoint>)>) -> Vec<AmbiguousStep> {
+    let branches: Vec<(&str, Vec<StepPoint>)> = branches.collect();
+    // Branches marked at each step (the branches' points are the same steps, in order).
+    let steps = branches.iter().map(|(_, p)| p.len()).max().unwrap_or(0);
+    let marked: Vec<usize> = (0..steps)
+        .map(|j| branches.iter().filter(|(_, p)| p.get(j).is_some_and(|x| x.4 == Tracking::Ambiguous)).count())
+        .collect();
     let mut out = Vec::new();
-    for (label, points) in branches {
-        for w in points.windows(2) {
+    for (label, points) in &branches {
+        for (j, w) in points.windows(2).enumerate() {
             let ((v0, q0, w0, g0, _), (v1, q1, w1, g1, t)) = (w[0], w[1]);
             if t == Tracking::Ambiguous {
                 out.push(AmbiguousStep {
@@ -141,6 +177,7 @@ pub(crate) fn ambiguous_steps<'a>(branches: impl Iterator<Item = (&'a str, Vec<S
                     omega_to: w1,
                     g_from: g0,
                     g_to: g1,
+                    damped: marked[j + 1] == 1 && well_damped(g0, g1),
                 });
             }
         }
@@ -460,5 +497,22 @@ mod tests {
             }
         }
         assert_eq!(total, best);
+    }
+
+    /// A step is benign only with one branch marked and that branch at `g ≤ −0.1` at both
+    /// ends: two marked branches may have swapped labels, a lightly damped one may cross.
+    #[test]
+    fn only_a_lone_well_damped_branch_makes_an_ambiguous_step_benign() {
+        let p = |g: f64, t: Tracking| (1.0, 1.0, 1.0, g, t);
+        let (c, a) = (Tracking::Clear, Tracking::Ambiguous);
+        let steps = |other: Vec<StepPoint>| {
+            ambiguous_steps([("one", vec![p(-3.0, c), p(f64::NEG_INFINITY, a)]), ("two", other)].into_iter())
+        };
+        let lone = steps(vec![p(-0.01, c), p(-0.01, c)]);
+        assert_eq!(lone.iter().map(|s| (s.branch.as_str(), s.damped)).collect::<Vec<_>>(), [("one", true)]);
+        let pair = steps(vec![p(-0.5, c), p(-0.5, a)]);
+        assert!(pair.len() == 2 && pair.iter().all(|s| !s.damped), "{pair:?}");
+        let light = ambiguous_steps([("one", vec![p(-0.05, c), p(-3.0, a)])].into_iter());
+        assert!(!light[0].damped && !well_damped(f64::NAN, -1.0) && well_damped(-0.1, f64::NEG_INFINITY));
     }
 }

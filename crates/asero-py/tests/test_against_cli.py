@@ -138,13 +138,16 @@ def test_k_method_matches_cli(cli, fixtures):
 
 
 def test_pk_ambiguous_steps_match_cli(cli, fixtures):
-    # Goland's mode 1 near 558 ft/s (docs/flutter-format.md): the step that flags the status.
+    # Goland's mode 1 near 558 ft/s (docs/flutter-format.md): ambiguous steps of a heavily
+    # damped pair ending on the real axis, listed as damped, so the status is not flagged.
     path = fixtures / "goland.ron"
     theirs = cli("flutter", path, "--density", 0.002378, "--v-max", 700, "--method", "pk", "--json")
     mine = asero.flutter(asero.Model.load(path), density=0.002378, v_max=700.0, method="pk")
-    assert mine["status"] == theirs["status"] == "flagged"
+    assert mine["status"] == theirs["status"] == "converged"
     assert mine["ambiguous"] == theirs["ambiguous"] and mine["ambiguous"][0]["branch"] == "mode_1"
     assert mine["ambiguous"][0]["g_to"] is None
+    assert all(a["damped"] for a in mine["ambiguous"])
+    assert mine["diagnostics"]["damped_ambiguous_steps"] == len(mine["ambiguous"])
 
 
 def test_samples_match_cli(cli, tmp_path):
