@@ -665,8 +665,8 @@ impl FlutterReport {
 
     /// The warnings of the p-k checks (stderr): differences above 0.5 % with their likely
     /// cause, flagged checks and checks without a p-k point.
-    pub fn pk_warnings(&self, k_max: f64, aero_states: usize) -> Vec<String> {
-        self.checks().filter_map(|(name, c)| c.as_ref()?.warning(&name, k_max, aero_states)).collect()
+    pub fn pk_warnings(&self, k_range: (f64, f64), aero_states: usize) -> Vec<String> {
+        self.checks().filter_map(|(name, c)| c.as_ref()?.warning(&name, k_range, aero_states)).collect()
     }
 }
 
@@ -792,7 +792,7 @@ pub fn run_one(args: &FlutterArgs) -> Result<(FlutterReport, Vec<PathBuf>)> {
     let mut report = FlutterReport::statespace(&r, &model, args.gains.is_some());
     if !args.no_pk_check {
         report.add_pk_checks(&model, args.gains.is_some())?;
-        for w in report.pk_warnings(model.k_max(), asm.aero_states()) {
+        for w in report.pk_warnings(crate::pk_check::k_range(&model), asm.aero_states()) {
             crate::terminal::errln(&w)?;
         }
     }

@@ -36,7 +36,8 @@ pub struct PkCheckReport {
     pub omega_diff_pct: Option<f64>,
     /// `converged`, `flagged` (a point, with a note) or `not_converged` (no point).
     pub status: Status,
-    /// Why the status is not `converged` (`null` when it is).
+    /// Why the status is not `converged` (`null` when it is; `zero_root_criterion` says
+    /// how a converged divergence beside rigid-body roots was found).
     pub note: Option<CheckNote>,
     /// Why the check could not be done at all (the p-k solve's error; `null` when it was
     /// done). The state-space point stands; the text and a warning say the check is missing.
@@ -140,7 +141,10 @@ impl PkCheckReport {
     /// the likely cause: a p-k crossing beyond the tabulated `k_max`, a state-space crossing
     /// beyond it (the fit extrapolates there), or else too few lags for a fit of
     /// `aero_states` lag states.
-    pub fn warning(&self, what: &str, k_max: f64, aero_states: usize) -> Option<String> {
+    ///
+    /// `k_range`: the lowest nonzero and the largest tabulated `k`.
+    pub fn warning(&self, what: &str, k_range: (f64, f64), aero_states: usize) -> Option<String> {
+        let (k_low, k_max) = k_range;
         if let Some(e) = &self.error {
             return Some(format!(
                 "warning: p-k check of the {what}: not done: {e}; the state-space point stands unchecked"
@@ -185,6 +189,15 @@ impl PkCheckReport {
                 sig(self.state_space_k),
                 sig(k_max)
             ),
+            // A flutter crossing far below the first unsteady table: between k = 0 and it the
+            // fit is held by no data (a lag root there, at the root search's lower bound, makes
+            // a feature of its own).
+            _ if self.state_space_k > 0.0 && self.state_space_k < LOW_K_FRACTION * k_low => format!(
+                "the state-space crossing's k = {} lies far below the lowest nonzero tabulated k = {}: between k = 0 \
+                 and it no data hold the fit (look for lag roots there in `asero fit`); tabulate lower k",
+                sig(self.state_space_k),
+                sig(k_low)
+            ),
             _ => format!(
                 "too few lags: the rational approximation ({aero_states} aerodynamic {states}) is not accurate enough there; refit with more (--lags)"
             ),
@@ -219,6 +232,22 @@ impl PkCheckReport {
                 .into(),
         }
     }
+}
+
+/// The fraction of the lowest nonzero tabulated `k` below which a state-space flutter
+/// crossing that the p-k check does not confirm is blamed on the untabulated gap above
+/// `k = 0` rather than on too few lags: a tenth, where the fit's behaviour is set by its lag
+/// roots alone (a root `γ` there contributes `ik/(ik + γ)`, which turns from 0 to 1 within
+/// the gap). The two-mode example's `lag 1` crossing at `k = 0.001` (table from 0.2, lag
+/// roots at `γ = 0.001` and `0.0011`) is one.
+const LOW_K_FRACTION: f64 = 0.1;
+
+/// The lowest nonzero (above `K_ZERO_THRESHOLD`) and the largest tabulated `k` of `model`,
+/// as [`PkCheckReport::warning`] takes them (`(k_max, k_max)` without an unsteady table).
+pub fn k_range(model: &Model) -> (f64, f64) {
+    let k_max = model.k_max();
+    let low = model.aero.tables.iter().map(|t| t.k).filter(|&k| k > asero_model::K_ZERO_THRESHOLD).reduce(f64::min);
+    (low.unwrap_or(k_max), k_max)
 }
 
 /// The p-k check of `crossing` (a point of a state-space search of `model` over `sweep`).
@@ -274,11 +303,27 @@ mod tests {
         let sweep = Sweep::Velocity { density: 1.0, v_min: 1.0, v_max: 2.0 };
         let c = PkCheckReport::failed("the model and the sweep overflow the eigen-solve".into(), &sweep, 0.1);
         assert_eq!(c.text(" m/s", " Pa"), "not done: the model and the sweep overflow the eigen-solve");
-        let w = c.warning("flutter onset of branch a", 1.0, 4).expect("a warning");
+        let w = c.warning("flutter onset of branch a", (0.1, 1.0), 4).expect("a warning");
         assert!(w.contains("not done: the model and the sweep overflow") && w.contains("stands unchecked"), "{w}");
         let json = serde_json::to_value(&c).unwrap();
         assert_eq!(json["status"], "not_converged");
         assert_eq!(json["error"], "the model and the sweep overflow the eigen-solve");
         assert!(json["q"].is_null());
+    }
+
+    /// An unconfirmed flutter crossing far below the first unsteady table is blamed on that
+    /// gap, not on too few lags; one within a tenth of it still on the lags.
+    #[test]
+    fn a_crossing_below_the_tabulated_k_names_the_gap() {
+        let sweep = Sweep::DynamicPressure { velocity: 1.0, q_min: 0.0, q_max: 200.0 };
+        let at = |k: f64| PkCheckReport {
+            note: Some(CheckNote::NoCrossing { min: 119.0, max: 179.0 }),
+            ..PkCheckReport::failed(String::new(), &sweep, k)
+        };
+        let at = |k: f64| PkCheckReport { error: None, ..at(k) };
+        let low = at(0.001).warning("flutter onset of branch lag 1", (0.2, 1.0), 3).unwrap();
+        assert!(low.contains("k = 0.001 lies far below the lowest nonzero tabulated k = 0.2"), "{low}");
+        let near = at(0.05).warning("flutter onset of branch lag 1", (0.2, 1.0), 3).unwrap();
+        assert!(near.contains("likely cause: too few lags"), "{near}");
     }
 }

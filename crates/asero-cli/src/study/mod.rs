@@ -713,7 +713,7 @@ fn full_pk_check(inp: &Inputs, full: &Flutter) -> Result<Option<PkCheckReport>> 
     };
     let check = crate::pk_check::check(&inp.model, inp.sweep, crossing);
     let what = "full model's open-loop flutter point";
-    if let Some(w) = check.warning(what, inp.model.k_max(), inp.quality.aero_states) {
+    if let Some(w) = check.warning(what, crate::pk_check::k_range(&inp.model), inp.quality.aero_states) {
         crate::terminal::errln(&w)?;
     }
     Ok(Some(check))
