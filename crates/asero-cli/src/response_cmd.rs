@@ -306,10 +306,11 @@ fn warn(r: &Report) -> Result<()> {
                     omega / (2.0 * PI)
                 ))?,
                 TimeWarning::Unstable { roots } => crate::terminal::errln(&format!(
-                    "warning: 1-cos H = {h}: the system is unstable at this flight condition ({} root(s) with Re > 0, e.g. {:.4e} {:+.4e}i rad/s): the response grows",
+                    "warning: 1-cos H = {h}: the system is unstable at this flight condition ({} root(s) with Re > 0, e.g. {} {} {}i rad/s): the response grows",
                     roots.len(),
-                    roots[0].0,
-                    roots[0].1
+                    sig_digits(roots[0].0, 5),
+                    if roots[0].1 < 0.0 { '-' } else { '+' },
+                    sig_digits(roots[0].1.abs(), 5)
                 ))?,
                 TimeWarning::Lengthened { requested, used } => crate::terminal::errln(&format!(
                     "warning: 1-cos H = {h}: --duration {} s ends before the gust (2H/V = {} s): the record was lengthened to the gust",

@@ -755,7 +755,11 @@ impl KResult {
     /// either side, in the branches' order of decreasing `k`.
     pub fn ambiguous_steps(&self) -> Vec<tracking::AmbiguousStep> {
         let steps = tracking::ambiguous_steps(self.branches.iter().map(|b| {
-            (b.label.as_str(), b.points.iter().map(|p| (p.velocity, p.q, p.omega, p.damping_g, p.tracking)).collect())
+            // The k method's roots all have a frequency and a finite g: no Re p needed.
+            (
+                b.label.as_str(),
+                b.points.iter().map(|p| (p.velocity, p.q, p.omega, p.damping_g, p.tracking, 0.0)).collect(),
+            )
         }));
         let ends = |a: &tracking::AmbiguousStep| match self.sweep {
             Sweep::Velocity { .. } => (a.velocity_from, a.velocity_to),

@@ -357,7 +357,8 @@ impl PkResult {
     /// `flagged`): where, and the branch's root on either side.
     pub fn ambiguous_steps(&self) -> Vec<AmbiguousStep> {
         crate::tracking::ambiguous_steps(self.branches.iter().map(|b| {
-            (b.label.as_str(), b.points.iter().map(|p| (p.velocity, p.q, p.omega, p.damping_g, p.tracking)).collect())
+            let points = b.points.iter().map(|p| (p.velocity, p.q, p.omega, p.damping_g, p.tracking, p.eigenvalue.re));
+            (b.label.as_str(), points.collect())
         }))
     }
 }
@@ -1155,7 +1156,10 @@ pub fn pk_flutter(model: &Model, sweep: Sweep, settings: &PkSettings) -> Result<
     let (damped, flagging): (Vec<usize>, Vec<usize>) =
         (1..steps.len()).filter(|&j| steps[j].ambiguous()).partition(|&j| {
             let marked: Vec<usize> = (0..n).filter(|&b| steps[j].flagged[b]).collect();
-            tracking::benign_step(&marked, j, |b, i| branches[b].points[i].damping_g)
+            tracking::benign_step(&marked, j, |b, i| {
+                let (p, omega_ref) = (&branches[b].points[i], branches[b].points[0].omega);
+                tracking::judged_g(p.damping_g, p.eigenvalue.re, omega_ref)
+            })
         });
     diagnostics.ambiguous_steps = flagging.len();
     diagnostics.damped_ambiguous_steps = damped.len();

@@ -121,8 +121,9 @@ pub struct AmbiguousStep {
     pub g_to: f64,
     /// Whether the step is benign: this is the only branch marked in it (so no two branches
     /// can have swapped labels there) and its root is well damped at both ends (`g ≤
-    /// −`[`DAMPED_G`], a stable real root included), so no crossing can hide in it either.
-    /// Such a step does not flag the status.
+    /// −`[`DAMPED_G`]; a real root by `2 Re p / ω` with the branch's frequency at the start
+    /// of the sweep), so no crossing can hide in it either. Such a step does not flag the
+    /// status.
     pub damped: bool,
 }
 
@@ -143,15 +144,29 @@ pub(crate) fn well_damped(g0: f64, g1: f64) -> bool {
     g0 <= -DAMPED_G && g1 <= -DAMPED_G
 }
 
+/// The damping an end of a step is judged by: `g` of an oscillatory root; for a real root
+/// (`g = ±∞`) `2 Re p / ω_ref`, as if it had `ω_ref`, the branch's frequency at the start of
+/// the sweep (a real root near zero is no more damped than an oscillatory one near the
+/// axis); NaN (not damped) where `ω_ref` is zero (a rigid-body branch).
+pub(crate) fn judged_g(g: f64, re: f64, omega_ref: f64) -> f64 {
+    if g.is_finite() {
+        g
+    } else if omega_ref > 0.0 {
+        2.0 * re / omega_ref
+    } else {
+        f64::NAN
+    }
+}
+
 /// Whether an ambiguous step with the branches `marked` is benign
-/// ([`AmbiguousStep::damped`]): one branch marked, well damped at both ends (`g` of the
-/// branch at the step's two points, by `g_at(branch, point)`).
+/// ([`AmbiguousStep::damped`]): one branch marked, well damped at both ends (the damping
+/// [`judged_g`] of the branch at the step's two points, by `g_at(branch, point)`).
 pub(crate) fn benign_step(marked: &[usize], j: usize, g_at: impl Fn(usize, usize) -> f64) -> bool {
     matches!(marked, &[b] if well_damped(g_at(b, j - 1), g_at(b, j)))
 }
 
-/// One branch point as [`ambiguous_steps`] reads it: `(V, q, ω, g, tracking)`.
-pub(crate) type StepPoint = (f64, f64, f64, f64, Tracking);
+/// One branch point as [`ambiguous_steps`] reads it: `(V, q, ω, g, tracking, Re p)`.
+pub(crate) type StepPoint = (f64, f64, f64, f64, Tracking, f64);
 
 /// The ambiguous steps of branches given as `(label, points)` in their tracking order: each
 /// point marked [`Tracking::Ambiguous`] with the one before it.
@@ -164,8 +179,9 @@ pub(crate) fn ambiguous_steps<'a>(branches: impl Iterator<Item = (&'a str, Vec<S
         .collect();
     let mut out = Vec::new();
     for (label, points) in &branches {
+        let omega_ref = points.first().map_or(0.0, |p| p.2);
         for (j, w) in points.windows(2).enumerate() {
-            let ((v0, q0, w0, g0, _), (v1, q1, w1, g1, t)) = (w[0], w[1]);
+            let ((v0, q0, w0, g0, _, re0), (v1, q1, w1, g1, t, re1)) = (w[0], w[1]);
             if t == Tracking::Ambiguous {
                 out.push(AmbiguousStep {
                     branch: label.to_string(),
@@ -177,7 +193,8 @@ pub(crate) fn ambiguous_steps<'a>(branches: impl Iterator<Item = (&'a str, Vec<S
                     omega_to: w1,
                     g_from: g0,
                     g_to: g1,
-                    damped: marked[j + 1] == 1 && well_damped(g0, g1),
+                    damped: marked[j + 1] == 1
+                        && well_damped(judged_g(g0, re0, omega_ref), judged_g(g1, re1, omega_ref)),
                 });
             }
         }
@@ -503,7 +520,7 @@ mod tests {
     /// ends: two marked branches may have swapped labels, a lightly damped one may cross.
     #[test]
     fn only_a_lone_well_damped_branch_makes_an_ambiguous_step_benign() {
-        let p = |g: f64, t: Tracking| (1.0, 1.0, 1.0, g, t);
+        let p = |g: f64, t: Tracking| (1.0, 1.0, 1.0, g, t, if g.is_finite() { 0.5 * g } else { -3.0 });
         let (c, a) = (Tracking::Clear, Tracking::Ambiguous);
         let steps = |other: Vec<StepPoint>| {
             ambiguous_steps([("one", vec![p(-3.0, c), p(f64::NEG_INFINITY, a)]), ("two", other)].into_iter())
@@ -514,5 +531,11 @@ mod tests {
         assert!(pair.len() == 2 && pair.iter().all(|s| !s.damped), "{pair:?}");
         let light = ambiguous_steps([("one", vec![p(-0.05, c), p(-3.0, a)])].into_iter());
         assert!(!light[0].damped && !well_damped(f64::NAN, -1.0) && well_damped(-0.1, f64::NEG_INFINITY));
+        // A real root is judged against the branch's starting frequency (1 here): -3 1/s is
+        // g = -6, well damped; -0.01 1/s is g = -0.02, not; a rigid-body branch never is.
+        let real = |re: f64| (1.0, 1.0, 0.0, f64::NEG_INFINITY, a, re);
+        let judged = |re: f64| ambiguous_steps([("one", vec![p(-3.0, c), real(re)])].into_iter())[0].damped;
+        assert!(judged(-3.0) && !judged(-0.01));
+        assert!(judged_g(f64::NEG_INFINITY, -3.0, 0.0).is_nan());
     }
 }

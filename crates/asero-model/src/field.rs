@@ -111,6 +111,56 @@ pub fn number(x: f64) -> String {
     if plain.len() <= 24 { plain } else { format!("{x:e}") }
 }
 
+/// The decimal exponents [`significant`] prints without an exponent: after rounding,
+/// magnitudes in `[10^-4, 10^6)` are plain. Below 1e-4 a plain number needs many leading
+/// zeros; at 1e6 and above, more digits than six. Exponents, not magnitudes, are compared
+/// (`10^-310` underflows).
+pub const PLAIN_EXPONENTS: (i32, i32) = (-4, 6);
+
+/// `x` rounded to `digits` significant digits (at least 1), trailing zeros dropped: plain
+/// for magnitudes in `[1e-4, 1e6)` after rounding, otherwise `<mantissa>e<exponent>`
+/// (`1.5e-7`, `-2e300`). Zero is `0` (also `-0`), NaN `NaN`, infinities `inf` and `-inf`.
+pub fn significant(x: f64, digits: usize) -> String {
+    let digits = digits.max(1);
+    if x.is_nan() {
+        return "NaN".into();
+    }
+    if x.is_infinite() {
+        return if x > 0.0 { "inf" } else { "-inf" }.into();
+    }
+    if x == 0.0 {
+        return "0".into();
+    }
+    // Round once, in exponent form: the exponent after rounding decides the form
+    // (999999.7 rounds to 1.00000e6, printed as 1e6, not as the 7-digit 1000000).
+    let e_form = format!("{:.*e}", digits - 1, x);
+    let (mantissa, exponent) = e_form.split_once('e').expect("Rust's {:e} has an exponent");
+    let exponent: i32 = exponent.parse().expect("Rust's exponent is an integer");
+    if (PLAIN_EXPONENTS.0..PLAIN_EXPONENTS.1).contains(&exponent) {
+        // The exponent form's digits, with the decimal point moved: the same rounding.
+        let (sign, m) = mantissa.strip_prefix('-').map_or(("", mantissa), |m| ("-", m));
+        let d: String = m.chars().filter(|&c| c != '.').collect();
+        let plain = if exponent >= 0 {
+            let whole = exponent as usize + 1;
+            if d.len() <= whole {
+                format!("{d}{}", "0".repeat(whole - d.len()))
+            } else {
+                format!("{}.{}", &d[..whole], &d[whole..])
+            }
+        } else {
+            format!("0.{}{d}", "0".repeat((-exponent - 1) as usize))
+        };
+        format!("{sign}{}", trim_zeros(&plain))
+    } else {
+        format!("{}e{exponent}", trim_zeros(mantissa))
+    }
+}
+
+/// `1.500` → `1.5`, `2.000` → `2`; text without a decimal point is returned unchanged.
+fn trim_zeros(text: &str) -> &str {
+    if text.contains('.') { text.trim_end_matches('0').trim_end_matches('.') } else { text }
+}
+
 /// `x` if it is finite and `> 0`, else [`FieldError::NonFinite`] or
 /// [`FieldError::OutOfRange`] (`must be positive`).
 pub fn check_positive(field: &str, x: f64) -> Result<f64, FieldError> {

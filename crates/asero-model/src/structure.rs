@@ -34,24 +34,32 @@ pub fn natural_frequencies(model: &Model) -> Vec<Option<f64>> {
 }
 
 /// Relative size below which a stiffness row and column count as zero in
-/// [`rigid_body_modes`]: `1e-8` of the largest `|K_s|` entry, a natural frequency below
-/// `10⁻⁴` of the highest mode's in modal coordinates. Rigid-body modes from a normal-modes
+/// [`rigid_body_modes`]: `1e-8` of the largest modal stiffness `ω²_max = max_i K_ii / M_ii`,
+/// in the mass-normalized sense (`|K_ij| ≤ 1e-8 ω²_max √(M_ii M_jj)`), i.e. a natural
+/// frequency below `10⁻⁴` of the highest mode's. Rigid-body modes from a normal-modes
 /// solution come out at `ω² ≈ 10⁻¹⁰ … 10⁻⁶` of the elastic ones' (round-off of the
-/// eigensolution), elastic modes of aircraft models within `10⁻⁶` of each other in `ω²`
-/// (a 0.1 Hz mode beside a 100 Hz one).
+/// eigensolution, relative to its largest eigenvalue), elastic modes of aircraft models
+/// within `10⁻⁶` of each other in `ω²` (a 0.1 Hz mode beside a 100 Hz one).
 pub const RIGID_BODY_STIFFNESS: f64 = 1e-8;
 
 /// The generalized coordinates that are rigid-body modes: those whose row and column of
-/// `K_s` vanish (every entry at most [`RIGID_BODY_STIFFNESS`] times the largest `|K_s|`),
+/// `K_s` vanish in the mass-normalized sense, `|K_ij|, |K_ji| ≤` [`RIGID_BODY_STIFFNESS`]
+/// `ω²_max √(M_ii M_jj)` for every `i` with `ω²_max = max_i K_ii / M_ii` — so the answer
+/// does not depend on how each mode is normalized (unit modal mass, unit displacement or
+/// any other scaling of a coordinate scales its rows and columns of `K` and `M` alike).
 /// 0-based, ascending. This is the modal-coordinate test (a normal-modes solution's
 /// rigid-body modes, as Nastran's and `asero build`'s roll-sting wing have them); a
 /// singular `K_s` whose null space mixes coordinates (physical degrees of freedom joined
 /// only by springs) has no such coordinate and gives none. A structure without stiffness
 /// (`K_s = 0`) is all rigid-body modes.
+///
+/// # Panics
+/// If the model has not been validated (a mass diagonal not positive).
 pub fn rigid_body_modes(model: &Model) -> Vec<usize> {
     let n = model.n_modes();
-    let k = &model.stiffness;
-    let largest = k.iter().flatten().fold(0.0_f64, |m, x| m.max(x.abs()));
-    let limit = RIGID_BODY_STIFFNESS * largest;
-    (0..n).filter(|&j| (0..n).all(|i| k[i][j].abs() <= limit && k[j][i].abs() <= limit)).collect()
+    let (k, m) = (&model.stiffness, &model.mass);
+    assert!((0..n).all(|i| m[i][i] > 0.0), "a validated mass matrix has a positive diagonal");
+    let w2_max = (0..n).map(|i| k[i][i] / m[i][i]).fold(0.0_f64, f64::max);
+    let limit = |i: usize, j: usize| RIGID_BODY_STIFFNESS * w2_max * (m[i][i] * m[j][j]).sqrt();
+    (0..n).filter(|&j| (0..n).all(|i| k[i][j].abs() <= limit(i, j) && k[j][i].abs() <= limit(i, j))).collect()
 }

@@ -1,6 +1,7 @@
 //! Errors of the response layer: bad user input and systems without the asked-for
 //! response, each naming what is wrong.
 
+use asero_model::field::significant;
 use thiserror::Error;
 
 /// Why a response cannot be computed.
@@ -24,7 +25,9 @@ pub enum ResponseError {
     /// system; these roots are not (flutter, divergence, or a neutrally stable mode that
     /// the turbulence drives).
     #[error(
-        "no stationary response at q = {q:.6e}, V = {velocity:.6e}: roots not stable (Re >= -1e-9 |lambda|max): {listing}"
+        "no stationary response at q = {}, V = {}: roots not stable (Re >= -1e-9 max |lambda|): {listing}",
+        significant(*q, 6),
+        significant(*velocity, 6)
     )]
     NotStationary {
         /// The roots `(Re, Im)` in rad/s.
@@ -50,16 +53,18 @@ pub enum ResponseError {
     },
 }
 
-/// The roots of a [`ResponseError::NotStationary`] as text: `re ± i·im rad/s (f Hz)`.
+/// The roots of a [`ResponseError::NotStationary`] as text: `re ± im i rad/s (f Hz)`, five
+/// significant digits each (`3.2976 + 17.191i rad/s (2.7361 Hz)`).
 pub(crate) fn format_roots(roots: &[(f64, f64)]) -> String {
     roots
         .iter()
         .map(|(re, im)| {
             format!(
-                "{re:.4e} {} {:.4e}i rad/s ({:.4} Hz)",
+                "{} {} {}i rad/s ({} Hz)",
+                significant(*re, 5),
                 if *im < 0.0 { '-' } else { '+' },
-                im.abs(),
-                im.abs() / (2.0 * std::f64::consts::PI)
+                significant(im.abs(), 5),
+                significant(im.abs() / (2.0 * std::f64::consts::PI), 5)
             )
         })
         .collect::<Vec<_>>()

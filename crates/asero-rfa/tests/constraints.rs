@@ -191,12 +191,17 @@ fn a_fit_round_trips_through_ron_and_json_bit_for_bit() {
 
 /// A two-mode model with stiffness `diag(k0, 4)` and tables at `k`.
 fn two_mode_model(k0: f64, k: &[f64]) -> asero_model::Model {
+    scaled_two_mode_model(1.0, k0, k)
+}
+
+/// The same with mass `diag(m0, 1)`.
+fn scaled_two_mode_model(m0: f64, k0: f64, k: &[f64]) -> asero_model::Model {
     let tables: Vec<String> = k
         .iter()
         .map(|&k| format!("(k: {k:?}, re: [[0.0, 0.1], [0.2, 0.3]], im: [[{:?}, 0.1], [0.2, {:?}]])", -0.5 * k, -k))
         .collect();
     let text = format!(
-        "(name: \"two\", semichord: 1.0, modes: [\"roll\", \"bend\"], mass: [[1.0, 0.0], [0.0, 1.0]], stiffness: \
+        "(name: \"two\", semichord: 1.0, modes: [\"roll\", \"bend\"], mass: [[{m0:?}, 0.0], [0.0, 1.0]], stiffness: \
          [[{k0:?}, 0.0], [0.0, 4.0]], aero: (mach: 0.0, tables: [{}]))",
         tables.join(", ")
     );
@@ -231,4 +236,8 @@ fn the_default_for_a_model_matches_the_rigid_body_columns_damping_at_the_lowest_
     // stiffness of 1e-7 of the largest (a frequency 3e-4 of the highest) is not.
     assert_eq!(asero_model::rigid_body_modes(&two_mode_model(4e-9, &k)), vec![0]);
     assert_eq!(ConstraintSet::for_model(&two_mode_model(4e-7, &k)), ConstraintSet::Regular);
+    // The test is mass-normalized: an elastic mode at the other's frequency, scaled by
+    // 1e-5 (M and K by 1e-10), is no rigid-body mode; scaled the same, a rigid one still is.
+    assert_eq!(asero_model::rigid_body_modes(&scaled_two_mode_model(1e-10, 4e-10, &k)), Vec::<usize>::new());
+    assert_eq!(asero_model::rigid_body_modes(&scaled_two_mode_model(1e-10, 4e-19, &k)), vec![0]);
 }
