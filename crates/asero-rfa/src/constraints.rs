@@ -243,8 +243,8 @@ impl ConstraintSet {
     /// (`asero flutter fixtures/fighter-wing.ron --velocity 300`): the regular fit's
     /// divergence is 628,995 Pa, 10 % below the independent criterion with the tabulated
     /// damping at `k = 0.02` (701,877 Pa) and the p-k method's 701,953 Pa; with this default
-    /// 702,045 Pa (+0.02 %), while its flutter point moves towards the p-k one (1.37 % →
-    /// 0.73 % in `q`) and the normalized fit error is unchanged (3.1425e-3 → 3.1424e-3).
+    /// 702,045 Pa (+0.02 %), while its flutter point moves towards the p-k one (1.39 % →
+    /// 0.74 % in `q`) and the normalized fit error is unchanged (3.1425e-3 → 3.1424e-3).
     /// The study, which reproduces the seed's example, gives `regular` explicitly.
     pub fn for_model(model: &asero_model::Model) -> ConstraintSet {
         let rigid = asero_model::rigid_body_modes(model);
