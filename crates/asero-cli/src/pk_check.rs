@@ -150,12 +150,10 @@ impl PkCheckReport {
                 "warning: p-k check of the {what}: not done: {e}; the state-space point stands unchecked"
             ));
         }
-        let problem = match (self.note, self.largest_diff()) {
-            // How a converged point was found, not a problem: its difference counts.
-            (Some(CheckNote::ZeroRootCriterion), Some(d)) if d > WARN_PCT => {
-                format!("it differs from the state space by {} % (more than {WARN_PCT} %)", sig_digits(d, 4))
-            }
-            (Some(CheckNote::ZeroRootCriterion), _) => return None,
+        // `zero_root_criterion` says how a converged point was found, not a problem: its
+        // difference counts as any point's.
+        let problem_note = self.note.filter(|n| *n != CheckNote::ZeroRootCriterion);
+        let problem = match (problem_note, self.largest_diff()) {
             (Some(n), _) => self.note_text(&n),
             (None, Some(d)) if d > WARN_PCT => {
                 format!("it differs from the state space by {} % (more than {WARN_PCT} %)", sig_digits(d, 4))
@@ -246,8 +244,7 @@ const LOW_K_FRACTION: f64 = 0.1;
 /// as [`PkCheckReport::warning`] takes them (`(k_max, k_max)` without an unsteady table).
 pub fn k_range(model: &Model) -> (f64, f64) {
     let k_max = model.k_max();
-    let low = model.aero.tables.iter().map(|t| t.k).filter(|&k| k > asero_model::K_ZERO_THRESHOLD).reduce(f64::min);
-    (low.unwrap_or(k_max), k_max)
+    (model.k_lowest_unsteady().unwrap_or(k_max), k_max)
 }
 
 /// The p-k check of `crossing` (a point of a state-space search of `model` over `sweep`).

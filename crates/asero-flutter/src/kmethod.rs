@@ -714,9 +714,11 @@ pub fn k_method(model: &Model, sweep: Sweep, settings: &KSettings) -> Result<KRe
     let ambiguous: Vec<(bool, bool)> = (1..steps.len())
         .filter(|&j| steps[j].ambiguous())
         .map(|j| {
-            let marked: Vec<usize> = (0..n).filter(|&b| steps[j].flagged[b] && in_range(&branches[b], j)).collect();
-            let damped = tracking::benign_step(&marked, j, |b, i| branches[b].points[i].damping_g);
-            (!marked.is_empty(), damped)
+            // Benign as the listing judges it (tracking::ambiguous_steps): over every branch
+            // marked in the step, in the range or not (two marked branches may swap labels).
+            let marked: Vec<usize> = (0..n).filter(|&b| steps[j].flagged[b]).collect();
+            let inside = marked.iter().any(|&b| in_range(&branches[b], j));
+            (inside, tracking::benign_step(&marked, j, |b, i| branches[b].points[i].damping_g))
         })
         .collect();
     let ambiguous_steps = ambiguous.iter().filter(|&&(inside, damped)| inside && !damped).count();

@@ -435,20 +435,23 @@ fn zero_root_check(
     let f0 = f(s0);
     let (mut lo, mut hi) = (s0, s0);
     let mut bracket = (f0 == 0.0).then_some((s0, f0, s0, f0));
+    // The last point of each side, below and above s₀: (s, f(s)).
+    let mut last = [(s0, f0); 2];
     'outward: for j in 1..=n {
         if bracket.is_some() {
             break;
         }
         let offset = (j as f64 * settings.step).min(settings.max_offset);
-        let inner = (j - 1) as f64 * settings.step;
-        for side in [-1.0, 1.0] {
-            let (a, b) = (s0 * (1.0 + side * inner), s0 * (1.0 + side * offset));
-            let (fa, fb) = (f(a), f(b));
+        for (end, side) in last.iter_mut().zip([-1.0, 1.0]) {
+            let (a, fa) = *end;
+            let b = s0 * (1.0 + side * offset);
+            let fb = f(b);
             (lo, hi) = (lo.min(b), hi.max(b));
             if fa == 0.0 || fa.signum() != fb.signum() {
                 bracket = Some((a, fa, b, fb));
                 continue 'outward;
             }
+            *end = (b, fb);
         }
     }
     let point = bracket.and_then(|(a, fa, b, fb)| {

@@ -454,6 +454,13 @@ impl Model {
         self.aero.tables.iter().map(|t| t.k).fold(0.0, f64::max)
     }
 
+    /// Smallest tabulated reduced frequency above the steady table's
+    /// ([`K_ZERO_THRESHOLD`](crate::K_ZERO_THRESHOLD)): the first unsteady `k`; `None`
+    /// without an unsteady table.
+    pub fn k_lowest_unsteady(&self) -> Option<f64> {
+        self.aero.tables.iter().map(|t| t.k).filter(|&k| k > crate::K_ZERO_THRESHOLD).reduce(f64::min)
+    }
+
     /// `B_s`, with the absent matrix read as zero.
     pub fn damping_or_zero(&self) -> Rows {
         self.damping.clone().unwrap_or_else(|| vec![vec![0.0; self.n_modes()]; self.n_modes()])

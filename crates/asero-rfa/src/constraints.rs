@@ -248,9 +248,7 @@ impl ConstraintSet {
     /// The study, which reproduces the seed's example, gives `regular` explicitly.
     pub fn for_model(model: &asero_model::Model) -> ConstraintSet {
         let rigid = asero_model::rigid_body_modes(model);
-        let lowest =
-            model.aero.tables.iter().map(|t| t.k).filter(|&k| k > asero_model::K_ZERO_THRESHOLD).reduce(f64::min);
-        match lowest {
+        match model.k_lowest_unsteady() {
             Some(k) if !rigid.is_empty() && k < model.k_max() => ConstraintSet::Custom {
                 base: Box::new(ConstraintSet::Regular),
                 overrides: vec![Override {
