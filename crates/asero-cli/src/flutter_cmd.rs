@@ -163,6 +163,30 @@ fn name_divergence(model: &Model, points: &mut [Checked<DivergencePoint>]) {
     }
 }
 
+/// The warning of a p-k real root no tracked branch shows (`speed_unit` and `q_unit` with
+/// their leading space, or empty).
+fn untracked_line(u: &asero_flutter::pk::UntrackedRoot, speed_unit: &str, q_unit: &str) -> String {
+    use asero_flutter::pk::UntrackedKind;
+    let what = match u.kind {
+        UntrackedKind::Divergence { direction } => format!(
+            "the divergence {} at q = {}{q_unit}, V = {}{speed_unit} (branch {})",
+            if direction == Direction::Destabilizing { "onset" } else { "end" },
+            sig(u.q),
+            sig(u.velocity),
+            u.branch
+        ),
+        UntrackedKind::UnstableAtStart => {
+            format!("the real root Re p = {} 1/s unstable at the start (branch {})", sig(u.re), u.branch)
+        }
+    };
+    format!(
+        "warning: {what} is on no tracked p-k branch (typically the second root of a rigid-body mode, whose \
+         branch stays at p = 0): found by the sign of the p-k equations' zero-root determinant, det of \
+         K - q Re Q(0) with rigid-body columns by their damping, and one eigen-solve at k = 0; the V-g-f table \
+         does not show that root"
+    )
+}
+
 /// The report of `asero flutter`, every method: `--json` is this value
 /// (docs/flutter-format.md), the text is [`FlutterReport::text`].
 #[derive(Serialize, Clone, Debug)]
@@ -188,6 +212,10 @@ pub struct FlutterReport {
     /// p-k: per branch with roots above the table, their speed range (once per branch).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub beyond_table: Option<Vec<asero_flutter::pk::BeyondTableRange>>,
+    /// p-k: real roots in the right half plane that no tracked branch shows (also in
+    /// `divergence` or `unstable_at_start`; they flag the status).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub untracked: Option<Vec<asero_flutter::pk::UntrackedRoot>>,
     /// p-k and k: the steps accepted as ambiguous (what flags the status), where and
     /// between which roots.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -229,6 +257,7 @@ impl FlutterReport {
             through_infinity: Some(r.through_infinity.clone()),
             excluded: None,
             beyond_table: None,
+            untracked: None,
             ambiguous: None,
             forced: Some(r.forced.clone()),
             unstable_at_start: r.unstable_at_start.clone(),
@@ -255,6 +284,7 @@ impl FlutterReport {
             through_infinity: None,
             excluded: Some(r.excluded.clone()),
             beyond_table: Some(r.beyond_table.clone()),
+            untracked: Some(r.untracked.clone()),
             ambiguous: Some(r.ambiguous_steps()),
             forced: None,
             unstable_at_start: r.unstable_at_start.clone(),
@@ -279,6 +309,7 @@ impl FlutterReport {
             through_infinity: None,
             excluded: Some(r.excluded.clone()),
             beyond_table: None,
+            untracked: None,
             ambiguous: Some(r.ambiguous_steps()),
             forced: None,
             unstable_at_start: r.unstable_at_start.clone(),
@@ -318,6 +349,9 @@ impl FlutterReport {
             .unwrap();
         }
         self.pk_check_lines(&mut s, &speed_unit, &q_unit);
+        for u in self.untracked.iter().flatten() {
+            writeln!(s, "{}", untracked_line(u, &speed_unit, &q_unit)).unwrap();
+        }
         self.excluded_lines(&mut s, &speed_unit, &q_unit);
         for b in self.beyond_table.iter().flatten() {
             let range = if b.v_min == b.v_max {

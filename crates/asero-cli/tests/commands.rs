@@ -135,6 +135,27 @@ fn flutter_json_finds_the_reference_point_and_writes_loci() {
     }
 }
 
+/// A p-k divergence on no tracked branch (the fighter wing's free roll at 30 m/s: the roll
+/// branch stays at p = 0) is reported in `divergence`, in `untracked`, in a warning line,
+/// and flags the status (docs/flutter-format.md, "Real roots on no p-k branch").
+#[test]
+fn a_pk_root_on_no_branch_is_reported_and_flags() {
+    let args = ["flutter", &fixture("fighter-wing.ron"), "--method", "pk", "--velocity", "30", "--q-max", "8e5"];
+    let (ok, out, err) = asero(&[&args[..], &["--json"]].concat());
+    assert!(ok, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["status"], "flagged");
+    assert_eq!(v["diagnostics"]["untracked_real_roots"], 1);
+    let (u, d) = (&v["untracked"][0], &v["divergence"][0]);
+    assert_eq!(u["kind"]["divergence"]["direction"], "destabilizing", "{u}");
+    assert_eq!((&u["q"], &u["branch"]), (&d["q"], &d["branch"]), "the same point: {u} {d}");
+    let (ok, text, _) = asero(&args);
+    assert!(ok);
+    let warning: Vec<&str> = text.lines().filter(|l| l.starts_with("warning: the divergence onset at q = ")).collect();
+    assert_eq!(warning.len(), 1, "{text}");
+    assert!(warning[0].contains(" Pa, V = 30 m/s (branch ") && warning[0].contains("on no tracked p-k branch"));
+}
+
 /// Every step accepted as ambiguous is listed (JSON `ambiguous`, text `ambiguous step:`)
 /// with its branch and the roots on either side. On the Goland wing mode 1's p-k pair ends
 /// on the real axis near 558 ft/s: its oscillatory solution (heavily damped, g = -3.3)

@@ -98,6 +98,20 @@
 //! within one step of the grid that return within the same step are not seen: choose
 //! `steps` accordingly.
 //!
+//! **Real roots no branch shows.** The `n_s` branches follow one root each of the `2 n_s`
+//! roots of the p-k equations; a real root that none follows can cross `p = 0` unseen (the
+//! fighter wing's free roll at 30 m/s: the roll branch stays on its root at `p = 0`, and
+//! the root that diverges near 702,000 Pa is its other one). The real p-k roots are those
+//! of `det T(p) = 0` with `Q` at `k = 0`, so the number of them in the right half plane is
+//! odd exactly when `det M` and the zero-root determinant (`T(0)` with each rigid-body
+//! column the aerodynamics do not stiffen divided by `p`) differ in sign. Where that
+//! parity disagrees with the tracked roots' at the start, or changes across a step where
+//! theirs does not, one eigen-solve of `A(0)` finds the root; a step's crossing is refined
+//! on the determinant by Brent's method and reported in `divergence` (direction from the
+//! parity: odd after the step is an onset), a start's root in `unstable_at_start`, each
+//! also in [`PkResult::untracked`], and the status is flagged
+//! ([`PkDiagnostics::untracked_real_roots`]).
+//!
 //! ```
 //! use asero_flutter::pk::{pk_flutter, PkSettings};
 //! use asero_flutter::Sweep;
@@ -284,6 +298,12 @@ pub struct PkDiagnostics {
     /// the Newton iteration failed or its step was not acceptable.
     #[serde(default)]
     pub robust_points: usize,
+    /// Real roots in the right half plane that no tracked branch shows, found by the sign
+    /// of the p-k equations' zero-root determinant ([`PkResult::untracked`]): a
+    /// divergence crossing or an unstable real root at the start off every branch's locus.
+    /// Flags the status: the loci miss a root.
+    #[serde(default)]
+    pub untracked_real_roots: usize,
 }
 
 impl PkDiagnostics {
@@ -291,6 +311,8 @@ impl PkDiagnostics {
     /// reached [`PkSettings::max_iterations`] (`not_converged > 0`); else
     /// [`Status::Flagged`] when steps were accepted as ambiguous (`ambiguous_steps > 0`;
     /// not `damped_ambiguous_steps`); else [`Status::Converged`].
+    ///
+    /// Real roots no branch shows (`untracked_real_roots > 0`) flag it too.
     ///
     /// Points beyond the table do not flag the solution: a mode whose frequency is above
     /// the table's at low speed (`k = ω b / V` grows as `V` falls) is expected to be there;
@@ -300,7 +322,7 @@ impl PkDiagnostics {
     pub fn status(&self) -> Status {
         if self.not_converged > 0 {
             Status::NotConverged
-        } else if self.ambiguous_steps > 0 {
+        } else if self.ambiguous_steps > 0 || self.untracked_real_roots > 0 {
             Status::Flagged
         } else {
             Status::Converged
@@ -344,12 +366,49 @@ pub struct PkResult {
     /// Roots already unstable at the first speed of the sweep ([`crate::START_TOLERANCE`]
     /// against the in-vacuo roots' scale): they cross nothing in the range.
     pub unstable_at_start: Vec<UnstableRoot>,
+    /// Real roots no tracked branch shows (module doc, "Real roots no branch shows"), also
+    /// listed in `divergence` or `unstable_at_start`; counted in
+    /// [`PkDiagnostics::untracked_real_roots`].
+    #[serde(default)]
+    pub untracked: Vec<UntrackedRoot>,
     /// The verdict, from the counters by [`PkDiagnostics::status`]: `not_converged` if a
-    /// point's `k` iteration hit its limit, `flagged` if steps were ambiguous, else
+    /// point's `k` iteration hit its limit, `flagged` if steps were ambiguous or a real
+    /// root is off every branch, else
     /// `converged` (points beyond the table are reported in `beyond_table`).
     pub status: Status,
     /// The counters behind the status.
     pub diagnostics: PkDiagnostics,
+}
+
+/// A real p-k root in the right half plane that no tracked branch shows.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct UntrackedRoot {
+    /// Where: the divergence point, or the start of the sweep.
+    pub q: f64,
+    /// True air speed there.
+    pub velocity: f64,
+    /// Density there.
+    pub density: f64,
+    /// The root `p` (1/s, real, positive) at the nearest point of the sweep on its
+    /// unstable side.
+    pub re: f64,
+    /// The structural mode with the largest share `|ξ_i|² M_ii` of its eigenvector.
+    pub branch: String,
+    /// A divergence crossing (its direction) or a root unstable at the start.
+    pub kind: UntrackedKind,
+}
+
+/// What an [`UntrackedRoot`] is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum UntrackedKind {
+    /// A divergence crossing, at the zero-root determinant's sign change (refined).
+    Divergence {
+        /// Onset or end.
+        direction: Direction,
+    },
+    /// Unstable at the first point of the sweep.
+    UnstableAtStart,
 }
 
 impl PkResult {
@@ -514,18 +573,60 @@ impl<'m> PkSystem<'m> {
     /// column of `T(p) = M p² + (B − q (b/V) Im Q/k) p + K − q Re Q` divided by `p` at
     /// `p = 0` (at a real root the p-k `k` is 0). `T(p)`'s determinant is `p^m` times it
     /// to first order, so its sign change is where a real root passes through zero.
+    ///
+    /// Each row is divided by its largest magnitude first: a positive factor continuous in
+    /// the flight condition, so the sign and the zeros are the determinant's, while the
+    /// value stays within `[−1, 1]` (Hadamard) where the plain determinant of a large model
+    /// overflows (200 modes with `K_ii ~ 10⁶` would give `10¹²⁰⁰`).
     pub(crate) fn zero_root_determinant(&self, cond: FlightCondition, zero: &[usize]) -> f64 {
+        self.zero_root_matrix(cond, zero, true).determinant()
+    }
+
+    /// The matrix of [`PkSystem::zero_root_determinant`], its rows scaled to a largest
+    /// magnitude of one where `scaled` (a zero row is left as it is).
+    fn zero_root_matrix(&self, cond: FlightCondition, zero: &[usize], scaled: bool) -> Mat<f64> {
         let n = self.n;
         let q0 = self.q.eval(0.0).expect("k = 0 lies in every validated table range");
         let c = cond.q * self.b / cond.velocity;
-        Mat::<f64>::from_fn(n, n, |i, j| {
+        let mut a = Mat::<f64>::from_fn(n, n, |i, j| {
             if zero.contains(&j) {
                 self.b_rows[i * n + j] - c * q0.im_over_k[(i, j)]
             } else {
                 self.k_rows[i * n + j] - cond.q * q0.re[(i, j)]
             }
-        })
-        .determinant()
+        });
+        if scaled {
+            for i in 0..n {
+                let largest = (0..n).fold(0.0f64, |m, j| m.max(a[(i, j)].abs()));
+                if largest > 0.0 {
+                    (0..n).for_each(|j| a[(i, j)] /= largest);
+                }
+            }
+        }
+        a
+    }
+
+    /// The real roots of `A(0)` at `cond` in the right half plane (beyond
+    /// [`crate::START_TOLERANCE`]) that no root of `step` equals (to `10⁻⁶` relative), each
+    /// with the mode of the largest share `|ξ_i|² M_ii` of its eigenvector.
+    fn untracked_at(
+        &self,
+        cond: FlightCondition,
+        step: &tracking::Step<PkExtra>,
+        solves: &mut usize,
+    ) -> Vec<(f64, String)> {
+        let qat = self.q.eval(0.0).expect("k = 0 lies in every validated table range");
+        let tracked = |p: Complex64| step.roots.iter().any(|r| (r.value - p).norm() <= 1e-6 * p.norm().max(self.floor));
+        self.candidates(&self.state(cond, Some(&qat)), solves)
+            .into_iter()
+            .filter(|c| kind_of(c.value) == RootKind::Real && unstable(c.value.re, c.value.norm(), self.floor))
+            .filter(|c| !tracked(c.value))
+            .map(|c| {
+                let share = |i: usize| c.vector[i].norm_sqr() * self.model.mass[i][i].abs();
+                let mode = (0..self.n).max_by(|&x, &y| share(x).total_cmp(&share(y))).unwrap_or(0);
+                (c.value.re, self.model.modes[mode].clone())
+            })
+            .collect()
     }
 
     /// `A(k)` at the condition; `qat = None` is the aerodynamics-free matrix (`q = 0`).
@@ -1270,6 +1371,23 @@ pub fn pk_flutter(model: &Model, sweep: Sweep, settings: &PkSettings) -> Result<
             }
         }
     }
+    let mut unstable_at_start = unstable_at_start;
+    let untracked = untracked_real_roots(sys, &sweep, &steps, settings, &mut counts.eigen_solves);
+    for u in &untracked {
+        match u.kind {
+            UntrackedKind::Divergence { direction } => divergence.push(DivergencePoint {
+                q: u.q,
+                velocity: u.velocity,
+                density: u.density,
+                branch: u.branch.clone(),
+                direction,
+            }),
+            UntrackedKind::UnstableAtStart => {
+                unstable_at_start.push(UnstableRoot::new(&u.branch, u.re, 0.0, 0.0, false))
+            }
+        }
+    }
+    diagnostics.untracked_real_roots = untracked.len();
     flutter.sort_by(|x: &FlutterPoint, y| x.q.total_cmp(&y.q));
     divergence.sort_by(|x: &DivergencePoint, y| x.q.total_cmp(&y.q));
     // Along either sweep q grows with the parameter.
@@ -1286,7 +1404,107 @@ pub fn pk_flutter(model: &Model, sweep: Sweep, settings: &PkSettings) -> Result<
         excluded,
         beyond_table,
         unstable_at_start,
+        untracked,
         status,
         diagnostics,
     })
+}
+
+/// Real roots in the right half plane that no tracked branch shows (module doc, "Real roots
+/// no branch shows"). The p-k real roots are those of `det T(p) = 0` with `Q` at `k = 0`,
+/// `T(p) = M p² + (B − q (b/V) Im Q/k) p + K − q Re Q`, a polynomial in `p` with leading
+/// coefficient `det M`; with the persistent-zero columns divided by `p`
+/// ([`PkSystem::zero_root_determinant`]) its value at `p = 0` is `det M · Π (−p_i)` over
+/// the other roots, where a complex pair gives `|p_i|² > 0` and a real root `−p_i`. So the
+/// real roots with `Re p > 0` number odd exactly when that determinant and `det M` differ in
+/// sign. Where this parity differs from the tracked branches' at the start, or changes
+/// across a step where theirs does not, a real root is off every branch: one eigen-solve of
+/// `A(0)` on the unstable side finds it (a root within [`START_TOLERANCE`] of the axis is
+/// round-off and not reported), and a step's crossing is refined by Brent's method on the
+/// determinant (polynomial in the swept parameter: no pole can fake a sign change).
+///
+/// [`START_TOLERANCE`]: crate::START_TOLERANCE
+fn untracked_real_roots(
+    sys: &PkSystem<'_>,
+    sweep: &Sweep,
+    steps: &[tracking::Step<PkExtra>],
+    settings: &PkSettings,
+    solves: &mut usize,
+) -> Vec<UntrackedRoot> {
+    let zero = sys.persistent_zero_columns();
+    let det = |s: f64| sys.zero_root_determinant(sweep.condition(s), &zero);
+    let d: Vec<f64> = steps.iter().map(|st| det(st.s)).collect();
+    let mass_sign = mat(&sys.model.mass).determinant().signum();
+    let odd = |d: f64| d * mass_sign < 0.0;
+    let tracked_odd = |st: &tracking::Step<PkExtra>| {
+        let unstable_real =
+            |r: &&Root<PkExtra>| kind_of(r.value) == RootKind::Real && unstable(r.value.re, r.value.norm(), sys.floor);
+        st.roots.iter().filter(unstable_real).count() % 2 == 1
+    };
+    let mut out = Vec::new();
+    let at = |s_at: f64, re: f64, branch: String, kind: UntrackedKind| {
+        let c = sweep.condition(s_at);
+        UntrackedRoot { q: c.q, velocity: c.velocity, density: c.density, re, branch, kind }
+    };
+    if d[0] != 0.0 && odd(d[0]) != tracked_odd(&steps[0]) {
+        for (re, branch) in sys.untracked_at(sweep.condition(steps[0].s), &steps[0], solves) {
+            out.push(at(steps[0].s, re, branch, UntrackedKind::UnstableAtStart));
+        }
+    }
+    for j in 0..steps.len() - 1 {
+        let (d0, d1) = (d[j], d[j + 1]);
+        // A sign change (a NaN or a zero at an end is none), the tracked parity unchanged.
+        let changes = d0 * d1 < 0.0;
+        if !changes || tracked_odd(&steps[j]) != tracked_odd(&steps[j + 1]) {
+            continue;
+        }
+        let onset = odd(d1);
+        let side = if onset { &steps[j + 1] } else { &steps[j] };
+        let Some((re, branch)) = sys.untracked_at(sweep.condition(side.s), side, solves).into_iter().next() else {
+            continue;
+        };
+        let s_star = brent(det, steps[j].s, steps[j + 1].s, d0, d1, settings.refine_tolerance, MAX_BRENT)
+            .map_or(side.s, |r| r.x);
+        let direction = if onset { Direction::Destabilizing } else { Direction::Stabilizing };
+        out.push(at(s_star, re, branch, UntrackedKind::Divergence { direction }));
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The identity behind [`untracked_real_roots`]: the real roots of `A(0)` in the right
+    /// half plane number odd exactly when the zero-root determinant and `det M` differ in
+    /// sign. Checked against a full eigen-solve on the 2-DOF section (no rigid-body mode;
+    /// past its divergence at q = 4 one real root is unstable) and on the fighter wing
+    /// (free roll, its column replaced; divergence near 702,000 Pa at 30 m/s), below and
+    /// above each divergence.
+    #[test]
+    fn the_determinants_sign_counts_the_unstable_real_roots() {
+        let wing = Model::from_ron_str(include_str!("../../../fixtures/fighter-wing.ron")).unwrap();
+        let cases = [
+            (asero_aero::Samples::typical_section_2dof(), 2.0, [1.0, 3.0, 4.5, 6.0]),
+            (wing, 30.0, [1e5, 6.5e5, 7.5e5, 8e5]),
+        ];
+        for (model, velocity, pressures) in cases {
+            let sys = PkSystem::new(&model, Interpolation::CubicSpline);
+            let zero = sys.persistent_zero_columns();
+            let mass_sign = mat(&model.mass).determinant().signum();
+            let qat = sys.q.eval(0.0).unwrap();
+            let mut counts = Vec::new();
+            for q in pressures {
+                let cond = FlightCondition { q, velocity, density: 2.0 * q / (velocity * velocity) };
+                let d = sys.zero_root_determinant(cond, &zero);
+                let roots = eigen(&sys.state(cond, Some(&qat)), Vectors::None).unwrap();
+                // A root within 1e-9 of the largest is the persistent zero or round-off.
+                let scale = roots.values.iter().map(|v| v.norm()).fold(0.0, f64::max);
+                let positive = roots.values.iter().filter(|v| v.im == 0.0 && v.re > 1e-9 * scale).count();
+                assert_eq!(d * mass_sign < 0.0, positive % 2 == 1, "q = {q}: det {d}, {positive} unstable real roots");
+                counts.push(positive);
+            }
+            assert!(counts.contains(&0) && counts.iter().any(|&c| c % 2 == 1), "both signs checked: {counts:?}");
+        }
+    }
 }

@@ -72,3 +72,38 @@ fn the_default_fit_gives_the_divergence_of_a_free_rolling_wing() {
     // matched at k_max) miss it.
     assert!((q / reference - 1.0).abs() < 3e-3, "state space {q} against the criterion's {reference}");
 }
+
+/// The p-k method at a fixed speed of 30 m/s: the roll branch stays on its root at `p = 0`
+/// and no branch follows the real root that diverges, so the tracked loci miss it; the
+/// zero-root determinant's sign (`pk` module doc, "Real roots no branch shows") finds it.
+/// Before, the run ended `converged` with no divergence: a silent miss.
+#[test]
+fn the_pk_method_finds_a_divergence_no_branch_tracks_and_says_so() {
+    use asero_flutter::pk::{PkSettings, UntrackedKind, pk_flutter};
+    let model = asero_model::Model::from_ron_str(include_str!("../../../fixtures/fighter-wing.ron")).unwrap();
+    let (velocity, q_max) = (30.0, 8e5);
+    let reference = criterion_root(&model, 0, velocity, q_max);
+    let sweep = Sweep::DynamicPressure { velocity, q_min: 0.0, q_max };
+    let pk = pk_flutter(&model, sweep, &PkSettings::default()).unwrap();
+    let [d] = pk.divergence.as_slice() else { panic!("one divergence: {:?}", pk.divergence) };
+    assert_eq!(d.direction, Direction::Destabilizing);
+    // The p-k determinant takes the damping column's `(Im Q/k)(0)` from the spline's limit
+    // at k = 0, the reference from the table at k = 0.02: 0.06 % apart at most (the first
+    // test's measurement of that difference); 1e-3 bounds it.
+    assert!((d.q / reference - 1.0).abs() < 1e-3, "p-k {} against the criterion's {reference}", d.q);
+    let [u] = pk.untracked.as_slice() else { panic!("one untracked root: {:?}", pk.untracked) };
+    assert_eq!(u.kind, UntrackedKind::Divergence { direction: Direction::Destabilizing });
+    assert_eq!(u.q, d.q, "the untracked entry is the divergence point");
+    assert!(u.re > 0.0, "its root on the unstable side is in the right half plane: {}", u.re);
+    assert_eq!(pk.diagnostics.untracked_real_roots, 1);
+    assert_eq!(pk.status, asero_model::Status::Flagged, "a root off every branch flags the loci");
+
+    // Started above the divergence, the same root is unstable at the start, off every branch.
+    let above = Sweep::DynamicPressure { velocity, q_min: 1.07 * reference, q_max };
+    let pk = pk_flutter(&model, above, &PkSettings::default()).unwrap();
+    let [u] = pk.untracked.as_slice() else { panic!("one untracked root: {:?}", pk.untracked) };
+    assert_eq!(u.kind, UntrackedKind::UnstableAtStart);
+    assert!(pk.unstable_at_start.iter().any(|s| s.re == u.re && s.omega == 0.0), "{:?}", pk.unstable_at_start);
+    assert!(pk.divergence.is_empty(), "no crossing in the range: {:?}", pk.divergence);
+    assert_eq!(pk.status, asero_model::Status::Flagged);
+}

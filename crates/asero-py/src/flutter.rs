@@ -86,7 +86,7 @@ fn locus<'py>(py: Python<'py>, l: &asero_flutter::Locus) -> PyResult<Bound<'py, 
 /// open loop). Returns a dict: `method`, `status`, `flutter`, `divergence`,
 /// `unstable_at_start`, `diagnostics`, state space `beyond_range`, `through_infinity` and
 /// `forced`, p-k and k
-/// `excluded` and `ambiguous`, p-k `beyond_table` (the CLI's JSON entries, without the p-k
+/// `excluded` and `ambiguous`, p-k `beyond_table` and `untracked` (the CLI's JSON entries, without the p-k
 /// check) and `loci` (state space: `q`, `velocity`, `density` arrays and `branches`, label
 /// to complex roots; p-k and k: the branches' points).
 #[pyfunction]
@@ -201,6 +201,7 @@ pub fn flutter<'py>(
             out.set_item("divergence", divergence(py, &model, &r.divergence)?)?;
             out.set_item("excluded", convert::json(py, &r.excluded)?)?;
             out.set_item("beyond_table", convert::json(py, &r.beyond_table)?)?;
+            out.set_item("untracked", convert::json(py, &r.untracked)?)?;
             out.set_item("ambiguous", convert::json(py, &r.ambiguous_steps())?)?;
             out.set_item("unstable_at_start", convert::json(py, &r.unstable_at_start)?)?;
             out.set_item("diagnostics", convert::json(py, &r.diagnostics)?)?;

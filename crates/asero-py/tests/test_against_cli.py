@@ -111,6 +111,18 @@ def test_ha145b_flutter_equals_the_cli(cli, fixtures):
             assert mine["ambiguous"] == theirs["ambiguous"]
 
 
+def test_pk_root_on_no_branch_as_the_cli(fixtures, cli):
+    # The free-rolling wing at 30 m/s: the diverging root is on no p-k branch (its roll
+    # branch stays at p = 0); found by the zero-root determinant, flagged (flutter-format.md).
+    path = fixtures / "fighter-wing.ron"
+    theirs = cli("flutter", path, "--velocity", 30, "--q-max", 8e5, "--json", "--no-pk-check", "--method", "pk")
+    mine = asero.flutter(asero.Model.load(path), method="pk", velocity=30.0, q_max=8e5)
+    assert mine["status"] == theirs["status"] == "flagged"
+    assert mine["untracked"] == theirs["untracked"] and len(mine["untracked"]) == 1
+    assert mine["untracked"][0]["kind"] == {"divergence": {"direction": "destabilizing"}}
+    assert mine["diagnostics"]["untracked_real_roots"] == 1
+
+
 def test_flutter_of_a_fit_and_its_loci(fixtures):
     model = asero.Model.load(fixtures / "goland.ron")
     fit = model.fit()
