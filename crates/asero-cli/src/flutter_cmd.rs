@@ -167,23 +167,41 @@ fn name_divergence(model: &Model, points: &mut [Checked<DivergencePoint>]) {
 /// their leading space, or empty).
 fn untracked_line(u: &asero_flutter::pk::UntrackedRoot, speed_unit: &str, q_unit: &str) -> String {
     use asero_flutter::pk::UntrackedKind;
-    let what = match u.kind {
-        UntrackedKind::Divergence { direction } => format!(
-            "the divergence {} at q = {}{q_unit}, V = {}{speed_unit} (branch {})",
-            if direction == Direction::Destabilizing { "onset" } else { "end" },
-            sig(u.q),
-            sig(u.velocity),
-            u.branch
-        ),
-        UntrackedKind::UnstableAtStart => {
-            format!("the real root Re p = {} 1/s unstable at the start (branch {})", sig(u.re), u.branch)
+    let (what, how) = match u.kind {
+        UntrackedKind::Divergence { direction } => {
+            let at = match u.within {
+                None => format!("at q = {}{q_unit}", sig(u.q)),
+                Some([a, b]) => format!(
+                    "between q = {} and {}{q_unit} (not refined: a tracked root crosses zero in the same step)",
+                    sig(a),
+                    sig(b)
+                ),
+            };
+            (
+                format!(
+                    "the divergence {} {at}, V = {}{speed_unit}",
+                    if direction == Direction::Destabilizing { "onset" } else { "end" },
+                    sig(u.velocity)
+                ),
+                if u.within.is_some() {
+                    "found by the parity of the p-k equations' determinant at p = 0 (of K - q Re Q(0); a rigid-body \
+                     mode's column, if any, by its damping) and by eigen-solves at k = 0 on either side of the step"
+                } else {
+                    "found where the p-k equations' determinant at p = 0 (of K - q Re Q(0); a rigid-body mode's column, \
+                     if any, by its damping) changes sign while no tracked root crosses zero, and by eigen-solves at k = 0"
+                },
+            )
         }
+        UntrackedKind::UnstableAtStart => (
+            format!("the real root p = {} 1/s unstable at the start", sig(u.re.unwrap_or(f64::NAN))),
+            "found by an eigen-solve at k = 0 at the first point",
+        ),
     };
     format!(
-        "warning: {what} is on no tracked p-k branch (typically the second root of a rigid-body mode, whose \
-         branch stays at p = 0): found by the sign of the p-k equations' zero-root determinant, det of \
-         K - q Re Q(0) with rigid-body columns by their damping, and one eigen-solve at k = 0; the V-g-f table \
-         does not show that root"
+        "warning: {what} is a root no p-k branch follows (its eigenvector mostly {}; each branch follows one \
+         root of its mode: a rigid-body mode's stays at p = 0, a pair split on the real axis leaves its second \
+         root): {how}; the V-g-f table does not show it",
+        u.branch
     )
 }
 

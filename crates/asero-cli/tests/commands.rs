@@ -153,7 +153,12 @@ fn a_pk_root_on_no_branch_is_reported_and_flags() {
     assert!(ok);
     let warning: Vec<&str> = text.lines().filter(|l| l.starts_with("warning: the divergence onset at q = ")).collect();
     assert_eq!(warning.len(), 1, "{text}");
-    assert!(warning[0].contains(" Pa, V = 30 m/s (branch ") && warning[0].contains("on no tracked p-k branch"));
+    assert!(
+        warning[0].contains(" Pa, V = 30 m/s is a root no p-k branch follows (its eigenvector mostly roll;"),
+        "{}",
+        warning[0]
+    );
+    assert_eq!((&u["re"], &u["within"]), (&serde_json::Value::Null, &serde_json::Value::Null), "refined: {u}");
 }
 
 /// Every step accepted as ambiguous is listed (JSON `ambiguous`, text `ambiguous step:`)

@@ -104,13 +104,15 @@
 //! the root that diverges near 702,000 Pa is its other one). The real p-k roots are those
 //! of `det T(p) = 0` with `Q` at `k = 0`, so the number of them in the right half plane is
 //! odd exactly when `det M` and the zero-root determinant (`T(0)` with each rigid-body
-//! column the aerodynamics do not stiffen divided by `p`) differ in sign. Where that
-//! parity disagrees with the tracked roots' at the start, or changes across a step where
-//! theirs does not, one eigen-solve of `A(0)` finds the root; a step's crossing is refined
-//! on the determinant by Brent's method and reported in `divergence` (direction from the
-//! parity: odd after the step is an onset), a start's root in `unstable_at_start`, each
-//! also in [`PkResult::untracked`], and the status is flagged
-//! ([`PkDiagnostics::untracked_real_roots`]).
+//! column the aerodynamics do not stiffen divided by `p`) differ in sign. One eigen-solve
+//! of `A(0)` at the first point lists the untracked roots already unstable there; across a
+//! step where that parity changes while the tracked roots' does not (or the reverse), an
+//! eigen-solve on each side tells an onset from an end, and the crossing is refined on
+//! the determinant by Brent's method. They are reported in `divergence` and
+//! `unstable_at_start`, each also in [`PkResult::untracked`], and flag the status
+//! ([`PkDiagnostics::untracked_real_roots`]). Two untracked crossings within one step
+//! cancel in the parity and are not seen, as two tracked ones returning within a step
+//! are not.
 //!
 //! ```
 //! use asero_flutter::pk::{pk_flutter, PkSettings};
@@ -389,13 +391,17 @@ pub struct UntrackedRoot {
     pub velocity: f64,
     /// Density there.
     pub density: f64,
-    /// The root `p` (1/s, real, positive) at the nearest point of the sweep on its
-    /// unstable side.
-    pub re: f64,
+    /// A root unstable at the start: its value `p` (1/s, real, positive); `None` for a
+    /// divergence, whose root is zero there.
+    pub re: Option<f64>,
     /// The structural mode with the largest share `|ξ_i|² M_ii` of its eigenvector.
     pub branch: String,
     /// A divergence crossing (its direction) or a root unstable at the start.
     pub kind: UntrackedKind,
+    /// A divergence that could not be refined (a tracked root crosses zero in the same step,
+    /// so the determinant's sign does not change; or the refinement did not converge): the
+    /// step's range of `q`, the point being its end on the unstable side. `None`: refined.
+    pub within: Option<[f64; 2]>,
 }
 
 /// What an [`UntrackedRoot`] is.
@@ -493,6 +499,8 @@ pub(crate) struct PkSystem<'m> {
     k_rows: Vec<f64>,
     q: TabulatedQ,
     pub(crate) floor: f64,
+    /// [`PkSystem::persistent_zero_columns`], found once.
+    persistent: Vec<usize>,
 }
 
 impl<'m> PkSystem<'m> {
@@ -504,7 +512,7 @@ impl<'m> PkSystem<'m> {
         let damping = model.damping_or_zero();
         let minv_b = &minv * mat(&damping);
         let rows = |r: &[Vec<f64>]| r.iter().flat_map(|row| row.iter().copied()).collect::<Vec<f64>>();
-        PkSystem {
+        let mut sys = PkSystem {
             model,
             n,
             b: model.semichord,
@@ -516,7 +524,10 @@ impl<'m> PkSystem<'m> {
             k_rows: rows(&model.stiffness),
             q: TabulatedQ::new(model, interpolation),
             floor: 1.0,
-        }
+            persistent: Vec::new(),
+        };
+        sys.persistent = sys.find_persistent_zero_columns();
+        sys
     }
 
     /// The overflow guard of the p-k and k methods: a bound on every entry of the p-k state
@@ -557,6 +568,10 @@ impl<'m> PkSystem<'m> {
     /// entry at most `1e-12` of the largest `|Re Q(0)|`: round-off of the tables), a free
     /// roll. Each puts a root at `p = 0` at every flight condition.
     pub(crate) fn persistent_zero_columns(&self) -> Vec<usize> {
+        self.persistent.clone()
+    }
+
+    fn find_persistent_zero_columns(&self) -> Vec<usize> {
         let Some(q0) = self.q.eval(0.0) else { return Vec::new() };
         let n = self.n;
         let largest =
@@ -574,41 +589,26 @@ impl<'m> PkSystem<'m> {
     /// `p = 0` (at a real root the p-k `k` is 0). `T(p)`'s determinant is `p^m` times it
     /// to first order, so its sign change is where a real root passes through zero.
     ///
-    /// Each row is divided by its largest magnitude first: a positive factor continuous in
-    /// the flight condition, so the sign and the zeros are the determinant's, while the
-    /// value stays within `[−1, 1]` (Hadamard) where the plain determinant of a large model
-    /// overflows (200 modes with `K_ii ~ 10⁶` would give `10¹²⁰⁰`).
+    /// Its columns and rows are scaled first ([`scaled_determinant`]): the sign and the
+    /// zeros are the determinant's, while the value stays within `[−1, 1]` where the plain
+    /// determinant of a large model overflows (200 modes with `K_ii ~ 10⁶` would give
+    /// `10¹²⁰⁰`).
     pub(crate) fn zero_root_determinant(&self, cond: FlightCondition, zero: &[usize]) -> f64 {
-        self.zero_root_matrix(cond, zero, true).determinant()
-    }
-
-    /// The matrix of [`PkSystem::zero_root_determinant`], its rows scaled to a largest
-    /// magnitude of one where `scaled` (a zero row is left as it is).
-    fn zero_root_matrix(&self, cond: FlightCondition, zero: &[usize], scaled: bool) -> Mat<f64> {
         let n = self.n;
         let q0 = self.q.eval(0.0).expect("k = 0 lies in every validated table range");
         let c = cond.q * self.b / cond.velocity;
-        let mut a = Mat::<f64>::from_fn(n, n, |i, j| {
+        scaled_determinant(Mat::<f64>::from_fn(n, n, |i, j| {
             if zero.contains(&j) {
                 self.b_rows[i * n + j] - c * q0.im_over_k[(i, j)]
             } else {
                 self.k_rows[i * n + j] - cond.q * q0.re[(i, j)]
             }
-        });
-        if scaled {
-            for i in 0..n {
-                let largest = (0..n).fold(0.0f64, |m, j| m.max(a[(i, j)].abs()));
-                if largest > 0.0 {
-                    (0..n).for_each(|j| a[(i, j)] /= largest);
-                }
-            }
-        }
-        a
+        }))
     }
 
     /// The real roots of `A(0)` at `cond` in the right half plane (beyond
     /// [`crate::START_TOLERANCE`]) that no root of `step` equals (to `10⁻⁶` relative), each
-    /// with the mode of the largest share `|ξ_i|² M_ii` of its eigenvector.
+    /// with the mode of the largest share `|ξ_i|² M_ii` of its eigenvector, smallest first.
     fn untracked_at(
         &self,
         cond: FlightCondition,
@@ -616,17 +616,40 @@ impl<'m> PkSystem<'m> {
         solves: &mut usize,
     ) -> Vec<(f64, String)> {
         let qat = self.q.eval(0.0).expect("k = 0 lies in every validated table range");
-        let tracked = |p: Complex64| step.roots.iter().any(|r| (r.value - p).norm() <= 1e-6 * p.norm().max(self.floor));
-        self.candidates(&self.state(cond, Some(&qat)), solves)
-            .into_iter()
-            .filter(|c| kind_of(c.value) == RootKind::Real && unstable(c.value.re, c.value.norm(), self.floor))
-            .filter(|c| !tracked(c.value))
-            .map(|c| {
-                let share = |i: usize| c.vector[i].norm_sqr() * self.model.mass[i][i].abs();
-                let mode = (0..self.n).max_by(|&x, &y| share(x).total_cmp(&share(y))).unwrap_or(0);
-                (c.value.re, self.model.modes[mode].clone())
+        // Tracked: equal to a branch's root to 1e-6 relative, a round-off floor of 1e-12 of the
+        // in-vacuo scale (an absolute 1e-6 of it took the fighter wing's diverging root,
+        // 1e-7 1/s at 0.1 Pa past the crossing, for the roll's persistent zero, which the
+        // deflation below has removed).
+        let tracked =
+            |p: Complex64| step.roots.iter().any(|r| (r.value - p).norm() <= 1e-6 * p.norm() + 1e-12 * self.floor);
+        // A persistent-zero mode's displacement column of `A(0)` is zero (its stiffness and
+        // `Re Q(0)` columns are), so `A(0)` is block triangular with that state's `0` apart:
+        // the other roots are those of `A(0)` without its row and column, exactly. Kept in,
+        // a real root near the crossing lies next to that zero, and the two can come out as
+        // a complex pair of round-off size (the fighter wing 0.3 Pa past its divergence).
+        let full = self.state(cond, Some(&qat));
+        let n = self.n;
+        let keep: Vec<usize> = (0..2 * n).filter(|&i| i >= n || !self.persistent.contains(&i)).collect();
+        let a = Mat::<f64>::from_fn(keep.len(), keep.len(), |i, j| full[(keep[i], keep[j])]);
+        *solves += 1;
+        let found = eigen(&a, Vectors::Right)
+            .expect("the p-k matrix is finite (check_magnitude) and faer's QR converges on finite matrices");
+        let right = found.right.as_ref().expect("right eigenvectors were requested");
+        // The velocity part `p ξ` of each eigenvector (its last `n` entries) has the shape of `ξ`.
+        let v0 = keep.len() - n;
+        let mut roots: Vec<(f64, String)> = (0..keep.len())
+            .filter(|&c| {
+                let p = found.values[c];
+                kind_of(p) == RootKind::Real && unstable(p.re, p.norm(), self.floor) && !tracked(p)
             })
-            .collect()
+            .map(|c| {
+                let share = |i: usize| right[(v0 + i, c)].norm_sqr() * self.model.mass[i][i].abs();
+                let mode = (0..n).max_by(|&x, &y| share(x).total_cmp(&share(y))).unwrap_or(0);
+                (found.values[c].re, self.model.modes[mode].clone())
+            })
+            .collect();
+        roots.sort_by(|x, y| x.0.total_cmp(&y.0));
+        roots
     }
 
     /// `A(k)` at the condition; `qat = None` is the aerodynamics-free matrix (`q = 0`).
@@ -933,6 +956,28 @@ impl<'m> PkSystem<'m> {
             })
             .collect()
     }
+}
+
+/// The determinant of `a` with each column, then each row, divided by its largest magnitude
+/// (a zero one left as it is): positive factors continuous in `a`, so the sign and the zeros
+/// of `det a`, its value within `[−1, 1]` (Hadamard's bound), and no entry lost to another's
+/// scale (a mode scaled by 10²⁰, the same problem, puts 10²⁰ in its row and column, which
+/// rows alone leave against 1 in the others' rows: the sign was round-off).
+fn scaled_determinant(mut a: Mat<f64>) -> f64 {
+    let (rows, cols) = (a.nrows(), a.ncols());
+    for j in 0..cols {
+        let largest = (0..rows).fold(0.0f64, |m, i| m.max(a[(i, j)].abs()));
+        if largest > 0.0 {
+            (0..rows).for_each(|i| a[(i, j)] /= largest);
+        }
+    }
+    for i in 0..rows {
+        let largest = (0..cols).fold(0.0f64, |m, j| m.max(a[(i, j)].abs()));
+        if largest > 0.0 {
+            (0..cols).for_each(|j| a[(i, j)] /= largest);
+        }
+    }
+    a.determinant()
 }
 
 /// The [`tracking::Regime`] of a real root.
@@ -1383,7 +1428,7 @@ pub fn pk_flutter(model: &Model, sweep: Sweep, settings: &PkSettings) -> Result<
                 direction,
             }),
             UntrackedKind::UnstableAtStart => {
-                unstable_at_start.push(UnstableRoot::new(&u.branch, u.re, 0.0, 0.0, false))
+                unstable_at_start.push(UnstableRoot::new(&u.branch, u.re.unwrap_or(0.0), 0.0, 0.0, false))
             }
         }
     }
@@ -1417,11 +1462,15 @@ pub fn pk_flutter(model: &Model, sweep: Sweep, settings: &PkSettings) -> Result<
 /// ([`PkSystem::zero_root_determinant`]) its value at `p = 0` is `det M · Π (−p_i)` over
 /// the other roots, where a complex pair gives `|p_i|² > 0` and a real root `−p_i`. So the
 /// real roots with `Re p > 0` number odd exactly when that determinant and `det M` differ in
-/// sign. Where this parity differs from the tracked branches' at the start, or changes
-/// across a step where theirs does not, a real root is off every branch: one eigen-solve of
-/// `A(0)` on the unstable side finds it (a root within [`START_TOLERANCE`] of the axis is
-/// round-off and not reported), and a step's crossing is refined by Brent's method on the
-/// determinant (polynomial in the swept parameter: no pole can fake a sign change).
+/// sign, and the untracked ones odd when that parity differs from the branches'. At the
+/// first point (if `q > 0`; at `q = 0` each mode's less stable root is its branch's) one
+/// eigen-solve of `A(0)` lists every untracked root in the right half plane. Across a step
+/// where the untracked parity changes, an eigen-solve on each side counts them (more after:
+/// an onset; fewer: an end; a root within [`START_TOLERANCE`] of the axis is round-off and
+/// not counted), and the crossing is refined by Brent's method on the determinant
+/// (polynomial in the swept parameter: no pole can fake a sign change) — unless a tracked
+/// root crosses zero in the same step, when the determinant's sign does not change and the
+/// step's range is reported instead (`within`).
 ///
 /// [`START_TOLERANCE`]: crate::START_TOLERANCE
 fn untracked_real_roots(
@@ -1434,39 +1483,62 @@ fn untracked_real_roots(
     let zero = sys.persistent_zero_columns();
     let det = |s: f64| sys.zero_root_determinant(sweep.condition(s), &zero);
     let d: Vec<f64> = steps.iter().map(|st| det(st.s)).collect();
-    let mass_sign = mat(&sys.model.mass).determinant().signum();
-    let odd = |d: f64| d * mass_sign < 0.0;
+    let mass_sign = scaled_determinant(mat(&sys.model.mass)).signum();
     let tracked_odd = |st: &tracking::Step<PkExtra>| {
         let unstable_real =
             |r: &&Root<PkExtra>| kind_of(r.value) == RootKind::Real && unstable(r.value.re, r.value.norm(), sys.floor);
         st.roots.iter().filter(unstable_real).count() % 2 == 1
     };
-    let mut out = Vec::new();
-    let at = |s_at: f64, re: f64, branch: String, kind: UntrackedKind| {
+    // The parity of the untracked real roots with Re p > 0 at point j (none where the
+    // determinant is zero or not finite).
+    let untracked_odd =
+        |j: usize| (d[j] != 0.0 && d[j].is_finite()).then(|| (d[j] * mass_sign < 0.0) != tracked_odd(&steps[j]));
+    let untracked = |j: usize, solves: &mut usize| sys.untracked_at(sweep.condition(steps[j].s), &steps[j], solves);
+    let entry = |s_at: f64, re: Option<f64>, branch: String, kind: UntrackedKind, within: Option<[f64; 2]>| {
         let c = sweep.condition(s_at);
-        UntrackedRoot { q: c.q, velocity: c.velocity, density: c.density, re, branch, kind }
+        UntrackedRoot { q: c.q, velocity: c.velocity, density: c.density, re, branch, kind, within }
     };
-    if d[0] != 0.0 && odd(d[0]) != tracked_odd(&steps[0]) {
-        for (re, branch) in sys.untracked_at(sweep.condition(steps[0].s), &steps[0], solves) {
-            out.push(at(steps[0].s, re, branch, UntrackedKind::UnstableAtStart));
+    let mut out = Vec::new();
+    // At the start every root the branches miss is looked for (a parity cannot count two);
+    // at q = 0 every mode's less stable root is a branch's, so nothing can be missed there.
+    if sweep.condition(steps[0].s).q > 0.0 {
+        for (re, branch) in untracked(0, solves) {
+            out.push(entry(steps[0].s, Some(re), branch, UntrackedKind::UnstableAtStart, None));
         }
     }
     for j in 0..steps.len() - 1 {
-        let (d0, d1) = (d[j], d[j + 1]);
-        // A sign change (a NaN or a zero at an end is none), the tracked parity unchanged.
-        let changes = d0 * d1 < 0.0;
-        if !changes || tracked_odd(&steps[j]) != tracked_odd(&steps[j + 1]) {
+        let (Some(u0), Some(u1)) = (untracked_odd(j), untracked_odd(j + 1)) else { continue };
+        if u0 == u1 {
             continue;
         }
-        let onset = odd(d1);
-        let side = if onset { &steps[j + 1] } else { &steps[j] };
-        let Some((re, branch)) = sys.untracked_at(sweep.condition(side.s), side, solves).into_iter().next() else {
+        // The untracked count on either side tells an onset from an end.
+        let (before, after) = (untracked(j, solves), untracked(j + 1, solves));
+        if after.len() == before.len() {
+            // The parity says one crossed, the counts do not: a root within the round-off
+            // tolerance of the axis at an end; nothing to report.
             continue;
-        };
-        let s_star = brent(det, steps[j].s, steps[j + 1].s, d0, d1, settings.refine_tolerance, MAX_BRENT)
-            .map_or(side.s, |r| r.x);
+        }
+        let onset = after.len() > before.len();
+        let (side, roots) = if onset { (j + 1, after) } else { (j, before) };
+        // The crossing root is the one nearest zero on the unstable side.
+        let branch = roots[0].1.clone();
         let direction = if onset { Direction::Destabilizing } else { Direction::Stabilizing };
-        out.push(at(s_star, re, branch, UntrackedKind::Divergence { direction }));
+        let kind = UntrackedKind::Divergence { direction };
+        let (a, z) = (steps[j].s, steps[j + 1].s);
+        let refined = if d[j] * d[j + 1] < 0.0 {
+            brent(det, a, z, d[j], d[j + 1], settings.refine_tolerance, MAX_BRENT).filter(|r| r.converged)
+        } else {
+            None
+        };
+        out.push(match refined {
+            Some(r) => entry(r.x, None, branch, kind, None),
+            // A tracked root crosses zero in the same step (the determinant's sign is then
+            // unchanged), or Brent's method did not converge: the step, not a point.
+            None => {
+                let (qa, qz) = (sweep.condition(a).q, sweep.condition(z).q);
+                entry(steps[side].s, None, branch, kind, Some([qa.min(qz), qa.max(qz)]))
+            }
+        });
     }
     out
 }
@@ -1491,7 +1563,7 @@ mod tests {
         for (model, velocity, pressures) in cases {
             let sys = PkSystem::new(&model, Interpolation::CubicSpline);
             let zero = sys.persistent_zero_columns();
-            let mass_sign = mat(&model.mass).determinant().signum();
+            let mass_sign = scaled_determinant(mat(&model.mass)).signum();
             let qat = sys.q.eval(0.0).unwrap();
             let mut counts = Vec::new();
             for q in pressures {

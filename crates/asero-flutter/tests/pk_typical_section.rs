@@ -274,11 +274,12 @@ fn no_flutter_below_the_flutter_speed_is_a_result() {
         r.branches.iter().all(|b| b.points.len() == 101 && b.points.iter().all(|p| p.status == PointStatus::Converged))
     );
     // Work counters, pinned so that an algorithm change shows up (update them with the
-    // change): one full eigen-solve (the in-vacuo labelling), every other point by the
+    // change): two full eigen-solves (the in-vacuo labelling, and the search for real
+    // roots no branch follows at the first point, q > 0), every other point by the
     // branch-by-branch Newton continuation (the lead-in and 100 steps of 2 branches, a few
     // k trials of one to three Newton steps each), none by the robust tier.
     eprintln!("{:?}", r.diagnostics);
-    assert_eq!(r.diagnostics.eigen_solves, 1);
+    assert_eq!(r.diagnostics.eigen_solves, 2);
     assert_eq!(r.diagnostics.robust_points, 0);
     assert_eq!(r.diagnostics.newton_steps, 2016);
 }

@@ -7,22 +7,25 @@
 //! aerodynamic damping `Im Q(ik)/k` as `k → 0`; dividing it by `p`, the divergence is the
 //! `q` at which `det` of `K_s − q Re Q(0)` with its roll column replaced by
 //! `B − q (b/V) Q₁` vanishes. For the state space `Q₁` is the fit's `A₁ + D(−R)⁻¹E`; here
-//! it is read off the table at the lowest `k` — the reference needs no fit.
+//! it is read off the table at the lowest `k` — the reference needs no fit. The same
+//! determinant (no column replaced, on the Goland wing) checks the p-k method's divergences
+//! where its branches do not follow the diverging roots.
 
 use asero_flutter::{Direction, LocusSettings, Sweep, flutter_search};
 use asero_rfa::{ConstraintSet, FitSettings, fit_model};
 use asero_statespace::Assembler;
 
 /// `det` of the criterion's matrix at `q` (module docs), the rigid-body column `r`'s
-/// damping taken from table 1 (the lowest `k ≠ 0`).
-fn criterion(model: &asero_model::Model, r: usize, velocity: f64, q: f64) -> f64 {
+/// damping taken from table 1 (the lowest `k ≠ 0`); `None`: no column replaced, `det` of
+/// `K_s − q Re Q(0)`.
+fn criterion(model: &asero_model::Model, r: Option<usize>, velocity: f64, q: f64) -> f64 {
     let n = model.n_modes();
     let (steady, low) = (&model.aero.tables[0], &model.aero.tables[1]);
     let b = model.damping_or_zero();
     let c = model.semichord;
     faer::Mat::<f64>::from_fn(n, n, |i, j| {
-        if j == r {
-            b[i][r] - q * (c / velocity) * low.im[i][r] / low.k
+        if Some(j) == r {
+            b[i][j] - q * (c / velocity) * low.im[i][j] / low.k
         } else {
             model.stiffness[i][j] - q * steady.re[i][j]
         }
@@ -30,23 +33,33 @@ fn criterion(model: &asero_model::Model, r: usize, velocity: f64, q: f64) -> f64
     .determinant()
 }
 
-/// The one root of the criterion in `(0, q_max)`: a scan of 400 steps for the sign change,
-/// then bisection to round-off.
-fn criterion_root(model: &asero_model::Model, r: usize, velocity: f64, q_max: f64) -> f64 {
+/// The roots of the criterion in `(0, q_max)`: a scan of 400 steps for sign changes, then
+/// bisection of each to round-off.
+fn criterion_roots(model: &asero_model::Model, r: Option<usize>, velocity: f64, q_max: f64) -> Vec<f64> {
     let f = |q: f64| criterion(model, r, velocity, q);
     let grid: Vec<f64> = (1..=400).map(|i| q_max * f64::from(i) / 400.0).collect();
-    let changes: Vec<(f64, f64)> =
-        grid.windows(2).filter(|w| f(w[0]).signum() != f(w[1]).signum()).map(|w| (w[0], w[1])).collect();
-    let &[(mut lo, mut hi)] = changes.as_slice() else { panic!("one sign change of the criterion: {changes:?}") };
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if f(mid).signum() == f(lo).signum() {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    0.5 * (lo + hi)
+    let changes = grid.windows(2).filter(|w| f(w[0]).signum() != f(w[1]).signum());
+    changes
+        .map(|w| {
+            let (mut lo, mut hi) = (w[0], w[1]);
+            for _ in 0..200 {
+                let mid = 0.5 * (lo + hi);
+                if f(mid).signum() == f(lo).signum() {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            0.5 * (lo + hi)
+        })
+        .collect()
+}
+
+/// The one root of the criterion in `(0, q_max)`.
+fn criterion_root(model: &asero_model::Model, r: usize, velocity: f64, q_max: f64) -> f64 {
+    let roots = criterion_roots(model, Some(r), velocity, q_max);
+    let &[q] = roots.as_slice() else { panic!("one sign change of the criterion: {roots:?}") };
+    q
 }
 
 #[test]
@@ -94,16 +107,53 @@ fn the_pk_method_finds_a_divergence_no_branch_tracks_and_says_so() {
     let [u] = pk.untracked.as_slice() else { panic!("one untracked root: {:?}", pk.untracked) };
     assert_eq!(u.kind, UntrackedKind::Divergence { direction: Direction::Destabilizing });
     assert_eq!(u.q, d.q, "the untracked entry is the divergence point");
-    assert!(u.re > 0.0, "its root on the unstable side is in the right half plane: {}", u.re);
+    assert_eq!((u.re, u.within), (None, None), "a refined divergence: {u:?}");
     assert_eq!(pk.diagnostics.untracked_real_roots, 1);
     assert_eq!(pk.status, asero_model::Status::Flagged, "a root off every branch flags the loci");
+
+    // A range 30 Pa wide around it: the diverging root is 1e-7 1/s at the first point past
+    // the crossing, beside the roll's persistent zero (helper-42: it was taken for it).
+    let narrow = Sweep::DynamicPressure { velocity, q_min: d.q - 23.0, q_max: d.q + 7.0 };
+    let pk_narrow = pk_flutter(&model, narrow, &PkSettings::default()).unwrap();
+    let [n] = pk_narrow.divergence.as_slice() else { panic!("one divergence: {:?}", pk_narrow.divergence) };
+    assert!((n.q / d.q - 1.0).abs() < 1e-10, "the same point: {} against {}", n.q, d.q);
 
     // Started above the divergence, the same root is unstable at the start, off every branch.
     let above = Sweep::DynamicPressure { velocity, q_min: 1.07 * reference, q_max };
     let pk = pk_flutter(&model, above, &PkSettings::default()).unwrap();
     let [u] = pk.untracked.as_slice() else { panic!("one untracked root: {:?}", pk.untracked) };
     assert_eq!(u.kind, UntrackedKind::UnstableAtStart);
-    assert!(pk.unstable_at_start.iter().any(|s| s.re == u.re && s.omega == 0.0), "{:?}", pk.unstable_at_start);
+    let re = u.re.expect("the root's value at the start");
+    assert!(re > 0.0, "in the right half plane: {re}");
+    assert!(pk.unstable_at_start.iter().any(|s| s.re == re && s.omega == 0.0), "{:?}", pk.unstable_at_start);
     assert!(pk.divergence.is_empty(), "no crossing in the range: {:?}", pk.divergence);
     assert_eq!(pk.status, asero_model::Status::Flagged);
+}
+
+/// The Goland wing at 100 ft/s to 30,000 lbf/ft²: three divergences, of which the p-k
+/// branches follow only the first (mode 1's pair splits on the real axis and its branch
+/// follows one real root; the next two roots to cross are not on any branch). Each p-k
+/// onset equals a root of `det(K − q Re Q(0))` on Goland's `k = 0` table (no rigid-body
+/// mode), the two untracked ones listed as such (helper-42: the second was missed, the
+/// third reported with the second's root).
+#[test]
+fn the_pk_method_reports_every_divergence_a_determinant_sees() {
+    use asero_flutter::pk::{PkSettings, UntrackedKind, pk_flutter};
+    let model = asero_model::Model::from_ron_str(include_str!("../../../fixtures/goland.ron")).unwrap();
+    let (velocity, q_max) = (100.0, 30000.0);
+    let reference = criterion_roots(&model, None, velocity, q_max);
+    assert_eq!(reference.len(), 3, "{reference:?}");
+    let pk =
+        pk_flutter(&model, Sweep::DynamicPressure { velocity, q_min: 0.0, q_max }, &PkSettings::default()).unwrap();
+    let onsets: Vec<f64> =
+        pk.divergence.iter().filter(|d| d.direction == Direction::Destabilizing).map(|d| d.q).collect();
+    assert_eq!(onsets.len(), 3, "{:?}", pk.divergence);
+    for (q, r) in onsets.iter().zip(&reference) {
+        // Both are roots of the same determinant (the p-k one at k = 0 from the spline, which
+        // passes through the k = 0 table): equal to the refinement's 1e-12 in q, 1e-9 allowed.
+        assert!((q / r - 1.0).abs() < 1e-9, "p-k {q} against {r}");
+    }
+    let untracked: Vec<f64> = pk.untracked.iter().map(|u| u.q).collect();
+    assert_eq!(untracked, onsets[1..], "the second and third are on no branch: {:?}", pk.untracked);
+    assert!(pk.untracked.iter().all(|u| u.kind == UntrackedKind::Divergence { direction: Direction::Destabilizing }));
 }
