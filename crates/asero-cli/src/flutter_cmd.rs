@@ -172,7 +172,7 @@ fn untracked_line(u: &asero_flutter::pk::UntrackedRoot, speed_unit: &str, q_unit
             let at = match u.within {
                 None => format!("at q = {}{q_unit}", sig(u.q)),
                 Some([a, b]) => format!(
-                    "between q = {} and {}{q_unit} (not refined: a tracked root crosses zero in the same step)",
+                    "between q = {} and {}{q_unit} (not refined: the determinant is not finite inside the step)",
                     sig(a),
                     sig(b)
                 ),
@@ -183,13 +183,8 @@ fn untracked_line(u: &asero_flutter::pk::UntrackedRoot, speed_unit: &str, q_unit
                     if direction == Direction::Destabilizing { "onset" } else { "end" },
                     sig(u.velocity)
                 ),
-                if u.within.is_some() {
-                    "found by the parity of the p-k equations' determinant at p = 0 (of K - q Re Q(0); a rigid-body \
-                     mode's column, if any, by its damping) and by eigen-solves at k = 0 on either side of the step"
-                } else {
-                    "found where the p-k equations' determinant at p = 0 (of K - q Re Q(0); a rigid-body mode's column, \
-                     if any, by its damping) changes sign while no tracked root crosses zero, and by eigen-solves at k = 0"
-                },
+                "found where the p-k equations' determinant at p = 0 (of K - q Re Q(0); a rigid-body mode's column, if \
+                 any, by its damping) changes sign while no tracked root crosses zero, and by eigen-solves at k = 0",
             )
         }
         UntrackedKind::UnstableAtStart => (

@@ -106,7 +106,8 @@
 //! odd exactly when `det M` and the zero-root determinant (`T(0)` with each rigid-body
 //! column the aerodynamics do not stiffen divided by `p`) differ in sign. One eigen-solve
 //! of `A(0)` at the first point lists the untracked roots already unstable there; across a
-//! step where that parity changes while the tracked roots' does not (or the reverse), an
+//! step where the determinant changes sign while the tracked roots' parity does not (a
+//! step the tracking accepted as ambiguous left out: it flags the status already), an
 //! eigen-solve on each side tells an onset from an end, and the crossing is refined on
 //! the determinant by Brent's method. They are reported in `divergence` and
 //! `unstable_at_start`, each also in [`PkResult::untracked`], and flag the status
@@ -398,9 +399,9 @@ pub struct UntrackedRoot {
     pub branch: String,
     /// A divergence crossing (its direction) or a root unstable at the start.
     pub kind: UntrackedKind,
-    /// A divergence that could not be refined (a tracked root crosses zero in the same step,
-    /// so the determinant's sign does not change; or the refinement did not converge): the
-    /// step's range of `q`, the point being its end on the unstable side. `None`: refined.
+    /// A divergence whose refinement did not converge (the determinant not finite inside
+    /// the step): the step's range of `q`, the point being its end on the unstable side.
+    /// `None`: refined.
     pub within: Option<[f64; 2]>,
 }
 
@@ -1383,11 +1384,15 @@ pub fn pk_flutter(model: &Model, sweep: Sweep, settings: &PkSettings) -> Result<
             // At a divergence `p → 0`, so `kind_of`'s test relative to `|p|` cannot tell a
             // real root there (HA145B at 20,000 in/s: p = 3e-21 i at q = 22.4 psi, reported
             // as flutter at 5e-22 Hz): a crossing between two real roots whose refined `Im p`
-            // is round-off against their magnitudes is a divergence.
+            // is round-off against their magnitudes is a divergence. So is one whose refined
+            // `Im p` is below START_TOLERANCE of the in-vacuo scale, whatever its ends (the
+            // Goland wing at 3000 ft/s: mode 2 "fluttering" at 1.5e-14 rad/s at q = 814.7,
+            // the divergence the state space finds there; helper-43).
             let between_real =
                 kind_of(a.roots[b].value) == RootKind::Real && kind_of(z.roots[b].value) == RootKind::Real;
             let scale = a.roots[b].value.norm().max(z.roots[b].value.norm());
-            let kind = if between_real && root.value.im.abs() <= 8.0 * f64::EPSILON * scale {
+            let static_root = root.value.im.abs() <= crate::START_TOLERANCE * floor;
+            let kind = if static_root || (between_real && root.value.im.abs() <= 8.0 * f64::EPSILON * scale) {
                 RootKind::Real
             } else {
                 kind_of(root.value)
@@ -1462,15 +1467,16 @@ pub fn pk_flutter(model: &Model, sweep: Sweep, settings: &PkSettings) -> Result<
 /// ([`PkSystem::zero_root_determinant`]) its value at `p = 0` is `det M · Π (−p_i)` over
 /// the other roots, where a complex pair gives `|p_i|² > 0` and a real root `−p_i`. So the
 /// real roots with `Re p > 0` number odd exactly when that determinant and `det M` differ in
-/// sign, and the untracked ones odd when that parity differs from the branches'. At the
-/// first point (if `q > 0`; at `q = 0` each mode's less stable root is its branch's) one
+/// sign: the determinant changes sign across a step exactly where an odd number of real
+/// roots cross `p = 0` (two that meet or split off the axis leave it alone). At the first
+/// point (if `q > 0`; at `q = 0` each mode's less stable root is its branch's) one
 /// eigen-solve of `A(0)` lists every untracked root in the right half plane. Across a step
-/// where the untracked parity changes, an eigen-solve on each side counts them (more after:
-/// an onset; fewer: an end; a root within [`START_TOLERANCE`] of the axis is round-off and
-/// not counted), and the crossing is refined by Brent's method on the determinant
-/// (polynomial in the swept parameter: no pole can fake a sign change) — unless a tracked
-/// root crosses zero in the same step, when the determinant's sign does not change and the
-/// step's range is reported instead (`within`).
+/// where the determinant changes sign and the branches' parity does not, an untracked root
+/// crossed: an eigen-solve on each side counts them (more after: an onset; fewer: an end;
+/// a root within [`START_TOLERANCE`] of the axis is round-off and not counted), and the
+/// crossing is refined by Brent's method on the determinant (polynomial in the swept
+/// parameter: no pole can fake a sign change). A tracked and an untracked root crossing in
+/// one step cancel, as two untracked ones do; steps accepted as ambiguous are left out.
 ///
 /// [`START_TOLERANCE`]: crate::START_TOLERANCE
 fn untracked_real_roots(
@@ -1483,16 +1489,11 @@ fn untracked_real_roots(
     let zero = sys.persistent_zero_columns();
     let det = |s: f64| sys.zero_root_determinant(sweep.condition(s), &zero);
     let d: Vec<f64> = steps.iter().map(|st| det(st.s)).collect();
-    let mass_sign = scaled_determinant(mat(&sys.model.mass)).signum();
     let tracked_odd = |st: &tracking::Step<PkExtra>| {
         let unstable_real =
             |r: &&Root<PkExtra>| kind_of(r.value) == RootKind::Real && unstable(r.value.re, r.value.norm(), sys.floor);
         st.roots.iter().filter(unstable_real).count() % 2 == 1
     };
-    // The parity of the untracked real roots with Re p > 0 at point j (none where the
-    // determinant is zero or not finite).
-    let untracked_odd =
-        |j: usize| (d[j] != 0.0 && d[j].is_finite()).then(|| (d[j] * mass_sign < 0.0) != tracked_odd(&steps[j]));
     let untracked = |j: usize, solves: &mut usize| sys.untracked_at(sweep.condition(steps[j].s), &steps[j], solves);
     let entry = |s_at: f64, re: Option<f64>, branch: String, kind: UntrackedKind, within: Option<[f64; 2]>| {
         let c = sweep.condition(s_at);
@@ -1507,15 +1508,24 @@ fn untracked_real_roots(
         }
     }
     for j in 0..steps.len() - 1 {
-        let (Some(u0), Some(u1)) = (untracked_odd(j), untracked_odd(j + 1)) else { continue };
-        if u0 == u1 {
+        // A real root crosses p = 0 where the determinant changes sign (a NaN or a zero at an
+        // end is no change); a tracked one where the branches' parity changes too. Where the
+        // branches' parity changes and the determinant's does not, two real roots in the
+        // right half plane met or split there, one of them a branch's: no crossing of zero
+        // (helper-43: reading that as one made false divergences on four samples).
+        // A step the tracking accepted as ambiguous is left out: its branches may have
+        // swapped roots, so their parity says nothing, and the step flags the status already
+        // (the 2-DOF section at 100 from q = 0 to 1000: a branch taking the untracked root
+        // there read as an untracked divergence end beside the tracked onset at q = 4).
+        let (d0, d1) = (d[j], d[j + 1]);
+        let sign_change = d0.is_finite() && d1.is_finite() && d0 * d1 < 0.0;
+        if !sign_change || steps[j + 1].ambiguous() || tracked_odd(&steps[j]) != tracked_odd(&steps[j + 1]) {
             continue;
         }
         // The untracked count on either side tells an onset from an end.
         let (before, after) = (untracked(j, solves), untracked(j + 1, solves));
         if after.len() == before.len() {
-            // The parity says one crossed, the counts do not: a root within the round-off
-            // tolerance of the axis at an end; nothing to report.
+            // A root within the round-off tolerance of the axis at an end: nothing to report.
             continue;
         }
         let onset = after.len() > before.len();
@@ -1525,15 +1535,9 @@ fn untracked_real_roots(
         let direction = if onset { Direction::Destabilizing } else { Direction::Stabilizing };
         let kind = UntrackedKind::Divergence { direction };
         let (a, z) = (steps[j].s, steps[j + 1].s);
-        let refined = if d[j] * d[j + 1] < 0.0 {
-            brent(det, a, z, d[j], d[j + 1], settings.refine_tolerance, MAX_BRENT).filter(|r| r.converged)
-        } else {
-            None
-        };
-        out.push(match refined {
+        out.push(match brent(det, a, z, d0, d1, settings.refine_tolerance, MAX_BRENT).filter(|r| r.converged) {
             Some(r) => entry(r.x, None, branch, kind, None),
-            // A tracked root crosses zero in the same step (the determinant's sign is then
-            // unchanged), or Brent's method did not converge: the step, not a point.
+            // Not converged (the determinant not finite inside the step): the step.
             None => {
                 let (qa, qz) = (sweep.condition(a).q, sweep.condition(z).q);
                 entry(steps[side].s, None, branch, kind, Some([qa.min(qz), qa.max(qz)]))

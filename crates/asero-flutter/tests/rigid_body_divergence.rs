@@ -157,3 +157,37 @@ fn the_pk_method_reports_every_divergence_a_determinant_sees() {
     assert_eq!(untracked, onsets[1..], "the second and third are on no branch: {:?}", pk.untracked);
     assert!(pk.untracked.iter().all(|u| u.kind == UntrackedKind::Divergence { direction: Direction::Destabilizing }));
 }
+
+/// The p-k divergences are the zero crossings of `det(K − q Re Q(0))` and nothing else:
+/// two real roots meeting or splitting in the right half plane (one of them a branch's) are
+/// no divergence, and a crossing whose refined root has a round-off frequency is not
+/// flutter (helper-43: the ASE section's speed sweep to 1000 m/s reported a false onset and
+/// end; the Goland wing at 3000 ft/s called its divergence at 814.7 lbf/ft² flutter of mode 2
+/// at 1.5e-14 rad/s). The reference is the determinant on each model's `k = 0` table.
+#[test]
+fn the_pk_divergences_are_the_determinants_zero_crossings() {
+    use asero_flutter::pk::{PkSettings, pk_flutter};
+    let ase = asero_model::Model::from_ron_str(include_str!("../../../fixtures/typical-section-ase.ron")).unwrap();
+    let goland = asero_model::Model::from_ron_str(include_str!("../../../fixtures/goland.ron")).unwrap();
+    let cases = [
+        (ase, Sweep::Velocity { density: 1.225, v_min: 50.0, v_max: 1000.0 }),
+        (goland, Sweep::DynamicPressure { velocity: 3000.0, q_min: 0.0, q_max: 30000.0 }),
+    ];
+    for (model, sweep) in cases {
+        assert_eq!(model.aero.tables[0].k, 0.0, "the reference needs the k = 0 table");
+        let q_max = match sweep {
+            Sweep::Velocity { density, v_max, .. } => 0.5 * density * v_max * v_max,
+            Sweep::DynamicPressure { q_max, .. } => q_max,
+        };
+        // The determinant does not depend on the speed without a rigid-body column.
+        let reference = criterion_roots(&model, None, 1.0, q_max);
+        let pk = pk_flutter(&model, sweep, &PkSettings::default()).unwrap();
+        let found: Vec<f64> = pk.divergence.iter().map(|d| d.q).collect();
+        assert_eq!(found.len(), reference.len(), "{}: p-k {found:?}, determinant {reference:?}", model.name);
+        for (q, r) in found.iter().zip(&reference) {
+            // Roots of the same determinant (the spline passes through the k = 0 table).
+            assert!((q / r - 1.0).abs() < 1e-9, "{}: p-k {q} against {r}", model.name);
+        }
+        assert!(pk.flutter.iter().all(|f| f.omega > 1e-6), "{}: {:?}", model.name, pk.flutter);
+    }
+}
