@@ -456,6 +456,9 @@ impl FlutterReport {
                 }
                 Exclusion::NotConverged => "the k iteration did not converge there".to_string(),
                 Exclusion::RefinementFailed => "the refinement could not evaluate the branch".to_string(),
+                Exclusion::NoZeroCrossing => "a real root, but the p-k equations' determinant at p = 0 keeps its sign \
+                     across the step: no root crossed zero there; the branch jumped between roots"
+                    .to_string(),
                 Exclusion::DirectionUndetermined => {
                     writeln!(
                         s,

@@ -23,6 +23,10 @@ pub enum Exclusion {
     /// speed turns back across the crossing, so that `g` rising with `V` does not tell an
     /// onset). A neutral point all the same: the p-k method decides its direction.
     DirectionUndetermined,
+    /// p-k: a branch's real root changed sign across a step where the zero-root determinant
+    /// did not, so no real root crossed `p = 0` there (the branch jumped between roots, or two
+    /// real roots in the right half plane met).
+    NoZeroCrossing,
 }
 
 /// A sign change of the damping that is not reported as flutter or divergence.

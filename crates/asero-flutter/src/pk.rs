@@ -111,9 +111,9 @@
 //! eigen-solve on each side tells an onset from an end, and the crossing is refined on
 //! the determinant by Brent's method. They are reported in `divergence` and
 //! `unstable_at_start`, each also in [`PkResult::untracked`], and flag the status
-//! ([`PkDiagnostics::untracked_real_roots`]). Two untracked crossings within one step
-//! cancel in the parity and are not seen, as two tracked ones returning within a step
-//! are not.
+//! ([`PkDiagnostics::untracked_real_roots`]). Two crossings within one step (untracked,
+//! or one of each) cancel in the determinant and are not seen, as two tracked ones
+//! returning within a step are not.
 //!
 //! ```
 //! use asero_flutter::pk::{pk_flutter, PkSettings};
@@ -1332,6 +1332,13 @@ pub fn pk_flutter(model: &Model, sweep: Sweep, settings: &PkSettings) -> Result<
         })
         .collect();
 
+    // The p-k equations' zero-root determinant at every point: a real root crosses p = 0
+    // within a step exactly where it changes sign an odd number of times (module doc, "Real
+    // roots no branch shows").
+    let zero = sys.persistent_zero_columns();
+    let det = |s: f64| sys.zero_root_determinant(sweep.condition(s), &zero);
+    let d: Vec<f64> = steps.iter().map(|st| det(st.s)).collect();
+
     // Crossings of Re p = 0, refined.
     let mut flutter = Vec::new();
     let mut divergence = Vec::new();
@@ -1398,13 +1405,40 @@ pub fn pk_flutter(model: &Model, sweep: Sweep, settings: &PkSettings) -> Result<
                 kind_of(root.value)
             };
             match kind {
-                RootKind::Real => divergence.push(DivergencePoint {
-                    q: c.q,
-                    velocity: c.velocity,
-                    density: c.density,
-                    branch: label,
-                    direction,
-                }),
+                RootKind::Real => {
+                    // Checked and refined on the determinant, which needs no tracking: where
+                    // it keeps its sign no real root crossed zero (a branch that jumped, or
+                    // two real roots in the right half plane that met: HA145B at 10,000 in/s,
+                    // a false "end" at 711 psi); where it changes sign its zero is the point
+                    // (a branch landing on a rigid-body root at p = 0 ended its crossing at
+                    // the step's end: the fighter wing with negative roll damping, 40,000 Pa
+                    // for 37,369; helper-44).
+                    let (d0, d1) = (d[j], d[j + 1]);
+                    let c = if d0.is_finite() && d1.is_finite() && d0 != 0.0 && d1 != 0.0 {
+                        if d0 * d1 > 0.0 {
+                            let reason = Exclusion::NoZeroCrossing;
+                            excluded.push(ExcludedCrossing {
+                                q: c.q,
+                                velocity: c.velocity,
+                                k: 0.0,
+                                branch: label,
+                                reason,
+                            });
+                            continue;
+                        }
+                        let refined = brent(det, a.s, z.s, d0, d1, settings.refine_tolerance, MAX_BRENT);
+                        refined.filter(|r| r.converged).map_or(c, |r| sweep.condition(r.x))
+                    } else {
+                        c
+                    };
+                    divergence.push(DivergencePoint {
+                        q: c.q,
+                        velocity: c.velocity,
+                        density: c.density,
+                        branch: label,
+                        direction,
+                    })
+                }
                 RootKind::Oscillatory => {
                     let omega = root.value.im.abs();
                     flutter.push(FlutterPoint {
@@ -1422,7 +1456,7 @@ pub fn pk_flutter(model: &Model, sweep: Sweep, settings: &PkSettings) -> Result<
         }
     }
     let mut unstable_at_start = unstable_at_start;
-    let untracked = untracked_real_roots(sys, &sweep, &steps, settings, &mut counts.eigen_solves);
+    let untracked = untracked_real_roots(sys, &sweep, &steps, &d, settings, &mut counts.eigen_solves);
     for u in &untracked {
         match u.kind {
             UntrackedKind::Divergence { direction } => divergence.push(DivergencePoint {
@@ -1477,18 +1511,19 @@ pub fn pk_flutter(model: &Model, sweep: Sweep, settings: &PkSettings) -> Result<
 /// crossing is refined by Brent's method on the determinant (polynomial in the swept
 /// parameter: no pole can fake a sign change). A tracked and an untracked root crossing in
 /// one step cancel, as two untracked ones do; steps accepted as ambiguous are left out.
+/// `d` holds the determinant at each point of `steps`.
 ///
 /// [`START_TOLERANCE`]: crate::START_TOLERANCE
 fn untracked_real_roots(
     sys: &PkSystem<'_>,
     sweep: &Sweep,
     steps: &[tracking::Step<PkExtra>],
+    d: &[f64],
     settings: &PkSettings,
     solves: &mut usize,
 ) -> Vec<UntrackedRoot> {
     let zero = sys.persistent_zero_columns();
     let det = |s: f64| sys.zero_root_determinant(sweep.condition(s), &zero);
-    let d: Vec<f64> = steps.iter().map(|st| det(st.s)).collect();
     let tracked_odd = |st: &tracking::Step<PkExtra>| {
         let unstable_real =
             |r: &&Root<PkExtra>| kind_of(r.value) == RootKind::Real && unstable(r.value.re, r.value.norm(), sys.floor);

@@ -191,3 +191,22 @@ fn the_pk_divergences_are_the_determinants_zero_crossings() {
         assert!(pk.flutter.iter().all(|f| f.omega > 1e-6), "{}: {:?}", model.name, pk.flutter);
     }
 }
+
+/// A tracked divergence is refined on the determinant, not on the branch's root: with the
+/// roll given negative damping the roll branch is unstable at the start and its real root
+/// returns through zero, where the branch lands on the roll's persistent root at `p = 0`;
+/// refined on that jump the "end" sat at the grid's 40,000 Pa (helper-44). Against the
+/// criterion with the same damping column.
+#[test]
+fn a_tracked_divergence_is_refined_on_the_determinant() {
+    use asero_flutter::pk::{PkSettings, pk_flutter};
+    let mut model = asero_model::Model::from_ron_str(include_str!("../../../fixtures/fighter-wing.ron")).unwrap();
+    model.damping.as_mut().expect("the fixture states its damping")[0][0] = -5.0;
+    let (velocity, q_max) = (300.0, 1e6);
+    let first = criterion_roots(&model, Some(0), velocity, q_max)[0];
+    let pk = pk_flutter(&model, Sweep::DynamicPressure { velocity, q_min: 0.0, q_max }, &PkSettings::default()).unwrap();
+    let end = pk.divergence.iter().find(|d| d.direction == Direction::Stabilizing).expect("the roll root's return");
+    // The criterion's damping read at k = 0.02 against the spline's limit at k = 0 (the first
+    // test's 0.06 %): 1e-3 bounds it; the grid's step is 1e4 Pa, 27 % of the point.
+    assert!((end.q / first - 1.0).abs() < 1e-3, "p-k {} against the criterion's {first}", end.q);
+}
