@@ -204,7 +204,8 @@ fn a_tracked_divergence_is_refined_on_the_determinant() {
     model.damping.as_mut().expect("the fixture states its damping")[0][0] = -5.0;
     let (velocity, q_max) = (300.0, 1e6);
     let first = criterion_roots(&model, Some(0), velocity, q_max)[0];
-    let pk = pk_flutter(&model, Sweep::DynamicPressure { velocity, q_min: 0.0, q_max }, &PkSettings::default()).unwrap();
+    let pk =
+        pk_flutter(&model, Sweep::DynamicPressure { velocity, q_min: 0.0, q_max }, &PkSettings::default()).unwrap();
     let end = pk.divergence.iter().find(|d| d.direction == Direction::Stabilizing).expect("the roll root's return");
     // The criterion's damping read at k = 0.02 against the spline's limit at k = 0 (the first
     // test's 0.06 %): 1e-3 bounds it; the grid's step is 1e4 Pa, 27 % of the point.
