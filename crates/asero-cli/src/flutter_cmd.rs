@@ -456,9 +456,19 @@ impl FlutterReport {
                 }
                 Exclusion::NotConverged => "the k iteration did not converge there".to_string(),
                 Exclusion::RefinementFailed => "the refinement could not evaluate the branch".to_string(),
-                Exclusion::NoZeroCrossing => "a real root, but the p-k equations' determinant at p = 0 keeps its sign \
-                     across the step: no root crossed zero there; the branch jumped between roots"
-                    .to_string(),
+                Exclusion::NoZeroCrossing => {
+                    writeln!(
+                        s,
+                        "not divergence: branch {}'s real root changes sign at V = {}{speed_unit}, q = {}{q_unit}, but \
+                         the p-k equations' determinant at p = 0 keeps its sign across the step: no root crossed zero \
+                         there (the branch jumped between roots, or met another real root)",
+                        e.branch,
+                        sig(e.velocity),
+                        sig(e.q)
+                    )
+                    .unwrap();
+                    continue;
+                }
                 Exclusion::DirectionUndetermined => {
                     writeln!(
                         s,
