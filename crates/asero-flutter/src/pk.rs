@@ -568,8 +568,8 @@ impl<'m> PkSystem<'m> {
     /// ([`asero_model::rigid_body_modes`]) whose column of `Re Q(0)` is zero too (every
     /// entry at most `1e-12` of the largest `|Re Q(0)|`: round-off of the tables), a free
     /// roll. Each puts a root at `p = 0` at every flight condition.
-    pub(crate) fn persistent_zero_columns(&self) -> Vec<usize> {
-        self.persistent.clone()
+    pub(crate) fn persistent_zero_columns(&self) -> &[usize] {
+        &self.persistent
     }
 
     fn find_persistent_zero_columns(&self) -> Vec<usize> {
@@ -1336,7 +1336,7 @@ pub fn pk_flutter(model: &Model, sweep: Sweep, settings: &PkSettings) -> Result<
     // within a step exactly where it changes sign an odd number of times (module doc, "Real
     // roots no branch shows").
     let zero = sys.persistent_zero_columns();
-    let det = |s: f64| sys.zero_root_determinant(sweep.condition(s), &zero);
+    let det = |s: f64| sys.zero_root_determinant(sweep.condition(s), zero);
     let d: Vec<f64> = steps.iter().map(|st| det(st.s)).collect();
 
     // Crossings of Re p = 0, refined.
@@ -1456,7 +1456,7 @@ pub fn pk_flutter(model: &Model, sweep: Sweep, settings: &PkSettings) -> Result<
         }
     }
     let mut unstable_at_start = unstable_at_start;
-    let untracked = untracked_real_roots(sys, &sweep, &steps, &d, settings, &mut counts.eigen_solves);
+    let untracked = untracked_real_roots(sys, &sweep, &steps, (&det, &d), settings, &mut counts.eigen_solves);
     for u in &untracked {
         match u.kind {
             UntrackedKind::Divergence { direction } => divergence.push(DivergencePoint {
@@ -1511,19 +1511,17 @@ pub fn pk_flutter(model: &Model, sweep: Sweep, settings: &PkSettings) -> Result<
 /// crossing is refined by Brent's method on the determinant (polynomial in the swept
 /// parameter: no pole can fake a sign change). A tracked and an untracked root crossing in
 /// one step cancel, as two untracked ones do; steps accepted as ambiguous are left out.
-/// `d` holds the determinant at each point of `steps`.
+/// `det` is that determinant along the sweep, `d` its value at each point of `steps`.
 ///
 /// [`START_TOLERANCE`]: crate::START_TOLERANCE
 fn untracked_real_roots(
     sys: &PkSystem<'_>,
     sweep: &Sweep,
     steps: &[tracking::Step<PkExtra>],
-    d: &[f64],
+    (det, d): (&dyn Fn(f64) -> f64, &[f64]),
     settings: &PkSettings,
     solves: &mut usize,
 ) -> Vec<UntrackedRoot> {
-    let zero = sys.persistent_zero_columns();
-    let det = |s: f64| sys.zero_root_determinant(sweep.condition(s), &zero);
     let tracked_odd = |st: &tracking::Step<PkExtra>| {
         let unstable_real =
             |r: &&Root<PkExtra>| kind_of(r.value) == RootKind::Real && unstable(r.value.re, r.value.norm(), sys.floor);
@@ -1607,7 +1605,7 @@ mod tests {
             let mut counts = Vec::new();
             for q in pressures {
                 let cond = FlightCondition { q, velocity, density: 2.0 * q / (velocity * velocity) };
-                let d = sys.zero_root_determinant(cond, &zero);
+                let d = sys.zero_root_determinant(cond, zero);
                 let roots = eigen(&sys.state(cond, Some(&qat)), Vectors::None).unwrap();
                 // A root within 1e-9 of the largest is the persistent zero or round-off.
                 let scale = roots.values.iter().map(|v| v.norm()).fold(0.0, f64::max);

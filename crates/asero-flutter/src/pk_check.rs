@@ -358,7 +358,7 @@ pub fn pk_check(
                 let note = Some(CheckNote::PersistentZeroRoot);
                 return Ok(PkCheck { point: None, status: Status::NotConverged, note, diagnostics });
             }
-            return Ok(zero_root_check(sys, &sweep, s0, settings, &columns, diagnostics));
+            return Ok(zero_root_check(sys, &sweep, s0, settings, columns, diagnostics));
         }
     }
     // The unstable side is above s₀ for an onset: if Re p(s₀) > 0 the p-k onset lies below.
