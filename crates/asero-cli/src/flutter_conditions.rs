@@ -10,8 +10,9 @@
 
 use crate::conditions::{Condition, conditions};
 use crate::flutter_cmd::{FlutterArgs, FlutterReport, print_report, run_one};
+use crate::numbers::sig;
 use anyhow::{Context, Result};
-use asero_flutter::{FlutterPoint, Sweep};
+use asero_flutter::Sweep;
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -178,17 +179,18 @@ impl Outcome {
         }
     }
 
-    /// The lowest flutter onset of this model, for the summary of several models: the
-    /// point, the unit of its speed and, with several conditions, the condition's header.
-    pub fn lowest_onset(&self) -> Option<(&FlutterPoint, &'static str, Option<String>)> {
+    /// The summary's words for this model (several models in one call): its lowest
+    /// flutter onset and, beside it, its lowest divergence, roots unstable at the start and
+    /// a status other than converged ([`summary_words`]).
+    pub fn summary_words(&self) -> String {
         match self {
-            Outcome::One { report, .. } => lowest(report).map(|p| (p, report.units[0], None)),
-            Outcome::Conditions { list, reports, model, .. } => list
-                .iter()
-                .zip(reports)
-                .filter_map(|(c, r)| Some((lowest(r)?, r.units[0], Some(c.header(model.units)))))
-                .min_by(|a, b| a.0.velocity.total_cmp(&b.0.velocity)),
-            Outcome::Matched(_) => None,
+            Outcome::One { report, .. } => summary_words(&[(report, None)], None),
+            Outcome::Conditions { list, reports, model, .. } => {
+                let listed: Vec<(&FlutterReport, Option<String>)> =
+                    reports.iter().zip(list).map(|(r, c)| (r, Some(c.header(model.units)))).collect();
+                summary_words(&listed, crate::conditions::sea_level_density(model))
+            }
+            Outcome::Matched(_) => "matched-point analysis (above)".into(),
         }
     }
 }
@@ -198,13 +200,81 @@ pub fn run(args: &FlutterArgs) -> Result<()> {
     compute(args)?.print(args)
 }
 
-/// The lowest destabilizing flutter point of a report.
-pub fn lowest(r: &FlutterReport) -> Option<&FlutterPoint> {
-    r.flutter
+/// Where a point of `r` lies, in its sweep's variable: `V = …` (with its equivalent
+/// airspeed where the model's units give a sea-level density `rho0`), or in a q sweep,
+/// whose speed is fixed, `q = …`.
+fn place(r: &FlutterReport, velocity: f64, q: f64, density: f64, rho0: Option<f64>) -> String {
+    match r.sweep {
+        Sweep::DynamicPressure { .. } => format!("q = {} {}", sig(q), r.units[2]),
+        Sweep::Velocity { .. } => format!(
+            "V = {} {}{}",
+            sig(velocity),
+            r.units[0],
+            rho0.map_or(String::new(), |r0| format!(" (EAS {})", sig(velocity * (density / r0).sqrt())))
+        ),
+    }
+}
+
+/// The order of points along `r`'s sweep: the speed, or in a q sweep the dynamic pressure.
+fn along(r: &FlutterReport, velocity: f64, q: f64) -> f64 {
+    match r.sweep {
+        Sweep::DynamicPressure { .. } => q,
+        Sweep::Velocity { .. } => velocity,
+    }
+}
+
+/// The summary's words for one model's reports, each with the header of its flight
+/// condition (`None` for one condition): the lowest destabilizing flutter onset (and its
+/// condition), then what must not be missed beside it, each after a `;`: the lowest
+/// divergence onset, the roots unstable at the start of a range, and the worst status
+/// where it is not `converged` (the reports above say why).
+pub fn summary_words(reports: &[(&FlutterReport, Option<String>)], rho0: Option<f64>) -> String {
+    let at = |c: &Option<String>| c.as_ref().map_or(String::new(), |c| format!(", at {c}"));
+    let onset = reports
         .iter()
-        .map(|f| &f.point)
-        .filter(|p| p.direction == asero_flutter::Direction::Destabilizing)
-        .min_by(|a, b| a.velocity.total_cmp(&b.velocity))
+        .flat_map(|(r, c)| {
+            r.flutter
+                .iter()
+                .map(|f| &f.point)
+                .filter(|p| p.direction == asero_flutter::Direction::Destabilizing)
+                .map(move |p| (along(r, p.velocity, p.q), *r, c, p))
+        })
+        .min_by(|a, b| a.0.total_cmp(&b.0));
+    let mut s = match onset {
+        Some((_, r, c, p)) => format!(
+            "{}, f = {} Hz ({} rad/s), branch {}{}",
+            place(r, p.velocity, p.q, p.density, rho0),
+            sig(p.omega / std::f64::consts::TAU),
+            sig(p.omega),
+            p.branch,
+            at(c)
+        ),
+        None => "no flutter onset in the range".into(),
+    };
+    let divergence = reports
+        .iter()
+        .flat_map(|(r, c)| {
+            r.divergence
+                .iter()
+                .map(|d| &d.point)
+                .filter(|p| p.direction == asero_flutter::Direction::Destabilizing)
+                .map(move |p| (along(r, p.velocity, p.q), *r, c, p))
+        })
+        .min_by(|a, b| a.0.total_cmp(&b.0));
+    if let Some((_, r, c, p)) = divergence {
+        write!(s, "; divergence at {}, branch {}{}", place(r, p.velocity, p.q, p.density, rho0), p.branch, at(c))
+            .unwrap();
+    }
+    let unstable: usize = reports.iter().map(|(r, _)| r.unstable_at_start.len()).sum();
+    if unstable > 0 {
+        let roots = if unstable == 1 { "root" } else { "roots" };
+        write!(s, "; {unstable} {roots} unstable at the start of the range").unwrap();
+    }
+    let status = reports.iter().fold(asero_model::Status::Converged, |w, (r, _)| w.worst(r.status));
+    if !status.is_converged() {
+        write!(s, "; status {status}").unwrap();
+    }
+    s
 }
 
 /// The arguments of one condition: its sweep, its Mach set, its own plot folder and loci
@@ -232,30 +302,13 @@ fn one_condition_args(args: &FlutterArgs, c: &Condition, number: Option<usize>) 
     one
 }
 
-/// The closing table: one row per condition with its lowest flutter onset.
+/// The closing table: one row per condition with its lowest flutter onset and what
+/// [`summary_words`] adds.
 fn summary(list: &[Condition], reports: &[FlutterReport], model: &asero_model::Model) -> String {
-    use crate::numbers::sig;
-    let vel = model.units.map_or("model units", |u| u.velocity());
     let rho0 = crate::conditions::sea_level_density(model);
     let mut s = String::from("summary: the lowest flutter onset of each condition\n");
-    let rows: Vec<(String, String)> = list
-        .iter()
-        .zip(reports)
-        .map(|(c, r)| {
-            let what = match lowest(r) {
-                Some(p) => format!(
-                    "V = {} {vel}{}, f = {} Hz ({} rad/s), branch {}",
-                    sig(p.velocity),
-                    rho0.map_or(String::new(), |r0| format!(" (EAS {})", sig(p.velocity * (p.density / r0).sqrt()))),
-                    sig(p.omega / std::f64::consts::TAU),
-                    sig(p.omega),
-                    p.branch
-                ),
-                None => "no flutter onset in the range".into(),
-            };
-            (c.header(model.units), what)
-        })
-        .collect();
+    let rows: Vec<(String, String)> =
+        list.iter().zip(reports).map(|(c, r)| (c.header(model.units), summary_words(&[(r, None)], rho0))).collect();
     let width = rows.iter().map(|(h, _)| h.chars().count()).max().unwrap_or(0);
     for (h, w) in rows {
         writeln!(s, "  {h:<width$}  {w}").unwrap();

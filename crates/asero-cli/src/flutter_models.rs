@@ -14,8 +14,7 @@
 //! as it always was.
 
 use crate::flutter_cmd::FlutterArgs;
-use crate::flutter_conditions::{Json, Outcome, compute};
-use crate::numbers::sig;
+use crate::flutter_conditions::{Json, compute};
 use anyhow::{Result, bail};
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -155,31 +154,14 @@ pub fn run(args: &FlutterArgs) -> Result<()> {
         crate::terminal::outln(&format!("=== model {} ===", m.path.display()))?;
         o.print(a)?;
         crate::terminal::outln("")?;
-        Ok(onset_text(&o))
+        Ok(o.summary_words())
     })?;
     crate::terminal::out(&summary(&models, &onsets))?;
     Ok(())
 }
 
-/// The summary's words for one model's lowest flutter onset.
-fn onset_text(o: &Outcome) -> String {
-    if let Outcome::Matched(_) = o {
-        return "matched-point analysis (above)".into();
-    }
-    match o.lowest_onset() {
-        Some((p, unit, condition)) => format!(
-            "V = {} {unit}, f = {} Hz ({} rad/s), branch {}{}",
-            sig(p.velocity),
-            sig(p.omega / std::f64::consts::TAU),
-            sig(p.omega),
-            p.branch,
-            condition.map_or(String::new(), |c| format!(", at {c}"))
-        ),
-        None => "no flutter onset in the range".into(),
-    }
-}
-
-/// The closing table: one row per model with its lowest flutter onset.
+/// The closing table: one row per model with its lowest flutter onset and what
+/// [`crate::flutter_conditions::summary_words`] adds.
 fn summary(models: &[Listed], onsets: &[String]) -> String {
     let mut s = String::from("summary: the lowest flutter onset of each model\n");
     let names: Vec<String> = models.iter().map(|m| m.path.display().to_string()).collect();

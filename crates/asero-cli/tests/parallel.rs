@@ -137,6 +137,55 @@ fn several_models_print_what_each_prints_alone_in_the_order_given() {
 }
 
 #[test]
+fn the_summary_names_divergence_unstable_roots_and_status_beside_flutter() {
+    // Four sample models on one sweep: the 2-DOF section diverges (V = sqrt 8), the 3-DOF
+    // section and the two-mode example have roots unstable at the start, and the two-mode
+    // example's run is flagged. Each summary row must say what that model's own JSON says:
+    // a row reading "no flutter onset" alone for a model that diverges is the miss this
+    // guards against.
+    let names = ["typical-section-2dof.ron", "typical-section-3dof.ron", "two-mode-example.ron"];
+    let models: Vec<String> = names.iter().map(|n| fixture(n)).collect();
+    let sweep = ["--density", "1", "--v-max", "10", "--lags", "4"];
+    let refs: Vec<&str> = models.iter().map(String::as_str).collect();
+    let s = text(&ok(&[&["flutter"][..], &refs, &sweep].concat()).stdout);
+    let rows: Vec<&str> = s.lines().skip_while(|l| !l.starts_with("summary: ")).skip(1).collect();
+    assert_eq!(rows.len(), models.len(), "{s}");
+    for (row, m) in rows.iter().zip(&models) {
+        assert!(row.trim_start().starts_with(m.as_str()), "{row}");
+        let v: serde_json::Value =
+            serde_json::from_slice(&ok(&[&["flutter", m.as_str(), "--json"][..], &sweep].concat()).stdout).unwrap();
+        let lowest = v["divergence"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|d| d["direction"] == "destabilizing")
+            .map(|d| d["velocity"].as_f64().unwrap())
+            .min_by(f64::total_cmp);
+        match lowest {
+            Some(vd) => {
+                let printed: f64 =
+                    row.split("; divergence at V = ").nth(1).unwrap().split(' ').next().unwrap().parse().unwrap();
+                // The summary prints six significant digits.
+                assert!((printed - vd).abs() <= 1e-5 * vd, "{row}: {vd}");
+            }
+            None => assert!(!row.contains("divergence"), "{row}"),
+        }
+        let unstable = v["unstable_at_start"].as_array().unwrap().len();
+        assert_eq!(row.contains("unstable at the start"), unstable > 0, "{row}");
+        if unstable > 0 {
+            assert!(row.contains(&format!("; {unstable} root")), "{row}");
+        }
+        let status = v["status"].as_str().unwrap();
+        assert_eq!(row.contains(&format!("; status {status}")), status != "converged", "{row}");
+    }
+    // The sample models show each kind of note at least once, so none of the checks above
+    // is vacuous.
+    for note in ["; divergence at V = ", "unstable at the start", "; status flagged"] {
+        assert!(rows.iter().any(|r| r.contains(note)), "{note}: {s}");
+    }
+}
+
+#[test]
 fn each_model_writes_its_own_files() {
     let tmp = temp_dir("files");
     let dir = tmp.path();
