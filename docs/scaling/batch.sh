@@ -12,8 +12,10 @@
 # `asero --quiet --jobs $ASERO_JOBS ASERO-ARGS` (ASERO_JOBS: 1 by default, since the cases
 # already fill the cores) and writes OUTDIR/NNNN-STEM.json (NNNN: the case's place in the
 # list), with its stderr in NNNN-STEM.err when it wrote any. After the last case the
-# results are gathered (`--gather`) into OUTDIR/summary.tsv: one row per case with the
-# lowest flutter onset and where it is (needs jq or python3).
+# results are gathered (`--gather`) into OUTDIR/summary.tsv: one row per case with its
+# status, the lowest flutter onset and where it is, the lowest divergence onset and the
+# number of roots unstable at the start of a range within the tabulated k (those beyond
+# it are notes, not flutter; the JSON lists both) (needs jq or python3).
 #
 # Environment: ASERO (the binary, default `asero` on PATH), ASERO_JOBS (threads per case).
 # Exit status: 0 when every case succeeded, 1 when any failed (each is listed), 2 for a
@@ -46,13 +48,14 @@ run_one() {
     fi
 }
 
-# The table of OUTDIR's results: case, status, lowest flutter onset (V, f in Hz, branch).
+# The table of OUTDIR's results: case, status, lowest flutter onset (V, f in Hz, branch,
+# condition), lowest divergence onset (V), roots unstable at the start.
 gather() {
     local out=$1 f
     local -a files=("$out"/[0-9][0-9][0-9][0-9]-*.json)
     [[ -e ${files[0]} ]] || { echo "batch.sh: no results in $out" >&2; return 1; }
     {
-        printf 'case\tstatus\tV_f\tf_Hz\tbranch\tat\n'
+        printf 'case\tstatus\tV_f\tf_Hz\tbranch\tat\tV_d\tunstable_at_start\n'
         if command -v jq >/dev/null; then
             for f in "${files[@]}"; do
                 jq -r --arg case "$(basename "$f" .json)" '
@@ -61,9 +64,11 @@ gather() {
                         | . + {at: (if $c.condition then "Mach \($c.condition.mach) \($c.condition.atmosphere.altitude
                               // "density \($c.condition.sweep.velocity.density // "-")")" else "-" end)}]
                        | min_by(.velocity)) as $p
+                    | ([$r[].divergence[] | select(.direction == "destabilizing") | .velocity] | min) as $vd
                     | [$case, ([$r[].status] | unique | join(",")),
                        ($p.velocity // "none"), (if $p then $p.omega / 6.283185307179586 else "-" end),
-                       ($p.branch // "-"), ($p.at // "-")] | @tsv' "$f"
+                       ($p.branch // "-"), ($p.at // "-"), ($vd // "none"),
+                       ([$r[].unstable_at_start[] | select(.beyond_table | not)] | length)] | @tsv' "$f"
             done
         elif command -v python3 >/dev/null; then
             python3 - "${files[@]}" <<'PY'
@@ -84,6 +89,9 @@ for path in sys.argv[1:]:
     status = ",".join(sorted({r["status"] for r in reports}))
     row = [os.path.basename(path)[:-5], status]
     row += [repr(p["velocity"]), repr(p["omega"] / (2 * math.pi)), p["branch"], where] if p else ["none", "-", "-", "-"]
+    vd = [d["velocity"] for r in reports for d in r["divergence"] if d["direction"] == "destabilizing"]
+    inside = [u for r in reports for u in r["unstable_at_start"] if not u["beyond_table"]]
+    row += [repr(min(vd)) if vd else "none", str(len(inside))]
     print("\t".join(row))
 PY
         else

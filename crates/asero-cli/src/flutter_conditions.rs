@@ -226,7 +226,8 @@ fn along(r: &FlutterReport, velocity: f64, q: f64) -> f64 {
 /// The summary's words for one model's reports, each with the header of its flight
 /// condition (`None` for one condition): the lowest destabilizing flutter onset (and its
 /// condition), then what must not be missed beside it, each after a `;`: the lowest
-/// divergence onset, the roots unstable at the start of a range, and the worst status
+/// divergence onset, the roots unstable at the start of a range (within and beyond the
+/// tabulated `k` apart, as the reports word them), and the worst status
 /// where it is not `converged` (the reports above say why).
 pub fn summary_words(reports: &[(&FlutterReport, Option<String>)], rho0: Option<f64>) -> String {
     let at = |c: &Option<String>| c.as_ref().map_or(String::new(), |c| format!(", at {c}"));
@@ -265,10 +266,18 @@ pub fn summary_words(reports: &[(&FlutterReport, Option<String>)], rho0: Option<
         write!(s, "; divergence at {}, branch {}{}", place(r, p.velocity, p.q, p.density, rho0), p.branch, at(c))
             .unwrap();
     }
-    let unstable: usize = reports.iter().map(|(r, _)| r.unstable_at_start.len()).sum();
-    if unstable > 0 {
-        let roots = if unstable == 1 { "root" } else { "roots" };
-        write!(s, "; {unstable} {roots} unstable at the start of the range").unwrap();
+    // As the reports word them: a root unstable at the start within the tabulated k is a
+    // warning, one beyond it (where the fit or the table extrapolates) a note, not flutter.
+    let count = |beyond: bool| -> usize {
+        reports.iter().map(|(r, _)| r.unstable_at_start.iter().filter(|u| u.beyond_table == beyond).count()).sum()
+    };
+    let roots = |n: usize| if n == 1 { "root" } else { "roots" };
+    let (inside, beyond) = (count(false), count(true));
+    if inside > 0 {
+        write!(s, "; {inside} {} unstable at the start of the range", roots(inside)).unwrap();
+    }
+    if beyond > 0 {
+        write!(s, "; {beyond} {} unstable at the start beyond the tabulated k (not flutter)", roots(beyond)).unwrap();
     }
     let status = reports.iter().fold(asero_model::Status::Converged, |w, (r, _)| w.worst(r.status));
     if !status.is_converged() {

@@ -18,7 +18,8 @@ fn have(program: &str) -> bool {
     Command::new(program).arg("--version").output().is_ok_and(|o| o.status.success())
 }
 
-/// The options of every case: the Edwards sections (SI) over their flutter speed.
+/// The options of every case: the Edwards sections (SI) over their flutter speed and their
+/// divergence (635 and 707 m/s), so the summary's divergence column is checked too.
 const CASE: [&str; 12] = [
     "flutter",
     "{}",
@@ -27,7 +28,7 @@ const CASE: [&str; 12] = [
     "--v-min",
     "30",
     "--v-max",
-    "600",
+    "800",
     "--lags",
     "4",
     "--no-pk-check",
@@ -87,19 +88,36 @@ fn batch_sh_runs_every_case_and_gathers_one_table() {
             .map(|f| f["velocity"].as_f64().unwrap())
             .fold(f64::INFINITY, f64::min);
         assert!(lowest.is_finite(), "{s} flutters in the range");
-        onsets.push(lowest);
+        let divergence = v["divergence"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|d| d["direction"] == "destabilizing")
+            .map(|d| d["velocity"].as_f64().unwrap())
+            .fold(f64::INFINITY, f64::min);
+        let inside = v["unstable_at_start"].as_array().unwrap().iter().filter(|u| u["beyond_table"] == false).count();
+        onsets.push((lowest, divergence, inside));
     }
     if !gathered {
         println!("summary not checked: neither jq nor python3 is installed");
     } else {
         let tsv = std::fs::read_to_string(results.join("summary.tsv")).unwrap();
         let rows: Vec<Vec<&str>> = tsv.lines().map(|l| l.split('\t').collect()).collect();
-        assert_eq!(rows[0], ["case", "status", "V_f", "f_Hz", "branch", "at"], "{tsv}");
+        assert_eq!(rows[0], ["case", "status", "V_f", "f_Hz", "branch", "at", "V_d", "unstable_at_start"], "{tsv}");
         assert_eq!(rows.len(), 3, "{tsv}");
-        for ((row, s), v) in rows[1..].iter().zip(samples).zip(&onsets) {
+        for ((row, s), (v, vd, unstable)) in rows[1..].iter().zip(samples).zip(&onsets) {
             assert!(row[0].ends_with(s), "{tsv}");
+            // Written from the JSON's own doubles (jq's and Python's shortest round-trip
+            // forms): equal to round-off.
             let read: f64 = row[2].parse().unwrap();
             assert!((read / v - 1.0).abs() < 1e-12, "{s}: {read} against the JSON's {v}");
+            if vd.is_finite() {
+                let read: f64 = row[6].parse().unwrap();
+                assert!((read / vd - 1.0).abs() < 1e-12, "{s}: V_d {read} against the JSON's {vd}");
+            } else {
+                assert_eq!(row[6], "none", "{tsv}");
+            }
+            assert_eq!(row[7], unstable.to_string(), "{tsv}");
         }
         assert!(stdout.contains("summary written to"), "{stdout}");
     }

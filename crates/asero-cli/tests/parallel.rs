@@ -138,9 +138,9 @@ fn several_models_print_what_each_prints_alone_in_the_order_given() {
 
 #[test]
 fn the_summary_names_divergence_unstable_roots_and_status_beside_flutter() {
-    // Four sample models on one sweep: the 2-DOF section diverges (V = sqrt 8), the 3-DOF
-    // section and the two-mode example have roots unstable at the start, and the two-mode
-    // example's run is flagged. Each summary row must say what that model's own JSON says:
+    // Three sample models on one sweep: the 2-DOF section diverges (V = sqrt 8), the 3-DOF
+    // section has roots unstable at the start beyond its tabulated k, the two-mode example
+    // one within it, and its run is flagged. Each summary row must say what that model's own JSON says:
     // a row reading "no flutter onset" alone for a model that diverges is the miss this
     // guards against.
     let names = ["typical-section-2dof.ron", "typical-section-3dof.ron", "two-mode-example.ron"];
@@ -170,17 +170,27 @@ fn the_summary_names_divergence_unstable_roots_and_status_beside_flutter() {
             }
             None => assert!(!row.contains("divergence"), "{row}"),
         }
-        let unstable = v["unstable_at_start"].as_array().unwrap().len();
-        assert_eq!(row.contains("unstable at the start"), unstable > 0, "{row}");
-        if unstable > 0 {
-            assert!(row.contains(&format!("; {unstable} root")), "{row}");
+        let roots = v["unstable_at_start"].as_array().unwrap();
+        let beyond = roots.iter().filter(|u| u["beyond_table"] == true).count();
+        let inside = roots.len() - beyond;
+        let plural = |n: usize| if n == 1 { "root" } else { "roots" };
+        assert_eq!(row.contains("unstable at the start of the range"), inside > 0, "{row}");
+        assert_eq!(row.contains("unstable at the start beyond the tabulated k"), beyond > 0, "{row}");
+        if inside > 0 {
+            assert!(
+                row.contains(&format!("; {inside} {} unstable at the start of the range", plural(inside))),
+                "{row}"
+            );
+        }
+        if beyond > 0 {
+            assert!(row.contains(&format!("; {beyond} {} unstable at the start beyond", plural(beyond))), "{row}");
         }
         let status = v["status"].as_str().unwrap();
         assert_eq!(row.contains(&format!("; status {status}")), status != "converged", "{row}");
     }
     // The sample models show each kind of note at least once, so none of the checks above
     // is vacuous.
-    for note in ["; divergence at V = ", "unstable at the start", "; status flagged"] {
+    for note in ["; divergence at V = ", "start of the range", "beyond the tabulated k", "; status flagged"] {
         assert!(rows.iter().any(|r| r.contains(note)), "{note}: {s}");
     }
 }
