@@ -685,6 +685,19 @@ fn divergence_name(d: &DivergencePoint) -> String {
 }
 
 impl FlutterReport {
+    /// The warnings written to stderr beside `--json`, whose stdout is the JSON alone: the
+    /// roots unstable at the start (stderr with the text too) and the p-k real roots no
+    /// branch follows (in the text's own lines otherwise). The JSON holds both
+    /// (`unstable_at_start`, `untracked`); these make sure a script's user sees them.
+    pub fn json_warnings(&self) -> Vec<String> {
+        let [velocity_unit, _, pressure_unit] = self.units;
+        let (speed_unit, q_unit) = (unit_suffix(velocity_unit), unit_suffix(pressure_unit));
+        unstable_warning(&self.unstable_at_start, "the system", self.method)
+            .into_iter()
+            .chain(self.untracked.iter().flatten().map(|u| untracked_line(u, &speed_unit, &q_unit)))
+            .collect()
+    }
+
     /// The checks of the report, each with the name of its point.
     fn checks(&self) -> impl Iterator<Item = (String, &Option<PkCheckReport>)> {
         let f = self.flutter.iter().filter_map(|c| Some((flutter_name(&c.point), c.pk_check.as_ref()?)));
@@ -819,11 +832,14 @@ fn finish(
 /// `vgf`: the text also prints the V-g-f table (`--vgf`; JSON always has it).
 pub fn print_report(report: &FlutterReport, json: bool, vgf: bool, plotted: &[PathBuf]) -> std::io::Result<()> {
     use crate::terminal;
+    if json {
+        for w in report.json_warnings() {
+            terminal::errln(&w)?;
+        }
+        return terminal::outln(&serde_json::to_string_pretty(report).expect("a flutter report serializes"));
+    }
     if let Some(w) = unstable_warning(&report.unstable_at_start, "the system", report.method) {
         terminal::errln(&w)?;
-    }
-    if json {
-        return terminal::outln(&serde_json::to_string_pretty(report).expect("a flutter report serializes"));
     }
     terminal::out(&report.text())?;
     if vgf {

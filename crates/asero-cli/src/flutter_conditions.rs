@@ -142,6 +142,7 @@ impl Outcome {
                 Ok(announce_loci(args.json, loci.iter())?)
             }
             Outcome::Conditions { .. } if args.json => {
+                self.json_warnings()?;
                 let text = serde_json::to_string_pretty(&self.json()).expect("flutter reports serialize");
                 Ok(crate::terminal::outln(&text)?)
             }
@@ -162,19 +163,27 @@ impl Outcome {
     }
 
     /// The warnings [`Outcome::print`] writes to stderr with `--json` (roots unstable at
-    /// the start, matched points that are not a clean match), for a run that writes this
-    /// model's JSON itself.
+    /// the start, p-k real roots no branch follows, each under its flight condition's
+    /// header where there are several; matched points that are not a clean match), for a
+    /// run that writes this model's JSON itself.
     pub fn json_warnings(&self) -> Result<()> {
         match self {
             Outcome::One { report, .. } => {
-                if let Some(w) =
-                    crate::flutter_cmd::unstable_warning(&report.unstable_at_start, "the system", report.method)
-                {
+                for w in report.json_warnings() {
                     crate::terminal::errln(&w)?;
                 }
                 Ok(())
             }
-            Outcome::Conditions { .. } => Ok(()),
+            Outcome::Conditions { list, reports, model, .. } => {
+                for (c, r) in list.iter().zip(reports) {
+                    for w in r.json_warnings() {
+                        // `warning: Mach 0.8, altitude 5 km …: the system is …`.
+                        let (kind, rest) = w.split_once(": ").unwrap_or(("warning", &w));
+                        crate::terminal::errln(&format!("{kind}: {}: {rest}", c.header(model.units)))?;
+                    }
+                }
+                Ok(())
+            }
             Outcome::Matched(m) => m.warnings(),
         }
     }

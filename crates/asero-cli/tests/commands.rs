@@ -159,6 +159,10 @@ fn a_pk_root_on_no_branch_is_reported_and_flags() {
         warning[0]
     );
     assert_eq!((&u["re"], &u["within"]), (&serde_json::Value::Null, &serde_json::Value::Null), "refined: {u}");
+    // With --json, whose stdout is the JSON alone, the same warning goes to stderr: a
+    // script's user sees it too.
+    let on_stderr: Vec<&str> = err.lines().filter(|l| l.starts_with("warning: the divergence onset at q = ")).collect();
+    assert_eq!(on_stderr, warning, "{err}");
 }
 
 /// Every step accepted as ambiguous is listed (JSON `ambiguous`, text `ambiguous step:`)
