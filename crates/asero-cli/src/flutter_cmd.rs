@@ -469,6 +469,21 @@ impl FlutterReport {
                     .unwrap();
                     continue;
                 }
+                Exclusion::AtDivergence { omega } => {
+                    writeln!(
+                        s,
+                        "not flutter: branch {} changes damping sign at V = {}{speed_unit}, q = {}{q_unit} at omega = {} \
+                         rad/s (k = {}), far below every structural frequency, in the step where a real root crosses \
+                         p = 0: the divergence there (listed above), not an oscillation",
+                        e.branch,
+                        sig(e.velocity),
+                        sig(e.q),
+                        sig(omega),
+                        sig(e.k)
+                    )
+                    .unwrap();
+                    continue;
+                }
                 Exclusion::DirectionUndetermined => {
                     writeln!(
                         s,

@@ -27,6 +27,14 @@ pub enum Exclusion {
     /// did not, so no real root crossed `p = 0` there (the branch jumped between roots, or two
     /// real roots in the right half plane met).
     NoZeroCrossing,
+    /// p-k: an oscillatory root crossing at a frequency below the in-vacuo floor (`10⁻³` of
+    /// the largest in-vacuo root) in a step where the zero-root determinant changes sign:
+    /// the divergence a real root makes there (reported as such), seen by a branch whose
+    /// slow pair the `k`-dependence of `Q` near `k = 0` split off two roots near `p = 0`.
+    AtDivergence {
+        /// The frequency of the crossing root, rad/s.
+        omega: f64,
+    },
 }
 
 /// A sign change of the damping that is not reported as flutter or divergence.

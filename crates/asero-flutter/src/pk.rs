@@ -94,7 +94,9 @@
 //! followed by a stabilizing one on the same branch records the latter in
 //! `restabilizes_at_q` (a hump mode). A crossing whose points were beyond the table or
 //! did not converge is not called flutter: it is listed in [`PkResult::excluded`] with its
-//! reason. No crossing in the range is an ordinary result (empty lists). Sign changes
+//! reason; so is an oscillatory crossing slower than the in-vacuo floor in a step where a
+//! real root crosses `p = 0` ([`Exclusion::AtDivergence`]: that divergence, seen by a
+//! branch on a slow pair). No crossing in the range is an ordinary result (empty lists). Sign changes
 //! within one step of the grid that return within the same step are not seen: choose
 //! `steps` accordingly.
 //!
@@ -1441,6 +1443,22 @@ pub fn pk_flutter(model: &Model, sweep: Sweep, settings: &PkSettings) -> Result<
                 }
                 RootKind::Oscillatory => {
                     let omega = root.value.im.abs();
+                    // A pair far slower than any structural root, crossing in a step where a
+                    // real root crosses p = 0 (the determinant changes sign), is that
+                    // divergence seen by this branch, not flutter: near p = 0 the
+                    // k-dependence of Q pairs the diverging root with another near zero (a
+                    // free roll's). The fighter wing at density 0.1 to 12,000 m/s: elastic_6
+                    // "fluttered" at 0.094 rad/s, k = 1.2e-5, 341 Pa after the roll's
+                    // divergence at 6,061,558 Pa, where the state space has the divergence
+                    // alone (helper-44). The floor is 1e-3 of the largest in-vacuo root;
+                    // the slowest flutter of the sample models, elastic_5 there at 2.9
+                    // rad/s (the state space has it too), lies above it.
+                    if omega < floor && d[j] * d[j + 1] < 0.0 {
+                        let k = omega * model.semichord / c.velocity;
+                        let reason = Exclusion::AtDivergence { omega };
+                        excluded.push(ExcludedCrossing { q: c.q, velocity: c.velocity, k, branch: label, reason });
+                        continue;
+                    }
                     flutter.push(FlutterPoint {
                         q: c.q,
                         omega,

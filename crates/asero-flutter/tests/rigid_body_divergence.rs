@@ -36,7 +36,18 @@ fn criterion(model: &asero_model::Model, r: Option<usize>, velocity: f64, q: f64
 /// The roots of the criterion in `(0, q_max)`: a scan of 400 steps for sign changes, then
 /// bisection of each to round-off.
 fn criterion_roots(model: &asero_model::Model, r: Option<usize>, velocity: f64, q_max: f64) -> Vec<f64> {
-    let f = |q: f64| criterion(model, r, velocity, q);
+    criterion_roots_along(model, r, |_| velocity, q_max)
+}
+
+/// [`criterion_roots`] along a sweep whose speed at `q` is `speed(q)` (a speed sweep at
+/// fixed density: `V = sqrt(2 q / rho)`).
+fn criterion_roots_along(
+    model: &asero_model::Model,
+    r: Option<usize>,
+    speed: impl Fn(f64) -> f64,
+    q_max: f64,
+) -> Vec<f64> {
+    let f = |q: f64| criterion(model, r, speed(q), q);
     let grid: Vec<f64> = (1..=400).map(|i| q_max * f64::from(i) / 400.0).collect();
     let changes = grid.windows(2).filter(|w| f(w[0]).signum() != f(w[1]).signum());
     changes
@@ -210,4 +221,36 @@ fn a_tracked_divergence_is_refined_on_the_determinant() {
     // The criterion's damping read at k = 0.02 against the spline's limit at k = 0 (the first
     // test's 0.06 %): 1e-3 bounds it; the grid's step is 1e4 Pa, 27 % of the point.
     assert!((end.q / first - 1.0).abs() < 1e-3, "p-k {} against the criterion's {first}", end.q);
+}
+
+/// At density 0.1 to 12,000 m/s the roll's untracked root diverges at 6.06e6 Pa, and the
+/// branch of elastic_6 there follows a pair of 0.094 rad/s (k = 1.2e-5) whose damping
+/// changes sign 341 Pa later: near `p = 0` the k-dependence of `Q` pairs the diverging root
+/// with another near zero. The state space has the divergence alone. That crossing is the
+/// divergence seen by a slow branch, not flutter: it is listed in `excluded`
+/// (`AtDivergence`), and the divergences are the criterion's zeros along the sweep
+/// (helper-44's find: it had been a flutter onset).
+#[test]
+fn a_slow_pair_at_a_divergence_is_not_flutter() {
+    use asero_flutter::pk::{Exclusion, PkSettings, pk_flutter};
+    let model = asero_model::Model::from_ron_str(include_str!("../../../fixtures/fighter-wing.ron")).unwrap();
+    let (density, v_max) = (0.1, 12000.0);
+    let sweep = Sweep::Velocity { density, v_min: 600.0, v_max };
+    let pk = pk_flutter(&model, sweep, &PkSettings::default()).unwrap();
+    let reference =
+        criterion_roots_along(&model, Some(0), |q| (2.0 * q / density).sqrt(), 0.5 * density * v_max * v_max);
+    let onsets: Vec<f64> = pk.divergence.iter().map(|d| d.q).collect();
+    assert_eq!(onsets.len(), reference.len(), "p-k {:?} against the criterion's {reference:?}", pk.divergence);
+    for (q, r) in onsets.iter().zip(&reference) {
+        // As in the 30 m/s test: the reference's damping column read at k = 0.02.
+        assert!((q / r - 1.0).abs() < 1e-3, "p-k {q} against the criterion's {r}");
+    }
+    let slow: Vec<_> = pk.flutter.iter().filter(|f| f.omega < 1.0).collect();
+    assert!(slow.is_empty(), "no flutter far below every structural frequency: {slow:?}");
+    let at: Vec<_> = pk.excluded.iter().filter(|e| matches!(e.reason, Exclusion::AtDivergence { .. })).collect();
+    let [e] = at.as_slice() else { panic!("one crossing at the divergence: {:?}", pk.excluded) };
+    let last = onsets.last().unwrap();
+    // In the divergence's sweep step: 341 Pa in 6.06e6.
+    assert!((e.q / last - 1.0).abs() < 1e-3, "{e:?} at the divergence {last}");
+    assert_eq!(e.branch, "elastic_6");
 }
