@@ -187,6 +187,25 @@ fn untracked_line(u: &asero_flutter::pk::UntrackedRoot, speed_unit: &str, q_unit
                  any, by its damping) changes sign while no tracked root crosses zero, and by eigen-solves at k = 0",
             )
         }
+        UntrackedKind::DivergenceInAmbiguousStep { direction } => {
+            let at = match u.within {
+                None => format!("at q = {}{q_unit}", sig(u.q)),
+                Some([a, b]) => format!(
+                    "between q = {} and {}{q_unit} (not refined: the determinant is not finite inside the step)",
+                    sig(a),
+                    sig(b)
+                ),
+            };
+            return format!(
+                "warning: the divergence {} {at}, V = {}{speed_unit} (its eigenvector mostly {}) lies in a step the \
+                 p-k tracking accepted as ambiguous, where no branch's crossing shows it: found where the p-k \
+                 equations' determinant at p = 0 (of K - q Re Q(0); a rigid-body mode's column, if any, by its \
+                 damping) changes sign, and by eigen-solves at k = 0 on either side; the V-g-f table does not show it",
+                if direction == Direction::Destabilizing { "onset" } else { "end" },
+                sig(u.velocity),
+                u.branch
+            );
+        }
         UntrackedKind::UnstableAtStart => (
             format!("the real root p = {} 1/s unstable at the start", sig(u.re.unwrap_or(f64::NAN))),
             "found by an eigen-solve at k = 0 at the first point",

@@ -108,10 +108,12 @@
 //! odd exactly when `det M` and the zero-root determinant (`T(0)` with each rigid-body
 //! column the aerodynamics do not stiffen divided by `p`) differ in sign. One eigen-solve
 //! of `A(0)` at the first point lists the untracked roots already unstable there; across a
-//! step where the determinant changes sign while the tracked roots' parity does not (a
-//! step the tracking accepted as ambiguous left out: it flags the status already), an
+//! step where the determinant changes sign while the tracked roots' parity does not, an
 //! eigen-solve on each side tells an onset from an end, and the crossing is refined on
-//! the determinant by Brent's method. They are reported in `divergence` and
+//! the determinant by Brent's method. In a step the tracking accepted as ambiguous (whose
+//! branches may have swapped roots) the parity says nothing: there a sign change with no
+//! branch's crossing inside is reported from every unstable real root's count on either
+//! side ([`UntrackedKind::DivergenceInAmbiguousStep`]). They are reported in `divergence` and
 //! `unstable_at_start`, each also in [`PkResult::untracked`], and flag the status
 //! ([`PkDiagnostics::untracked_real_roots`]). Two crossings within one step (untracked,
 //! or one of each) cancel in the determinant and are not seen, as two tracked ones
@@ -416,6 +418,15 @@ pub enum UntrackedKind {
         /// Onset or end.
         direction: Direction,
     },
+    /// A divergence crossing inside a step the tracking accepted as ambiguous, where no
+    /// branch's crossing shows it: at the zero-root determinant's sign change (refined),
+    /// onset or end by the count of every unstable real root on either side. (The branches
+    /// of such a step may have swapped roots, so their parity cannot tell a tracked
+    /// crossing from an untracked one; the determinant needs no tracking.)
+    DivergenceInAmbiguousStep {
+        /// Onset or end.
+        direction: Direction,
+    },
     /// Unstable at the first point of the sweep.
     UnstableAtStart,
 }
@@ -610,12 +621,13 @@ impl<'m> PkSystem<'m> {
     }
 
     /// The real roots of `A(0)` at `cond` in the right half plane (beyond
-    /// [`crate::START_TOLERANCE`]) that no root of `step` equals (to `10⁻⁶` relative), each
-    /// with the mode of the largest share `|ξ_i|² M_ii` of its eigenvector, smallest first.
+    /// [`crate::START_TOLERANCE`]) that no root of `step` equals (to `10⁻⁶` relative; with
+    /// `step` `None`, every one), each with the mode of the largest share `|ξ_i|² M_ii` of
+    /// its eigenvector, smallest first.
     fn untracked_at(
         &self,
         cond: FlightCondition,
-        step: &tracking::Step<PkExtra>,
+        step: Option<&tracking::Step<PkExtra>>,
         solves: &mut usize,
     ) -> Vec<(f64, String)> {
         let qat = self.q.eval(0.0).expect("k = 0 lies in every validated table range");
@@ -623,8 +635,9 @@ impl<'m> PkSystem<'m> {
         // in-vacuo scale (an absolute 1e-6 of it took the fighter wing's diverging root,
         // 1e-7 1/s at 0.1 Pa past the crossing, for the roll's persistent zero, which the
         // deflation below has removed).
-        let tracked =
-            |p: Complex64| step.roots.iter().any(|r| (r.value - p).norm() <= 1e-6 * p.norm() + 1e-12 * self.floor);
+        let tracked = |p: Complex64| {
+            step.is_some_and(|st| st.roots.iter().any(|r| (r.value - p).norm() <= 1e-6 * p.norm() + 1e-12 * self.floor))
+        };
         // A persistent-zero mode's displacement column of `A(0)` is zero (its stiffness and
         // `Re Q(0)` columns are), so `A(0)` is block triangular with that state's `0` apart:
         // the other roots are those of `A(0)` without its row and column, exactly. Kept in,
@@ -1474,16 +1487,19 @@ pub fn pk_flutter(model: &Model, sweep: Sweep, settings: &PkSettings) -> Result<
         }
     }
     let mut unstable_at_start = unstable_at_start;
-    let untracked = untracked_real_roots(sys, &sweep, &steps, (&det, &d), settings, &mut counts.eigen_solves);
+    let tracked: Vec<f64> = divergence.iter().map(|d: &DivergencePoint| d.q).collect();
+    let untracked = untracked_real_roots(sys, &sweep, &steps, (&det, &d), &tracked, settings, &mut counts.eigen_solves);
     for u in &untracked {
         match u.kind {
-            UntrackedKind::Divergence { direction } => divergence.push(DivergencePoint {
-                q: u.q,
-                velocity: u.velocity,
-                density: u.density,
-                branch: u.branch.clone(),
-                direction,
-            }),
+            UntrackedKind::Divergence { direction } | UntrackedKind::DivergenceInAmbiguousStep { direction } => {
+                divergence.push(DivergencePoint {
+                    q: u.q,
+                    velocity: u.velocity,
+                    density: u.density,
+                    branch: u.branch.clone(),
+                    direction,
+                })
+            }
             UntrackedKind::UnstableAtStart => {
                 unstable_at_start.push(UnstableRoot::new(&u.branch, u.re.unwrap_or(0.0), 0.0, 0.0, false))
             }
@@ -1528,7 +1544,9 @@ pub fn pk_flutter(model: &Model, sweep: Sweep, settings: &PkSettings) -> Result<
 /// a root within [`START_TOLERANCE`] of the axis is round-off and not counted), and the
 /// crossing is refined by Brent's method on the determinant (polynomial in the swept
 /// parameter: no pole can fake a sign change). A tracked and an untracked root crossing in
-/// one step cancel, as two untracked ones do; steps accepted as ambiguous are left out.
+/// one step cancel, as two untracked ones do. In a step accepted as ambiguous, a sign change
+/// with no tracked divergence (`tracked`, their `q`) inside is counted on every unstable
+/// real root instead ([`UntrackedKind::DivergenceInAmbiguousStep`]).
 /// `det` is that determinant along the sweep, `d` its value at each point of `steps`.
 ///
 /// [`START_TOLERANCE`]: crate::START_TOLERANCE
@@ -1537,6 +1555,7 @@ fn untracked_real_roots(
     sweep: &Sweep,
     steps: &[tracking::Step<PkExtra>],
     (det, d): (&dyn Fn(f64) -> f64, &[f64]),
+    tracked: &[f64],
     settings: &PkSettings,
     solves: &mut usize,
 ) -> Vec<UntrackedRoot> {
@@ -1545,7 +1564,9 @@ fn untracked_real_roots(
             |r: &&Root<PkExtra>| kind_of(r.value) == RootKind::Real && unstable(r.value.re, r.value.norm(), sys.floor);
         st.roots.iter().filter(unstable_real).count() % 2 == 1
     };
-    let untracked = |j: usize, solves: &mut usize| sys.untracked_at(sweep.condition(steps[j].s), &steps[j], solves);
+    let untracked =
+        |j: usize, solves: &mut usize| sys.untracked_at(sweep.condition(steps[j].s), Some(&steps[j]), solves);
+    let every = |j: usize, solves: &mut usize| sys.untracked_at(sweep.condition(steps[j].s), None, solves);
     let entry = |s_at: f64, re: Option<f64>, branch: String, kind: UntrackedKind, within: Option<[f64; 2]>| {
         let c = sweep.condition(s_at);
         UntrackedRoot { q: c.q, velocity: c.velocity, density: c.density, re, branch, kind, within }
@@ -1564,17 +1585,37 @@ fn untracked_real_roots(
         // branches' parity changes and the determinant's does not, two real roots in the
         // right half plane met or split there, one of them a branch's: no crossing of zero
         // (helper-43: reading that as one made false divergences on four samples).
-        // A step the tracking accepted as ambiguous is left out: its branches may have
-        // swapped roots, so their parity says nothing, and the step flags the status already
-        // (the 2-DOF section at 100 from q = 0 to 1000: a branch taking the untracked root
-        // there read as an untracked divergence end beside the tracked onset at q = 4).
+        // In a step the tracking accepted as ambiguous the branches may have swapped roots,
+        // so their parity says nothing (the 2-DOF section at 100 from q = 0 to 1000: a branch
+        // taking the untracked root there read as an untracked divergence end beside the
+        // tracked onset at q = 4); only the determinant is read there (below).
         let (d0, d1) = (d[j], d[j + 1]);
         let sign_change = d0.is_finite() && d1.is_finite() && d0 * d1 < 0.0;
-        if !sign_change || steps[j + 1].ambiguous() || tracked_odd(&steps[j]) != tracked_odd(&steps[j + 1]) {
+        if !sign_change {
             continue;
         }
-        // The untracked count on either side tells an onset from an end.
-        let (before, after) = (untracked(j, solves), untracked(j + 1, solves));
+        let (a, z) = (steps[j].s, steps[j + 1].s);
+        let ambiguous = steps[j + 1].ambiguous();
+        // In an ambiguous step the determinant still counts: a real root crossed zero there.
+        // Where no branch's crossing in the step shows it (a tracked divergence is refined on
+        // the same determinant, so it lies inside), it is reported from every unstable real
+        // root's count on either side (fighter wing at 30 m/s to 1e8 Pa, the Goland wing at
+        // 100 ft/s to 1e7, the 2-DOF section at 100 to 30,000: divergences the state space
+        // finds, missing from p-k; helper-44).
+        let (qa, qz) = (sweep.condition(a).q, sweep.condition(z).q);
+        if ambiguous && tracked.iter().any(|t| (qa.min(qz)..=qa.max(qz)).contains(t)) {
+            continue;
+        }
+        if !ambiguous && tracked_odd(&steps[j]) != tracked_odd(&steps[j + 1]) {
+            continue;
+        }
+        // The count on either side (untracked roots, or in an ambiguous step every one)
+        // tells an onset from an end.
+        let (before, after) = if ambiguous {
+            (every(j, solves), every(j + 1, solves))
+        } else {
+            (untracked(j, solves), untracked(j + 1, solves))
+        };
         if after.len() == before.len() {
             // A root within the round-off tolerance of the axis at an end: nothing to report.
             continue;
@@ -1584,15 +1625,15 @@ fn untracked_real_roots(
         // The crossing root is the one nearest zero on the unstable side.
         let branch = roots[0].1.clone();
         let direction = if onset { Direction::Destabilizing } else { Direction::Stabilizing };
-        let kind = UntrackedKind::Divergence { direction };
-        let (a, z) = (steps[j].s, steps[j + 1].s);
+        let kind = if ambiguous {
+            UntrackedKind::DivergenceInAmbiguousStep { direction }
+        } else {
+            UntrackedKind::Divergence { direction }
+        };
         out.push(match brent(det, a, z, d0, d1, settings.refine_tolerance, MAX_BRENT).filter(|r| r.converged) {
             Some(r) => entry(r.x, None, branch, kind, None),
             // Not converged (the determinant not finite inside the step): the step.
-            None => {
-                let (qa, qz) = (sweep.condition(a).q, sweep.condition(z).q);
-                entry(steps[side].s, None, branch, kind, Some([qa.min(qz), qa.max(qz)]))
-            }
+            None => entry(steps[side].s, None, branch, kind, Some([qa.min(qz), qa.max(qz)])),
         });
     }
     out

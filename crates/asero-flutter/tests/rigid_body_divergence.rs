@@ -47,8 +47,13 @@ fn criterion_roots_along(
     speed: impl Fn(f64) -> f64,
     q_max: f64,
 ) -> Vec<f64> {
-    let f = |q: f64| criterion(model, r, speed(q), q);
     let grid: Vec<f64> = (1..=400).map(|i| q_max * f64::from(i) / 400.0).collect();
+    roots_on(|q| criterion(model, r, speed(q), q), &grid)
+}
+
+/// The roots of `f` between the points of `grid`: its sign changes, each bisected to
+/// round-off.
+fn roots_on(f: impl Fn(f64) -> f64, grid: &[f64]) -> Vec<f64> {
     let changes = grid.windows(2).filter(|w| f(w[0]).signum() != f(w[1]).signum());
     changes
         .map(|w| {
@@ -253,4 +258,46 @@ fn a_slow_pair_at_a_divergence_is_not_flutter() {
     // In the divergence's sweep step: 341 Pa in 6.06e6.
     assert!((e.q / last - 1.0).abs() < 1e-3, "{e:?} at the divergence {last}");
     assert_eq!(e.branch, "elastic_6");
+}
+
+/// A step the p-k tracking accepted as ambiguous may hold a divergence no branch's crossing
+/// shows; the zero-root determinant needs no tracking, so its sign change there is reported
+/// (`DivergenceInAmbiguousStep`). Before, these were missing from p-k while the state space
+/// had them (helper-44): the 2-DOF section at 100 to q = 30,000 (its divergence at q = 4
+/// inside one ambiguous step), the Goland wing at 100 ft/s to 1e8 (the first of three), the
+/// fighter wing at 30 m/s to 1e8 Pa (702,000 Pa). The reference: the criterion's zeros on
+/// a logarithmic grid, 1 to q_max (the ranges span eight decades).
+#[test]
+fn a_divergence_inside_an_ambiguous_step_is_reported() {
+    use asero_flutter::pk::{PkSettings, UntrackedKind, pk_flutter};
+    let section = asero_aero::Samples::typical_section_2dof();
+    let goland = asero_model::Model::from_ron_str(include_str!("../../../fixtures/goland.ron")).unwrap();
+    let wing = asero_model::Model::from_ron_str(include_str!("../../../fixtures/fighter-wing.ron")).unwrap();
+    // The tolerances: no rigid-body column, the same determinant as p-k's (1e-9, the
+    // refinement's round-off); the wing's roll column read at k = 0.02 (1e-3, the 30 m/s
+    // test's bound), for its first root, the one the ambiguous step held.
+    let cases = [
+        (section, None, 100.0, 3e4_f64, 1e-9, None),
+        (goland, None, 100.0, 1e8, 1e-9, None),
+        (wing, Some(0), 30.0, 1e8, 1e-3, Some(1)),
+    ];
+    for (model, r, velocity, q_max, tolerance, first) in cases {
+        let grid: Vec<f64> = (0..=4000).map(|i| q_max.powf(f64::from(i) / 4000.0)).collect();
+        let mut reference = roots_on(|q| criterion(&model, r, velocity, q), &grid);
+        if let Some(n) = first {
+            reference.truncate(n);
+        }
+        let pk =
+            pk_flutter(&model, Sweep::DynamicPressure { velocity, q_min: 0.0, q_max }, &PkSettings::default()).unwrap();
+        let found: Vec<f64> = pk.divergence.iter().map(|d| d.q).take(reference.len()).collect();
+        assert_eq!(found.len(), reference.len(), "{}: p-k {:?}, criterion {reference:?}", model.name, pk.divergence);
+        for (q, r) in found.iter().zip(&reference) {
+            assert!((q / r - 1.0).abs() < tolerance, "{}: p-k {q} against the criterion's {r}", model.name);
+        }
+        let inside: Vec<_> =
+            pk.untracked.iter().filter(|u| matches!(u.kind, UntrackedKind::DivergenceInAmbiguousStep { .. })).collect();
+        assert!(!inside.is_empty(), "{}: found in an ambiguous step: {:?}", model.name, pk.untracked);
+        assert_eq!(pk.status, asero_model::Status::Flagged.worst(pk.status), "an ambiguous step flags the run");
+        assert!(!pk.status.is_converged());
+    }
 }
