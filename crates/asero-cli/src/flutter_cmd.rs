@@ -142,11 +142,20 @@ pub struct Checked<P> {
     /// `lag 1` for HA145B's `mode 1`); absent otherwise.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub tracked_branch: Option<String>,
+    /// Divergence: the strain-energy share of the mode that names the point in its static
+    /// deformation (below one half, [`asero_flutter::MIN_SHARE`], the deformation is mixed
+    /// and the mode holds the most of it); absent where the point is not named by its mode
+    /// (a closed loop).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub deformation_share: Option<f64>,
 }
 
 impl<P: Clone> Checked<P> {
     fn unchecked(points: &[P]) -> Vec<Checked<P>> {
-        points.iter().map(|p| Checked { point: p.clone(), pk_check: None, tracked_branch: None }).collect()
+        points
+            .iter()
+            .map(|p| Checked { point: p.clone(), pk_check: None, tracked_branch: None, deformation_share: None })
+            .collect()
     }
 }
 
@@ -155,10 +164,11 @@ impl<P: Clone> Checked<P> {
 /// tracked branch's name is kept in `tracked_branch` where it differs.
 fn name_divergence(model: &Model, points: &mut [Checked<DivergencePoint>]) {
     for d in points {
-        if let Some(m) = asero_flutter::divergence_mode(model, d.point.q)
-            && m.name != d.point.branch
-        {
-            d.tracked_branch = Some(std::mem::replace(&mut d.point.branch, m.name));
+        if let Some(m) = asero_flutter::divergence_mode(model, d.point.q, d.point.velocity) {
+            d.deformation_share = Some(m.share);
+            if m.name != d.point.branch {
+                d.tracked_branch = Some(std::mem::replace(&mut d.point.branch, m.name));
+            }
         }
     }
 }
@@ -368,9 +378,14 @@ impl FlutterReport {
         // says `model units` once).
         let [velocity_unit, _, pressure_unit] = self.units;
         let (speed_unit, q_unit) = (unit_suffix(velocity_unit), unit_suffix(pressure_unit));
-        for Checked { point: d, tracked_branch, .. } in &self.divergence {
+        for Checked { point: d, tracked_branch, deformation_share, .. } in &self.divergence {
             let what = if d.direction == Direction::Destabilizing { "onset" } else { "end" };
-            let tracked = tracked_branch.as_ref().map_or(String::new(), |t| format!(" (tracked as {t})"));
+            let mixed = deformation_share
+                .filter(|&s| s < asero_flutter::MIN_SHARE)
+                .map(|s| format!("mixed deformation: {:.0} % of its strain energy", 100.0 * s));
+            let tracked = tracked_branch.as_ref().map(|t| format!("tracked as {t}"));
+            let notes: Vec<String> = mixed.into_iter().chain(tracked).collect();
+            let tracked = if notes.is_empty() { String::new() } else { format!(" ({})", notes.join("; ")) };
             writeln!(
                 s,
                 "divergence {what}: branch {}{tracked} at q = {}{q_unit}, V = {}{speed_unit}",

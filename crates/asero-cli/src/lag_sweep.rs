@@ -176,7 +176,7 @@ fn flutter_of(model: &Model, fit: &Fit, sweep: Sweep, entry: &mut LagFit) -> Res
     let r = flutter_search(&asm, sweep, &LocusSettings::default())?;
     entry.search_status = Some(r.status);
     entry.divergence = r.divergence.iter().find(|d| d.direction == Direction::Destabilizing).map(|d| {
-        let mode = asero_flutter::divergence_mode(model, d.q).map(|m| m.name).filter(|m| *m != d.branch);
+        let mode = asero_flutter::divergence_mode(model, d.q, d.velocity).map(|m| m.name).filter(|m| *m != d.branch);
         LagDivergence {
             branch: mode.clone().unwrap_or_else(|| d.branch.clone()),
             tracked_branch: mode.map(|_| d.branch.clone()),

@@ -148,7 +148,12 @@ fn a_pk_root_on_no_branch_is_reported_and_flags() {
     assert_eq!(v["diagnostics"]["untracked_real_roots"], 1);
     let (u, d) = (&v["untracked"][0], &v["divergence"][0]);
     assert_eq!(u["kind"]["divergence"]["direction"], "destabilizing", "{u}");
-    assert_eq!((&u["q"], &u["branch"]), (&d["q"], &d["branch"]), "the same point: {u} {d}");
+    // The same point; the divergence is named by its static deformation (mixed: the roll's
+    // column replaced by its damping, elastic_3 holds 44 % of its strain energy), the
+    // untracked entry by its eigenvector's largest kinetic share, the roll's.
+    assert_eq!((&u["q"], &u["branch"]), (&d["q"], &d["tracked_branch"]), "the same point: {u} {d}");
+    assert_eq!(d["branch"], "elastic_3", "{d}");
+    assert!(d["deformation_share"].as_f64().unwrap() < 0.5, "{d}");
     let (ok, text, _) = asero(&args);
     assert!(ok);
     let warning: Vec<&str> = text.lines().filter(|l| l.starts_with("warning: the divergence onset at q = ")).collect();

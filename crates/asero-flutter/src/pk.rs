@@ -587,13 +587,7 @@ impl<'m> PkSystem<'m> {
 
     fn find_persistent_zero_columns(&self) -> Vec<usize> {
         let Some(q0) = self.q.eval(0.0) else { return Vec::new() };
-        let n = self.n;
-        let largest =
-            (0..n).flat_map(|i| (0..n).map(move |j| (i, j))).fold(0.0f64, |a, (i, j)| a.max(q0.re[(i, j)].abs()));
-        asero_model::rigid_body_modes(self.model)
-            .into_iter()
-            .filter(|&j| (0..n).all(|i| q0.re[(i, j)].abs() <= 1e-12 * largest))
-            .collect()
+        crate::static_mode::persistent_zero_columns(self.model, &q0.re)
     }
 
     /// The p-k equations' condition for one more root at `p = 0` when the columns `zero`

@@ -44,7 +44,8 @@ fn sweep(
 
 /// The divergence points as `asero flutter --json` has them: each named by the structural
 /// mode of its static deformation (`asero_flutter::divergence_mode`, so that every method
-/// names it the same), the tracked branch's name kept as `tracked_branch` where it differs.
+/// names it the same) with that mode's `deformation_share`, the tracked branch's name kept
+/// as `tracked_branch` where it differs.
 fn divergence<'py>(
     py: Python<'py>,
     model: &Model,
@@ -53,11 +54,12 @@ fn divergence<'py>(
     let list = pyo3::types::PyList::empty(py);
     for d in points {
         let entry = convert::json(py, d)?;
-        if let Some(m) = asero_flutter::divergence_mode(model, d.q)
-            && m.name != d.branch
-        {
-            entry.set_item("branch", m.name)?;
-            entry.set_item("tracked_branch", &d.branch)?;
+        if let Some(m) = asero_flutter::divergence_mode(model, d.q, d.velocity) {
+            entry.set_item("deformation_share", m.share)?;
+            if m.name != d.branch {
+                entry.set_item("branch", m.name)?;
+                entry.set_item("tracked_branch", &d.branch)?;
+            }
         }
         list.append(entry)?;
     }
