@@ -507,8 +507,8 @@ impl FlutterReport {
                     writeln!(
                         s,
                         "not flutter: branch {} changes damping sign at V = {}{speed_unit}, q = {}{q_unit} at omega = {} \
-                         rad/s (k = {}), far below every structural frequency, in the step where a real root crosses \
-                         p = 0: the divergence there (listed above), not an oscillation",
+                         rad/s (k = {}), far below every structural frequency and the first tabulated k > 0, within 1 % \
+                         of q where a real root crosses p = 0: the divergence there (listed above), not an oscillation",
                         e.branch,
                         sig(e.velocity),
                         sig(e.q),

@@ -28,9 +28,10 @@ pub enum Exclusion {
     /// real roots in the right half plane met).
     NoZeroCrossing,
     /// p-k: an oscillatory root crossing at a frequency below the in-vacuo floor (`10⁻³` of
-    /// the largest in-vacuo root) in a step where the zero-root determinant changes sign:
-    /// the divergence a real root makes there (reported as such), seen by a branch whose
-    /// slow pair the `k`-dependence of `Q` near `k = 0` split off two roots near `p = 0`.
+    /// the largest in-vacuo root) and a `k` below a tenth of the first tabulated `k > 0`,
+    /// within 1 % in `q` of a zero of the zero-root determinant: the divergence a real root
+    /// makes there (reported as such), seen by a branch whose slow pair the `k`-dependence
+    /// of `Q` near `k = 0` split off two roots near `p = 0`.
     AtDivergence {
         /// The frequency of the crossing root, rad/s.
         omega: f64,

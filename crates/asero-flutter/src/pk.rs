@@ -94,9 +94,10 @@
 //! followed by a stabilizing one on the same branch records the latter in
 //! `restabilizes_at_q` (a hump mode). A crossing whose points were beyond the table or
 //! did not converge is not called flutter: it is listed in [`PkResult::excluded`] with its
-//! reason; so is an oscillatory crossing slower than the in-vacuo floor in a step where a
-//! real root crosses `p = 0` ([`Exclusion::AtDivergence`]: that divergence, seen by a
-//! branch on a slow pair). No crossing in the range is an ordinary result (empty lists). Sign changes
+//! reason (beyond the table also where the crossing root's own `k` is, as at `q = 0`);
+//! so is an oscillatory crossing slower than the in-vacuo floor, at a `k` deep below the
+//! first tabulated `k > 0`, within 1 % in `q` of where a real root crosses `p = 0`
+//! ([`Exclusion::AtDivergence`]: that divergence, seen by a branch on a slow pair). No crossing in the range is an ordinary result (empty lists). Sign changes
 //! within one step of the grid that return within the same step are not seen: choose
 //! `steps` accordingly.
 //!
@@ -408,6 +409,18 @@ pub struct UntrackedRoot {
     /// `None`: refined.
     pub within: Option<[f64; 2]>,
 }
+
+/// [`Exclusion::AtDivergence`]: a slow pair's crossing within this fraction of `q` of a
+/// zero of the zero-root determinant is at that divergence. Measured: 6e-5 on the fighter
+/// wing's case (density 0.1 to 12,000 m/s); a genuine flutter point shares its `q` with a
+/// divergence only by chance.
+const AT_DIVERGENCE_Q: f64 = 1e-2;
+
+/// [`Exclusion::AtDivergence`]: and at a `k` below this fraction of the first tabulated
+/// `k > 0`, deep in the gap where `Q` is interpolated from `k = 0` (the fighter wing's:
+/// 1.2e-5 against 0.02; the slowest genuine flutter of the sample sweeps, its elastic_5 at
+/// 6e-4, which the state space has too, lies away from any divergence).
+const AT_DIVERGENCE_K: f64 = 0.1;
 
 /// What an [`UntrackedRoot`] is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -1347,6 +1360,16 @@ pub fn pk_flutter(model: &Model, sweep: Sweep, settings: &PkSettings) -> Result<
     let zero = sys.persistent_zero_columns();
     let det = |s: f64| sys.zero_root_determinant(sweep.condition(s), zero);
     let d: Vec<f64> = steps.iter().map(|st| det(st.s)).collect();
+    // Its zeros (q), each step's sign change refined: where real roots cross p = 0.
+    let zeros: Vec<f64> = (0..steps.len() - 1)
+        .filter(|&j| d[j].is_finite() && d[j + 1].is_finite() && d[j] * d[j + 1] < 0.0)
+        .filter_map(|j| {
+            let r = brent(det, steps[j].s, steps[j + 1].s, d[j], d[j + 1], settings.refine_tolerance, MAX_BRENT)?;
+            r.converged.then(|| sweep.condition(r.x).q)
+        })
+        .collect();
+    // The first tabulated k above zero: below it Q is interpolated from k = 0.
+    let k_first = model.aero.tables.iter().map(|t| t.k).filter(|&k| k > 0.0).fold(f64::INFINITY, f64::min);
 
     // Crossings of Re p = 0, refined.
     let mut flutter = Vec::new();
@@ -1381,9 +1404,14 @@ pub fn pk_flutter(model: &Model, sweep: Sweep, settings: &PkSettings) -> Result<
             let preds = interpolate(a, z, s_star);
             let c = sweep.condition(s_star);
             let root = sys.solve(c, &preds, Some(b), refine, settings, &mut ws, &mut counts).swap_remove(b);
+            // Beyond the table also where the crossing root's own k is: at q = 0 the roots
+            // are the in-vacuo ones, solved without Q, so no status says so (the Goland wing
+            // at 100 ft/s: mode 2 "onset" at q = 0 with k = 2.87, the table ending at 1;
+            // helper-45).
             let beyond = [a.roots[b].extra.status, z.roots[b].extra.status, root.extra.status]
                 .into_iter()
-                .find_map(|st| if let PointStatus::BeyondTable { k_wanted } = st { Some(k_wanted) } else { None });
+                .find_map(|st| if let PointStatus::BeyondTable { k_wanted } = st { Some(k_wanted) } else { None })
+                .or((root.extra.k > sys.q.k_max()).then_some(root.extra.k));
             let label = model.modes[b].clone();
             let reason = if let Some(k_wanted) = beyond {
                 Some(Exclusion::BeyondTable { k_wanted })
@@ -1450,18 +1478,22 @@ pub fn pk_flutter(model: &Model, sweep: Sweep, settings: &PkSettings) -> Result<
                 }
                 RootKind::Oscillatory => {
                     let omega = root.value.im.abs();
-                    // A pair far slower than any structural root, crossing in a step where a
-                    // real root crosses p = 0 (the determinant changes sign), is that
+                    // A pair far slower than any structural root, at a k deep in the
+                    // untabulated gap below the first k > 0, crossing where a real root
+                    // crosses p = 0 (a zero of the determinant within 1 % in q), is that
                     // divergence seen by this branch, not flutter: near p = 0 the
-                    // k-dependence of Q pairs the diverging root with another near zero (a
-                    // free roll's). The fighter wing at density 0.1 to 12,000 m/s: elastic_6
-                    // "fluttered" at 0.094 rad/s, k = 1.2e-5, 341 Pa after the roll's
-                    // divergence at 6,061,558 Pa, where the state space has the divergence
-                    // alone (helper-44). The floor is 1e-3 of the largest in-vacuo root;
-                    // the slowest flutter of the sample models, elastic_5 there at 2.9
-                    // rad/s (the state space has it too), lies above it.
-                    if omega < floor && d[j] * d[j + 1] < 0.0 {
-                        let k = omega * model.semichord / c.velocity;
+                    // k-dependence of the interpolated Q pairs the diverging root with
+                    // another near zero (a free roll's). The fighter wing at density 0.1 to
+                    // 12,000 m/s: elastic_6 "fluttered" at 0.094 rad/s, k = 1.2e-5 (the
+                    // first k > 0 is 0.02), 341 Pa (6e-5) after the roll's divergence at
+                    // 6,061,558 Pa, where the state space has the divergence alone
+                    // (helper-44). All three tests are needed: a step can be wide, and
+                    // the 2-DOF section's textbook flutter at 0.65 rad/s, k = 0.30 (beside
+                    // a 1000 rad/s mode that sets the floor at 1 rad/s), shares a step with
+                    // its divergence on a sweep from 0.01 to 1e5 (helper-45).
+                    let k = omega * model.semichord / c.velocity;
+                    let near_zero = zeros.iter().any(|&qd| (qd - c.q).abs() <= AT_DIVERGENCE_Q * c.q);
+                    if omega < floor && k < AT_DIVERGENCE_K * k_first && near_zero {
                         let reason = Exclusion::AtDivergence { omega };
                         excluded.push(ExcludedCrossing { q: c.q, velocity: c.velocity, k, branch: label, reason });
                         continue;

@@ -298,6 +298,64 @@ fn a_divergence_inside_an_ambiguous_step_is_reported() {
             pk.untracked.iter().filter(|u| matches!(u.kind, UntrackedKind::DivergenceInAmbiguousStep { .. })).collect();
         assert!(!inside.is_empty(), "{}: found in an ambiguous step: {:?}", model.name, pk.untracked);
         assert_eq!(pk.status, asero_model::Status::Flagged.worst(pk.status), "an ambiguous step flags the run");
+        // No flutter at a k above the table, not even at q = 0 where the roots are the
+        // in-vacuo ones (helper-45: the Goland wing's mode 2 "onset" at q = 0, k = 2.87).
+        let k_max = model.aero.tables.iter().map(|t| t.k).fold(0.0, f64::max);
+        assert!(pk.flutter.iter().all(|f| f.k <= k_max), "{}: {:?}", model.name, pk.flutter);
         assert!(!pk.status.is_converged());
     }
+}
+
+/// The 2-DOF section's textbook flutter (0.65 rad/s, k = 0.30) beside its divergence, on a
+/// model with one more mode at 1000 rad/s that the air does not touch (which puts the p-k
+/// in-vacuo floor at 1 rad/s, above the flutter frequency), on a sweep wide enough that
+/// the flutter and the divergence share a step: flutter all the same, as without that mode
+/// (helper-45: the first form of the at-divergence rule, frequency and step only, threw
+/// it away). The k test (0.30 is far above the table's first k > 0) keeps it.
+#[test]
+fn a_genuine_flutter_beside_a_divergence_stays_flutter() {
+    use asero_flutter::pk::{Exclusion, PkSettings, pk_flutter};
+    let plain = asero_aero::Samples::typical_section_2dof();
+    let mut stiff = plain.clone();
+    let n = stiff.n_modes();
+    stiff.modes.push("stiff".into());
+    for (rows, diagonal) in [(&mut stiff.mass, 1.0), (&mut stiff.stiffness, 1e6)] {
+        for r in rows.iter_mut() {
+            r.push(0.0);
+        }
+        let mut last = vec![0.0; n + 1];
+        last[n] = diagonal;
+        rows.push(last);
+    }
+    for t in &mut stiff.aero.tables {
+        for part in [&mut t.re, &mut t.im] {
+            // Q's columns: the modes, then the gusts'.
+            for r in part.iter_mut() {
+                r.insert(n, 0.0);
+            }
+            let width = part[0].len();
+            part.push(vec![0.0; width]);
+        }
+    }
+    stiff.validate().unwrap();
+    let sweep = Sweep::Velocity { density: 1.0, v_min: 0.01, v_max: 1e5 };
+    let onsets = |m: &asero_model::Model| {
+        let r = pk_flutter(m, sweep, &PkSettings::default()).unwrap();
+        let at = r.excluded.iter().filter(|e| matches!(e.reason, Exclusion::AtDivergence { .. })).count();
+        let f: Vec<(String, f64)> = r
+            .flutter
+            .iter()
+            .filter(|f| f.direction == Direction::Destabilizing)
+            .map(|f| (f.branch.clone(), f.velocity))
+            .collect();
+        (f, at)
+    };
+    let (with, excluded) = onsets(&stiff);
+    let (without, _) = onsets(&plain);
+    assert_eq!(excluded, 0, "no crossing at a divergence: {with:?}");
+    let alpha = |list: &[(String, f64)]| list.iter().find(|(b, _)| b == "alpha").map(|f| f.1);
+    let (a, b) = (alpha(&with).expect("the alpha onset"), alpha(&without).expect("the alpha onset"));
+    // The inert mode changes nothing in the p-k equations of the others: the same point to
+    // the refinement's tolerance.
+    assert!((a / b - 1.0).abs() < 1e-6, "{a} against {b}");
 }
