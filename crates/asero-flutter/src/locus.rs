@@ -908,7 +908,13 @@ fn refine<F: SystemFamily + ?Sized>(
     let mut s = s0;
     let mut newton_converged = false;
     for _ in 0..settings.max_refine_iterations.min(30) {
-        let delta = 1e-6 * (hi - lo).max(p.abs() * 1e-3);
+        let mut delta = 1e-6 * (hi - lo).max(p.abs() * 1e-3);
+        // Never past half-way to zero, so that `p − δ` is a flight condition (`V > 0`)
+        // where a step spans decades: from V = 1e-6 to 1e8, `1e-6 (hi − lo)` reached V = 0
+        // and the search failed (helper-45).
+        if p > 0.0 {
+            delta = delta.min(0.5 * p);
+        }
         let (pp, pm) = (p + delta, (p - delta).max(0.0));
         let (sp, sm) = (matrix_at(pp)?, matrix_at(pm)?);
         let j = Mat::<c64>::from_fn(n + 1, n + 1, |r, k| match (r < n, k < n) {

@@ -247,3 +247,17 @@ fn real_lag_roots_meeting_on_the_axis_do_not_stall_the_tracker() {
     assert_eq!(r.flutter.len(), 1);
     assert!((r.flutter[0].velocity - 449.6).abs() < 0.1, "{:?}", r.flutter[0]);
 }
+
+/// A speed sweep over fourteen decades (1e-6 to 1e8, both inside the accepted range): the
+/// refinement's finite difference near the bottom took `p − δ` to V = 0, and the search
+/// failed with "velocity = 0 must be positive" (helper-45). Now it finishes; a range so
+/// wide puts its smallest step (1e-7 of it) above the flutter speed, which the forced
+/// step there reports, and the status says so.
+#[test]
+fn a_sweep_over_many_decades_finishes_and_says_where_it_is_coarse() {
+    let (_, asm, _) = section_2dof();
+    let r = flutter_search(&asm, Sweep::Velocity { density: 1.0, v_min: 1e-6, v_max: 1e8 }, &LocusSettings::default())
+        .unwrap();
+    assert!(!r.status.is_converged(), "{:?}", r.status);
+    assert!(r.diagnostics.forced_steps > 0, "a forced step reported: {:?}", r.diagnostics);
+}
