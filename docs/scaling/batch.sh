@@ -40,7 +40,7 @@ run_one() {
     name=$(printf '%04d-%s' "$index" "${stem%.*}")
     if "$asero" --quiet --jobs "${ASERO_JOBS:-1}" "${args[@]}" >"$out/$name.json" 2>"$out/$name.err"; then
         [[ -s $out/$name.err ]] || rm -f "$out/$name.err"
-        echo "done   $name"
+        echo "done   $name" >&2
     else
         echo "FAILED $name: $(head -n 1 "$out/$name.err")" >&2
         rm -f "$out/$name.json"
@@ -51,7 +51,7 @@ run_one() {
 # The table of OUTDIR's results: case, status, lowest flutter onset (V, f in Hz, branch,
 # condition), lowest divergence onset (V), roots unstable at the start.
 gather() {
-    local out=$1 f
+    local out=$1 f bad=0
     local -a files=("$out"/[0-9][0-9][0-9][0-9]-*.json)
     [[ -e ${files[0]} ]] || { echo "batch.sh: no results in $out" >&2; return 1; }
     {
@@ -68,39 +68,52 @@ gather() {
                     | [$case, ([$r[].status] | unique | join(",")),
                        ($p.velocity // "none"), (if $p then $p.omega / 6.283185307179586 else "-" end),
                        ($p.branch // "-"), ($p.at // "-"), ($vd // "none"),
-                       ([$r[].unstable_at_start[] | select(.beyond_table | not)] | length)] | @tsv' "$f"
+                       ([$r[].unstable_at_start[] | select(.beyond_table | not)] | length)] | @tsv' "$f" \
+                    || { echo "batch.sh: $f: not an asero flutter --json report (left out of the table)" >&2; bad=1; }
             done
         elif command -v python3 >/dev/null; then
-            python3 - "${files[@]}" <<'PY'
+            python3 - "${files[@]}" <<'PY' || bad=1
 import json, math, os, sys
+def num(x):
+    # As jq writes numbers: whole ones without a fraction, the others in their shortest form.
+    return str(int(x)) if isinstance(x, (int, float)) and float(x).is_integer() and abs(x) < 1e17 else repr(x)
 def at(c):
     cond = c.get("condition")
     if not cond:
         return "-"
     where = (cond.get("atmosphere") or {}).get("altitude")
     if where is None:
-        where = "density %s" % ((cond["sweep"].get("velocity") or {}).get("density", "-"))
-    return "Mach %s %s" % (cond["mach"], where)
+        density = (cond["sweep"].get("velocity") or {}).get("density")
+        where = "density %s" % ("-" if density is None else num(density))
+    return "Mach %s %s" % (num(cond["mach"]), where)
+bad = 0
 for path in sys.argv[1:]:
-    v = json.load(open(path))
-    reports = v.get("conditions", [v])
-    onsets = [(p, at(r)) for r in reports for p in r["flutter"] if p["direction"] == "destabilizing"]
-    p, where = min(onsets, key=lambda o: o[0]["velocity"]) if onsets else (None, "-")
-    status = ",".join(sorted({r["status"] for r in reports}))
-    row = [os.path.basename(path)[:-5], status]
-    row += [repr(p["velocity"]), repr(p["omega"] / (2 * math.pi)), p["branch"], where] if p else ["none", "-", "-", "-"]
-    vd = [d["velocity"] for r in reports for d in r["divergence"] if d["direction"] == "destabilizing"]
-    inside = [u for r in reports for u in r["unstable_at_start"] if not u["beyond_table"]]
-    row += [repr(min(vd)) if vd else "none", str(len(inside))]
+    try:
+        v = json.load(open(path))
+        reports = v.get("conditions", [v])
+        onsets = [(p, at(r)) for r in reports for p in r["flutter"] if p["direction"] == "destabilizing"]
+        p, where = min(onsets, key=lambda o: o[0]["velocity"]) if onsets else (None, "-")
+        status = ",".join(sorted({r["status"] for r in reports}))
+        row = [os.path.basename(path)[:-5], status]
+        row += [num(p["velocity"]), num(p["omega"] / (2 * math.pi)), p["branch"], where] if p else ["none", "-", "-", "-"]
+        vd = [d["velocity"] for r in reports for d in r["divergence"] if d["direction"] == "destabilizing"]
+        inside = [u for r in reports for u in r["unstable_at_start"] if not u["beyond_table"]]
+        row += [num(min(vd)) if vd else "none", str(len(inside))]
+    except (ValueError, KeyError, TypeError, AttributeError, OSError):
+        print("batch.sh: %s: not an asero flutter --json report (left out of the table)" % path, file=sys.stderr)
+        bad = 1
+        continue
     print("\t".join(row))
+sys.exit(bad)
 PY
         else
             echo "batch.sh: neither jq nor python3 is installed: the JSON files are in $out" >&2
             return 1
         fi
     } >"$out/summary.tsv"
-    column -t -s $'\t' "$out/summary.tsv" 2>/dev/null || cat "$out/summary.tsv"
-    echo "summary written to $out/summary.tsv"
+    echo "summary written to $out/summary.tsv" >&2
+    column -t -s $'\t' "$out/summary.tsv" 2>/dev/null || cat "$out/summary.tsv" || true
+    return "$bad"
 }
 
 case ${1:-} in
@@ -146,6 +159,11 @@ cases() {
     done <"$list"
 }
 
+if [[ -z $(cases | head -c 1) ]]; then
+    echo "batch.sh: $list: no model paths in the list (one model file per line; \`#\` starts a comment)" >&2
+    exit 2
+fi
+
 status=0
 if command -v parallel >/dev/null && parallel --version 2>/dev/null | grep -q GNU; then
     echo "batch.sh: GNU parallel, $jobs cases at once" >&2
@@ -156,6 +174,6 @@ else
 fi
 gather "$out" || status=1
 if [[ $status -ne 0 ]]; then
-    echo "batch.sh: some cases failed (their .err files in $out say why)" >&2
+    echo "batch.sh: some cases failed or wrote no flutter report (above; their .err files in $out say why)" >&2
 fi
 exit "$status"

@@ -119,7 +119,7 @@ fn batch_sh_runs_every_case_and_gathers_one_table() {
             }
             assert_eq!(row[7], unstable.to_string(), "{tsv}");
         }
-        assert!(stdout.contains("summary written to"), "{stdout}");
+        assert!(stderr.contains("summary written to"), "{stderr}");
     }
 
     // A missing model fails its case only: the others still run, and the status says so.
@@ -130,4 +130,26 @@ fn batch_sh_runs_every_case_and_gathers_one_table() {
     assert!(stderr.contains("FAILED 0002-missing") && stderr.contains("missing.ron"), "{stderr}");
     assert!(results.join("0001-typical-section-3dof.json").is_file());
     assert!(!results.join("0002-missing.json").exists());
+
+    // A list with no model paths is refused before any work, as `asero flutter --batch` does.
+    std::fs::write(&list, "# nothing yet\n\n").unwrap();
+    let out = batch(dir, &list);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("no model paths"), "{stderr}");
+
+    // A result that is not a flutter report (a case run without --json, a truncated file) is
+    // named and left out; the other rows stay, and the exit status says so.
+    if gathered {
+        std::fs::write(&list, "models/typical-section-3dof.ron\nmodels/typical-section-ase.ron\n").unwrap();
+        assert!(batch(dir, &list).status.success());
+        std::fs::write(results.join("0001-typical-section-3dof.json"), "{\"flutter\": [").unwrap();
+        let out = Command::new("bash").arg(script()).arg("--gather").arg(&results).output().unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{stderr}");
+        assert!(stderr.contains("0001-typical-section-3dof.json: not an asero flutter --json report"), "{stderr}");
+        let tsv = std::fs::read_to_string(results.join("summary.tsv")).unwrap();
+        let cases: Vec<&str> = tsv.lines().skip(1).map(|l| l.split('\t').next().unwrap()).collect();
+        assert_eq!(cases, ["0002-typical-section-ase"], "{tsv}");
+    }
 }
