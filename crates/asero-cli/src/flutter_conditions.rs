@@ -193,11 +193,12 @@ impl Outcome {
     /// a status other than converged ([`summary_words`]).
     pub fn summary_words(&self) -> String {
         match self {
-            Outcome::One { report, .. } => summary_words(&[(report, None)], None),
+            Outcome::One { report, .. } => summary_words(&[(report, None)], None, false),
             Outcome::Conditions { list, reports, model, .. } => {
                 let listed: Vec<(&FlutterReport, Option<String>)> =
                     reports.iter().zip(list).map(|(r, c)| (r, Some(c.header(model.units)))).collect();
-                summary_words(&listed, crate::conditions::sea_level_density(model))
+                let eas = list.iter().any(|c| c.eas_range.is_some());
+                summary_words(&listed, crate::conditions::sea_level_density(model), eas)
             }
             Outcome::Matched(_) => "matched-point analysis (above)".into(),
         }
@@ -219,26 +220,31 @@ fn place(r: &FlutterReport, velocity: f64, q: f64, density: f64, rho0: Option<f6
             "V = {} {}{}",
             sig(velocity),
             r.units[0],
-            rho0.map_or(String::new(), |r0| format!(" (EAS {})", sig(velocity * (density / r0).sqrt())))
+            rho0.map_or(String::new(), |r0| format!(" (EAS {} {})", sig(velocity * (density / r0).sqrt()), r.units[0]))
         ),
     }
 }
 
-/// The order of points along `r`'s sweep: the speed, or in a q sweep the dynamic pressure.
-fn along(r: &FlutterReport, velocity: f64, q: f64) -> f64 {
-    match r.sweep {
-        Sweep::DynamicPressure { .. } => q,
-        Sweep::Velocity { .. } => velocity,
+/// The order of points along `r`'s sweep: the speed (with `eas`, the sea-level density
+/// `ρ0` of an `--eas` run, the equivalent airspeed), or in a q sweep the dynamic pressure.
+fn along(r: &FlutterReport, velocity: f64, q: f64, density: f64, eas: Option<f64>) -> f64 {
+    match (r.sweep, eas) {
+        (Sweep::DynamicPressure { .. }, _) => q,
+        (Sweep::Velocity { .. }, Some(r0)) => velocity * (density / r0).sqrt(),
+        (Sweep::Velocity { .. }, None) => velocity,
     }
 }
 
 /// The summary's words for one model's reports, each with the header of its flight
 /// condition (`None` for one condition): the lowest destabilizing flutter onset (and its
-/// condition), then what must not be missed beside it, each after a `;`: the lowest
+/// condition; lowest in EAS with `eas`, an `--eas` run), then what must not be missed beside it, each after a `;`: the lowest
 /// divergence onset, the roots unstable at the start of a range (within and beyond the
 /// tabulated `k` apart, as the reports word them), and the worst status
 /// where it is not `converged` (the reports above say why).
-pub fn summary_words(reports: &[(&FlutterReport, Option<String>)], rho0: Option<f64>) -> String {
+pub fn summary_words(reports: &[(&FlutterReport, Option<String>)], rho0: Option<f64>, eas: bool) -> String {
+    // In an `--eas` run the critical condition is the lowest equivalent airspeed (helper-45:
+    // the lowest true airspeed picked sea level over 11 km, 10 % lower in EAS).
+    let eas = rho0.filter(|_| eas);
     let at = |c: &Option<String>| c.as_ref().map_or(String::new(), |c| format!(", at {c}"));
     let onset = reports
         .iter()
@@ -247,7 +253,7 @@ pub fn summary_words(reports: &[(&FlutterReport, Option<String>)], rho0: Option<
                 .iter()
                 .map(|f| &f.point)
                 .filter(|p| p.direction == asero_flutter::Direction::Destabilizing)
-                .map(move |p| (along(r, p.velocity, p.q), *r, c, p))
+                .map(move |p| (along(r, p.velocity, p.q, p.density, eas), *r, c, p))
         })
         .min_by(|a, b| a.0.total_cmp(&b.0));
     let mut s = match onset {
@@ -268,7 +274,7 @@ pub fn summary_words(reports: &[(&FlutterReport, Option<String>)], rho0: Option<
                 .iter()
                 .map(|d| &d.point)
                 .filter(|p| p.direction == asero_flutter::Direction::Destabilizing)
-                .map(move |p| (along(r, p.velocity, p.q), *r, c, p))
+                .map(move |p| (along(r, p.velocity, p.q, p.density, eas), *r, c, p))
         })
         .min_by(|a, b| a.0.total_cmp(&b.0));
     if let Some((_, r, c, p)) = divergence {
@@ -277,16 +283,25 @@ pub fn summary_words(reports: &[(&FlutterReport, Option<String>)], rho0: Option<
     }
     // As the reports word them: a root unstable at the start within the tabulated k is a
     // warning, one beyond it (where the fit or the table extrapolates) a note, not flutter.
-    let count = |beyond: bool| -> usize {
-        reports.iter().map(|(r, _)| r.unstable_at_start.iter().filter(|u| u.beyond_table == beyond).count()).sum()
+    // With several conditions, in how many of them (the roots of each are its own).
+    let count = |beyond: bool| -> (usize, usize) {
+        let per: Vec<usize> = reports
+            .iter()
+            .map(|(r, _)| r.unstable_at_start.iter().filter(|u| u.beyond_table == beyond).count())
+            .collect();
+        (per.iter().sum(), per.iter().filter(|&&n| n > 0).count())
     };
     let roots = |n: usize| if n == 1 { "root" } else { "roots" };
-    let (inside, beyond) = (count(false), count(true));
+    let within = |c: usize| (reports.len() > 1).then(|| format!("in {c} of {} conditions", reports.len()));
+    let ((inside, c_in), (beyond, c_out)) = (count(false), count(true));
     if inside > 0 {
-        write!(s, "; {inside} {} unstable at the start of the range", roots(inside)).unwrap();
+        let at = within(c_in).map_or(String::new(), |w| format!(" ({w})"));
+        write!(s, "; {inside} {} unstable at the start of the range{at}", roots(inside)).unwrap();
     }
     if beyond > 0 {
-        write!(s, "; {beyond} {} unstable at the start beyond the tabulated k (not flutter)", roots(beyond)).unwrap();
+        let at = within(c_out).map_or(String::new(), |w| format!("; {w}"));
+        write!(s, "; {beyond} {} unstable at the start beyond the tabulated k (not flutter{at})", roots(beyond))
+            .unwrap();
     }
     let status = reports.iter().fold(asero_model::Status::Converged, |w, (r, _)| w.worst(r.status));
     if !status.is_converged() {
@@ -325,8 +340,11 @@ fn one_condition_args(args: &FlutterArgs, c: &Condition, number: Option<usize>) 
 fn summary(list: &[Condition], reports: &[FlutterReport], model: &asero_model::Model) -> String {
     let rho0 = crate::conditions::sea_level_density(model);
     let mut s = String::from("summary: the lowest flutter onset of each condition\n");
-    let rows: Vec<(String, String)> =
-        list.iter().zip(reports).map(|(c, r)| (c.header(model.units), summary_words(&[(r, None)], rho0))).collect();
+    let rows: Vec<(String, String)> = list
+        .iter()
+        .zip(reports)
+        .map(|(c, r)| (c.header(model.units), summary_words(&[(r, None)], rho0, false)))
+        .collect();
     let width = rows.iter().map(|(h, _)| h.chars().count()).max().unwrap_or(0);
     for (h, w) in rows {
         writeln!(s, "  {h:<width$}  {w}").unwrap();

@@ -319,3 +319,33 @@ fn the_study_is_the_same_on_one_thread_and_two() {
     assert_eq!(a, b);
     assert_eq!(a["reductions"].as_array().unwrap().len(), 6, "{a}");
 }
+
+#[test]
+fn with_eas_the_summary_picks_the_lowest_equivalent_airspeed() {
+    // Sea level and 11 km: the 3-DOF section's onset is lower in true airspeed at sea level
+    // but 10 % lower in EAS at 11 km (helper-45: the row gave sea level). In an EAS
+    // clearance the critical case is the lowest EAS.
+    let models: Vec<String> =
+        ["typical-section-3dof.ron", "typical-section-ase.ron"].iter().map(|n| fixture(n)).collect();
+    let sweep = ["--altitude", "0,11km", "--v-min", "30", "--v-max", "800", "--eas", "--lags", "4", "--no-pk-check"];
+    let s = text(&ok(&[&["flutter", &models[0], &models[1]][..], &sweep].concat()).stdout);
+    let rows: Vec<&str> =
+        s.lines().skip_while(|l| !l.starts_with("summary: the lowest flutter onset of each model")).skip(1).collect();
+    assert_eq!(rows.len(), models.len(), "{s}");
+    for (row, m) in rows.iter().zip(&models) {
+        let v: serde_json::Value =
+            serde_json::from_slice(&ok(&[&["flutter", m.as_str(), "--json"][..], &sweep].concat()).stdout).unwrap();
+        let lowest = v["conditions"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .flat_map(|c| c["flutter"].as_array().unwrap().iter())
+            .filter(|f| f["direction"] == "destabilizing")
+            .map(|f| f["velocity"].as_f64().unwrap() * (f["density"].as_f64().unwrap() / 1.225).sqrt())
+            .fold(f64::INFINITY, f64::min);
+        let printed: f64 = row.split("(EAS ").nth(1).unwrap().split(' ').next().unwrap().parse().unwrap();
+        // Six significant digits printed.
+        assert!((printed / lowest - 1.0).abs() < 1e-5, "{row}: the lowest EAS is {lowest}");
+        assert!(row.contains("altitude 11 km"), "{row}");
+    }
+}
