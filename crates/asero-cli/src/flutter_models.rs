@@ -99,6 +99,16 @@ fn model_args(args: &FlutterArgs, model: &Listed, stem: &str) -> FlutterArgs {
     one
 }
 
+/// `f` with each line it writes to stderr (warnings, notes) prefixed by the model's file,
+/// `a.ron: warning: …`, so that a model's warnings can be told from another's (the same
+/// warning twice, or with `--json` no header on stdout to go by; helper-45).
+fn named_stderr<R>(model: &Listed, f: impl FnOnce() -> Result<R>) -> Result<R> {
+    let (r, mut captured) = crate::terminal::capture(f);
+    captured.prefix_stderr_lines(&format!("{}: ", model.path.display()));
+    captured.replay()?;
+    r
+}
+
 /// An error of one model's run, naming the model's file where the error does not yet.
 fn naming(e: anyhow::Error, model: &Listed) -> anyhow::Error {
     let path = model.path.display().to_string();
@@ -136,9 +146,11 @@ pub fn run(args: &FlutterArgs) -> Result<()> {
     let label = |(m, _): &(&Listed, FlutterArgs)| m.path.display().to_string();
     if args.json {
         let outcomes = crate::parallel::map("models", &items, label, |(m, a)| {
-            let o = compute(a).map_err(|e| naming(e, m))?;
-            o.json_warnings()?;
-            Ok(o)
+            named_stderr(m, || {
+                let o = compute(a).map_err(|e| naming(e, m))?;
+                o.json_warnings()?;
+                Ok(o)
+            })
         })?;
         let entries: Vec<Entry> = models
             .iter()
@@ -150,11 +162,13 @@ pub fn run(args: &FlutterArgs) -> Result<()> {
     }
     // Each model's report printed as it alone would be (held back and written in order).
     let onsets = crate::parallel::map("models", &items, label, |(m, a)| {
-        let o = compute(a).map_err(|e| naming(e, m))?;
-        crate::terminal::outln(&format!("=== model {} ===", m.path.display()))?;
-        o.print(a)?;
-        crate::terminal::outln("")?;
-        Ok(o.summary_words())
+        named_stderr(m, || {
+            let o = compute(a).map_err(|e| naming(e, m))?;
+            crate::terminal::outln(&format!("=== model {} ===", m.path.display()))?;
+            o.print(a)?;
+            crate::terminal::outln("")?;
+            Ok(o.summary_words())
+        })
     })?;
     crate::terminal::out(&summary(&models, &onsets))?;
     Ok(())

@@ -45,6 +45,26 @@ impl Captured {
         Ok(())
     }
 
+    /// Puts `prefix` before every line written to stderr (several models in one run: each
+    /// model's warnings and notes named by its file, `a.ron: warning: …`).
+    pub fn prefix_stderr_lines(&mut self, prefix: &str) {
+        let mut at_start = true;
+        for (stream, bytes) in &mut self.writes {
+            if *stream != Stream::Err {
+                continue;
+            }
+            let mut out = Vec::with_capacity(bytes.len() + prefix.len());
+            for &b in bytes.iter() {
+                if at_start {
+                    out.extend_from_slice(prefix.as_bytes());
+                }
+                out.push(b);
+                at_start = b == b'\n';
+            }
+            *bytes = out;
+        }
+    }
+
     /// What was captured for stdout, as text (tests).
     #[cfg(test)]
     pub fn stdout_text(&self) -> String {
@@ -130,4 +150,21 @@ fn write_all(w: &mut impl Write, parts: &[&[u8]]) -> io::Result<()> {
 /// Whether an error is, anywhere in its chain, a write to a closed pipe.
 pub fn is_closed_pipe(e: &anyhow::Error) -> bool {
     e.chain().any(|c| c.downcast_ref::<io::Error>().is_some_and(|io| io.kind() == io::ErrorKind::BrokenPipe))
+}
+
+#[cfg(test)]
+mod prefix_tests {
+    #[test]
+    fn stderr_lines_are_prefixed_and_stdout_is_not() {
+        let ((), mut c) = super::capture(|| {
+            super::outln("table").unwrap();
+            super::errln("warning: one\nsecond line").unwrap();
+            super::errln("note: two").unwrap();
+        });
+        c.prefix_stderr_lines("a.ron: ");
+        let err: Vec<u8> =
+            c.writes.iter().filter(|(s, _)| *s == super::Stream::Err).flat_map(|(_, b)| b.clone()).collect();
+        assert_eq!(String::from_utf8(err).unwrap(), "a.ron: warning: one\na.ron: second line\na.ron: note: two\n");
+        assert_eq!(c.stdout_text(), "table\n");
+    }
 }

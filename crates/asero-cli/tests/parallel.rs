@@ -147,9 +147,15 @@ fn the_summary_names_divergence_unstable_roots_and_status_beside_flutter() {
     let models: Vec<String> = names.iter().map(|n| fixture(n)).collect();
     let sweep = ["--density", "1", "--v-max", "10", "--lags", "4"];
     let refs: Vec<&str> = models.iter().map(String::as_str).collect();
-    let s = text(&ok(&[&["flutter"][..], &refs, &sweep].concat()).stdout);
+    let out = ok(&[&["flutter"][..], &refs, &sweep].concat());
+    let s = text(&out.stdout);
     let rows: Vec<&str> = s.lines().skip_while(|l| !l.starts_with("summary: ")).skip(1).collect();
     assert_eq!(rows.len(), models.len(), "{s}");
+    // Each stderr line names its model's file (helper-45: two models' warnings could not be
+    // told apart).
+    let err = text(&out.stderr);
+    assert!(err.lines().any(|l| l.contains("warning:")), "{err}");
+    assert!(err.lines().all(|l| models.iter().any(|m| l.starts_with(&format!("{m}: ")))), "{err}");
     for (row, m) in rows.iter().zip(&models) {
         assert!(row.trim_start().starts_with(m.as_str()), "{row}");
         let v: serde_json::Value =
