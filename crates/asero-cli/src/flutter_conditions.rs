@@ -239,7 +239,9 @@ fn along(r: &FlutterReport, velocity: f64, q: f64, density: f64, eas: Option<f64
 /// condition (`None` for one condition): the lowest destabilizing flutter onset (and its
 /// condition; lowest in EAS with `eas`, an `--eas` run), then what must not be missed beside it, each after a `;`: the lowest
 /// divergence onset, the roots unstable at the start of a range (within and beyond the
-/// tabulated `k` apart, as the reports word them), and the worst status
+/// tabulated `k` apart, as the reports word them), the k method's neutral points of
+/// undecided direction, the state space's crossings above the tabulated `k`, and the worst
+/// status
 /// where it is not `converged` (the reports above say why).
 pub fn summary_words(reports: &[(&FlutterReport, Option<String>)], rho0: Option<f64>, eas: bool) -> String {
     // In an `--eas` run the critical condition is the lowest equivalent airspeed (helper-45:
@@ -302,6 +304,20 @@ pub fn summary_words(reports: &[(&FlutterReport, Option<String>)], rho0: Option<
         let at = within(c_out).map_or(String::new(), |w| format!("; {w}"));
         write!(s, "; {beyond} {} unstable at the start beyond the tabulated k (not flutter{at})", roots(beyond))
             .unwrap();
+    }
+    let undecided: usize = reports
+        .iter()
+        .flat_map(|(r, _)| r.excluded.iter().flatten())
+        .filter(|e| matches!(e.reason, asero_flutter::pk::Exclusion::DirectionUndetermined))
+        .count();
+    if undecided > 0 {
+        let points = if undecided == 1 { "neutral point" } else { "neutral points" };
+        write!(s, "; {undecided} {points} of undecided direction (--method pk decides)").unwrap();
+    }
+    let beyond_range: usize = reports.iter().map(|(r, _)| r.beyond_range.as_ref().map_or(0, Vec::len)).sum();
+    if beyond_range > 0 {
+        let crossings = if beyond_range == 1 { "crossing" } else { "crossings" };
+        write!(s, "; {beyond_range} {crossings} above the tabulated k (not flutter)").unwrap();
     }
     let status = reports.iter().fold(asero_model::Status::Converged, |w, (r, _)| w.worst(r.status));
     if !status.is_converged() {
