@@ -13,9 +13,10 @@
 # already fill the cores) and writes OUTDIR/NNNN-STEM.json (NNNN: the case's place in the
 # list), with its stderr in NNNN-STEM.err when it wrote any. After the last case the
 # results are gathered (`--gather`) into OUTDIR/summary.tsv: one row per case with its
-# status, the lowest flutter onset and where it is, the lowest divergence onset and the
-# number of roots unstable at the start of a range within the tabulated k (those beyond
-# it are notes, not flutter; the JSON lists both) (needs jq or python3).
+# status, the lowest flutter onset (its V and q) and where it is, the lowest divergence
+# onset (V and q; lowest in q in a q sweep, whose V is fixed) and the number of roots
+# unstable at the start of a range within the tabulated k (those beyond it are notes, not
+# flutter; the JSON lists both) (needs jq or python3).
 #
 # Environment: ASERO (the binary, default `asero` on PATH), ASERO_JOBS (threads per case).
 # Exit status: 0 when every case succeeded, 1 when any failed (each is listed), 2 for a
@@ -48,26 +49,29 @@ run_one() {
     fi
 }
 
-# The table of OUTDIR's results: case, status, lowest flutter onset (V, f in Hz, branch,
-# condition), lowest divergence onset (V), roots unstable at the start.
+# The table of OUTDIR's results: case, status, lowest flutter onset (V, q, f in Hz,
+# branch, condition), lowest divergence onset (V, q), roots unstable at the start.
 gather() {
     local out=$1 f bad=0
     local -a files=("$out"/[0-9][0-9][0-9][0-9]-*.json)
     [[ -e ${files[0]} ]] || { echo "batch.sh: no results in $out" >&2; return 1; }
     {
-        printf 'case\tstatus\tV_f\tf_Hz\tbranch\tat\tV_d\tunstable_at_start\n'
+        printf 'case\tstatus\tV_f\tq_f\tf_Hz\tbranch\tat\tV_d\tq_d\tunstable_at_start\n'
         if command -v jq >/dev/null; then
             for f in "${files[@]}"; do
                 jq -r --arg case "$(basename "$f" .json)" '
                     [if .conditions then .conditions[] else . end] as $r
                     | ([$r[] as $c | $c.flutter[] | select(.direction == "destabilizing")
                         | . + {at: (if $c.condition then "Mach \($c.condition.mach) \($c.condition.atmosphere.altitude
-                              // "density \($c.condition.sweep.velocity.density // "-")")" else "-" end)}]
-                       | min_by(.velocity)) as $p
-                    | ([$r[].divergence[] | select(.direction == "destabilizing") | .velocity] | min) as $vd
+                              // "density \($c.condition.sweep.velocity.density // "-")")" else "-" end),
+                               key: (if $c.sweep.dynamic_pressure then .q else .velocity end)}]
+                       | min_by(.key)) as $p
+                    | ([$r[] as $c | $c.divergence[] | select(.direction == "destabilizing")
+                        | . + {key: (if $c.sweep.dynamic_pressure then .q else .velocity end)}]
+                       | min_by(.key)) as $d
                     | [$case, ([$r[].status] | unique | join(",")),
-                       ($p.velocity // "none"), (if $p then $p.omega / 6.283185307179586 else "-" end),
-                       ($p.branch // "-"), ($p.at // "-"), ($vd // "none"),
+                       ($p.velocity // "none"), ($p.q // "none"), (if $p then $p.omega / 6.283185307179586 else "-" end),
+                       ($p.branch // "-"), ($p.at // "-"), ($d.velocity // "none"), ($d.q // "none"),
                        ([$r[].unstable_at_start[] | select(.beyond_table | not)] | length)] | @tsv' "$f" \
                     || { echo "batch.sh: $f: not an asero flutter --json report (left out of the table)" >&2; bad=1; }
             done
@@ -91,14 +95,20 @@ for path in sys.argv[1:]:
     try:
         v = json.load(open(path))
         reports = v.get("conditions", [v])
-        onsets = [(p, at(r)) for r in reports for p in r["flutter"] if p["direction"] == "destabilizing"]
-        p, where = min(onsets, key=lambda o: o[0]["velocity"]) if onsets else (None, "-")
+        key = lambda r, p: p["q"] if "dynamic_pressure" in r["sweep"] else p["velocity"]
+        onsets = [(key(r, p), p, at(r)) for r in reports for p in r["flutter"] if p["direction"] == "destabilizing"]
+        _, p, where = min(onsets, key=lambda o: o[0]) if onsets else (None, None, "-")
         status = ",".join(sorted({r["status"] for r in reports}))
         row = [os.path.basename(path)[:-5], status]
-        row += [num(p["velocity"]), num(p["omega"] / (2 * math.pi)), p["branch"], where] if p else ["none", "-", "-", "-"]
-        vd = [d["velocity"] for r in reports for d in r["divergence"] if d["direction"] == "destabilizing"]
+        if p:
+            row += [num(p["velocity"]), num(p["q"]), num(p["omega"] / (2 * math.pi)), p["branch"], where]
+        else:
+            row += ["none", "none", "-", "-", "-"]
+        ds = [(key(r, d), d) for r in reports for d in r["divergence"] if d["direction"] == "destabilizing"]
+        d = min(ds, key=lambda o: o[0])[1] if ds else None
         inside = [u for r in reports for u in r["unstable_at_start"] if not u["beyond_table"]]
-        row += [num(min(vd)) if vd else "none", str(len(inside))]
+        row += [num(d["velocity"]), num(d["q"])] if d else ["none", "none"]
+        row += [str(len(inside))]
     except (ValueError, KeyError, TypeError, AttributeError, OSError):
         print("batch.sh: %s: not an asero flutter --json report (left out of the table)" % path, file=sys.stderr)
         bad = 1

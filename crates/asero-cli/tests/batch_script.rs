@@ -103,7 +103,8 @@ fn batch_sh_runs_every_case_and_gathers_one_table() {
     } else {
         let tsv = std::fs::read_to_string(results.join("summary.tsv")).unwrap();
         let rows: Vec<Vec<&str>> = tsv.lines().map(|l| l.split('\t').collect()).collect();
-        assert_eq!(rows[0], ["case", "status", "V_f", "f_Hz", "branch", "at", "V_d", "unstable_at_start"], "{tsv}");
+        let header = ["case", "status", "V_f", "q_f", "f_Hz", "branch", "at", "V_d", "q_d", "unstable_at_start"];
+        assert_eq!(rows[0], header, "{tsv}");
         assert_eq!(rows.len(), 3, "{tsv}");
         for ((row, s), (v, vd, unstable)) in rows[1..].iter().zip(samples).zip(&onsets) {
             assert!(row[0].ends_with(s), "{tsv}");
@@ -111,13 +112,16 @@ fn batch_sh_runs_every_case_and_gathers_one_table() {
             // forms): equal to round-off.
             let read: f64 = row[2].parse().unwrap();
             assert!((read / v - 1.0).abs() < 1e-12, "{s}: {read} against the JSON's {v}");
+            // q_f = rho V_f^2 / 2 at the case's density, 1.225.
+            let q: f64 = row[3].parse().unwrap();
+            assert!((q / (0.5 * 1.225 * v * v) - 1.0).abs() < 1e-12, "{s}: q_f {q} against V_f {v}");
             if vd.is_finite() {
-                let read: f64 = row[6].parse().unwrap();
+                let read: f64 = row[7].parse().unwrap();
                 assert!((read / vd - 1.0).abs() < 1e-12, "{s}: V_d {read} against the JSON's {vd}");
             } else {
-                assert_eq!(row[6], "none", "{tsv}");
+                assert_eq!(row[7], "none", "{tsv}");
             }
-            assert_eq!(row[7], unstable.to_string(), "{tsv}");
+            assert_eq!(row[9], unstable.to_string(), "{tsv}");
         }
         assert!(stderr.contains("summary written to"), "{stderr}");
     }
