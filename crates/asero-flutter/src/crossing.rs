@@ -27,6 +27,11 @@ pub enum Exclusion {
     /// did not, so no real root crossed `p = 0` there (the branch jumped between roots, or two
     /// real roots in the right half plane met).
     NoZeroCrossing,
+    /// p-k: a branch's real root changed sign across a step where another branch's changed
+    /// sign the other way, while the determinant changed sign once: one root crossed, taken
+    /// by both branches (one jumped); the count of unstable real roots on either side kept
+    /// the other branch's crossing.
+    OneRootTwoBranches,
     /// p-k: an oscillatory root crossing at a frequency below the in-vacuo floor (`10⁻³` of
     /// the largest in-vacuo root) and a `k` below a tenth of the first tabulated `k > 0`,
     /// within 1 % in `q` of a zero of the zero-root determinant: the divergence a real root

@@ -1376,6 +1376,7 @@ pub fn pk_flutter(model: &Model, sweep: Sweep, settings: &PkSettings) -> Result<
     let mut divergence = Vec::new();
     let mut excluded = Vec::new();
     for j in 0..steps.len() - 1 {
+        let first_of_step = divergence.len();
         for b in 0..n {
             let (p0, p1) = (steps[j].roots[b].value, steps[j + 1].roots[b].value);
             let (r0, r1) = (p0.re, p1.re);
@@ -1508,6 +1509,34 @@ pub fn pk_flutter(model: &Model, sweep: Sweep, settings: &PkSettings) -> Result<
                         direction,
                         restabilizes_at_q: None,
                     })
+                }
+            }
+        }
+        // Tracked divergences of both directions in one step are one root crossing once
+        // (the determinant changed sign, so an odd number crossed: each was refined on its
+        // zero) taken by two branches, one of them jumping (helper-45: the Goland wing at
+        // 0.01 ft/s had an onset and an end at the same 7332.43 lbf/ft²). Every unstable real
+        // root counted on either side decides which one it is; the other is left out.
+        let added = &divergence[first_of_step..];
+        let mixed = added.iter().any(|d: &DivergencePoint| d.direction == Direction::Destabilizing)
+            && added.iter().any(|d| d.direction == Direction::Stabilizing);
+        if mixed {
+            let count =
+                |i: usize, solves: &mut usize| sys.untracked_at(sweep.condition(steps[i].s), None, solves).len() as i64;
+            let change = count(j + 1, &mut counts.eigen_solves) - count(j, &mut counts.eigen_solves);
+            let keep = match change.signum() {
+                1 => Some(Direction::Destabilizing),
+                -1 => Some(Direction::Stabilizing),
+                _ => None,
+            };
+            let mut kept = false;
+            for d in divergence.split_off(first_of_step) {
+                if Some(d.direction) == keep && !kept {
+                    kept = true;
+                    divergence.push(d);
+                } else {
+                    let reason = Exclusion::OneRootTwoBranches;
+                    excluded.push(ExcludedCrossing { q: d.q, velocity: d.velocity, k: 0.0, branch: d.branch, reason });
                 }
             }
         }

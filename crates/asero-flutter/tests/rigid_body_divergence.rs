@@ -359,3 +359,27 @@ fn a_genuine_flutter_beside_a_divergence_stays_flutter() {
     // the refinement's tolerance.
     assert!((a / b - 1.0).abs() < 1e-6, "{a} against {b}");
 }
+
+/// Two branches crossing zero the other way in one step where the determinant changes sign
+/// once are one root taken by both (one jumped): the Goland wing at 0.01 ft/s to 1e6
+/// lbf/ft² listed an onset and an end at the same 7332.43 (helper-45). The count of
+/// unstable real roots on either side keeps the onset; the divergences are the criterion's
+/// three zeros and no end.
+#[test]
+fn one_root_taken_by_two_branches_is_one_divergence() {
+    use asero_flutter::pk::{Exclusion, PkSettings, pk_flutter};
+    let goland = asero_model::Model::from_ron_str(include_str!("../../../fixtures/goland.ron")).unwrap();
+    let (velocity, q_max) = (0.01, 1e6_f64);
+    let grid: Vec<f64> = (0..=4000).map(|i| q_max.powf(f64::from(i) / 4000.0)).collect();
+    let reference = roots_on(|q| criterion(&goland, None, velocity, q), &grid);
+    let pk =
+        pk_flutter(&goland, Sweep::DynamicPressure { velocity, q_min: 0.0, q_max }, &PkSettings::default()).unwrap();
+    let found: Vec<f64> = pk.divergence.iter().map(|d| d.q).collect();
+    assert_eq!(found.len(), reference.len(), "p-k {:?}, criterion {reference:?}", pk.divergence);
+    for (q, r) in found.iter().zip(&reference) {
+        // The same determinant (no rigid-body column): the refinement's round-off.
+        assert!((q / r - 1.0).abs() < 1e-9, "p-k {q} against the criterion's {r}");
+    }
+    assert!(pk.divergence.iter().all(|d| d.direction == Direction::Destabilizing), "{:?}", pk.divergence);
+    assert!(pk.excluded.iter().any(|e| e.reason == Exclusion::OneRootTwoBranches), "{:?}", pk.excluded);
+}
