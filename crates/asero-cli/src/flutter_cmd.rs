@@ -173,20 +173,25 @@ fn name_divergence(model: &Model, points: &mut [Checked<DivergencePoint>]) {
     }
 }
 
+/// Where an untracked divergence lies: `at q = …`, or the step it was not refined in.
+fn untracked_at(u: &asero_flutter::pk::UntrackedRoot, q_unit: &str) -> String {
+    match u.within {
+        None => format!("at q = {}{q_unit}", sig(u.q)),
+        Some([a, b]) => format!(
+            "between q = {} and {}{q_unit} (not refined: the determinant is not finite inside the step)",
+            sig(a),
+            sig(b)
+        ),
+    }
+}
+
 /// The warning of a p-k real root no tracked branch shows (`speed_unit` and `q_unit` with
 /// their leading space, or empty).
 fn untracked_line(u: &asero_flutter::pk::UntrackedRoot, speed_unit: &str, q_unit: &str) -> String {
     use asero_flutter::pk::UntrackedKind;
     let (what, how) = match u.kind {
         UntrackedKind::Divergence { direction } => {
-            let at = match u.within {
-                None => format!("at q = {}{q_unit}", sig(u.q)),
-                Some([a, b]) => format!(
-                    "between q = {} and {}{q_unit} (not refined: the determinant is not finite inside the step)",
-                    sig(a),
-                    sig(b)
-                ),
-            };
+            let at = untracked_at(u, q_unit);
             (
                 format!(
                     "the divergence {} {at}, V = {}{speed_unit}",
@@ -198,14 +203,7 @@ fn untracked_line(u: &asero_flutter::pk::UntrackedRoot, speed_unit: &str, q_unit
             )
         }
         UntrackedKind::DivergenceInAmbiguousStep { direction } => {
-            let at = match u.within {
-                None => format!("at q = {}{q_unit}", sig(u.q)),
-                Some([a, b]) => format!(
-                    "between q = {} and {}{q_unit} (not refined: the determinant is not finite inside the step)",
-                    sig(a),
-                    sig(b)
-                ),
-            };
+            let at = untracked_at(u, q_unit);
             return format!(
                 "warning: the divergence {} {at}, V = {}{speed_unit} (its eigenvector mostly {}) lies in a step the \
                  p-k tracking accepted as ambiguous, where no branch's crossing shows it: found where the p-k \
