@@ -1405,14 +1405,16 @@ pub fn pk_flutter(model: &Model, sweep: Sweep, settings: &PkSettings) -> Result<
             let preds = interpolate(a, z, s_star);
             let c = sweep.condition(s_star);
             let root = sys.solve(c, &preds, Some(b), refine, settings, &mut ws, &mut counts).swap_remove(b);
-            // Beyond the table also where the crossing root's own k is: at q = 0 the roots
-            // are the in-vacuo ones, solved without Q, so no status says so (the Goland wing
-            // at 100 ft/s: mode 2 "onset" at q = 0 with k = 2.87, the table ending at 1;
-            // helper-45).
-            let beyond = [a.roots[b].extra.status, z.roots[b].extra.status, root.extra.status]
-                .into_iter()
-                .find_map(|st| if let PointStatus::BeyondTable { k_wanted } = st { Some(k_wanted) } else { None })
-                .or((root.extra.k > sys.q.k_max()).then_some(root.extra.k));
+            // Beyond the table where the crossing root is: its status, or its own k (at q = 0
+            // the roots are the in-vacuo ones, solved without Q, so no status says so: the
+            // Goland wing at 100 ft/s had a mode 2 "onset" at q = 0 with k = 2.87, the table
+            // ending at 1; helper-45). Not where an end of the step is: a wide step whose
+            // start lies beyond the table threw away the 2-DOF section's flutter at
+            // k = 0.30, its step starting at V = 0.01 with k = 103 (helper-46).
+            let beyond = match root.extra.status {
+                PointStatus::BeyondTable { k_wanted } => Some(k_wanted),
+                _ => (root.extra.k > sys.q.k_max()).then_some(root.extra.k),
+            };
             let label = model.modes[b].clone();
             let reason = if let Some(k_wanted) = beyond {
                 Some(Exclusion::BeyondTable { k_wanted })

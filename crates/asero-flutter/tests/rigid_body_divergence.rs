@@ -314,7 +314,6 @@ fn a_divergence_inside_an_ambiguous_step_is_reported() {
 /// it away). The k test (0.30 is far above the table's first k > 0) keeps it.
 #[test]
 fn a_genuine_flutter_beside_a_divergence_stays_flutter() {
-    use asero_flutter::pk::{Exclusion, PkSettings, pk_flutter};
     let plain = asero_aero::Samples::typical_section_2dof();
     let mut stiff = plain.clone();
     let n = stiff.n_modes();
@@ -338,7 +337,17 @@ fn a_genuine_flutter_beside_a_divergence_stays_flutter() {
         }
     }
     stiff.validate().unwrap();
-    let sweep = Sweep::Velocity { density: 1.0, v_min: 0.01, v_max: 1e5 };
+    // To 1e6 as well: there one step runs from V = 0.01 (k = 103, beyond the table) past
+    // the flutter, and a crossing was judged by its step's ends, not its own k = 0.30
+    // (helper-46: "its root asks for k = 102.551 above the table").
+    for v_max in [1e5, 1e6] {
+        check_flutter_kept(&plain, &stiff, v_max);
+    }
+}
+
+fn check_flutter_kept(plain: &asero_model::Model, stiff: &asero_model::Model, v_max: f64) {
+    use asero_flutter::pk::{Exclusion, PkSettings, pk_flutter};
+    let sweep = Sweep::Velocity { density: 1.0, v_min: 0.01, v_max };
     let onsets = |m: &asero_model::Model| {
         let r = pk_flutter(m, sweep, &PkSettings::default()).unwrap();
         let at = r.excluded.iter().filter(|e| matches!(e.reason, Exclusion::AtDivergence { .. })).count();
@@ -350,11 +359,15 @@ fn a_genuine_flutter_beside_a_divergence_stays_flutter() {
             .collect();
         (f, at)
     };
-    let (with, excluded) = onsets(&stiff);
-    let (without, _) = onsets(&plain);
+    let (with, excluded) = onsets(stiff);
+    let (without, _) = onsets(plain);
     assert_eq!(excluded, 0, "no crossing at a divergence: {with:?}");
     let alpha = |list: &[(String, f64)]| list.iter().find(|(b, _)| b == "alpha").map(|f| f.1);
     let (a, b) = (alpha(&with).expect("the alpha onset"), alpha(&without).expect("the alpha onset"));
+    // The independent reference: the V-g solution of the section on exact Theodorsen
+    // aerodynamics, 2.18 (fixtures/reference/hodges_pierce_flutter.csv); the table's
+    // interpolation moves it by well under 1 %.
+    assert!((b / 2.18 - 1.0).abs() < 1e-2, "{b}");
     // The inert mode changes nothing in the p-k equations of the others: the same point to
     // the refinement's tolerance.
     assert!((a / b - 1.0).abs() < 1e-6, "{a} against {b}");

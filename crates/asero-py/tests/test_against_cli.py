@@ -121,6 +121,11 @@ def test_pk_root_on_no_branch_as_the_cli(fixtures, cli):
     assert mine["untracked"] == theirs["untracked"] and len(mine["untracked"]) == 1
     assert mine["untracked"][0]["kind"] == {"divergence": {"direction": "destabilizing"}}
     assert mine["diagnostics"]["untracked_real_roots"] == 1
+    # The divergence named by its static deformation (the roll's column by its damping), as
+    # the CLI names it, with the same share and tracked name.
+    for key in ("branch", "tracked_branch", "deformation_share"):
+        assert [d.get(key) for d in mine["divergence"]] == [d.get(key) for d in theirs["divergence"]], key
+    assert mine["divergence"][0]["deformation_share"] < 0.5
 
 
 def test_flutter_of_a_fit_and_its_loci(fixtures):
