@@ -36,7 +36,9 @@ run_one() {
     local out=$1 index=$2 model=$3 stem name
     local -a args
     mapfile -d '' -t args <"$out/.args"
-    args=("${args[@]//\{\}/$model}")
+    # The replacement quoted: bash 5.2 reads an unquoted `&` there as the matched text
+    # (a model path `r&d.ron` became `r{}d.ron`; helper-46).
+    args=("${args[@]//\{\}/"$model"}")
     stem=$(basename "$model")
     name=$(printf '%04d-%s' "$index" "${stem%.*}")
     if "$asero" --quiet --jobs "${ASERO_JOBS:-1}" "${args[@]}" >"$out/$name.json" 2>"$out/$name.err"; then

@@ -505,9 +505,9 @@ impl FlutterReport {
                     writeln!(
                         s,
                         "not divergence: branch {}'s real root changes sign at V = {}{speed_unit}, q = {}{q_unit}, where \
-                         another branch's changes sign the other way and the p-k equations' determinant at p = 0 once: \
-                         one root crossed, taken by both branches (the count of unstable real roots on either side \
-                         keeps the other's)",
+                         another branch's real root changes sign the other way while the p-k equations' determinant at \
+                         p = 0 changes sign only once: one root crossed, taken by both branches (the count of unstable \
+                         real roots on either side keeps the other's)",
                         e.branch,
                         sig(e.velocity),
                         sig(e.q)

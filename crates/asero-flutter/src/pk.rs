@@ -422,6 +422,10 @@ const AT_DIVERGENCE_Q: f64 = 1e-2;
 /// 6e-4, which the state space has too, lies away from any divergence).
 const AT_DIVERGENCE_K: f64 = 0.1;
 
+/// Halvings from an end on the axis toward the other end, looking for the step's crossing
+/// inside it (a root that dips below the axis before it rises): to `2⁻¹²` of the step.
+const BRACKET_SEARCH: i32 = 12;
+
 /// What an [`UntrackedRoot`] is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -1395,9 +1399,31 @@ pub fn pk_flutter(model: &Model, sweep: Sweep, settings: &PkSettings) -> Result<
                 sys.solve(sweep.condition(s), &preds, Some(b), refine, settings, &mut ws, &mut counts)[b].value.re
             };
             // Where the raw sign does not change, the end that is not unstable lies within the
-            // tolerance above the axis: the crossing is that point (no bracket for Brent).
+            // tolerance above the axis (an undamped structure at q = 0). The crossing may
+            // still lie inside the step, the root dipping below the axis first: points are
+            // tried from that end inward, halving, for a bracket (helper-46: the 2-DOF
+            // section at 10, q to 1e6, had an onset "at q = 0", its one step 0 to 1e6/16).
+            // Without one, the crossing is that end.
             let s_star = if r0 * r1 >= 0.0 {
-                Some(if u0 { z.s } else { a.s })
+                let (calm, wild, r_wild) = if u0 { (z.s, a.s, r0) } else { (a.s, z.s, r1) };
+                let mut bracket = None;
+                let mut inner = wild;
+                for m in 1..=BRACKET_SEARCH {
+                    let s_m = calm + (wild - calm) * 0.5f64.powi(m);
+                    let r_m = f(s_m);
+                    if r_m.is_finite() && r_m * r_wild < 0.0 {
+                        bracket = Some((s_m, r_m, inner));
+                        break;
+                    }
+                    inner = s_m;
+                }
+                match bracket {
+                    Some((s_m, r_m, inner)) => {
+                        let r_inner = f(inner);
+                        brent(&mut f, s_m, inner, r_m, r_inner, settings.refine_tolerance, MAX_BRENT).map(|r| r.x)
+                    }
+                    None => Some(calm),
+                }
             } else {
                 brent(&mut f, a.s, z.s, r0, r1, settings.refine_tolerance, MAX_BRENT).map(|r| r.x)
             };

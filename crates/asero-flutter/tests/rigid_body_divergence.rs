@@ -276,12 +276,15 @@ fn a_divergence_inside_an_ambiguous_step_is_reported() {
     // The tolerances: no rigid-body column, the same determinant as p-k's (1e-9, the
     // refinement's round-off); the wing's roll column read at k = 0.02 (1e-3, the 30 m/s
     // test's bound), for its first root, the one the ambiguous step held.
+    // The last field: whether the ambiguous-step report must be what finds one (the
+    // Goland wing's first divergence is now a tracked crossing, its first step bracketed
+    // inside: either way it must be there).
     let cases = [
-        (section, None, 100.0, 3e4_f64, 1e-9, None),
-        (goland, None, 100.0, 1e8, 1e-9, None),
-        (wing, Some(0), 30.0, 1e8, 1e-3, Some(1)),
+        (section, None, 100.0, 3e4_f64, 1e-9, None, true),
+        (goland, None, 100.0, 1e8, 1e-9, None, false),
+        (wing, Some(0), 30.0, 1e8, 1e-3, Some(1), true),
     ];
-    for (model, r, velocity, q_max, tolerance, first) in cases {
+    for (model, r, velocity, q_max, tolerance, first, by_ambiguous_step) in cases {
         let grid: Vec<f64> = (0..=4000).map(|i| q_max.powf(f64::from(i) / 4000.0)).collect();
         let mut reference = roots_on(|q| criterion(&model, r, velocity, q), &grid);
         if let Some(n) = first {
@@ -296,7 +299,12 @@ fn a_divergence_inside_an_ambiguous_step_is_reported() {
         }
         let inside: Vec<_> =
             pk.untracked.iter().filter(|u| matches!(u.kind, UntrackedKind::DivergenceInAmbiguousStep { .. })).collect();
-        assert!(!inside.is_empty(), "{}: found in an ambiguous step: {:?}", model.name, pk.untracked);
+        assert!(
+            !by_ambiguous_step || !inside.is_empty(),
+            "{}: found in an ambiguous step: {:?}",
+            model.name,
+            pk.untracked
+        );
         assert_eq!(pk.status, asero_model::Status::Flagged.worst(pk.status), "an ambiguous step flags the run");
         // No flutter at a k above the table, not even at q = 0 where the roots are the
         // in-vacuo ones (helper-45: the Goland wing's mode 2 "onset" at q = 0, k = 2.87).
@@ -395,4 +403,25 @@ fn one_root_taken_by_two_branches_is_one_divergence() {
     }
     assert!(pk.divergence.iter().all(|d| d.direction == Direction::Destabilizing), "{:?}", pk.divergence);
     assert!(pk.excluded.iter().any(|e| e.reason == Exclusion::OneRootTwoBranches), "{:?}", pk.excluded);
+}
+
+/// An undamped structure's roots sit on the axis at q = 0, so a first step whose far end is
+/// unstable has no sign change to bracket; its crossing was put at q = 0 (helper-46: the
+/// 2-DOF section at 10, q to 1e6, "flutter onset at q = 0"). Points halving toward q = 0
+/// find where the root dips below the axis first. The reference: the same sweep to q = 10,
+/// whose grid is 1e5 times finer.
+#[test]
+fn no_flutter_onset_is_put_at_q_zero_for_want_of_a_bracket() {
+    use asero_flutter::pk::{PkSettings, pk_flutter};
+    let model = asero_aero::Samples::typical_section_2dof();
+    let lowest = |q_max: f64| {
+        let pk =
+            pk_flutter(&model, Sweep::DynamicPressure { velocity: 10.0, q_min: 0.0, q_max }, &PkSettings::default())
+                .unwrap();
+        assert!(pk.flutter.iter().all(|f| f.q > 0.0), "q_max {q_max}: {:?}", pk.flutter);
+        pk.flutter.iter().filter(|f| f.direction == Direction::Destabilizing).map(|f| f.q).fold(f64::INFINITY, f64::min)
+    };
+    let (wide, fine) = (lowest(1e6), lowest(10.0));
+    // Both refined by Brent to the default relative tolerance.
+    assert!((wide / fine - 1.0).abs() < 1e-6, "to 1e6: {wide}, to 10: {fine}");
 }
