@@ -14,7 +14,7 @@
 # list), with its stderr in NNNN-STEM.err when it wrote any. After the last case the
 # results are gathered (`--gather`) into OUTDIR/summary.tsv: one row per case with its
 # status, the lowest flutter onset (its V and q) and where it is, the lowest divergence
-# onset (V and q; lowest in q in a q sweep, whose V is fixed) and the number of roots
+# onset (V and q; lowest in q in a q sweep, whose V is fixed, and in EAS with --eas) and the number of roots
 # unstable at the start of a range within the tabulated k (those beyond it are notes, not
 # flutter; the JSON lists both) (needs jq or python3).
 #
@@ -66,10 +66,14 @@ gather() {
                     | ([$r[] as $c | $c.flutter[] | select(.direction == "destabilizing")
                         | . + {at: (if $c.condition then "Mach \($c.condition.mach) \($c.condition.atmosphere.altitude
                               // "density \($c.condition.sweep.velocity.density // "-")")" else "-" end),
-                               key: (if $c.sweep.dynamic_pressure then .q else .velocity end)}]
+                               key: (if $c.sweep.dynamic_pressure then .q
+                                     elif $c.condition.eas_range then .velocity * ((.density / $c.vgf.rho0) | sqrt)
+                                     else .velocity end)}]
                        | min_by(.key)) as $p
                     | ([$r[] as $c | $c.divergence[] | select(.direction == "destabilizing")
-                        | . + {key: (if $c.sweep.dynamic_pressure then .q else .velocity end)}]
+                        | . + {key: (if $c.sweep.dynamic_pressure then .q
+                                     elif $c.condition.eas_range then .velocity * ((.density / $c.vgf.rho0) | sqrt)
+                                     else .velocity end)}]
                        | min_by(.key)) as $d
                     | [$case, ([$r[].status] | unique | join(",")),
                        ($p.velocity // "none"), ($p.q // "none"), (if $p then $p.omega / 6.283185307179586 else "-" end),
@@ -97,7 +101,13 @@ for path in sys.argv[1:]:
     try:
         v = json.load(open(path))
         reports = v.get("conditions", [v])
-        key = lambda r, p: p["q"] if "dynamic_pressure" in r["sweep"] else p["velocity"]
+        def key(r, p):
+            # The sweep's order: q at fixed speed, the EAS of an --eas run, else the speed.
+            if "dynamic_pressure" in r["sweep"]:
+                return p["q"]
+            if (r.get("condition") or {}).get("eas_range"):
+                return p["velocity"] * math.sqrt(p["density"] / r["vgf"]["rho0"])
+            return p["velocity"]
         onsets = [(key(r, p), p, at(r)) for r in reports for p in r["flutter"] if p["direction"] == "destabilizing"]
         _, p, where = min(onsets, key=lambda o: o[0]) if onsets else (None, None, "-")
         status = ",".join(sorted({r["status"] for r in reports}))
