@@ -1411,10 +1411,14 @@ pub fn pk_flutter(model: &Model, sweep: Sweep, settings: &PkSettings) -> Result<
                 for m in 1..=BRACKET_SEARCH {
                     let s_m = calm + (wild - calm) * 0.5f64.powi(m);
                     let r_m = f(s_m);
-                    if r_m.is_finite() && r_m * r_wild < 0.0 {
+                    if !r_m.is_finite() {
+                        continue;
+                    }
+                    if r_m * r_wild < 0.0 {
                         bracket = Some((s_m, r_m, inner));
                         break;
                     }
+                    // A finite point on the unstable side: the bracket's other end.
                     inner = s_m;
                 }
                 match bracket {
@@ -1552,6 +1556,8 @@ pub fn pk_flutter(model: &Model, sweep: Sweep, settings: &PkSettings) -> Result<
             let count =
                 |i: usize, solves: &mut usize| sys.untracked_at(sweep.condition(steps[i].s), None, solves).len() as i64;
             let change = count(j + 1, &mut counts.eigen_solves) - count(j, &mut counts.eigen_solves);
+            // No change in the count (roots within the round-off tolerance of the axis):
+            // nothing to decide by, all are kept.
             let keep = match change.signum() {
                 1 => Some(Direction::Destabilizing),
                 -1 => Some(Direction::Stabilizing),
@@ -1559,7 +1565,9 @@ pub fn pk_flutter(model: &Model, sweep: Sweep, settings: &PkSettings) -> Result<
             };
             let mut kept = false;
             for d in divergence.split_off(first_of_step) {
-                if Some(d.direction) == keep && !kept {
+                if keep.is_none() {
+                    divergence.push(d);
+                } else if Some(d.direction) == keep && !kept {
                     kept = true;
                     divergence.push(d);
                 } else {
