@@ -108,7 +108,11 @@ pub fn compute(args: &FlutterArgs) -> Result<Outcome> {
     let runs = crate::parallel::map("flight conditions", &items, header, |&(i, c)| {
         let mut one = one_condition_args(args, c, if numbered { Some(i + 1) } else { None });
         one.fit.made = fit.made.clone();
-        let (report, files) = run_one(&one).with_context(|| format!("{label}: {}", c.header(model.units)))?;
+        // Its warnings (the p-k check's, the fit's notes) under its header: several
+        // conditions warn alike (helper-46).
+        let (report, files) = under_header(numbered, c, model.units, || {
+            run_one(&one).with_context(|| format!("{label}: {}", c.header(model.units)))
+        })?;
         Ok((report, files, one.loci))
     })?;
     let (mut reports, mut plotted, mut loci) = (Vec::new(), Vec::new(), Vec::new());
@@ -149,7 +153,7 @@ impl Outcome {
             Outcome::Conditions { list, reports, plotted, loci, model } => {
                 for (c, r) in list.iter().zip(reports) {
                     crate::terminal::outln(&format!("== {} ==", c.header(model.units)))?;
-                    print_report(r, false, args.vgf, &[])?;
+                    under_header(list.len() > 1, c, model.units, || Ok(print_report(r, false, args.vgf, &[])?))?;
                     crate::terminal::outln("")?;
                 }
                 crate::terminal::out(&summary(list, reports, model))?;
@@ -176,11 +180,12 @@ impl Outcome {
             }
             Outcome::Conditions { list, reports, model, .. } => {
                 for (c, r) in list.iter().zip(reports) {
-                    for w in r.json_warnings() {
-                        // `warning: Mach 0.8, altitude 5 km …: the system is …`.
-                        let (kind, rest) = w.split_once(": ").unwrap_or(("warning", &w));
-                        crate::terminal::errln(&format!("{kind}: {}: {rest}", c.header(model.units)))?;
-                    }
+                    under_header(list.len() > 1, c, model.units, || {
+                        for w in r.json_warnings() {
+                            crate::terminal::errln(&w)?;
+                        }
+                        Ok(())
+                    })?;
                 }
                 Ok(())
             }
@@ -203,6 +208,17 @@ impl Outcome {
             Outcome::Matched(_) => "matched-point analysis (above)".into(),
         }
     }
+}
+
+/// `f` with each stderr line under the condition's header (`Mach 0.8, altitude 5 km …:
+/// warning: …`) where there are several conditions.
+fn under_header<R>(
+    several: bool,
+    c: &Condition,
+    units: Option<asero_model::Units>,
+    f: impl FnOnce() -> Result<R>,
+) -> Result<R> {
+    if several { crate::terminal::with_stderr_prefix(&format!("{}: ", c.header(units)), f) } else { f() }
 }
 
 /// Runs `asero flutter` on one model and prints its report.

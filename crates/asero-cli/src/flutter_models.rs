@@ -103,10 +103,7 @@ fn model_args(args: &FlutterArgs, model: &Listed, stem: &str) -> FlutterArgs {
 /// `a.ron: warning: …`, so that a model's warnings can be told from another's (the same
 /// warning twice, or with `--json` no header on stdout to go by; helper-45).
 fn named_stderr<R>(model: &Listed, f: impl FnOnce() -> Result<R>) -> Result<R> {
-    let (r, mut captured) = crate::terminal::capture(f);
-    captured.prefix_stderr_lines(&format!("{}: ", model.path.display()));
-    captured.replay()?;
-    r
+    crate::terminal::with_stderr_prefix(&format!("{}: ", model.path.display()), f)
 }
 
 /// An error of one model's run, naming the model's file where the error does not yet.

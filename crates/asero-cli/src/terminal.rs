@@ -85,6 +85,16 @@ pub fn capture<R>(f: impl FnOnce() -> R) -> (R, Captured) {
     (r, Captured { writes })
 }
 
+/// `f`, each line it writes to stderr prefixed by `prefix` (its model's file, its flight
+/// condition's header): so that one item's warnings can be told from another's. Its stdout
+/// passes unchanged; both keep their order.
+pub fn with_stderr_prefix<R>(prefix: &str, f: impl FnOnce() -> anyhow::Result<R>) -> anyhow::Result<R> {
+    let (r, mut captured) = capture(f);
+    captured.prefix_stderr_lines(prefix);
+    captured.replay()?;
+    r
+}
+
 /// Whether this thread's writes are being captured (a parallel item is running).
 pub fn capturing() -> bool {
     CAPTURED.with(|c| c.borrow().is_some())

@@ -75,6 +75,25 @@ fn several_flight_conditions_are_the_same_on_one_thread_and_two() {
         ["1.225", "1", "0.8", "0.6"].iter().map(|d| format!("== Mach 0, density {d} kg/m^3 ==")).collect();
     assert_eq!(headers, expected, "{s}");
     assert!(s.contains("summary: the lowest flutter onset of each condition"), "{s}");
+    // Each condition's warnings under its header, as its report is (helper-46: the same
+    // warning per condition, none saying which); text and --json alike. The 3-DOF section
+    // from 0.5 has roots unstable at the start beyond its tabulated k at both densities.
+    let section = fixture("typical-section-3dof.ron");
+    for json in [false, true] {
+        let mut args =
+            vec!["flutter", &section, "--density", "1,0.5", "--v-min", "0.5", "--v-max", "10", "--lags", "4"];
+        if json {
+            args.push("--json");
+        }
+        let err = text(&ok(&args).stderr);
+        let per_condition: Vec<&str> = err.lines().filter(|l| l.contains("unstable at the start")).collect();
+        assert_eq!(per_condition.len(), 2, "{err}");
+        assert!(
+            per_condition[0].starts_with("Mach 0, density 1 kg/m^3")
+                && per_condition[1].starts_with("Mach 0, density 0.5 kg/m^3"),
+            "{err}"
+        );
+    }
     serial_equals_parallel(&[&base[..], &["--json"]].concat());
     // The p-k method too.
     serial_equals_parallel(&[&base[..8], &["--method", "pk", "--json"]].concat());
