@@ -253,12 +253,12 @@ fn along(r: &FlutterReport, velocity: f64, q: f64, density: f64, eas: Option<f64
 
 /// The summary's words for one model's reports, each with the header of its flight
 /// condition (`None` for one condition): the lowest destabilizing flutter onset (and its
-/// condition; lowest in EAS with `eas`, an `--eas` run), then what must not be missed beside it, each after a `;`: the lowest
-/// divergence onset, the roots unstable at the start of a range (within and beyond the
-/// tabulated `k` apart, as the reports word them), the k method's neutral points of
-/// undecided direction, the state space's crossings above the tabulated `k`, and the worst
-/// status
-/// where it is not `converged` (the reports above say why).
+/// condition; lowest in EAS with `eas`, an `--eas` run), then what must not be missed
+/// beside it, each after a `;`: the lowest divergence onset, the roots unstable at the
+/// start of a range (within and beyond the tabulated `k` apart, as the reports word them),
+/// the k method's neutral points of undecided direction, the state space's crossings above
+/// the tabulated `k`, and the worst status where it is not `converged` (the reports above
+/// say why).
 pub fn summary_words(reports: &[(&FlutterReport, Option<String>)], rho0: Option<f64>, eas: bool) -> String {
     // In an `--eas` run the critical condition is the lowest equivalent airspeed (helper-45:
     // the lowest true airspeed picked sea level over 11 km, 10 % lower in EAS).

@@ -1365,13 +1365,18 @@ pub fn pk_flutter(model: &Model, sweep: Sweep, settings: &PkSettings) -> Result<
     let det = |s: f64| sys.zero_root_determinant(sweep.condition(s), zero);
     let d: Vec<f64> = steps.iter().map(|st| det(st.s)).collect();
     // Its zeros (q), each step's sign change refined: where real roots cross p = 0.
-    let zeros: Vec<f64> = (0..steps.len() - 1)
-        .filter(|&j| d[j].is_finite() && d[j + 1].is_finite() && d[j] * d[j + 1] < 0.0)
-        .filter_map(|j| {
-            let r = brent(det, steps[j].s, steps[j + 1].s, d[j], d[j + 1], settings.refine_tolerance, MAX_BRENT)?;
-            r.converged.then(|| sweep.condition(r.x).q)
+    // Its zero in each step where it changes sign (finite ends), refined once by Brent and
+    // read by every check below: the tracked divergences' refinement, the slow pairs at a
+    // divergence, the untracked roots. `None` elsewhere, or where Brent did not converge.
+    let zero_at: Vec<Option<f64>> = (0..steps.len() - 1)
+        .map(|j| {
+            let change = d[j].is_finite() && d[j + 1].is_finite() && d[j] * d[j + 1] < 0.0;
+            let r = change
+                .then(|| brent(det, steps[j].s, steps[j + 1].s, d[j], d[j + 1], settings.refine_tolerance, MAX_BRENT));
+            r.flatten().filter(|r| r.converged).map(|r| r.x)
         })
         .collect();
+    let zeros: Vec<f64> = zero_at.iter().flatten().map(|&s| sweep.condition(s).q).collect();
     // The first tabulated k above zero: below it Q is interpolated from k = 0.
     let k_first = model.aero.tables.iter().map(|t| t.k).filter(|&k| k > 0.0).fold(f64::INFINITY, f64::min);
 
@@ -1496,8 +1501,7 @@ pub fn pk_flutter(model: &Model, sweep: Sweep, settings: &PkSettings) -> Result<
                             });
                             continue;
                         }
-                        let refined = brent(det, a.s, z.s, d0, d1, settings.refine_tolerance, MAX_BRENT);
-                        refined.filter(|r| r.converged).map_or(c, |r| sweep.condition(r.x))
+                        zero_at[j].map_or(c, |s| sweep.condition(s))
                     } else {
                         c
                     };
@@ -1579,7 +1583,7 @@ pub fn pk_flutter(model: &Model, sweep: Sweep, settings: &PkSettings) -> Result<
     }
     let mut unstable_at_start = unstable_at_start;
     let tracked: Vec<f64> = divergence.iter().map(|d: &DivergencePoint| d.q).collect();
-    let untracked = untracked_real_roots(sys, &sweep, &steps, (&det, &d), &tracked, settings, &mut counts.eigen_solves);
+    let untracked = untracked_real_roots(sys, &sweep, &steps, (&d, &zero_at), &tracked, &mut counts.eigen_solves);
     for u in &untracked {
         match u.kind {
             UntrackedKind::Divergence { direction } | UntrackedKind::DivergenceInAmbiguousStep { direction } => {
@@ -1638,16 +1642,16 @@ pub fn pk_flutter(model: &Model, sweep: Sweep, settings: &PkSettings) -> Result<
 /// one step cancel, as two untracked ones do. In a step accepted as ambiguous, a sign change
 /// with no tracked divergence (`tracked`, their `q`) inside is counted on every unstable
 /// real root instead ([`UntrackedKind::DivergenceInAmbiguousStep`]).
-/// `det` is that determinant along the sweep, `d` its value at each point of `steps`.
+/// `d` is that determinant at each point of `steps`, `zero_at` its zero in each step
+/// (refined by Brent where it changes sign and Brent converged).
 ///
 /// [`START_TOLERANCE`]: crate::START_TOLERANCE
 fn untracked_real_roots(
     sys: &PkSystem<'_>,
     sweep: &Sweep,
     steps: &[tracking::Step<PkExtra>],
-    (det, d): (&dyn Fn(f64) -> f64, &[f64]),
+    (d, zero_at): (&[f64], &[Option<f64>]),
     tracked: &[f64],
-    settings: &PkSettings,
     solves: &mut usize,
 ) -> Vec<UntrackedRoot> {
     let tracked_odd = |st: &tracking::Step<PkExtra>| {
@@ -1721,8 +1725,8 @@ fn untracked_real_roots(
         } else {
             UntrackedKind::Divergence { direction }
         };
-        out.push(match brent(det, a, z, d0, d1, settings.refine_tolerance, MAX_BRENT).filter(|r| r.converged) {
-            Some(r) => entry(r.x, None, branch, kind, None),
+        out.push(match zero_at[j] {
+            Some(s_zero) => entry(s_zero, None, branch, kind, None),
             // Not converged (the determinant not finite inside the step): the step.
             None => entry(steps[side].s, None, branch, kind, Some([qa.min(qz), qa.max(qz)])),
         });
