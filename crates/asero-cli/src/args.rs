@@ -198,9 +198,15 @@ pub struct SweepArgs {
     /// Largest dynamic pressure of the sweep (0 to 1e12).
     #[arg(long, allow_hyphen_values = true, value_parser = limits::dynamic_pressure)]
     pub q_max: Option<f64>,
-    /// Smallest dynamic pressure (default 0; below --q-max).
-    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true, value_parser = limits::dynamic_pressure)]
-    pub q_min: f64,
+    /// Smallest dynamic pressure of a q sweep (default 0; below --q-max; not with a speed
+    /// sweep, whose q follows from its density and speeds).
+    #[arg(
+        long,
+        conflicts_with_all = ["density", "v_max", "v_min"],
+        allow_hyphen_values = true,
+        value_parser = limits::dynamic_pressure
+    )]
+    pub q_min: Option<f64>,
     /// Fixed density of a velocity sweep (0 to 1e6; positive for a sweep); `asero
     /// flutter` takes a list (`1.225,0.9,0.5`, FLFACT-style: a sweep at each).
     #[arg(long, requires = "v_max", value_delimiter = ',', allow_hyphen_values = true, value_parser = limits::density)]
@@ -220,7 +226,9 @@ impl SweepArgs {
             bail!("--density: this command takes one density (`asero flutter` takes a list)");
         }
         Ok(match (self.velocity, self.q_max, self.density.first().copied(), self.v_max) {
-            (Some(velocity), Some(q_max), None, None) => Sweep::DynamicPressure { velocity, q_min: self.q_min, q_max },
+            (Some(velocity), Some(q_max), None, None) => {
+                Sweep::DynamicPressure { velocity, q_min: self.q_min.unwrap_or(0.0), q_max }
+            }
             (None, None, Some(density), Some(v_max)) => {
                 Sweep::Velocity { density, v_min: self.v_min.unwrap_or(v_max / 20.0), v_max }
             }
@@ -230,10 +238,9 @@ impl SweepArgs {
         })
     }
 
-    /// Whether any option of the group was given (`--q-min` counts when it is not its
-    /// default 0).
+    /// Whether any option of the group was given.
     pub fn given(&self) -> bool {
-        !self.is_empty() || self.v_min.is_some() || self.q_min != 0.0
+        !self.is_empty() || self.v_min.is_some() || self.q_min.is_some()
     }
 
     /// Whether no range option was given at all (the study's default model then uses its

@@ -201,6 +201,12 @@ fn bad_conditions_are_clear_errors() {
     }
     let (ok, _, err) = asero(&["flutter", &model, "--altitude", "0", "--density", "1.2", "--v-max", "400"]);
     assert!(!ok && err.contains("cannot be used with"), "{err}");
+    // `--q-min` belongs to a q sweep: with a speed sweep it was silently ignored.
+    for speeds in [&["--density", "1.2", "--v-max", "400"][..], &["--altitude", "0", "--v-max", "400"]] {
+        let args = [&["flutter", model.as_str(), "--q-min", "5"][..], speeds].concat();
+        let (ok, _, err) = asero(&args);
+        assert!(!ok && err.contains("--q-min") && err.contains("cannot be used with"), "{speeds:?}: {err}");
+    }
     let (ok, _, err) = asero(&["flutter", &model, "--altitude", "0"]);
     assert!(!ok && err.contains("--v-max"), "{err}");
     let (ok, _, err) = asero(&["flutter", &model, "--matched-point", "--altitude", "5km,1km"]);
