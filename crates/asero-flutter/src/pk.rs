@@ -185,6 +185,14 @@ pub struct PkSettings {
     /// `benches/README.md`).
     #[serde(default)]
     pub solver: PkSolver,
+    /// A budget of work: the sweep stops at the last accepted point once it has made this
+    /// many full eigen-solves ([`PkDiagnostics::eigen_solves`]), the status
+    /// `not_converged` and [`PkDiagnostics::stopped_at_q`] saying where. Default `None`
+    /// (no limit: a p-k solution asked for runs to the end). The state-space search's check
+    /// of the whole sweep (`asero flutter`) sets one, since there the p-k sweep is a check
+    /// and some ranges cost it 10⁵ solves and more (HA145B at 10,000 in/s to 1,500 psi).
+    #[serde(default)]
+    pub max_eigen_solves: Option<usize>,
 }
 
 /// How [`pk_flutter`] solves each branch point (see the module documentation).
@@ -211,6 +219,7 @@ impl Default for PkSettings {
             lead_in_steps: 10,
             tracking: TrackingSettings::default(),
             solver: PkSolver::default(),
+            max_eigen_solves: None,
         }
     }
 }
@@ -281,7 +290,7 @@ pub struct PkBranch {
 }
 
 /// Counters of a p-k solution (pinned by tests, so that an algorithm change shows up).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct PkDiagnostics {
     /// Points of the sweep with [`PointStatus::NotConverged`].
     pub not_converged: usize,
@@ -312,6 +321,11 @@ pub struct PkDiagnostics {
     /// Flags the status: the loci miss a root.
     #[serde(default)]
     pub untracked_real_roots: usize,
+    /// Where the sweep stopped at [`PkSettings::max_eigen_solves`] (the last accepted
+    /// point's `q`): no crossing beyond it is known. `None`: it ran to its end. Makes the
+    /// status `not_converged`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stopped_at_q: Option<f64>,
 }
 
 impl PkDiagnostics {
@@ -328,7 +342,7 @@ impl PkDiagnostics {
     /// V-g-f table, and a crossing that involves one is never called flutter
     /// ([`PkResult::excluded`]).
     pub fn status(&self) -> Status {
-        if self.not_converged > 0 {
+        if self.not_converged > 0 || self.stopped_at_q.is_some() {
             Status::NotConverged
         } else if self.ambiguous_steps > 0 || self.untracked_real_roots > 0 {
             Status::Flagged
@@ -1268,15 +1282,27 @@ pub fn pk_flutter(model: &Model, sweep: Sweep, settings: &PkSettings) -> Result<
             let cond = FlightCondition { q, velocity: v, density: 2.0 * q / (v * v) };
             sys.solve(cond, preds, only, effort, settings, &mut ws, &mut counts)
         };
-        let lead = continuation(&grid, roots, &settings.tracking, floor, tiers, &mut f);
+        let lead = continuation(&grid, roots, &settings.tracking, floor, tiers, &mut f, &|| false);
         roots = lead.into_iter().last().expect("at least one step").roots;
     }
+    // The budget (`max_eigen_solves`) of the sweep proper, lead-in included in the count
+    // (the lead-in itself always ends, at the start's roots): set by the solver once
+    // spent, read before each step.
+    let spent = std::cell::Cell::new(false);
+    let budget = |counts: &Counts| {
+        if settings.max_eigen_solves.is_some_and(|m| counts.eigen_solves >= m) {
+            spent.set(true);
+        }
+    };
+    let stop = || spent.get();
     let grid = linspace(s_min, s_max, settings.steps);
     let steps = {
         let mut f = |s: f64, preds: &[Pred], only: Option<usize>, effort: Effort| {
-            sys.solve(sweep.condition(s), preds, only, effort, settings, &mut ws, &mut counts)
+            let roots = sys.solve(sweep.condition(s), preds, only, effort, settings, &mut ws, &mut counts);
+            budget(&counts);
+            roots
         };
-        continuation(&grid, roots, &settings.tracking, floor, tiers, &mut f)
+        continuation(&grid, roots, &settings.tracking, floor, tiers, &mut f, &stop)
     };
 
     let n = sys.n;
@@ -1291,6 +1317,8 @@ pub fn pk_flutter(model: &Model, sweep: Sweep, settings: &PkSettings) -> Result<
         })
         .collect();
     let mut diagnostics = PkDiagnostics::default();
+    let last = steps[steps.len() - 1].s;
+    diagnostics.stopped_at_q = (last != s_max).then(|| sweep.condition(last).q);
     let branches: Vec<PkBranch> = (0..n)
         .map(|b| PkBranch {
             label: model.modes[b].clone(),

@@ -424,6 +424,9 @@ pub type Solver<'a, E> = dyn FnMut(f64, &[Pred], Option<usize>, Effort) -> Vec<R
 /// with one tier): steps are tried and halved with the first tier; where a step would be
 /// accepted flagged (at the halving limit), the branches that are not acceptable are solved
 /// again, one by one, with the next tiers first.
+///
+/// `stop` is asked before each step: once it says so, the continuation ends at the last
+/// accepted step (a budget of work; the steps so far are those of an unstopped run).
 pub fn continuation<E: Clone + Regime>(
     grid: &[f64],
     first: Vec<Root<E>>,
@@ -431,13 +434,17 @@ pub fn continuation<E: Clone + Regime>(
     floor: f64,
     efforts: &[Effort],
     solve: &mut Solver<'_, E>,
+    stop: &dyn Fn() -> bool,
 ) -> Vec<Step<E>> {
     assert!(!efforts.is_empty(), "continuation: at least one effort");
     let flagged = vec![false; first.len()];
     let mut steps = vec![Step { s: grid[0], roots: first, flagged }];
-    for &target in &grid[1..] {
+    'grid: for &target in &grid[1..] {
         let mut forced_h: Option<f64> = None;
         while steps[steps.len() - 1].s != target {
+            if stop() {
+                break 'grid;
+            }
             let s0 = steps[steps.len() - 1].s;
             let remaining = target - s0;
             let mut h = match forced_h {

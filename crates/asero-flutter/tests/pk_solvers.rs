@@ -101,3 +101,32 @@ fn the_k_iteration_at_a_real_axis_split_ends_at_k_zero() {
         assert_eq!((p.k, &p.status), (0.0, &PointStatus::Converged), "{name}");
     }
 }
+
+/// A budget of eigen-solves (`max_eigen_solves`) stops the sweep at its last accepted
+/// point and says so; what it did compute is exactly the unstopped run's (the same
+/// continuation, cut short): every root of every branch up to there, bit for bit, and the
+/// crossings below it. Unlimited, it runs to the end as before.
+#[test]
+fn a_budget_of_eigen_solves_stops_the_sweep_and_says_where() {
+    let model = asero_aero::Samples::typical_section_2dof();
+    let sweep = Sweep::Velocity { density: 1.0, v_min: 0.5, v_max: 10.0 };
+    let full = pk_flutter(&model, sweep, &PkSettings::default()).unwrap();
+    assert_eq!(full.diagnostics.stopped_at_q, None);
+    let limit = full.diagnostics.eigen_solves / 2;
+    let cut = pk_flutter(&model, sweep, &PkSettings { max_eigen_solves: Some(limit), ..PkSettings::default() }).unwrap();
+    let q_stop = cut.diagnostics.stopped_at_q.expect("stopped");
+    assert_eq!(cut.status, Status::NotConverged);
+    let n = cut.branches[0].points.len();
+    assert!(n >= 1 && n < full.branches[0].points.len(), "{n} points");
+    assert_eq!(cut.branches[0].points[n - 1].q, q_stop);
+    for (a, b) in cut.branches.iter().zip(&full.branches) {
+        assert_eq!(a.points[..], b.points[..n], "{}", a.label);
+    }
+    // Not more than one step's solves past the budget: a step's trials are bounded by the
+    // halvings and the k iteration's limit, not by the remaining range.
+    assert!(cut.diagnostics.eigen_solves < full.diagnostics.eigen_solves, "{:?}", cut.diagnostics);
+    let below: Vec<_> = full.flutter.iter().filter(|f| f.q < q_stop).collect();
+    // Half the solves reach past the flutter onset near V = 2.18 (q = 2.38): the test sees a crossing kept.
+    assert!(!below.is_empty(), "stopped at q = {q_stop}, before every crossing");
+    assert_eq!(cut.flutter.iter().collect::<Vec<_>>(), below);
+}
