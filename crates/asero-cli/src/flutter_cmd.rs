@@ -77,10 +77,12 @@ pub struct FlutterArgs {
     /// method).
     #[command(flatten)]
     pub plots: PlotArgs,
-    /// Skip the p-k check of the state-space points. By default each flutter and
-    /// divergence point of an open-loop state-space search is checked by the p-k method on
-    /// the tabulated Q(ik) near it (a few solves, not a sweep): the difference is printed,
-    /// written to --json as `pk_check`, and above 0.5 % warned about with its likely cause.
+    /// Skip the p-k checks. By default each flutter and divergence point of an open-loop
+    /// state-space search is checked by the p-k method on the tabulated Q(ik) near it (a
+    /// few solves): the difference is printed, written to --json as `pk_check`, and above
+    /// 0.5 % warned about with its likely cause; and the p-k method is run over the whole
+    /// sweep (at most 5000 eigen-solves), its crossings the state space does not have
+    /// printed, warned about and written as `pk_sweep_check`.
     #[arg(long)]
     pub no_pk_check: bool,
 }
@@ -274,6 +276,11 @@ pub struct FlutterReport {
     /// The V-g-f table of every branch over the sweep (docs/flutter-format.md, "V-g-f
     /// tables").
     pub vgf: VgfTable,
+    /// State space: the p-k method over the whole sweep, its crossings that no point's
+    /// `pk_check` found (docs/flutter-format.md, "p-k sweep check"); absent with
+    /// `--no-pk-check`, for a closed loop and for the p-k and k methods.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pk_sweep_check: Option<crate::pk_check::PkSweepCheck>,
     /// State space: the number of points of the locus (text only).
     #[serde(skip)]
     pub points: usize,
@@ -304,6 +311,7 @@ impl FlutterReport {
             status: r.status,
             diagnostics: Counters::StateSpace(r.diagnostics.clone()),
             vgf: VgfTable::from_search(r, model, sea_level_density(model)),
+            pk_sweep_check: None,
             points: r.locus.points.len(),
             units: unit_names(model),
         };
@@ -331,6 +339,7 @@ impl FlutterReport {
             status: r.status,
             diagnostics: Counters::Pk(r.diagnostics),
             vgf: VgfTable::from_pk(r, model, sea_level_density(model)),
+            pk_sweep_check: None,
             points: 0,
             units: unit_names(model),
         };
@@ -356,6 +365,7 @@ impl FlutterReport {
             status: r.status,
             diagnostics: Counters::K(r.diagnostics),
             vgf: VgfTable::from_k(r, model, sea_level_density(model)),
+            pk_sweep_check: None,
             points: 0,
             units: unit_names(model),
         }
@@ -394,6 +404,7 @@ impl FlutterReport {
             .unwrap();
         }
         self.pk_check_lines(&mut s, &speed_unit, &q_unit);
+        self.pk_sweep_lines(&mut s, &speed_unit, &q_unit);
         for u in self.untracked.iter().flatten() {
             writeln!(s, "{}", untracked_line(u, &speed_unit, &q_unit)).unwrap();
         }
@@ -781,6 +792,14 @@ impl FlutterReport {
         }
     }
 
+    /// The p-k sweep check's lines of the text (none when every p-k crossing is a checked
+    /// point's).
+    fn pk_sweep_lines(&self, s: &mut String, speed_unit: &str, q_unit: &str) {
+        if let Some(c) = &self.pk_sweep_check {
+            s.push_str(&c.text(speed_unit, q_unit));
+        }
+    }
+
     /// Checks every flutter and divergence point of a state-space report of `model`: the
     /// open loop by the p-k method, a closed loop (`closed`) not (`null`).
     pub fn add_pk_checks(&mut self, model: &asero_model::Model, closed: bool) -> Result<()> {
@@ -797,10 +816,31 @@ impl FlutterReport {
         Ok(())
     }
 
+    /// The p-k method over the whole sweep of this open-loop state-space report of
+    /// `model` (after [`Self::add_pk_checks`]), compared with the points' checks: the p-k
+    /// crossings none of them found, each with the state-space root nearest it (`family`'s
+    /// roots at that flight condition).
+    pub fn add_pk_sweep_check(&mut self, model: &asero_model::Model, family: &Assembler) {
+        use asero_statespace::SystemFamily as _;
+        let checked: Vec<f64> = self.checks().filter_map(|(_, c)| c.as_ref()?.q).collect();
+        let roots = |f: asero_statespace::FlightCondition| {
+            let sys = family.system(f).ok()?;
+            Some(asero_flutter::eigen::system_roots(&sys.Z, &sys.A, asero_flutter::eigen::Vectors::None).ok()?.values)
+        };
+        let flutter = self.flutter.iter().map(|f| asero_flutter::Crossing::from(&f.point));
+        let crossings: Vec<_> = flutter.chain(self.divergence.iter().map(|d| (&d.point).into())).collect();
+        self.pk_sweep_check = Some(crate::pk_check::sweep_check(model, self.sweep, &checked, &crossings, &roots));
+    }
+
     /// The warnings of the p-k checks (stderr): differences above 0.5 % with their likely
-    /// cause, flagged checks and checks without a p-k point.
+    /// cause, flagged checks and checks without a p-k point; then the p-k sweep's
+    /// crossings the state space does not have, and a stopped or failed p-k sweep.
     pub fn pk_warnings(&self, k_range: (f64, f64), aero_states: usize) -> Vec<String> {
-        self.checks().filter_map(|(name, c)| c.as_ref()?.warning(&name, k_range, aero_states)).collect()
+        let [velocity_unit, _, pressure_unit] = self.units;
+        let (speed_unit, q_unit) = (unit_suffix(velocity_unit), unit_suffix(pressure_unit));
+        let points = self.checks().filter_map(|(name, c)| c.as_ref()?.warning(&name, k_range, aero_states));
+        let sweep = self.pk_sweep_check.iter().flat_map(|c| c.warnings(&speed_unit, &q_unit, k_range, aero_states));
+        points.chain(sweep).collect()
     }
 }
 
@@ -929,6 +969,9 @@ pub fn run_one(args: &FlutterArgs) -> Result<(FlutterReport, Vec<PathBuf>)> {
     let mut report = FlutterReport::statespace(&r, &model, args.gains.is_some());
     if !args.no_pk_check {
         report.add_pk_checks(&model, args.gains.is_some())?;
+        if args.gains.is_none() {
+            report.add_pk_sweep_check(&model, &asm);
+        }
         for w in report.pk_warnings(crate::pk_check::k_range(&model), asm.aero_states()) {
             crate::terminal::errln(&w)?;
         }

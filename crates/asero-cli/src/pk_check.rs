@@ -5,8 +5,8 @@
 //! two methods differ by more than [`WARN_PCT`] with the likely cause.
 
 use crate::numbers::{sig, sig_digits};
-use asero_flutter::pk::RootKind;
-use asero_flutter::{CheckNote, Crossing, CrossingKind, PkCheck, PkCheckSettings, Status, Sweep, pk_check};
+use asero_flutter::pk::{PkSettings, RootKind, pk_flutter};
+use asero_flutter::{CheckNote, Crossing, CrossingKind, Direction, PkCheck, PkCheckSettings, Status, Sweep, pk_check};
 use asero_model::Model;
 use serde::Serialize;
 
@@ -144,7 +144,7 @@ impl PkCheckReport {
     ///
     /// `k_range`: the lowest nonzero and the largest tabulated `k`.
     pub fn warning(&self, what: &str, k_range: (f64, f64), aero_states: usize) -> Option<String> {
-        let (k_low, k_max) = k_range;
+        let k_max = k_range.1;
         if let Some(e) = &self.error {
             return Some(format!(
                 "warning: p-k check of the {what}: not done: {e}; the state-space point stands unchecked"
@@ -160,7 +160,6 @@ impl PkCheckReport {
             }
             _ => return None,
         };
-        let states = if aero_states == 1 { "state" } else { "states" };
         let cause = match self.note {
             Some(CheckNote::BeyondTable { k_wanted }) => {
                 format!(
@@ -182,23 +181,7 @@ impl PkCheckReport {
                  this divergence: the default constraints match Im Q there at the lowest tabulated k, others (or a \
                  --fit file fitted with others) leave it to the least squares (docs/fit-format.md)"
                 .to_string(),
-            _ if self.state_space_k > k_max => format!(
-                "the state-space crossing's k = {} lies beyond the tabulated k_max = {}: the fit extrapolates there, the tables do not cover it",
-                sig(self.state_space_k),
-                sig(k_max)
-            ),
-            // A flutter crossing far below the first unsteady table: between k = 0 and it the
-            // fit is held by no data (a lag root there, at the root search's lower bound, makes
-            // a feature of its own).
-            _ if self.state_space_k > 0.0 && self.state_space_k < LOW_K_FRACTION * k_low => format!(
-                "the state-space crossing's k = {} lies far below the lowest nonzero tabulated k = {}: between k = 0 \
-                 and it no data hold the fit (look for lag roots there in `asero fit`); tabulate lower k",
-                sig(self.state_space_k),
-                sig(k_low)
-            ),
-            _ => format!(
-                "too few lags: the rational approximation ({aero_states} aerodynamic {states}) is not accurate enough there; refit with more (--lags)"
-            ),
+            _ => likely_cause("state-space crossing's", self.state_space_k, k_range, aero_states),
         };
         Some(format!("warning: p-k check of the {what}: {problem}; likely cause: {cause}"))
     }
@@ -245,6 +228,320 @@ const LOW_K_FRACTION: f64 = 0.1;
 pub fn k_range(model: &Model) -> (f64, f64) {
     let k_max = model.k_max();
     (model.k_lowest_unsteady().unwrap_or(k_max), k_max)
+}
+
+/// The budget of the p-k sweep that checks a whole state-space sweep
+/// ([`asero_flutter::pk::PkSettings::max_eigen_solves`]). The twelve sample sweeps of the
+/// regression checks need 4 to 807 full eigen-solves (0.01–0.04 s); a q sweep of HA145B at
+/// 10,000 in/s to 1,500 psi, far above its flight envelope, needs 107,461 (14 s), one at
+/// 1,000 in/s to 100 psi more than 400,000, the fighter wing at 600 m/s to 1e8 Pa more
+/// than 10,000 (about 0.28 ms each). At 5,000, six times the largest sample, no sample is
+/// cut and a pathological range costs the check about a second, not minutes (a step under
+/// way when the budget runs out is finished: Goland to 1e12 stops after about twice it).
+pub const SWEEP_CHECK_MAX_SOLVES: usize = 5_000;
+
+/// Two p-k crossings whose `q` agree to this relative difference are the same crossing:
+/// a point check and the sweep refine the same `Re p(s) = 0` by Brent's method to `1e-12`
+/// relative, with `k` converged to `1e-12` (`PkSettings`), so the same crossing agrees to
+/// about `1e-10`; two distinct crossings this close would be one root on two branches.
+const SAME_CROSSING: f64 = 1e-6;
+
+/// The p-k method over the whole sweep of a state-space search (`pk_sweep_check` of
+/// docs/flutter-format.md): its crossings that no state-space point's check found (a
+/// crossing the state space misses: a hump its fit's error hides, say), compared where the
+/// p-k sweep got to.
+#[derive(Serialize, Clone, Debug, PartialEq)]
+pub struct PkSweepCheck {
+    /// The p-k sweep's status (`not_converged` where it stopped at its budget).
+    pub status: Status,
+    /// Its full eigen-solves.
+    pub eigen_solves: usize,
+    /// Where it stopped at its budget of [`SWEEP_CHECK_MAX_SOLVES`] eigen-solves (`q`;
+    /// crossings above are not compared); `null`: it covered the range.
+    pub stopped_at_q: Option<f64>,
+    /// Its crossings within the table (flutter and divergence, as `--method pk` reports
+    /// them).
+    pub crossings: usize,
+    /// Those of them that no state-space point's p-k check found.
+    pub unmatched: Vec<PkOnly>,
+    /// Why the sweep could not be done (`null` when it was).
+    pub error: Option<String>,
+}
+
+/// A p-k crossing the state space does not have.
+#[derive(Serialize, Clone, Debug, PartialEq)]
+pub struct PkOnly {
+    /// `flutter` or `divergence`.
+    pub kind: CrossingKind,
+    /// The p-k branch.
+    pub branch: String,
+    /// `destabilizing` (onset) or `stabilizing` (end).
+    pub direction: Direction,
+    /// Dynamic pressure.
+    pub q: f64,
+    /// True air speed.
+    pub velocity: f64,
+    /// Frequency, rad/s (0 for divergence).
+    pub omega: f64,
+    /// Reduced frequency `ω b / V` (0 for divergence).
+    pub k: f64,
+    /// The state-space root nearest the p-k one at the same flight condition (`[Re, Im]`,
+    /// 1/s and rad/s; nearest to `iω`, or to 0 for divergence): how near the state space
+    /// comes to this crossing. `null` where its eigen-solve failed.
+    pub state_space_root: Option<[f64; 2]>,
+}
+
+impl PkSweepCheck {
+    /// The printed lines (after the points' checks), none when everything matched.
+    pub fn text(&self, speed_unit: &str, q_unit: &str) -> String {
+        let mut s = String::new();
+        if let Some(e) = &self.error {
+            return format!("p-k sweep over the range: not done: {e}\n");
+        }
+        if !self.unmatched.is_empty() {
+            s.push_str(&format!(
+                "p-k crossings over the range that the state space does not have ({} of the p-k sweep's {}):\n",
+                self.unmatched.len(),
+                self.crossings
+            ));
+            for u in &self.unmatched {
+                s.push_str(&format!("  {}: {}; {}\n", u.name(), u.text(speed_unit, q_unit), u.nearest_words()));
+            }
+        }
+        if let Some(q) = self.stopped_at_q {
+            s.push_str(&format!(
+                "p-k sweep over the range: stopped at q = {}{q_unit} after {} eigen-solves (its budget: {SWEEP_CHECK_MAX_SOLVES}): crossings above \
+                 it not compared\n",
+                sig(q),
+                self.eigen_solves
+            ));
+        }
+        s
+    }
+
+    /// The stderr warnings: each unmatched crossing, with its likely cause, and a stopped
+    /// or failed sweep. `k_range` and `aero_states` as [`PkCheckReport::warning`] takes
+    /// them.
+    pub fn warnings(&self, speed_unit: &str, q_unit: &str, k_range: (f64, f64), aero_states: usize) -> Vec<String> {
+        if let Some(e) = &self.error {
+            return vec![format!(
+                "warning: p-k sweep over the range: not done: {e}; crossings only it would find are not looked for"
+            )];
+        }
+        let tracking = match self.status {
+            Status::Flagged => " (the p-k sweep's tracking was ambiguous in places: `--method pk` says where)",
+            _ => "",
+        };
+        let mut out: Vec<String> = self
+            .unmatched
+            .iter()
+            .map(|u| {
+                format!(
+                    "warning: the p-k method on the tabulated Q(ik) has a {} at {} that the state-space search does \
+                     not{tracking}; {}; likely cause: {}",
+                    u.name(),
+                    u.text(speed_unit, q_unit),
+                    u.nearest_words(),
+                    likely_cause("crossing's", u.k, k_range, aero_states)
+                )
+            })
+            .collect();
+        if let Some(q) = self.stopped_at_q {
+            out.push(format!(
+                "warning: p-k sweep over the range stopped at q = {}{q_unit} after {} eigen-solves (its budget: {SWEEP_CHECK_MAX_SOLVES}): \
+                 crossings only the p-k method finds above it are not looked for; `--method pk` runs it to the end",
+                sig(q),
+                self.eigen_solves
+            ));
+        }
+        out
+    }
+}
+
+impl PkOnly {
+    fn name(&self) -> String {
+        let onset = self.direction == Direction::Destabilizing;
+        match (self.kind, onset) {
+            (CrossingKind::Flutter, true) => format!("flutter onset of branch {}", self.branch),
+            (CrossingKind::Flutter, false) => format!("flutter end of branch {}", self.branch),
+            (CrossingKind::Divergence, true) => format!("divergence of branch {}", self.branch),
+            (CrossingKind::Divergence, false) => format!("divergence end of branch {}", self.branch),
+        }
+    }
+
+    fn text(&self, speed_unit: &str, q_unit: &str) -> String {
+        let at = format!("q = {}{q_unit}, V = {}{speed_unit}", sig(self.q), sig(self.velocity));
+        match self.kind {
+            CrossingKind::Divergence => format!("{at}, a real root"),
+            CrossingKind::Flutter => format!(
+                "{at}, omega = {} rad/s = {} Hz, k = {}",
+                sig(self.omega),
+                sig(self.omega / std::f64::consts::TAU),
+                sig(self.k)
+            ),
+        }
+    }
+
+    /// The state space's nearest root in words.
+    fn nearest_words(&self) -> String {
+        match (self.state_space_root, self.kind) {
+            (None, _) => "the state space's roots there could not be computed".into(),
+            (Some([re, im]), CrossingKind::Flutter) if im == 0.0 => {
+                format!("the state space's nearest root there is real: p = {}", root_words(re, im))
+            }
+            (Some([re, im]), CrossingKind::Flutter) => {
+                let zeta = -re / re.hypot(im);
+                let stable = if re < 0.0 { "stable" } else { "unstable" };
+                format!(
+                    "the state space's nearest root there: zeta = {} ({stable}) at omega = {} rad/s",
+                    sig(zeta),
+                    sig(im.abs())
+                )
+            }
+            (Some([re, im]), CrossingKind::Divergence) => {
+                format!("the state space's root nearest p = 0 there: p = {}", root_words(re, im))
+            }
+        }
+    }
+}
+
+fn root_words(re: f64, im: f64) -> String {
+    if im == 0.0 {
+        format!("{} 1/s", sig(re))
+    } else {
+        format!("{} {} {}i 1/s", sig(re), if im < 0.0 { "-" } else { "+" }, sig(im.abs()))
+    }
+}
+
+/// The likely cause of a difference between the p-k method and the state space at a
+/// crossing (`whose`: `state-space crossing's`, say) of reduced frequency `k`, where no p-k
+/// note explains it: beyond the table (the fit extrapolates), far below its first unsteady
+/// `k`, or else too few lags.
+fn likely_cause(whose: &str, k: f64, (k_low, k_max): (f64, f64), aero_states: usize) -> String {
+    let states = if aero_states == 1 { "state" } else { "states" };
+    if k > k_max {
+        format!(
+            "the {whose} k = {} lies beyond the tabulated k_max = {}: the fit extrapolates there, the tables do not cover it",
+            sig(k),
+            sig(k_max)
+        )
+    } else if k > 0.0 && k < LOW_K_FRACTION * k_low {
+        // A flutter crossing far below the first unsteady table: between k = 0 and it the
+        // fit is held by no data (a lag root there, at the root search's lower bound, makes
+        // a feature of its own).
+        format!(
+            "the {whose} k = {} lies far below the lowest nonzero tabulated k = {}: between k = 0 and it no data \
+             hold the fit (look for lag roots there in `asero fit`); tabulate lower k",
+            sig(k),
+            sig(k_low)
+        )
+    } else {
+        format!(
+            "too few lags: the rational approximation ({aero_states} aerodynamic {states}) is not accurate enough there; refit with more (--lags)"
+        )
+    }
+}
+
+/// A p-k crossing of the sweep is the state space's `crossing` (its check found another
+/// point, or none) where both are of one kind and direction, their frequencies within this
+/// fraction of each other, and their swept parameters within the check's reach
+/// ([`PkCheckSettings::max_offset`], 20 %: "beyond it the two crossings are hardly the same
+/// point"). The fighter wing at density 0.1 to 12,000 m/s: elastic_5's onset at 6,894.76
+/// m/s (2.87 rad/s) in the state space, 6,899.62 m/s (2.97 rad/s, 3.5 % apart) in the p-k
+/// sweep; its check followed a real root instead and says so.
+const SAME_FREQUENCY: f64 = 0.1;
+
+/// ... and where the state-space crossing is at the start of a q sweep from 0 (an undamped
+/// structure's roots, on the axis at `q = 0`), its p-k twin is within this fraction of the
+/// sweep's end: far below any step of either method (the p-k's grid is a hundredth of the
+/// range). The 3-DOF section at 1e7 m/s to 1e6 Pa: beta's onset at q = 0 in the state
+/// space, at 6.5e-9 Pa in the p-k sweep.
+const AT_THE_START: f64 = 1e-6;
+
+/// The p-k method over the whole `sweep` of a state-space search of `model`, its
+/// crossings compared with the state space's: a p-k crossing is the state space's where a
+/// point's check found it (`checked`: those p-k points' `q`) or where a state-space
+/// crossing of its kind and direction lies near it (`crossings`, see [`SAME_FREQUENCY`]);
+/// any other is one the state space does not have. `roots` gives the state-space roots at
+/// a flight condition (the nearest is reported).
+pub fn sweep_check(
+    model: &Model,
+    sweep: Sweep,
+    checked: &[f64],
+    crossings: &[Crossing],
+    roots: &dyn Fn(asero_statespace::FlightCondition) -> Option<Vec<num_complex::Complex64>>,
+) -> PkSweepCheck {
+    let settings = PkSettings { max_eigen_solves: Some(SWEEP_CHECK_MAX_SOLVES), ..PkSettings::default() };
+    let r = match pk_flutter(model, sweep, &settings) {
+        Ok(r) => r,
+        Err(e) => {
+            return PkSweepCheck {
+                status: Status::NotConverged,
+                eigen_solves: 0,
+                stopped_at_q: None,
+                crossings: 0,
+                unmatched: Vec::new(),
+                error: Some(e.to_string()),
+            };
+        }
+    };
+    let reach = PkCheckSettings::default().max_offset;
+    let s_max = match sweep {
+        Sweep::Velocity { v_max, .. } => v_max,
+        Sweep::DynamicPressure { q_max, .. } => q_max,
+    };
+    let speed_sweep = matches!(sweep, Sweep::Velocity { .. });
+    let matched = |kind: CrossingKind, direction: Direction, q: f64, velocity: f64, omega: f64| {
+        let found = checked.iter().any(|&c| (q - c).abs() <= SAME_CROSSING * c.abs().max(q.abs()));
+        let near = crossings.iter().any(|c| {
+            let (s, s_c) = if speed_sweep { (velocity, c.velocity) } else { (q, c.q) };
+            c.kind == kind
+                && c.direction == direction
+                && (s - s_c).abs() <= (reach * s_c).max(AT_THE_START * s_max)
+                && (omega - c.omega).abs() <= SAME_FREQUENCY * c.omega.max(omega)
+        });
+        found || near
+    };
+    let nearest = |q: f64, velocity: f64, density: f64, omega: f64| -> Option<[f64; 2]> {
+        let all = roots(asero_statespace::FlightCondition { q, velocity, density })?;
+        let target = num_complex::Complex64::new(0.0, omega);
+        let z = all
+            .into_iter()
+            .filter(|z| z.im >= 0.0)
+            .min_by(|a, b| (a - target).norm().total_cmp(&(b - target).norm()))?;
+        Some([z.re, z.im])
+    };
+    let flutter = r
+        .flutter
+        .iter()
+        .map(|f| (CrossingKind::Flutter, f.branch.clone(), f.direction, f.q, f.velocity, f.density, f.omega, f.k));
+    let divergence = r
+        .divergence
+        .iter()
+        .map(|d| (CrossingKind::Divergence, d.branch.clone(), d.direction, d.q, d.velocity, d.density, 0.0, 0.0));
+    let all: Vec<_> = flutter.chain(divergence).collect();
+    let unmatched = all
+        .iter()
+        .filter(|c| !matched(c.0, c.2, c.3, c.4, c.6))
+        .map(|(kind, branch, direction, q, velocity, density, omega, k)| PkOnly {
+            kind: *kind,
+            branch: branch.clone(),
+            direction: *direction,
+            q: *q,
+            velocity: *velocity,
+            omega: *omega,
+            k: *k,
+            state_space_root: nearest(*q, *velocity, *density, *omega),
+        })
+        .collect();
+    PkSweepCheck {
+        status: r.status,
+        eigen_solves: r.diagnostics.eigen_solves,
+        stopped_at_q: r.diagnostics.stopped_at_q,
+        crossings: all.len(),
+        unmatched,
+        error: None,
+    }
 }
 
 /// The p-k check of `crossing` (a point of a state-space search of `model` over `sweep`).

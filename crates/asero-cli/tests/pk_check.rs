@@ -55,6 +55,13 @@ fn json_carries_a_pk_check_per_point_and_no_pk_check_removes_it() {
     assert!(d.abs() < 0.5 && !err.contains("warning"), "{err}");
     // Divergence too (the static divergence at √8, which the fit reproduces exactly at k = 0).
     assert_eq!(v["divergence"][0]["pk_check"]["status"], "converged", "{v}");
+    // The p-k sweep over the range has the same two crossings, each the check's point: no
+    // crossing only the p-k method finds.
+    let sweep_check = &v["pk_sweep_check"];
+    assert_eq!(sweep_check["status"], "converged", "{sweep_check}");
+    assert_eq!(sweep_check["crossings"], 2, "{sweep_check}");
+    assert_eq!(sweep_check["unmatched"].as_array().map(Vec::len), Some(0), "{sweep_check}");
+    assert!(sweep_check["stopped_at_q"].is_null() && sweep_check["error"].is_null());
     let (off, _) = flutter(&["--json", "--no-pk-check"]);
     assert!(!off.contains("pk_check"), "{off}");
     let off: serde_json::Value = serde_json::from_str(&off).unwrap();
@@ -149,4 +156,43 @@ fn a_divergence_beside_a_rigid_body_root_is_checked_and_its_cause_named() {
     assert!(q_pk > 1.05 * q_ss, "{q_pk} against {q_ss}");
     let warning = err.lines().find(|l| l.contains("p-k check of the divergence")).expect("a warning");
     assert!(warning.contains("damping of the rigid-body columns as k -> 0"), "{warning}");
+}
+
+/// A p-k crossing the state space does not have is reported and warned about: on the
+/// fighter wing at 300 m/s to 3e5 Pa, the p-k method on the tabulated Q(ik) has an
+/// elastic_2 hump (unstable from about 247,000 to 267,000 Pa) that the 6-lag fit's state
+/// space passes at a damping ratio under 0.1 %, stable. The reference is the p-k method
+/// itself, run on its own (`--method pk`): the unmatched crossings are its elastic_2
+/// crossings, to the refinement's 1e-12 (1e-9 for the JSON round trip and the two runs'
+/// own refinements); the state space's root there is the stable, lightly damped one.
+#[test]
+fn a_pk_crossing_the_state_space_misses_is_reported() {
+    let model = fixture("fighter-wing.ron");
+    let range = ["--velocity", "300", "--q-max", "3e5", "--json"];
+    let (out, err) = asero(&[&["flutter", model.as_str()], &range[..]].concat());
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let (pk, _) = asero(&[&["flutter", model.as_str(), "--method", "pk"], &range[..]].concat());
+    let pk: serde_json::Value = serde_json::from_str(&pk).unwrap();
+    let pk_hump: Vec<&serde_json::Value> =
+        pk["flutter"].as_array().unwrap().iter().filter(|f| f["branch"] == "elastic_2").collect();
+    assert_eq!(pk_hump.len(), 2, "{}", pk["flutter"]);
+    // The state space has no elastic_2 crossing here.
+    assert!(v["flutter"].as_array().unwrap().iter().all(|f| f["branch"] != "elastic_2"), "{}", v["flutter"]);
+    let unmatched = v["pk_sweep_check"]["unmatched"].as_array().unwrap();
+    assert_eq!(unmatched.len(), 2, "{unmatched:?}");
+    for (u, p) in unmatched.iter().zip(&pk_hump) {
+        assert_eq!((&u["branch"], &u["direction"], &u["kind"]), (&p["branch"], &p["direction"], &"flutter".into()));
+        let (qu, qp) = (u["q"].as_f64().unwrap(), p["q"].as_f64().unwrap());
+        assert!(rel(qu, qp) < 1e-9, "{qu} vs {qp}");
+        let [re, im] = [0, 1].map(|i| u["state_space_root"][i].as_f64().unwrap());
+        let zeta = -re / re.hypot(im);
+        assert!(zeta > 0.0 && zeta < 0.01 && rel(im, u["omega"].as_f64().unwrap()) < 0.01, "{u}");
+    }
+    let warned = err
+        .lines()
+        .filter(|l| l.contains("flutter onset of branch elastic_2") && l.contains("the state-space search does not"));
+    assert_eq!(warned.count(), 1, "{err}");
+    // The text says it too.
+    let (text, _) = asero(&["flutter", model.as_str(), "--velocity", "300", "--q-max", "3e5"]);
+    assert!(text.contains("p-k crossings over the range that the state space does not have (2 of"), "{text}");
 }

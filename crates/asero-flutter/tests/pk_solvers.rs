@@ -113,7 +113,8 @@ fn a_budget_of_eigen_solves_stops_the_sweep_and_says_where() {
     let full = pk_flutter(&model, sweep, &PkSettings::default()).unwrap();
     assert_eq!(full.diagnostics.stopped_at_q, None);
     let limit = full.diagnostics.eigen_solves / 2;
-    let cut = pk_flutter(&model, sweep, &PkSettings { max_eigen_solves: Some(limit), ..PkSettings::default() }).unwrap();
+    let cut =
+        pk_flutter(&model, sweep, &PkSettings { max_eigen_solves: Some(limit), ..PkSettings::default() }).unwrap();
     let q_stop = cut.diagnostics.stopped_at_q.expect("stopped");
     assert_eq!(cut.status, Status::NotConverged);
     let n = cut.branches[0].points.len();
