@@ -257,8 +257,9 @@ fn along(r: &FlutterReport, velocity: f64, q: f64, density: f64, eas: Option<f64
 /// beside it, each after a `;`: the lowest divergence onset, the roots unstable at the
 /// start of a range (within and beyond the tabulated `k` apart, as the reports word them),
 /// the k method's neutral points of undecided direction, the state space's crossings above
-/// the tabulated `k`, and the worst status where it is not `converged` (the reports above
-/// say why).
+/// the tabulated `k`, the p-k sweep check's crossings the state space does not have (and
+/// whether it stopped at its budget), and the worst status where it is not `converged` (the
+/// reports above say why).
 pub fn summary_words(reports: &[(&FlutterReport, Option<String>)], rho0: Option<f64>, eas: bool) -> String {
     // In an `--eas` run the critical condition is the lowest equivalent airspeed (helper-45:
     // the lowest true airspeed picked sea level over 11 km, 10 % lower in EAS).
@@ -334,6 +335,15 @@ pub fn summary_words(reports: &[(&FlutterReport, Option<String>)], rho0: Option<
     if beyond_range > 0 {
         let crossings = if beyond_range == 1 { "crossing" } else { "crossings" };
         write!(s, "; {beyond_range} {crossings} above the tabulated k (not flutter)").unwrap();
+    }
+    let pk_only: usize = reports.iter().map(|(r, _)| r.pk_sweep_check.as_ref().map_or(0, |c| c.unmatched.len())).sum();
+    if pk_only > 0 {
+        let crossings = if pk_only == 1 { "crossing" } else { "crossings" };
+        write!(s, "; the p-k sweep has {pk_only} {crossings} the state space does not").unwrap();
+    }
+    let stopped = reports.iter().filter(|(r, _)| r.pk_sweep_check.as_ref().is_some_and(|c| c.stopped_at_q.is_some()));
+    if stopped.count() > 0 {
+        write!(s, "; the p-k sweep check stopped at its budget").unwrap();
     }
     let status = reports.iter().fold(asero_model::Status::Converged, |w, (r, _)| w.worst(r.status));
     if !status.is_converged() {

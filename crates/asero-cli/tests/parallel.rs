@@ -212,6 +212,8 @@ fn the_summary_names_divergence_unstable_roots_and_status_beside_flutter() {
         }
         let status = v["status"].as_str().unwrap();
         assert_eq!(row.contains(&format!("; status {status}")), status != "converged", "{row}");
+        let pk_only = v["pk_sweep_check"]["unmatched"].as_array().map_or(0, Vec::len);
+        assert_eq!(row.contains("the p-k sweep has"), pk_only > 0, "{row}");
     }
     // The sample models show each kind of note at least once, so none of the checks above
     // is vacuous.
