@@ -18,13 +18,24 @@ fn sweep(
     py: Python<'_>,
     velocity: Option<f64>,
     q_max: Option<f64>,
-    q_min: f64,
+    q_min: Option<f64>,
     density: Option<f64>,
     v_max: Option<f64>,
     v_min: Option<f64>,
 ) -> PyResult<Sweep> {
+    if q_min.is_some() && velocity.is_none() {
+        // The CLI refuses `--q-min` beside a speed sweep too (it was silently ignored).
+        return Err(error::<FlutterError>(
+            py,
+            "q_min belongs to a q sweep (velocity=V, q_max=Q); a speed sweep's q follows from its density and speeds",
+            None,
+            Some("q_min".into()),
+        ));
+    }
     let s = match (velocity, q_max, density, v_max) {
-        (Some(velocity), Some(q_max), None, None) => Sweep::DynamicPressure { velocity, q_min, q_max },
+        (Some(velocity), Some(q_max), None, None) => {
+            Sweep::DynamicPressure { velocity, q_min: q_min.unwrap_or(0.0), q_max }
+        }
         (None, None, Some(density), Some(v_max)) => {
             Sweep::Velocity { density, v_min: v_min.unwrap_or(v_max / 20.0), v_max }
         }
@@ -93,7 +104,7 @@ fn locus<'py>(py: Python<'py>, l: &asero_flutter::Locus) -> PyResult<Bound<'py, 
 /// to complex roots; p-k and k: the branches' points).
 #[pyfunction]
 #[pyo3(signature = (model_or_fit, *, density = None, v_max = None, v_min = None, velocity = None, q_max = None,
-    q_min = 0.0, method = "statespace", gains = None, omega_max = None))]
+    q_min = None, method = "statespace", gains = None, omega_max = None))]
 #[allow(clippy::too_many_arguments)]
 pub fn flutter<'py>(
     py: Python<'py>,
@@ -103,7 +114,7 @@ pub fn flutter<'py>(
     v_min: Option<f64>,
     velocity: Option<f64>,
     q_max: Option<f64>,
-    q_min: f64,
+    q_min: Option<f64>,
     method: &str,
     gains: Option<&Bound<'py, PyAny>>,
     omega_max: Option<f64>,

@@ -154,6 +154,8 @@ def test_bad_sweeps(ase):
     raises(asero.FlutterError, lambda: asero.flutter(ase, density=math.nan, v_max=50.0))
     raises(asero.FlutterError, lambda: asero.flutter(ase, velocity=50.0, q_max=1e308))
     raises(asero.FlutterError, lambda: asero.flutter(ase, density=1.2, v_max=50.0, method="p-k"), field="method")
+    # q_min belongs to a q sweep: beside a speed sweep it was silently ignored.
+    raises(asero.FlutterError, lambda: asero.flutter(ase, density=1.2, v_max=50.0, q_min=5.0), field="q_min")
     raises(asero.FlutterError, lambda: asero.flutter("model.ron", density=1.2, v_max=50.0), field="model_or_fit")
     raises(asero.FlutterError, lambda: asero.flutter(ase, density=1.2, v_max=50.0, method="pk", gains=[[0, 0]]),
            field="gains")
