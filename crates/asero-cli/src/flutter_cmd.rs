@@ -541,6 +541,20 @@ impl FlutterReport {
                     .unwrap();
                     continue;
                 }
+                Exclusion::Jump { zeta } => {
+                    writeln!(
+                        s,
+                        "not flutter: branch {}'s damping changes sign at V = {}{speed_unit}, q = {}{q_unit} by a jump, \
+                         not through zero: its root there has zeta = {} (the branch took another root inside an \
+                         ambiguous step, listed below)",
+                        e.branch,
+                        sig(e.velocity),
+                        sig(e.q),
+                        sig(zeta)
+                    )
+                    .unwrap();
+                    continue;
+                }
                 Exclusion::DirectionUndetermined => {
                     writeln!(
                         s,

@@ -41,6 +41,13 @@ pub enum Exclusion {
         /// The frequency of the crossing root, rad/s.
         omega: f64,
     },
+    /// p-k: the refinement of a sign change of `Re p` ended at an oscillatory root well off
+    /// the axis (`|ζ|` above `10⁻⁶`): the branch's root jumped there, inside an ambiguous
+    /// step (it took another root), rather than crossing `Re p = 0`.
+    Jump {
+        /// The damping ratio `ζ = −Re p / |p|` of the branch's root at the jump.
+        zeta: f64,
+    },
 }
 
 /// A sign change of the damping that is not reported as flutter or divergence.

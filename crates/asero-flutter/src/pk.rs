@@ -424,6 +424,16 @@ pub struct UntrackedRoot {
     pub within: Option<[f64; 2]>,
 }
 
+/// [`Exclusion::Jump`]: a crossing whose refined oscillatory root has a damping ratio
+/// `|ζ| = |Re p| / |p|` above this is where `Re p(s)` jumps, not where it passes zero:
+/// Brent's method brackets a discontinuity as it does a zero, and ends at it. Measured on
+/// the p-k sweeps of the sample models: every genuine crossing at `|ζ| ≤ 1.6·10⁻¹²` (the
+/// refinement's `1e-12` in the parameter, the `k` iteration's `1e-12`), every jump at
+/// `|ζ| ≥ 0.045` (the 2-DOF section at 100, q to 1e6: alpha at q = 1.73, and an h "end"
+/// and "onset" at the same 41,725; the fighter wing at 600 m/s to 1e8 Pa: elastic_7 and
+/// elastic_5 "ending" at 1.677e7 at one frequency, |ζ| = 0.20).
+const JUMP_ZETA: f64 = 1e-6;
+
 /// [`Exclusion::AtDivergence`]: a slow pair's crossing within this fraction of `q` of a
 /// zero of the zero-root determinant is at that divergence. Measured: 6e-5 on the fighter
 /// wing's case (density 0.1 to 12,000 m/s); a genuine flutter point shares its `q` with a
@@ -1479,10 +1489,17 @@ pub fn pk_flutter(model: &Model, sweep: Sweep, settings: &PkSettings) -> Result<
                 _ => (root.extra.k > sys.q.k_max()).then_some(root.extra.k),
             };
             let label = model.modes[b].clone();
+            // An oscillatory root off the axis where Brent's method ended: `Re p(s)` jumped
+            // there (the branch changed roots inside an ambiguous step), it did not cross.
+            let oscillatory =
+                kind_of(root.value) == RootKind::Oscillatory && root.value.im.abs() > crate::START_TOLERANCE * floor;
+            let zeta = -root.value.re / root.value.norm();
             let reason = if let Some(k_wanted) = beyond {
                 Some(Exclusion::BeyondTable { k_wanted })
             } else if root.extra.status != PointStatus::Converged {
                 Some(Exclusion::NotConverged)
+            } else if oscillatory && zeta.abs() > JUMP_ZETA {
+                Some(Exclusion::Jump { zeta })
             } else {
                 None
             };

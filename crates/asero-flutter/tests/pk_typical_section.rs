@@ -310,3 +310,38 @@ fn a_branch_beyond_the_table_is_reported_not_hidden() {
     assert_eq!(b.k_wanted_max, wanted.fold(0.0, f64::max));
     assert_eq!(r.status, Status::Converged);
 }
+
+/// Where a branch takes another root inside an ambiguous step, `Re p` jumps across zero
+/// and Brent's method, which brackets a jump as it does a zero, ends at it: those are
+/// excluded as `jump`, not reported as flutter. The 2-DOF sample at V = 100 to q = 1e6 (a
+/// range 250,000 times its divergence q = 4, so the steps are coarse) had an h "end" and an
+/// h "onset" at one q = 41,725 and an alpha "onset" at q = 1.73 beside h's at 1.67. Each
+/// reported crossing is checked by the p-k check from its own point (which converges the
+/// root at the point and walks to its sign change): a genuine one is found again.
+#[test]
+fn a_jump_of_the_branch_is_not_a_crossing() {
+    use asero_flutter::pk::Exclusion;
+    use asero_flutter::{Crossing, PkCheckSettings, pk_check};
+    let model = Samples::typical_section_2dof();
+    let sweep = Sweep::DynamicPressure { velocity: 100.0, q_min: 0.0, q_max: 1e6 };
+    let r = pk_flutter(&model, sweep, &PkSettings::default()).unwrap();
+    let jumps: Vec<f64> = r
+        .excluded
+        .iter()
+        .filter_map(|e| match e.reason {
+            Exclusion::Jump { zeta } => Some(zeta),
+            _ => None,
+        })
+        .collect();
+    // Measured |zeta| 0.045 and 0.45 (twice): far from the axis, not round-off.
+    assert!(jumps.len() >= 2 && jumps.iter().all(|z| z.abs() > 1e-2), "{:?}", r.excluded);
+    for (i, a) in r.flutter.iter().enumerate() {
+        for b in &r.flutter[i + 1..] {
+            assert!(rel(a.q, b.q) > 1e-6, "two crossings at one q: {a:?} {b:?}");
+        }
+        let check = pk_check(&model, sweep, Crossing::from(a), &PkCheckSettings::default()).unwrap();
+        let p = check.point.unwrap_or_else(|| panic!("{a:?}: {check:?}"));
+        assert!(check.status == Status::Converged && rel(p.q, a.q) < 1e-9, "{a:?}: {check:?}");
+    }
+    assert!(!r.flutter.is_empty());
+}
