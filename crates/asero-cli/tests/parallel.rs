@@ -268,6 +268,18 @@ fn bad_models_in_a_batch_are_named_before_any_work() {
     // Neither a model nor --batch.
     let out = asero(&["flutter", "--density", "1", "--v-max", "4"]);
     assert_eq!(out.status.code(), Some(2));
+    // A reversed range is the command's error, not the first model's (helper-45: `error:
+    // a.ron: sweep range: ...`), and it stops the run before any work.
+    let two = mass_cases(dir, &[1.0, 1.2]);
+    for range in
+        [["--density", "1", "--v-min", "5", "--v-max", "4"], ["--velocity", "1", "--q-min", "5", "--q-max", "4"]]
+    {
+        let out = asero(&[&["flutter", two[0].as_str(), two[1].as_str()][..], &range].concat());
+        let err = text(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{err}");
+        assert!(err.starts_with("error: sweep range: empty or reversed range 5 .. 4"), "{range:?}: {err}");
+        assert!(out.stdout.is_empty(), "{}", text(&out.stdout));
+    }
 }
 
 #[test]
