@@ -141,13 +141,33 @@ pub fn run(args: &FlutterArgs) -> Result<()> {
         asero_flutter::Sweep::DynamicPressure { velocity, q_min, q_max }.validate()?;
     }
     // Every model read and checked first: a bad file or path ends the run before any work.
+    let mut units: Vec<(&'static str, usize)> = Vec::new();
     for m in &models {
-        if let Err(e) = crate::files::read_model(&m.path) {
-            return Err(match m.origin() {
-                Some(o) => e.context(o),
-                None => e,
-            });
+        match crate::files::read_model(&m.path) {
+            Ok(model) => {
+                let name = model.units.map_or("none stated", |u| u.name());
+                match units.iter_mut().find(|(n, _)| *n == name) {
+                    Some((_, count)) => *count += 1,
+                    None => units.push((name, 1)),
+                }
+            }
+            Err(e) => {
+                return Err(match m.origin() {
+                    Some(o) => e.context(o),
+                    None => e,
+                });
+            }
         }
+    }
+    // One range for models in different unit systems means different flight conditions:
+    // `--density 1.225` is sea level in kg/m^3 and 630 times it in slug/ft^3 (helper-45).
+    if units.len() > 1 {
+        let list: Vec<String> = units.iter().map(|(n, c)| format!("{c} {n}")).collect();
+        crate::terminal::errln(&format!(
+            "warning: the models' unit systems differ ({}): the range's numbers (speeds, densities, dynamic \
+             pressures) are read in each model's own units, so they are not the same flight conditions",
+            list.join(", ")
+        ))?;
     }
     let stems = stems(&models, args)?;
     let items: Vec<(&Listed, FlutterArgs)> =

@@ -268,9 +268,24 @@ fn bad_models_in_a_batch_are_named_before_any_work() {
     // Neither a model nor --batch.
     let out = asero(&["flutter", "--density", "1", "--v-max", "4"]);
     assert_eq!(out.status.code(), Some(2));
+    let two = mass_cases(dir, &[1.0, 1.2]);
+    // Models in different unit systems under one range are warned about once (the 2-DOF
+    // sample states none, Goland ft_slug); the same models' mass cases are not.
+    let (goland, section) = (fixture("goland.ron"), fixture("typical-section-2dof.ron"));
+    let out = asero(&["flutter", &goland, &section, "--density", "1", "--v-max", "4", "--no-pk-check"]);
+    let err = text(&out.stderr);
+    let warned: Vec<&str> = err.lines().filter(|l| l.contains("unit systems differ")).collect();
+    assert_eq!(
+        warned,
+        [
+            "warning: the models' unit systems differ (1 ft_slug, 1 none stated): the range's numbers (speeds, densities, dynamic pressures) are read in each model's own units, so they are not the same flight conditions"
+        ],
+        "{err}"
+    );
+    let out = asero(&[&["flutter", two[0].as_str(), two[1].as_str()][..], &SWEEP].concat());
+    assert!(!text(&out.stderr).contains("unit systems"), "{}", text(&out.stderr));
     // A reversed range is the command's error, not the first model's (helper-45: `error:
     // a.ron: sweep range: ...`), and it stops the run before any work.
-    let two = mass_cases(dir, &[1.0, 1.2]);
     for range in
         [["--density", "1", "--v-min", "5", "--v-max", "4"], ["--velocity", "1", "--q-min", "5", "--q-max", "4"]]
     {
