@@ -870,7 +870,17 @@ fn frequency_domain(args: &FlutterArgs) -> Result<(FlutterReport, Vec<PathBuf>)>
         crate::files::refuse_input(p)?;
     }
     let report = match args.method {
-        MethodArg::Pk => FlutterReport::pk(&asero_flutter::pk::pk_flutter(&model, sweep, &Default::default())?, &model),
+        MethodArg::Pk => {
+            // Progress in per-mille of the swept range (stderr, terminal or ASERO_PROGRESS=plain).
+            let reporter = crate::progress::Reporter::new("p-k sweep", 1000);
+            let (lo, hi) = sweep.bounds();
+            let tick = |fraction: f64| {
+                reporter.tick((fraction * 1000.0).round() as u64, &format!("at {:.6e}", lo + fraction * (hi - lo)))
+            };
+            let r = asero_flutter::pk::pk_flutter_with_progress(&model, sweep, &Default::default(), &tick);
+            reporter.finish("sweep done")?;
+            FlutterReport::pk(&r?, &model)
+        }
         MethodArg::K => {
             let r = asero_flutter::kmethod::k_method(&model, sweep, &Default::default())
                 .map_err(|e| k_method_error(e, args))?;

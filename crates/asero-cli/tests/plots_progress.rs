@@ -420,4 +420,13 @@ fn progress_only_where_asked() {
     let quiet = asero(&[&flutter[..], &["--quiet"]].concat(), &[("ASERO_PROGRESS", "plain")]);
     assert!(!String::from_utf8_lossy(&quiet.stderr).contains("progress"));
     assert_eq!(quiet.stdout, out.stdout);
+    // So does the p-k sweep (HA145B far above its envelope runs for minutes: helper-45
+    // saw no sign of life).
+    let pk = [&flutter[..], &["--method", "pk"]].concat();
+    let out = asero(&pk, &[("ASERO_PROGRESS", "plain")]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("progress: p-k sweep: 0/1000") && err.contains("progress: p-k sweep: 1000/1000"), "{err}");
+    let quiet = asero(&[&pk[..], &["--quiet"]].concat(), &[("ASERO_PROGRESS", "plain")]);
+    assert!(!String::from_utf8_lossy(&quiet.stderr).contains("progress"));
+    assert_eq!(quiet.stdout, out.stdout);
 }

@@ -583,7 +583,7 @@ pub fn k_method(model: &Model, sweep: Sweep, settings: &KSettings) -> Result<KRe
             };
             (
                 KFormulation::FixedVelocity,
-                continuation(&grid, first, t, floor, &[Effort::Robust], &mut scan, &|| false),
+                continuation(&grid, first, t, floor, &[Effort::Robust], &mut scan, &|_| false),
                 floor,
             )
         }
@@ -845,11 +845,13 @@ fn density_scan(
     let lead_grid = linspace(0.0, c_of(k0), settings.lead_in_steps);
     let mut lead =
         |c: f64, preds: &[Pred], _: Option<usize>, _: Effort| assigned(sys.nu(k0, c, solves), preds, floor, t);
-    let start =
-        continuation(&lead_grid, first, t, floor, &[Effort::Robust], &mut lead, &|| false).pop().expect("a step").roots;
+    let start = continuation(&lead_grid, first, t, floor, &[Effort::Robust], &mut lead, &|_| false)
+        .pop()
+        .expect("a step")
+        .roots;
     let mut scan =
         |k: f64, preds: &[Pred], _: Option<usize>, _: Effort| assigned(sys.nu(k, c_of(k), solves), preds, floor, t);
-    (continuation(grid, start, t, floor, &[Effort::Robust], &mut scan, &|| false), floor)
+    (continuation(grid, start, t, floor, &[Effort::Robust], &mut scan, &|_| false), floor)
 }
 
 /// Fixed speed: the branches unstable at the start `q_min` of the sweep, how many could not

@@ -1269,6 +1269,18 @@ fn damping_of(p: Complex64) -> f64 {
 /// out of range, or a model that fails validation. How the solution went (points not
 /// converged, beyond the table, ambiguous steps) is reported in the result, not as an error.
 pub fn pk_flutter(model: &Model, sweep: Sweep, settings: &PkSettings) -> Result<PkResult, FlutterError> {
+    pk_flutter_with_progress(model, sweep, settings, &|_| {})
+}
+
+/// [`pk_flutter`], calling `progress` with the fraction of the sweep done (0 to 1, the
+/// swept parameter's) before each step of the continuation: a long sweep (HA145B far above
+/// its envelope takes minutes) can show that it moves.
+pub fn pk_flutter_with_progress(
+    model: &Model,
+    sweep: Sweep,
+    settings: &PkSettings,
+    progress: &dyn Fn(f64),
+) -> Result<PkResult, FlutterError> {
     let (s_min, s_max) = sweep.range()?;
     settings.check()?;
     model.validate()?;
@@ -1292,7 +1304,7 @@ pub fn pk_flutter(model: &Model, sweep: Sweep, settings: &PkSettings) -> Result<
             let cond = FlightCondition { q, velocity: v, density: 2.0 * q / (v * v) };
             sys.solve(cond, preds, only, effort, settings, &mut ws, &mut counts)
         };
-        let lead = continuation(&grid, roots, &settings.tracking, floor, tiers, &mut f, &|| false);
+        let lead = continuation(&grid, roots, &settings.tracking, floor, tiers, &mut f, &|_| false);
         roots = lead.into_iter().last().expect("at least one step").roots;
     }
     // The budget (`max_eigen_solves`) of the sweep proper, lead-in included in the count
@@ -1304,7 +1316,10 @@ pub fn pk_flutter(model: &Model, sweep: Sweep, settings: &PkSettings) -> Result<
             spent.set(true);
         }
     };
-    let stop = || spent.get();
+    let stop = |s: f64| {
+        progress((s - s_min) / (s_max - s_min));
+        spent.get()
+    };
     let grid = linspace(s_min, s_max, settings.steps);
     let steps = {
         let mut f = |s: f64, preds: &[Pred], only: Option<usize>, effort: Effort| {
@@ -1328,6 +1343,7 @@ pub fn pk_flutter(model: &Model, sweep: Sweep, settings: &PkSettings) -> Result<
         .collect();
     let mut diagnostics = PkDiagnostics::default();
     let last = steps[steps.len() - 1].s;
+    progress((last - s_min) / (s_max - s_min));
     diagnostics.stopped_at_q = (last != s_max).then(|| sweep.condition(last).q);
     let branches: Vec<PkBranch> = (0..n)
         .map(|b| PkBranch {

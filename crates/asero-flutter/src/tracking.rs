@@ -425,8 +425,9 @@ pub type Solver<'a, E> = dyn FnMut(f64, &[Pred], Option<usize>, Effort) -> Vec<R
 /// accepted flagged (at the halving limit), the branches that are not acceptable are solved
 /// again, one by one, with the next tiers first.
 ///
-/// `stop` is asked before each step: once it says so, the continuation ends at the last
-/// accepted step (a budget of work; the steps so far are those of an unstopped run).
+/// `stop` is asked before each step, with the last accepted step's parameter: once it says
+/// so, the continuation ends there (a budget of work; the steps so far are those of an
+/// unstopped run). It may also report progress.
 pub fn continuation<E: Clone + Regime>(
     grid: &[f64],
     first: Vec<Root<E>>,
@@ -434,7 +435,7 @@ pub fn continuation<E: Clone + Regime>(
     floor: f64,
     efforts: &[Effort],
     solve: &mut Solver<'_, E>,
-    stop: &dyn Fn() -> bool,
+    stop: &dyn Fn(f64) -> bool,
 ) -> Vec<Step<E>> {
     assert!(!efforts.is_empty(), "continuation: at least one effort");
     let flagged = vec![false; first.len()];
@@ -442,7 +443,7 @@ pub fn continuation<E: Clone + Regime>(
     'grid: for &target in &grid[1..] {
         let mut forced_h: Option<f64> = None;
         while steps[steps.len() - 1].s != target {
-            if stop() {
+            if stop(steps[steps.len() - 1].s) {
                 break 'grid;
             }
             let s0 = steps[steps.len() - 1].s;
