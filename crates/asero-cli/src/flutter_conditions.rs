@@ -251,6 +251,15 @@ fn along(r: &FlutterReport, velocity: f64, q: f64, density: f64, eas: Option<f64
     }
 }
 
+/// The item of the lowest key, the first in order among keys equal to `1e-9` relative
+/// (far below the six digits printed): a divergence at one `q` has the same EAS at every
+/// altitude but for round-off, which picked the second condition (helper-46).
+fn first_lowest<T>(items: impl Iterator<Item = T>, key: impl Fn(&T) -> f64) -> Option<T> {
+    let items: Vec<T> = items.collect();
+    let min = items.iter().map(&key).fold(f64::INFINITY, f64::min);
+    items.into_iter().find(|i| key(i) <= min + 1e-9 * min.abs())
+}
+
 /// The summary's words for one model's reports, each with the header of its flight
 /// condition (`None` for one condition): the lowest destabilizing flutter onset (and its
 /// condition; lowest in EAS with `eas`, an `--eas` run), then what must not be missed
@@ -265,17 +274,14 @@ pub fn summary_words(reports: &[(&FlutterReport, Option<String>)], rho0: Option<
     // the lowest true airspeed picked sea level over 11 km, 10 % lower in EAS).
     let eas = rho0.filter(|_| eas);
     let at = |c: &Option<String>| c.as_ref().map_or(String::new(), |c| format!(", at {c}"));
-    let onset = reports
-        .iter()
-        .flat_map(|(r, c)| {
-            r.flutter
-                .iter()
-                .map(|f| &f.point)
-                .filter(|p| p.direction == asero_flutter::Direction::Destabilizing)
-                .map(move |p| (along(r, p.velocity, p.q, p.density, eas), *r, c, p))
-        })
-        .min_by(|a, b| a.0.total_cmp(&b.0));
-    let mut s = match onset {
+    let onset = reports.iter().flat_map(|(r, c)| {
+        r.flutter
+            .iter()
+            .map(|f| &f.point)
+            .filter(|p| p.direction == asero_flutter::Direction::Destabilizing)
+            .map(move |p| (along(r, p.velocity, p.q, p.density, eas), *r, c, p))
+    });
+    let mut s = match first_lowest(onset, |o| o.0) {
         Some((_, r, c, p)) => format!(
             "{}, f = {} Hz ({} rad/s), branch {}{}",
             place(r, p.velocity, p.q, p.density, rho0),
@@ -286,17 +292,14 @@ pub fn summary_words(reports: &[(&FlutterReport, Option<String>)], rho0: Option<
         ),
         None => "no flutter onset in the range".into(),
     };
-    let divergence = reports
-        .iter()
-        .flat_map(|(r, c)| {
-            r.divergence
-                .iter()
-                .map(|d| &d.point)
-                .filter(|p| p.direction == asero_flutter::Direction::Destabilizing)
-                .map(move |p| (along(r, p.velocity, p.q, p.density, eas), *r, c, p))
-        })
-        .min_by(|a, b| a.0.total_cmp(&b.0));
-    if let Some((_, r, c, p)) = divergence {
+    let divergence = reports.iter().flat_map(|(r, c)| {
+        r.divergence
+            .iter()
+            .map(|d| &d.point)
+            .filter(|p| p.direction == asero_flutter::Direction::Destabilizing)
+            .map(move |p| (along(r, p.velocity, p.q, p.density, eas), *r, c, p))
+    });
+    if let Some((_, r, c, p)) = first_lowest(divergence, |d| d.0) {
         write!(s, "; divergence at {}, branch {}{}", place(r, p.velocity, p.q, p.density, rho0), p.branch, at(c))
             .unwrap();
     }
@@ -392,4 +395,20 @@ fn summary(list: &[Condition], reports: &[FlutterReport], model: &asero_model::M
         writeln!(s, "  {h:<width$}  {w}").unwrap();
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::first_lowest;
+
+    /// Among keys equal but for round-off the first in order is taken (the first flight
+    /// condition listed), else the lowest.
+    #[test]
+    fn the_lowest_key_ties_go_to_the_first() {
+        let tie = [(1070.0 * (1.0 + 4e-16), "sea level"), (1070.0, "5 km"), (1070.0 * (1.0 + 2e-16), "11 km")];
+        assert_eq!(first_lowest(tie.into_iter(), |t| t.0).map(|t| t.1), Some("sea level"));
+        let clear = [(1070.1, "sea level"), (1070.0, "5 km"), (1070.2, "11 km")];
+        assert_eq!(first_lowest(clear.into_iter(), |t| t.0).map(|t| t.1), Some("5 km"));
+        assert_eq!(first_lowest(std::iter::empty::<(f64, &str)>(), |t| t.0), None);
+    }
 }
