@@ -325,24 +325,35 @@ pub fn summary_words(reports: &[(&FlutterReport, Option<String>)], rho0: Option<
         write!(s, "; {beyond} {} unstable at the start beyond the tabulated k (not flutter{at})", roots(beyond))
             .unwrap();
     }
-    let undecided: usize = reports
-        .iter()
-        .flat_map(|(r, _)| r.excluded.iter().flatten())
-        .filter(|e| matches!(e.reason, asero_flutter::pk::Exclusion::DirectionUndetermined))
-        .count();
+    // A count over the conditions, and in how many of them (with several).
+    let tally = |per: &dyn Fn(&FlutterReport) -> usize| -> (usize, String) {
+        let n: Vec<usize> = reports.iter().map(|(r, _)| per(r)).collect();
+        let some = n.iter().filter(|&&k| k > 0).count();
+        (n.iter().sum(), within(some).unwrap_or_default())
+    };
+    let (undecided, in_) = tally(&|r| {
+        r.excluded
+            .iter()
+            .flatten()
+            .filter(|e| matches!(e.reason, asero_flutter::pk::Exclusion::DirectionUndetermined))
+            .count()
+    });
     if undecided > 0 {
         let points = if undecided == 1 { "neutral point" } else { "neutral points" };
-        write!(s, "; {undecided} {points} of undecided direction (--method pk decides)").unwrap();
+        let in_ = if in_.is_empty() { in_ } else { format!("; {in_}") };
+        write!(s, "; {undecided} {points} of undecided direction (--method pk decides{in_})").unwrap();
     }
-    let beyond_range: usize = reports.iter().map(|(r, _)| r.beyond_range.as_ref().map_or(0, Vec::len)).sum();
+    let (beyond_range, in_) = tally(&|r| r.beyond_range.as_ref().map_or(0, Vec::len));
     if beyond_range > 0 {
         let crossings = if beyond_range == 1 { "crossing" } else { "crossings" };
-        write!(s, "; {beyond_range} {crossings} above the tabulated k (not flutter)").unwrap();
+        let in_ = if in_.is_empty() { in_ } else { format!("; {in_}") };
+        write!(s, "; {beyond_range} {crossings} above the tabulated k (not flutter{in_})").unwrap();
     }
-    let pk_only: usize = reports.iter().map(|(r, _)| r.pk_sweep_check.as_ref().map_or(0, |c| c.unmatched.len())).sum();
+    let (pk_only, in_) = tally(&|r| r.pk_sweep_check.as_ref().map_or(0, |c| c.unmatched.len()));
     if pk_only > 0 {
         let crossings = if pk_only == 1 { "crossing" } else { "crossings" };
-        write!(s, "; the p-k sweep has {pk_only} {crossings} the state space does not").unwrap();
+        let in_ = if in_.is_empty() { in_ } else { format!(" ({in_})") };
+        write!(s, "; the p-k sweep has {pk_only} {crossings} the state space does not{in_}").unwrap();
     }
     let stopped = reports.iter().filter(|(r, _)| r.pk_sweep_check.as_ref().is_some_and(|c| c.stopped_at_q.is_some()));
     if stopped.count() > 0 {
