@@ -174,7 +174,9 @@ fn the_summary_names_divergence_unstable_roots_and_status_beside_flutter() {
     // told apart).
     let err = text(&out.stderr);
     assert!(err.lines().any(|l| l.contains("warning:")), "{err}");
-    assert!(err.lines().all(|l| models.iter().any(|m| l.starts_with(&format!("{m}: ")))), "{err}");
+    // (The one command-level line: the 2-DOF and two-mode samples state no units, the 3-DOF SI.)
+    let command_level = |l: &str| l.starts_with("warning: the models' unit systems differ");
+    assert!(err.lines().all(|l| command_level(l) || models.iter().any(|m| l.starts_with(&format!("{m}: ")))), "{err}");
     for (row, m) in rows.iter().zip(&models) {
         assert!(row.trim_start().starts_with(m.as_str()), "{row}");
         let v: serde_json::Value =
