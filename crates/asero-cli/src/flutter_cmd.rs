@@ -479,6 +479,15 @@ impl FlutterReport {
                 }
             }
             counters => {
+                if let Counters::Pk(PkDiagnostics { stopped_at_q: Some(q), eigen_solves, .. }) = counters {
+                    writeln!(
+                        s,
+                        "warning: the p-k sweep stopped at q = {}{q_unit} after {eigen_solves} eigen-solves (its budget: \
+                         {PK_MAX_SOLVES}): crossings above it are not known",
+                        sig(*q)
+                    )
+                    .unwrap();
+                }
                 // The counters behind the status (a `flagged` status says which points to look at).
                 let counts = serde_json::to_value(counters).expect("counters serialize");
                 let counts: Vec<String> =
@@ -508,6 +517,19 @@ impl FlutterReport {
                         e.branch,
                         sig(e.velocity),
                         sig(e.q)
+                    )
+                    .unwrap();
+                    continue;
+                }
+                Exclusion::OneRootTwoBranches if e.k > 0.0 => {
+                    writeln!(
+                        s,
+                        "not flutter: branch {}'s crossing at V = {}{speed_unit}, q = {}{q_unit} (k = {}) is another \
+                         branch's, listed above, at the same q and frequency: one root, taken by both branches",
+                        e.branch,
+                        sig(e.velocity),
+                        sig(e.q),
+                        sig(e.k)
                     )
                     .unwrap();
                     continue;
@@ -836,14 +858,21 @@ impl FlutterReport {
     /// roots at that flight condition).
     pub fn add_pk_sweep_check(&mut self, model: &asero_model::Model, family: &Assembler) {
         use asero_statespace::SystemFamily as _;
-        let checked: Vec<f64> = self.checks().filter_map(|(_, c)| c.as_ref()?.q).collect();
+        let flutter = self.flutter.iter().filter_map(|f| Some((f.pk_check.as_ref()?.as_ref()?.q?, f.point.direction)));
+        let divergence =
+            self.divergence.iter().filter_map(|d| Some((d.pk_check.as_ref()?.as_ref()?.q?, d.point.direction)));
+        let checked: Vec<(f64, Direction)> = flutter.chain(divergence).collect();
         let roots = |f: asero_statespace::FlightCondition| {
             let sys = family.system(f).ok()?;
             Some(asero_flutter::eigen::system_roots(&sys.Z, &sys.A, asero_flutter::eigen::Vectors::None).ok()?.values)
         };
         let flutter = self.flutter.iter().map(|f| asero_flutter::Crossing::from(&f.point));
-        let crossings: Vec<_> = flutter.chain(self.divergence.iter().map(|d| (&d.point).into())).collect();
-        self.pk_sweep_check = Some(crate::pk_check::sweep_check(model, self.sweep, &checked, &crossings, &roots));
+        let beyond = self.beyond_range.iter().flatten().map(asero_flutter::Crossing::from);
+        let divergence = self.divergence.iter().map(|d| (&d.point).into());
+        let crossings: Vec<_> = flutter.chain(beyond).chain(divergence).collect();
+        let unstable: Vec<f64> = self.unstable_at_start.iter().map(|u| u.omega).collect();
+        self.pk_sweep_check =
+            Some(crate::pk_check::sweep_check(model, self.sweep, &checked, &crossings, &unstable, &roots));
     }
 
     /// The warnings of the p-k checks (stderr): differences above 0.5 % with their likely
@@ -857,6 +886,14 @@ impl FlutterReport {
         points.chain(sweep).collect()
     }
 }
+
+/// The budget of `--method pk`'s sweep in full eigen-solves
+/// ([`asero_flutter::pk::PkSettings::max_eigen_solves`]): never a hang. Sane ranges need
+/// 4 to about 1,000 (the samples), HA145B at 1,000 in/s to 100 psi, far above its envelope,
+/// 443,922 (45 s, and it ends); the fighter wing at a density of 1e-300 did not end
+/// (helper-47). At about 10,000 solves a second for these sizes, 1,000,000 is a minute or
+/// two.
+pub const PK_MAX_SOLVES: usize = 1_000_000;
 
 /// A p-k or k run: its report (with the V-g-f table) and the figures written.
 fn frequency_domain(args: &FlutterArgs) -> Result<(FlutterReport, Vec<PathBuf>)> {
@@ -877,7 +914,9 @@ fn frequency_domain(args: &FlutterArgs) -> Result<(FlutterReport, Vec<PathBuf>)>
             let tick = |fraction: f64| {
                 reporter.tick((fraction * 1000.0).round() as u64, &format!("at {:.6e}", lo + fraction * (hi - lo)))
             };
-            let r = asero_flutter::pk::pk_flutter_with_progress(&model, sweep, &Default::default(), &tick);
+            let settings =
+                asero_flutter::pk::PkSettings { max_eigen_solves: Some(PK_MAX_SOLVES), ..Default::default() };
+            let r = asero_flutter::pk::pk_flutter_with_progress(&model, sweep, &settings, &tick);
             reporter.finish("sweep done")?;
             FlutterReport::pk(&r?, &model)
         }

@@ -173,7 +173,8 @@ impl PkCheckReport {
                 | CheckNote::RefinementFailed
                 | CheckNote::OtherKind { .. }
                 | CheckNote::ZeroPressure
-                | CheckNote::PersistentZeroRoot,
+                | CheckNote::PersistentZeroRoot
+                | CheckNote::OtherDirection,
             ) => {
                 return Some(format!("warning: p-k check of the {what}: {problem}"));
             }
@@ -201,6 +202,9 @@ impl PkCheckReport {
                 format!("no p-k crossing of the tabulated Q(ik) for {what} from {a} to {b}")
             }
             CheckNote::NotConverged => "the p-k k iteration did not converge at the crossing".into(),
+            CheckNote::OtherDirection => "the p-k crossing there is of the other direction (an onset where the state \
+                 space has an end, or the reverse): the two methods disagree on which side is unstable"
+                .into(),
             CheckNote::RefinementFailed => "the refinement of the p-k crossing failed".into(),
             CheckNote::ZeroPressure => {
                 "not checked: the crossing is at q = 0, the start of the sweep (no aerodynamics there)".into()
@@ -391,7 +395,13 @@ impl PkOnly {
             }
             (Some([re, im]), CrossingKind::Flutter) => {
                 let zeta = -re / re.hypot(im);
-                let stable = if re < 0.0 { "stable" } else { "unstable" };
+                let stable = if re < 0.0 {
+                    "stable"
+                } else if re == 0.0 {
+                    "neutral"
+                } else {
+                    "unstable"
+                };
                 format!(
                     "the state space's nearest root there: zeta = {} ({stable}) at omega = {} rad/s",
                     sig(zeta),
@@ -458,17 +468,32 @@ const SAME_FREQUENCY: f64 = 0.1;
 /// space, at 6.5e-9 Pa in the p-k sweep.
 const AT_THE_START: f64 = 1e-6;
 
+/// The lowest in-vacuo frequency `√(K_ii / M_ii)` of the modes with stiffness (rad/s; 0
+/// without any).
+fn lowest_structural_frequency(model: &Model) -> f64 {
+    let n = model.n_modes();
+    let w = (0..n)
+        .filter(|&i| model.stiffness[i][i] > 0.0 && model.mass[i][i] > 0.0)
+        .map(|i| (model.stiffness[i][i] / model.mass[i][i]).sqrt())
+        .fold(f64::INFINITY, f64::min);
+    if w.is_finite() { w } else { 0.0 }
+}
+
 /// The p-k method over the whole `sweep` of a state-space search of `model`, its
 /// crossings compared with the state space's: a p-k crossing is the state space's where a
-/// point's check found it (`checked`: those p-k points' `q`) or where a state-space
-/// crossing of its kind and direction lies near it (`crossings`, see [`SAME_FREQUENCY`]);
-/// any other is one the state space does not have. `roots` gives the state-space roots at
-/// a flight condition (the nearest is reported).
+/// point's check found it (`checked`: those p-k points' `q` and the points' directions),
+/// where a state-space crossing of its kind and direction lies near it (`crossings`, those
+/// above the tabulated `k` included; see [`SAME_FREQUENCY`]), or where it is an onset near
+/// the start of a sweep the state space starts unstable at its frequency
+/// (`unstable_at_start`: those roots' frequencies); any other is one the state space does
+/// not have. `roots` gives the state-space roots at a flight condition (the nearest is
+/// reported).
 pub fn sweep_check(
     model: &Model,
     sweep: Sweep,
-    checked: &[f64],
+    checked: &[(f64, Direction)],
     crossings: &[Crossing],
+    unstable_at_start: &[f64],
     roots: &dyn Fn(asero_statespace::FlightCondition) -> Option<Vec<num_complex::Complex64>>,
 ) -> PkSweepCheck {
     let settings = PkSettings { max_eigen_solves: Some(SWEEP_CHECK_MAX_SOLVES), ..PkSettings::default() };
@@ -491,16 +516,34 @@ pub fn sweep_check(
         Sweep::DynamicPressure { q_max, .. } => q_max,
     };
     let speed_sweep = matches!(sweep, Sweep::Velocity { .. });
+    // Frequencies far below every structural one (a slow pair near a divergence) are
+    // compared against the lowest of those instead: theirs is ill-determined (helper-47: the
+    // fighter wing at 800 m/s, elastic_5 at 3.03 rad/s in p-k, 1.85 in the state space, 1 %
+    // apart in q; the lowest elastic frequency is 21 rad/s).
+    let omega_low = lowest_structural_frequency(model);
+    let same_frequency = |a: f64, b: f64| (a - b).abs() <= SAME_FREQUENCY * a.max(b).max(omega_low);
     let matched = |kind: CrossingKind, direction: Direction, q: f64, velocity: f64, omega: f64| {
-        let found = checked.iter().any(|&c| (q - c).abs() <= SAME_CROSSING * c.abs().max(q.abs()));
+        // A point check's p-k crossing, of the point's direction (one of the other direction
+        // is flagged by that check and listed here).
+        let found =
+            checked.iter().any(|&(c, d)| d == direction && (q - c).abs() <= SAME_CROSSING * c.abs().max(q.abs()));
         let near = crossings.iter().any(|c| {
             let (s, s_c) = if speed_sweep { (velocity, c.velocity) } else { (q, c.q) };
             c.kind == kind
                 && c.direction == direction
-                && (s - s_c).abs() <= (reach * s_c).max(AT_THE_START * s_max)
-                && (omega - c.omega).abs() <= SAME_FREQUENCY * c.omega.max(omega)
+                && (s - s_c).abs() <= (reach * s_c.max(s)).max(AT_THE_START * s_max)
+                && same_frequency(omega, c.omega)
         });
-        found || near
+        // An onset near the start of the sweep where the state space is unstable already
+        // (the Goland wing from 448.5 ft/s: mode_2 unstable at the start, the p-k onset
+        // 0.2 % above it).
+        let s_start = sweep.bounds().0;
+        let s = if speed_sweep { velocity } else { q };
+        let at_start = direction == Direction::Destabilizing
+            && kind == CrossingKind::Flutter
+            && (s - s_start).abs() <= (reach * s.max(s_start)).max(AT_THE_START * s_max)
+            && unstable_at_start.iter().any(|&w| same_frequency(omega, w));
+        found || near || at_start
     };
     let nearest = |q: f64, velocity: f64, density: f64, omega: f64| -> Option<[f64; 2]> {
         let all = roots(asero_statespace::FlightCondition { q, velocity, density })?;

@@ -196,3 +196,63 @@ fn a_pk_crossing_the_state_space_misses_is_reported() {
     let (text, _) = asero(&["flutter", model.as_str(), "--velocity", "300", "--q-max", "3e5"]);
     assert!(text.contains("p-k crossings over the range that the state space does not have (2 of"), "{text}");
 }
+
+/// helper-47's cases of the p-k sweep check, each against the report's own lists:
+/// - a point check that finds a crossing of the other direction is flagged, and that p-k
+///   crossing is listed as one the state space does not have (the 2-DOF section at 10, q
+///   to 1e6: the state space's hump end of h at 657.5, the p-k's onset at 627.7);
+/// - a state-space crossing moved above the tabulated k by `--omega-max` still matches its
+///   p-k twin (the Goland wing to 2000 ft/s at --omega-max 100: mode_4);
+/// - a p-k onset just after the start of a sweep the state space starts unstable at its
+///   frequency is no miss (the Goland wing from 448.5 ft/s: mode_2).
+#[test]
+fn the_sweep_check_judges_direction_beyond_range_and_the_start() {
+    let section = fixture("typical-section-2dof.ron");
+    let (out, err) = asero(&["flutter", section.as_str(), "--velocity", "10", "--q-max", "1e6", "--json"]);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let end = v["flutter"].as_array().unwrap().iter().find(|f| f["direction"] == "stabilizing").expect("a hump end");
+    assert_eq!(end["pk_check"]["note"], "other_direction", "{end}");
+    assert_eq!(end["pk_check"]["status"], "flagged", "{end}");
+    let unmatched = v["pk_sweep_check"]["unmatched"].as_array().unwrap();
+    let q_pk = end["pk_check"]["q"].as_f64().unwrap();
+    assert!(
+        unmatched.iter().any(|u| u["direction"] == "destabilizing" && rel(u["q"].as_f64().unwrap(), q_pk) < 1e-9),
+        "{unmatched:?}"
+    );
+    assert!(err.contains("the p-k crossing there is of the other direction"), "{err}");
+    let goland = fixture("goland.ron");
+    for range in [
+        &["--density", "0.002378", "--v-max", "2000", "--omega-max", "100"][..],
+        &["--density", "0.002378", "--v-min", "448.5", "--v-max", "460"],
+    ] {
+        let (out, _) = asero(&[&["flutter", goland.as_str(), "--json"][..], range].concat());
+        let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+        let c = &v["pk_sweep_check"];
+        assert!(c["crossings"].as_u64().unwrap() > 0, "{range:?}: {c}");
+        assert_eq!(c["unmatched"].as_array().map(Vec::len), Some(0), "{range:?}: {c}");
+    }
+    // Both cases are what they are said to be: a crossing above the tabulated k, and a root
+    // unstable at the start.
+    let (out, _) =
+        asero(&["flutter", &goland, "--json", "--density", "0.002378", "--v-max", "2000", "--omega-max", "100"]);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert!(!v["beyond_range"].as_array().unwrap().is_empty(), "{}", v["beyond_range"]);
+    let (out, _) =
+        asero(&["flutter", &goland, "--json", "--density", "0.002378", "--v-min", "448.5", "--v-max", "460"]);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert!(!v["unstable_at_start"].as_array().unwrap().is_empty(), "{}", v["unstable_at_start"]);
+}
+
+/// The p-k sweep check is bounded by its budget of eigen-solves, the lead-in from q = 0
+/// included: the fighter wing at a density of 1e-300 (its free roll) made the p-k method
+/// spin in the lead-in without end, and `asero flutter` with it (helper-47). The state-space
+/// result stands; the check says it was not done, and why.
+#[test]
+fn the_sweep_check_ends_within_its_budget() {
+    let model = fixture("fighter-wing.ron");
+    let (out, err) = asero(&["flutter", model.as_str(), "--density", "1e-300", "--v-max", "1000", "--json"]);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let e = v["pk_sweep_check"]["error"].as_str().unwrap_or_else(|| panic!("{}", v["pk_sweep_check"]));
+    assert!(e.contains("spent its budget of eigen-solves") && e.contains("lead-in"), "{e}");
+    assert!(err.contains("p-k sweep over the range: not done"), "{err}");
+}

@@ -30,7 +30,9 @@ pub enum Exclusion {
     /// p-k: a branch's real root changed sign across a step where another branch's changed
     /// sign the other way, while the determinant changed sign once: one root crossed, taken
     /// by both branches (one jumped); the count of unstable real roots on either side kept
-    /// the other branch's crossing.
+    /// the other branch's crossing. Or (`k > 0`) a flutter crossing of the same direction,
+    /// `q` and frequency (to `1e-9`) as another branch's: one root two branches converged
+    /// to, the first in `q` order keeping it.
     OneRootTwoBranches,
     /// p-k: an oscillatory root crossing at a frequency below the in-vacuo floor (`10⁻³` of
     /// the largest in-vacuo root) and a `k` below a tenth of the first tabulated `k > 0`,

@@ -42,6 +42,19 @@ pub enum FlutterError {
         /// Its end.
         max: f64,
     },
+    /// [`crate::pk::PkSettings::max_eigen_solves`] ran out in the lead-in from `q = 0` to
+    /// the sweep's start (at its speed): the sweep has no first point.
+    #[error(
+        "the p-k solution spent its budget of eigen-solves ({solves}) in the lead-in from q = 0 to the sweep's start q = {q_start:e}, stopping at q = {q:e}: no sweep was made"
+    )]
+    BudgetSpent {
+        /// The solves made.
+        solves: usize,
+        /// Where the lead-in stopped.
+        q: f64,
+        /// The sweep's starting `q`.
+        q_start: f64,
+    },
     /// A model feature the method does not handle.
     #[error("{field}: {reason}")]
     Unsupported {

@@ -434,6 +434,10 @@ pub struct UntrackedRoot {
 /// elastic_5 "ending" at 1.677e7 at one frequency, |ζ| = 0.20).
 const JUMP_ZETA: f64 = 1e-6;
 
+/// Two branches' crossings whose `q` and frequency agree to this relative difference are
+/// one root taken by both (see the flutter list's merge in [`pk_flutter_with_progress`]).
+const SAME_ROOT: f64 = 1e-9;
+
 /// [`Exclusion::AtDivergence`]: a slow pair's crossing within this fraction of `q` of a
 /// zero of the zero-root determinant is at that divergence. Measured: 6e-5 on the fighter
 /// wing's case (density 0.1 to 12,000 m/s); a genuine flutter point shares its `q` with a
@@ -1297,25 +1301,31 @@ pub fn pk_flutter_with_progress(
         PkSolver::Continuation => (&[Effort::Fast, Effort::Robust], Effort::Fast),
         PkSolver::FullEigen => (&[Effort::Robust], Effort::Robust),
     };
-    if start.q > 0.0 {
-        let v = start.velocity;
-        let grid = linspace(0.0, start.q, settings.lead_in_steps);
-        let mut f = |q: f64, preds: &[Pred], only: Option<usize>, effort: Effort| {
-            let cond = FlightCondition { q, velocity: v, density: 2.0 * q / (v * v) };
-            sys.solve(cond, preds, only, effort, settings, &mut ws, &mut counts)
-        };
-        let lead = continuation(&grid, roots, &settings.tracking, floor, tiers, &mut f, &|_| false);
-        roots = lead.into_iter().last().expect("at least one step").roots;
-    }
-    // The budget (`max_eigen_solves`) of the sweep proper, lead-in included in the count
-    // (the lead-in itself always ends, at the start's roots): set by the solver once
-    // spent, read before each step.
+    // The budget (`max_eigen_solves`), lead-in included: set by the solver once spent,
+    // read by the continuation before each step and after each trial.
     let spent = std::cell::Cell::new(false);
     let budget = |counts: &Counts| {
         if settings.max_eigen_solves.is_some_and(|m| counts.eigen_solves >= m) {
             spent.set(true);
         }
     };
+    if start.q > 0.0 {
+        let v = start.velocity;
+        let grid = linspace(0.0, start.q, settings.lead_in_steps);
+        let mut f = |q: f64, preds: &[Pred], only: Option<usize>, effort: Effort| {
+            let cond = FlightCondition { q, velocity: v, density: 2.0 * q / (v * v) };
+            let roots = sys.solve(cond, preds, only, effort, settings, &mut ws, &mut counts);
+            budget(&counts);
+            roots
+        };
+        let lead = continuation(&grid, roots, &settings.tracking, floor, tiers, &mut f, &|_| spent.get());
+        let last = lead.into_iter().last().expect("at least one step");
+        if last.s != start.q {
+            // Stopped short of the start: there are no roots of the sweep's first point.
+            return Err(FlutterError::BudgetSpent { solves: counts.eigen_solves, q: last.s, q_start: start.q });
+        }
+        roots = last.roots;
+    }
     let stop = |s: f64| {
         progress((s - s_min) / (s_max - s_min));
         spent.get()
@@ -1663,6 +1673,28 @@ pub fn pk_flutter_with_progress(
     }
     diagnostics.untracked_real_roots = untracked.len();
     flutter.sort_by(|x: &FlutterPoint, y| x.q.total_cmp(&y.q));
+    // One root on two branches: crossings of one direction at one q and frequency (to
+    // `SAME_ROOT`, far below any two distinct roots' separation and far above the
+    // refinement's 1e-12) on different branches are one root that two branches converged
+    // to; the first in q order is kept (at an equal q, the first in mode order), the other
+    // excluded (helper-47: the
+    // 2-DOF section at 5, q to 1e6, had h and alpha "onsets" at 2.01511, 0.574119 rad/s).
+    let mut kept: Vec<FlutterPoint> = Vec::with_capacity(flutter.len());
+    for f in flutter {
+        let twin = kept.iter().any(|g| {
+            g.branch != f.branch
+                && g.direction == f.direction
+                && (g.q - f.q).abs() <= SAME_ROOT * g.q.abs().max(f.q.abs())
+                && (g.omega - f.omega).abs() <= SAME_ROOT * g.omega.max(f.omega)
+        });
+        if twin {
+            let reason = Exclusion::OneRootTwoBranches;
+            excluded.push(ExcludedCrossing { q: f.q, velocity: f.velocity, k: f.k, branch: f.branch, reason });
+        } else {
+            kept.push(f);
+        }
+    }
+    let mut flutter = kept;
     divergence.sort_by(|x: &DivergencePoint, y| x.q.total_cmp(&y.q));
     // Along either sweep q grows with the parameter.
     mark_restabilization(&mut flutter, |f| f.q);

@@ -206,6 +206,10 @@ pub enum CheckNote {
     /// columns replaced by their damping `B − q (b/V) (Im Q / k)(0)` (the p-k equations'
     /// columns divided by `p`), refined by Brent's method; status `converged`.
     ZeroRootCriterion,
+    /// The p-k crossing found is of the other direction: an onset where the state space
+    /// has an end, or the reverse (status `flagged`): the two methods disagree on which
+    /// side is unstable there.
+    OtherDirection,
 }
 
 /// The p-k crossing found, and its differences from the state-space one.
@@ -406,12 +410,20 @@ pub fn pk_check(
             .filter(|r| r.converged)
             .map(|r| r.x)
     };
+    // The p-k crossing's own direction: unstable on the side of larger `s`, an onset.
+    let (below, above) = if a.0 <= z.0 { (&a.1, &z.1) } else { (&z.1, &a.1) };
+    let onset = above.value.re > below.value.re;
     let (point, status, note) = match s_star {
         None => (None, Status::NotConverged, Some(CheckNote::RefinementFailed)),
         Some(s) => {
             let root = solve(s, &between(s), &mut eigen_solves);
             let reference = (sweep.condition(s0), omega0);
-            judge(&root, sweep.condition(s), reference, crossing.kind, model.semichord)
+            match judge(&root, sweep.condition(s), reference, crossing.kind, model.semichord) {
+                (point, Status::Converged, None) if onset != rising && a.0 != z.0 => {
+                    (point, Status::Flagged, Some(CheckNote::OtherDirection))
+                }
+                judged => judged,
+            }
         }
     };
     Ok(PkCheck { point, status, note, diagnostics: PkCheckDiagnostics { solves, eigen_solves } })

@@ -457,6 +457,11 @@ pub fn continuation<E: Clone + Regime>(
                 let s = if h == remaining { target } else { s0 + h };
                 let preds = predict(&steps, s);
                 let mut roots = solve(s, &preds, None, efforts[0]);
+                // The budget is asked again after each trial (one trial can cost many
+                // solves): the trial is dropped and the continuation ends at the last step.
+                if stop(s0) {
+                    break 'grid;
+                }
                 let last = &steps[steps.len() - 1].roots;
                 let mut branch_ok = acceptable(last, &roots, &preds, floor, t);
                 // The next tiers only where the step would otherwise be accepted flagged:
@@ -469,6 +474,9 @@ pub fn continuation<E: Clone + Regime>(
                     }
                     for b in (0..roots.len()).filter(|&b| !branch_ok[b]) {
                         roots[b] = solve(s, &preds, Some(b), effort).swap_remove(b);
+                        if stop(s0) {
+                            break 'grid;
+                        }
                     }
                     branch_ok = acceptable(last, &roots, &preds, floor, t);
                 }

@@ -344,4 +344,16 @@ fn a_jump_of_the_branch_is_not_a_crossing() {
         assert!(check.status == Status::Converged && rel(p.q, a.q) < 1e-9, "{a:?}: {check:?}");
     }
     assert!(!r.flutter.is_empty());
+    // At 5, two branches converged to one root: h and alpha "onsets" at one q and frequency.
+    // One is kept; the other is excluded as one root taken by two branches.
+    let sweep = Sweep::DynamicPressure { velocity: 5.0, q_min: 0.0, q_max: 1e6 };
+    let r = pk_flutter(&model, sweep, &PkSettings::default()).unwrap();
+    for (i, a) in r.flutter.iter().enumerate() {
+        for b in &r.flutter[i + 1..] {
+            assert!(rel(a.q, b.q) > 1e-6, "two crossings at one q: {a:?} {b:?}");
+        }
+    }
+    let twin = r.excluded.iter().find(|e| e.reason == Exclusion::OneRootTwoBranches && e.k > 0.0);
+    let twin = twin.unwrap_or_else(|| panic!("{:?}", r.excluded));
+    assert!(r.flutter.iter().any(|f| rel(f.q, twin.q) < 1e-9 && f.branch != twin.branch), "{:?}", r.flutter);
 }
