@@ -457,6 +457,13 @@ impl FlutterReport {
         for line in self.forced.iter().flatten().map(|f| forced_line(f, &speed_unit, &q_unit)) {
             writeln!(s, "{line}").unwrap();
         }
+        self.status_lines(&mut s, &q_unit);
+        s
+    }
+
+    /// The closing lines: the status with its counters, and what stopped or did not
+    /// converge.
+    fn status_lines(&self, s: &mut String, q_unit: &str) {
         match &self.diagnostics {
             Counters::StateSpace(st) => {
                 writeln!(
@@ -495,7 +502,6 @@ impl FlutterReport {
                 writeln!(s, "status: {} ({})", self.status, counts.join(", ")).unwrap();
             }
         }
-        s
     }
 
     /// The p-k and k methods' crossings not called flutter, a line each (`speed_unit` and
