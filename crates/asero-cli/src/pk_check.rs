@@ -202,8 +202,8 @@ impl PkCheckReport {
                 format!("no p-k crossing of the tabulated Q(ik) for {what} from {a} to {b}")
             }
             CheckNote::NotConverged => "the p-k k iteration did not converge at the crossing".into(),
-            CheckNote::OtherDirection => "the p-k crossing there is of the other direction (an onset where the state \
-                 space has an end, or the reverse): the two methods disagree on which side is unstable"
+            CheckNote::OtherDirection => "the p-k crossing there is of the other direction, an onset where the state \
+                 space has an end or the reverse: the two methods disagree on which side is unstable"
                 .into(),
             CheckNote::RefinementFailed => "the refinement of the p-k crossing failed".into(),
             CheckNote::ZeroPressure => {
