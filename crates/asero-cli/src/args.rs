@@ -227,15 +227,36 @@ impl SweepArgs {
         }
         Ok(match (self.velocity, self.q_max, self.density.first().copied(), self.v_max) {
             (Some(velocity), Some(q_max), None, None) => {
-                Sweep::DynamicPressure { velocity, q_min: self.q_min.unwrap_or(0.0), q_max }
+                Sweep::DynamicPressure { velocity, q_min: self.q_start(), q_max }
             }
-            (None, None, Some(density), Some(v_max)) => {
-                Sweep::Velocity { density, v_min: self.v_min.unwrap_or(v_max / 20.0), v_max }
-            }
+            (None, None, Some(density), Some(v_max)) => Sweep::Velocity { density, v_min: self.v_start(v_max), v_max },
             _ => bail!(
                 "give either --velocity V --q-max Q (a q sweep at fixed speed) or --density RHO --v-max V (a speed sweep at fixed density)"
             ),
         })
+    }
+
+    /// The speed range's start: `--v-min`, or its default `v_max / 20`.
+    fn v_start(&self, v_max: f64) -> f64 {
+        self.v_min.unwrap_or(v_max / 20.0)
+    }
+
+    /// The q range's start: `--q-min`, or its default 0.
+    fn q_start(&self) -> f64 {
+        self.q_min.unwrap_or(0.0)
+    }
+
+    /// Checks the order of whichever ranges are given (`--v-min` below `--v-max`, `--q-min`
+    /// below `--q-max`), before a density or a flight condition is known: several models
+    /// or conditions report a reversed range once, as the command's error.
+    pub fn check_order(&self) -> Result<()> {
+        if let Some(v_max) = self.v_max {
+            Sweep::Velocity { density: 1.0, v_min: self.v_start(v_max), v_max }.validate()?;
+        }
+        if let (Some(velocity), Some(q_max)) = (self.velocity, self.q_max) {
+            Sweep::DynamicPressure { velocity, q_min: self.q_start(), q_max }.validate()?;
+        }
+        Ok(())
     }
 
     /// Whether any option of the group was given.

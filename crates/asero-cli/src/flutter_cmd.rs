@@ -789,13 +789,11 @@ pub fn unstable_warning(roots: &[UnstableRoot], what: &str, method: &str) -> Opt
 
 /// What each checked point is called in the text and the warnings.
 fn flutter_name(f: &FlutterPoint) -> String {
-    let what = if f.direction == Direction::Destabilizing { "onset" } else { "end" };
-    format!("flutter {what} of branch {}", f.branch)
+    crate::pk_check::crossing_name(asero_flutter::CrossingKind::Flutter, f.direction, &f.branch)
 }
 
 fn divergence_name(d: &DivergencePoint) -> String {
-    let what = if d.direction == Direction::Destabilizing { "" } else { " end" };
-    format!("divergence{what} of branch {}", d.branch)
+    crate::pk_check::crossing_name(asero_flutter::CrossingKind::Divergence, d.direction, &d.branch)
 }
 
 impl FlutterReport {

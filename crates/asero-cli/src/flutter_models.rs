@@ -130,16 +130,8 @@ pub fn run(args: &FlutterArgs) -> Result<()> {
     }
     // The range checked once, before any model: a reversed `--v-min`/`--v-max` or
     // `--q-min`/`--q-max` is the command's error, not the first model's (helper-45 F15:
-    // `error: a.ron: sweep range: ...`). The density does not enter the check.
-    let range = &args.sweep;
-    if let Some(v_max) = range.v_max {
-        let v_min = range.v_min.unwrap_or(v_max / 20.0);
-        asero_flutter::Sweep::Velocity { density: 1.0, v_min, v_max }.validate()?;
-    }
-    if let (Some(velocity), Some(q_max)) = (range.velocity, range.q_max) {
-        let q_min = range.q_min.unwrap_or(0.0);
-        asero_flutter::Sweep::DynamicPressure { velocity, q_min, q_max }.validate()?;
-    }
+    // `error: a.ron: sweep range: ...`).
+    args.sweep.check_order()?;
     // Every model read and checked first: a bad file or path ends the run before any work.
     let mut units: Vec<(&'static str, usize)> = Vec::new();
     for m in &models {

@@ -240,8 +240,8 @@ pub fn k_range(model: &Model) -> (f64, f64) {
 /// 10,000 in/s to 1,500 psi, far above its flight envelope, needs 107,461 (14 s), one at
 /// 1,000 in/s to 100 psi more than 400,000, the fighter wing at 600 m/s to 1e8 Pa more
 /// than 10,000 (about 0.28 ms each). At 5,000, six times the largest sample, no sample is
-/// cut and a pathological range costs the check about a second, not minutes (a step under
-/// way when the budget runs out is finished: Goland to 1e12 stops after about twice it).
+/// cut and a pathological range costs the check about a second, not minutes (the budget is
+/// asked after every trial, so it is overrun by one trial's solves at most).
 pub const SWEEP_CHECK_MAX_SOLVES: usize = 5_000;
 
 /// Two p-k crossings whose `q` agree to this relative difference are the same crossing:
@@ -266,7 +266,8 @@ pub struct PkSweepCheck {
     /// Its crossings within the table (flutter and divergence, as `--method pk` reports
     /// them).
     pub crossings: usize,
-    /// Those of them that no state-space point's p-k check found.
+    /// Those of them the state space does not have ([`sweep_check`] says how they are
+    /// matched).
     pub unmatched: Vec<PkOnly>,
     /// Why the sweep could not be done (`null` when it was).
     pub error: Option<String>,
@@ -362,15 +363,21 @@ impl PkSweepCheck {
     }
 }
 
+/// What a crossing is called in the text and the warnings: `flutter onset of branch B`,
+/// `flutter end of …`, `divergence of …`, `divergence end of …`.
+pub fn crossing_name(kind: CrossingKind, direction: Direction, branch: &str) -> String {
+    let onset = direction == Direction::Destabilizing;
+    match (kind, onset) {
+        (CrossingKind::Flutter, true) => format!("flutter onset of branch {branch}"),
+        (CrossingKind::Flutter, false) => format!("flutter end of branch {branch}"),
+        (CrossingKind::Divergence, true) => format!("divergence of branch {branch}"),
+        (CrossingKind::Divergence, false) => format!("divergence end of branch {branch}"),
+    }
+}
+
 impl PkOnly {
     fn name(&self) -> String {
-        let onset = self.direction == Direction::Destabilizing;
-        match (self.kind, onset) {
-            (CrossingKind::Flutter, true) => format!("flutter onset of branch {}", self.branch),
-            (CrossingKind::Flutter, false) => format!("flutter end of branch {}", self.branch),
-            (CrossingKind::Divergence, true) => format!("divergence of branch {}", self.branch),
-            (CrossingKind::Divergence, false) => format!("divergence end of branch {}", self.branch),
-        }
+        crossing_name(self.kind, self.direction, &self.branch)
     }
 
     fn text(&self, speed_unit: &str, q_unit: &str) -> String {
@@ -468,15 +475,14 @@ const SAME_FREQUENCY: f64 = 0.1;
 /// space, at 6.5e-9 Pa in the p-k sweep.
 const AT_THE_START: f64 = 1e-6;
 
-/// The lowest in-vacuo frequency `√(K_ii / M_ii)` of the modes with stiffness (rad/s; 0
-/// without any).
+/// The lowest elastic in-vacuo frequency of `model` (rad/s: its natural frequencies, the
+/// rigid-body modes' left out; 0 without any, or for a model that does not validate).
 fn lowest_structural_frequency(model: &Model) -> f64 {
-    let n = model.n_modes();
-    let w = (0..n)
-        .filter(|&i| model.stiffness[i][i] > 0.0 && model.mass[i][i] > 0.0)
-        .map(|i| (model.stiffness[i][i] / model.mass[i][i]).sqrt())
-        .fold(f64::INFINITY, f64::min);
-    if w.is_finite() { w } else { 0.0 }
+    if model.validate().is_err() {
+        return 0.0;
+    }
+    let rigid = asero_model::rigid_body_modes(model).len();
+    asero_model::natural_frequencies(model).into_iter().skip(rigid).flatten().next().unwrap_or(0.0)
 }
 
 /// The p-k method over the whole `sweep` of a state-space search of `model`, its
