@@ -102,8 +102,12 @@ pub enum MethodArg {
 pub fn search(asm: &Assembler, sweep: Sweep, gains: Option<&[f64]>, settings: &LocusSettings) -> Result<FlutterSearch> {
     // Progress in per-mille of the sweep range (stderr, terminal only; see `progress`).
     let reporter = crate::progress::Reporter::new("flutter sweep", 1000);
+    let name = swept_name(&sweep);
     let mut report = |p: SweepProgress| {
-        reporter.tick((p.fraction * 1000.0).round() as u64, &format!("{} points, at {:.6e}", p.points, p.parameter))
+        reporter.tick(
+            (p.fraction * 1000.0).round() as u64,
+            &format!("{} points, at {name} = {:.6e}", p.points, p.parameter),
+        )
     };
     let result: Result<FlutterSearch, SearchError> = match gains {
         Some(g) => {
@@ -112,8 +116,16 @@ pub fn search(asm: &Assembler, sweep: Sweep, gains: Option<&[f64]>, settings: &L
         }
         None => flutter_search_with_progress(asm, sweep, settings, &mut report),
     };
-    reporter.finish("sweep done")?;
+    reporter.finish("")?;
     Ok(result?)
+}
+
+/// The swept parameter's symbol in progress lines: `V` or `q`.
+fn swept_name(sweep: &Sweep) -> &'static str {
+    match sweep {
+        Sweep::Velocity { .. } => "V",
+        Sweep::DynamicPressure { .. } => "q",
+    }
 }
 
 /// The counters behind a method's status.
@@ -486,14 +498,8 @@ impl FlutterReport {
                 }
             }
             counters => {
-                if let Counters::Pk(PkDiagnostics { stopped_at_q: Some(q), eigen_solves, .. }) = counters {
-                    writeln!(
-                        s,
-                        "warning: the p-k sweep stopped at q = {}{q_unit} after {eigen_solves} eigen-solves (its budget: \
-                         {PK_MAX_SOLVES}): crossings above it are not known",
-                        sig(*q)
-                    )
-                    .unwrap();
+                if let Some(line) = self.budget_warning(q_unit) {
+                    writeln!(s, "{line}").unwrap();
                 }
                 // The counters behind the status (a `flagged` status says which points to look at).
                 let counts = serde_json::to_value(counters).expect("counters serialize");
@@ -810,6 +816,19 @@ impl FlutterReport {
             .collect()
     }
 
+    /// The line of a p-k sweep that spent its budget of [`PK_MAX_SOLVES`] eigen-solves
+    /// (`--method pk`; `q_unit` as the text's): where it stopped.
+    pub fn budget_warning(&self, q_unit: &str) -> Option<String> {
+        let Counters::Pk(PkDiagnostics { stopped_at_q: Some(q), eigen_solves, .. }) = &self.diagnostics else {
+            return None;
+        };
+        Some(format!(
+            "warning: the p-k sweep stopped at q = {}{q_unit} after {eigen_solves} eigen-solves (its budget: \
+             {PK_MAX_SOLVES}): crossings above it are not known",
+            sig(*q)
+        ))
+    }
+
     /// The checks of the report, each with the name of its point.
     fn checks(&self) -> impl Iterator<Item = (String, &Option<PkCheckReport>)> {
         let f = self.flutter.iter().filter_map(|c| Some((flutter_name(&c.point), c.pk_check.as_ref()?)));
@@ -914,14 +933,15 @@ fn frequency_domain(args: &FlutterArgs) -> Result<(FlutterReport, Vec<PathBuf>)>
         MethodArg::Pk => {
             // Progress in per-mille of the swept range (stderr, terminal or ASERO_PROGRESS=plain).
             let reporter = crate::progress::Reporter::new("p-k sweep", 1000);
-            let (lo, hi) = sweep.bounds();
+            let ((lo, hi), name) = (sweep.bounds(), swept_name(&sweep));
             let tick = |fraction: f64| {
-                reporter.tick((fraction * 1000.0).round() as u64, &format!("at {:.6e}", lo + fraction * (hi - lo)))
+                reporter
+                    .tick((fraction * 1000.0).round() as u64, &format!("at {name} = {:.6e}", lo + fraction * (hi - lo)))
             };
             let settings =
                 asero_flutter::pk::PkSettings { max_eigen_solves: Some(PK_MAX_SOLVES), ..Default::default() };
             let r = asero_flutter::pk::pk_flutter_with_progress(&model, sweep, &settings, &tick);
-            reporter.finish("sweep done")?;
+            reporter.finish("")?;
             FlutterReport::pk(&r?, &model)
         }
         MethodArg::K => {

@@ -165,6 +165,52 @@ pub fn parse_jobs(text: &str) -> std::result::Result<usize, String> {
     limits::jobs(text)
 }
 
+/// The state-space report of `asero flutter --json` (docs/flutter-format.md) for a search
+/// the caller made of `model` (assembled as `family`; `closed`: through gains), as a JSON
+/// value, with the warnings the command writes to stderr, in its order. With `pk_check`, as
+/// the command without `--no-pk-check`: every flutter and divergence point checked by the
+/// p-k method on the tabulated `Q(ik)` (`pk_check`; `null` for a closed loop) and, for an
+/// open loop, the p-k method over the whole sweep (`pk_sweep_check`). For the Python
+/// module's `asero.flutter`; an error is the check's message.
+pub fn statespace_report(
+    model: &asero_model::Model,
+    family: &asero_statespace::Assembler,
+    search: &asero_flutter::FlutterSearch,
+    closed: bool,
+    pk_check: bool,
+) -> std::result::Result<(serde_json::Value, Vec<String>), String> {
+    let mut report = flutter_cmd::FlutterReport::statespace(search, model, closed);
+    let mut warnings = Vec::new();
+    if pk_check {
+        report.add_pk_checks(model, closed).map_err(|e| format!("{e:#}"))?;
+        if !closed {
+            report.add_pk_sweep_check(model, family);
+        }
+        warnings = report.pk_warnings(pk_check::k_range(model), family.aero_states());
+    }
+    warnings.extend(report.json_warnings());
+    Ok((serde_json::to_value(&report).map_err(|e| e.to_string())?, warnings))
+}
+
+/// The warnings of `asero flutter --method pk` for the p-k solution `r` of `model`: a
+/// budget spent (the text's line), roots unstable at the start and real roots on no
+/// tracked branch (stderr).
+pub fn pk_warnings(model: &asero_model::Model, r: &asero_flutter::pk::PkResult) -> Vec<String> {
+    let report = flutter_cmd::FlutterReport::pk(r, model);
+    let q_unit = numbers::unit_suffix(report.units[2]);
+    report.budget_warning(&q_unit).into_iter().chain(report.json_warnings()).collect()
+}
+
+/// The budget of `asero flutter --method pk`'s sweep in eigen-solves (never a hang; the
+/// Python module's `method="pk"` has it too).
+pub const PK_MAX_SOLVES: usize = flutter_cmd::PK_MAX_SOLVES;
+
+/// The warnings `asero flutter --method k` writes to stderr for the k-method solution `r`
+/// of `model` (roots unstable at the start).
+pub fn k_warnings(model: &asero_model::Model, r: &asero_flutter::kmethod::KResult) -> Vec<String> {
+    flutter_cmd::FlutterReport::k(r, model).json_warnings()
+}
+
 /// The report of `asero study ARGS --json` as a JSON value (docs/study-format.md), without
 /// printing it: `args` are the arguments after `study`; notes and warnings go to stderr as
 /// the command writes them, progress reports never. The cases run on a pool of `jobs`

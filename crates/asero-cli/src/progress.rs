@@ -109,7 +109,8 @@ impl Reporter {
         }
     }
 
-    /// The task is over: the bar is cleared (plain mode prints a last line).
+    /// The task is over: the bar is cleared (plain mode prints a last line, `done` and
+    /// `message` if not empty).
     ///
     /// # Errors
     /// The first failed write of plain mode (a closed stderr), then or at an earlier tick.
@@ -120,7 +121,8 @@ impl Reporter {
         if let Some(b) = &self.bar {
             b.finish_and_clear();
         } else if self.plain {
-            crate::terminal::progress_line(&format!("progress: {}: done {message}", self.task))?;
+            let done = if message.is_empty() { "done".to_string() } else { format!("done {message}") };
+            crate::terminal::progress_line(&format!("progress: {}: {done}", self.task))?;
         }
         Ok(())
     }

@@ -417,6 +417,8 @@ fn progress_only_where_asked() {
     let out = asero(&flutter, &[("ASERO_PROGRESS", "plain")]);
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("progress: flutter sweep: 1000/1000"), "{err}");
+    // Each line names the swept parameter at its value, the last one says `done` once.
+    assert!(err.contains(" points, at V = 4.000000e0\n") && err.contains("progress: flutter sweep: done\n"), "{err}");
     let quiet = asero(&[&flutter[..], &["--quiet"]].concat(), &[("ASERO_PROGRESS", "plain")]);
     assert!(!String::from_utf8_lossy(&quiet.stderr).contains("progress"));
     assert_eq!(quiet.stdout, out.stdout);
@@ -426,6 +428,7 @@ fn progress_only_where_asked() {
     let out = asero(&pk, &[("ASERO_PROGRESS", "plain")]);
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("progress: p-k sweep: 0/1000") && err.contains("progress: p-k sweep: 1000/1000"), "{err}");
+    assert!(err.contains("1000/1000 at V = 4.000000e0\n") && err.contains("progress: p-k sweep: done\n"), "{err}");
     let quiet = asero(&[&pk[..], &["--quiet"]].concat(), &[("ASERO_PROGRESS", "plain")]);
     assert!(!String::from_utf8_lossy(&quiet.stderr).contains("progress"));
     assert_eq!(quiet.stdout, out.stdout);

@@ -35,6 +35,28 @@ pyo3::create_exception!(
     "An OUTPUT4 file or import settings that do not fit together."
 );
 
+pyo3::create_exception!(
+    asero,
+    AseroWarning,
+    pyo3::exceptions::PyUserWarning,
+    "A result that may be off, as the CLI warns on stderr (a p-k check that differs, a root \
+     unstable at the start of a sweep, a p-k budget spent): the result's `warnings` list has \
+     every such line."
+);
+
+/// Issues each line of `lines` that starts `warning: ` as an [`AseroWarning`] (the prefix
+/// left out; notes are not warned about, only listed): under a `warnings` filter of
+/// `error`, the first raises.
+pub fn warn_all(py: Python<'_>, lines: &[String]) -> PyResult<()> {
+    for line in lines {
+        if let Some(text) = line.strip_prefix("warning: ") {
+            let text = std::ffi::CString::new(text.replace('\0', " ")).expect("no NUL left");
+            PyErr::warn(py, &py.get_type::<AseroWarning>(), &text, 1)?;
+        }
+    }
+    Ok(())
+}
+
 /// The field a library message names: the first of its `": "`-separated parts (the last
 /// aside, which is the text) that is a field path: a letter, then letters, digits, `_`,
 /// `.` and brackets, no spaces (`mass`, `controls[0].actuator.a0`, `aero.tables[2].re`;
@@ -81,5 +103,6 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("FlutterError", py.get_type::<FlutterError>())?;
     m.add("StudyError", py.get_type::<StudyError>())?;
     m.add("ImportOp4Error", py.get_type::<ImportOp4Error>())?;
+    m.add("AseroWarning", py.get_type::<AseroWarning>())?;
     Ok(())
 }

@@ -77,6 +77,13 @@ fn divergence<'py>(
     Ok(list.into_any())
 }
 
+/// `out["warnings"]`: the lines the CLI writes to stderr for this result, in its order;
+/// those that start `warning: ` are also issued as `asero.AseroWarning`s.
+fn set_warnings(py: Python<'_>, out: &Bound<'_, PyDict>, lines: &[String]) -> PyResult<()> {
+    out.set_item("warnings", lines.to_vec())?;
+    crate::errors::warn_all(py, lines)
+}
+
 /// The locus as arrays: `q`, `velocity`, `density` per accepted point and each branch's
 /// roots (complex128) by label.
 fn locus<'py>(py: Python<'py>, l: &asero_flutter::Locus) -> PyResult<Bound<'py, PyDict>> {
@@ -98,13 +105,18 @@ fn locus<'py>(py: Python<'py>, l: &asero_flutter::Locus) -> PyResult<Bound<'py, 
 /// default fit of `asero flutter` made now from a model), `"pk"` or `"k"` (tabulated `Q(ik)`,
 /// open loop). Returns a dict: `method`, `status`, `flutter`, `divergence`,
 /// `unstable_at_start`, `diagnostics`, state space `beyond_range`, `through_infinity` and
-/// `forced`, p-k and k
-/// `excluded` and `ambiguous`, p-k `beyond_table` and `untracked` (the CLI's JSON entries, without the p-k
-/// check) and `loci` (state space: `q`, `velocity`, `density` arrays and `branches`, label
-/// to complex roots; p-k and k: the branches' points).
+/// `forced`, p-k and k `excluded` and `ambiguous`, p-k `beyond_table` and `untracked` (the
+/// CLI's JSON entries), `warnings` (the lines the CLI writes to stderr; those that start
+/// `warning: ` are also issued as `asero.AseroWarning`) and `loci` (state space: `q`,
+/// `velocity`, `density` arrays and `branches`, label to complex roots; p-k and k: the
+/// branches' points). State space with `pk_check` (the default, as the CLI without
+/// `--no-pk-check`): each flutter and divergence point has its `pk_check` (the p-k method
+/// on the tabulated `Q(ik)` near it; `None` for a closed loop) and an open loop has
+/// `pk_sweep_check` (the p-k method over the whole sweep: its crossings the state space
+/// does not have). p-k has the CLI's budget of eigen-solves (`not_converged` where spent).
 #[pyfunction]
 #[pyo3(signature = (model_or_fit, *, density = None, v_max = None, v_min = None, velocity = None, q_max = None,
-    q_min = None, method = "statespace", gains = None, omega_max = None))]
+    q_min = None, method = "statespace", gains = None, omega_max = None, pk_check = true))]
 #[allow(clippy::too_many_arguments)]
 pub fn flutter<'py>(
     py: Python<'py>,
@@ -118,6 +130,7 @@ pub fn flutter<'py>(
     method: &str,
     gains: Option<&Bound<'py, PyAny>>,
     omega_max: Option<f64>,
+    pk_check: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let s = sweep(py, velocity, q_max, q_min, density, v_max, v_min)?;
     let (model, fit): (Model, Option<RationalApproximation>) = if let Ok(f) = model_or_fit.cast::<PyFit>() {
@@ -181,15 +194,26 @@ pub fn flutter<'py>(
                 None => None,
             };
             let settings = LocusSettings { omega_max, ..LocusSettings::default() };
+            let closed = gains.is_some();
             let r = py
                 .detach(|| match gains {
                     Some(gains) => flutter_search(&ClosedLoop { open: &asm, gains }, s, &settings),
                     None => flutter_search(&asm, s, &settings),
                 })
                 .map_err(|e| from::<FlutterError>(py, &e, None))?;
+            // The CLI's report of this search, with its p-k checks: the points' entries
+            // (divergence named by its static deformation, each point's `pk_check`), the
+            // sweep check and the warnings.
+            let (report, warnings) = py
+                .detach(|| asero_cli::statespace_report(&model, &asm, &r, closed, pk_check))
+                .map_err(|e| error::<FlutterError>(py, &e, None, None))?;
             out.set_item("status", r.status.to_string())?;
-            out.set_item("flutter", convert::json(py, &r.flutter)?)?;
-            out.set_item("divergence", divergence(py, &model, &r.divergence)?)?;
+            out.set_item("flutter", convert::json(py, &report["flutter"])?)?;
+            out.set_item("divergence", convert::json(py, &report["divergence"])?)?;
+            if let Some(c) = report.get("pk_sweep_check") {
+                out.set_item("pk_sweep_check", convert::json(py, c)?)?;
+            }
+            set_warnings(py, &out, &warnings)?;
             out.set_item("beyond_range", convert::json(py, &r.beyond_range)?)?;
             out.set_item("through_infinity", convert::json(py, &r.through_infinity)?)?;
             out.set_item("unstable_at_start", convert::json(py, &r.unstable_at_start)?)?;
@@ -206,9 +230,15 @@ pub fn flutter<'py>(
             ));
         }
         "pk" => {
+            // The CLI's budget: never a hang (a stop is `not_converged`, with a warning).
+            let settings = asero_flutter::pk::PkSettings {
+                max_eigen_solves: Some(asero_cli::PK_MAX_SOLVES),
+                ..Default::default()
+            };
             let r = py
-                .detach(|| asero_flutter::pk::pk_flutter(&model, s, &Default::default()))
+                .detach(|| asero_flutter::pk::pk_flutter(&model, s, &settings))
                 .map_err(|e| from::<FlutterError>(py, &e, None))?;
+            set_warnings(py, &out, &asero_cli::pk_warnings(&model, &r))?;
             out.set_item("status", r.status.to_string())?;
             out.set_item("flutter", convert::json(py, &r.flutter)?)?;
             out.set_item("divergence", divergence(py, &model, &r.divergence)?)?;
@@ -224,6 +254,7 @@ pub fn flutter<'py>(
             let r = py
                 .detach(|| asero_flutter::kmethod::k_method(&model, s, &Default::default()))
                 .map_err(|e| from::<FlutterError>(py, &e, None))?;
+            set_warnings(py, &out, &asero_cli::k_warnings(&model, &r))?;
             out.set_item("status", r.status.to_string())?;
             out.set_item("flutter", convert::json(py, &r.flutter)?)?;
             out.set_item("divergence", pyo3::types::PyList::empty(py))?;

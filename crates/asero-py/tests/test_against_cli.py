@@ -5,10 +5,14 @@ the CLI's JSON keeps every digit (serde_json's float_roundtrip), so the only dif
 allowed is the one of a different order of floating-point operations, and the tolerance
 `RTOL = 1e-12` is far below any modelling difference but above that round-off."""
 
+import json
+import subprocess
+
 import numpy as np
 import pytest
 
 import asero
+from conftest import cli_path
 
 RTOL = 1e-12
 
@@ -116,8 +120,10 @@ def test_pk_root_on_no_branch_as_the_cli(fixtures, cli):
     # branch stays at p = 0); found by the zero-root determinant, flagged (flutter-format.md).
     path = fixtures / "fighter-wing.ron"
     theirs = cli("flutter", path, "--velocity", 30, "--q-max", 8e5, "--json", "--no-pk-check", "--method", "pk")
-    mine = asero.flutter(asero.Model.load(path), method="pk", velocity=30.0, q_max=8e5)
+    with pytest.warns(asero.AseroWarning, match="is a root no p-k branch follows"):
+        mine = asero.flutter(asero.Model.load(path), method="pk", velocity=30.0, q_max=8e5)
     assert mine["status"] == theirs["status"] == "flagged"
+    assert len(mine["warnings"]) == 1 and mine["warnings"][0].startswith("warning: the divergence onset at q = ")
     assert mine["untracked"] == theirs["untracked"] and len(mine["untracked"]) == 1
     assert mine["untracked"][0]["kind"] == {"divergence": {"direction": "destabilizing"}}
     assert mine["diagnostics"]["untracked_real_roots"] == 1
@@ -235,3 +241,46 @@ def test_study_errors_are_the_commands():
     assert "density" in str(e.value) and e.value.field == "density"
     with pytest.raises(asero.StudyError, match="jobs"):
         asero.study(None, jobs=0)
+
+
+def test_flutter_checks_as_the_cli(fixtures):
+    """The state space's p-k checks as `asero flutter --json` has them: the fighter wing at
+    300 m/s to 3e5 Pa, whose p-k elastic_2 hump the state space passes stable
+    (docs/flutter-format.md, "The p-k sweep check"). Every point's `pk_check`, the sweep
+    check and the stderr lines (but the fit's note, which the CLI prints before it solves)
+    are the command's; the lines that warn are issued as AseroWarning, in that order."""
+    path = fixtures / "fighter-wing.ron"
+    args = [str(cli_path()), "--quiet", "flutter", str(path), "--velocity", "300", "--q-max", "3e5", "--json"]
+    done = subprocess.run(args, capture_output=True, text=True, check=True)
+    theirs = json.loads(done.stdout)
+    with pytest.warns(asero.AseroWarning) as record:
+        mine = asero.flutter(asero.Model.load(path), velocity=300.0, q_max=3e5)
+    unmatched = mine["pk_sweep_check"]["unmatched"]
+    assert [(u["kind"], u["branch"], u["direction"]) for u in unmatched] == [
+        (u["kind"], u["branch"], u["direction"]) for u in theirs["pk_sweep_check"]["unmatched"]
+    ] == [("flutter", "elastic_2", "destabilizing"), ("flutter", "elastic_2", "stabilizing")]
+    close([[u["q"], u["omega"], *u["state_space_root"]] for u in unmatched],
+          [[u["q"], u["omega"], *u["state_space_root"]] for u in theirs["pk_sweep_check"]["unmatched"]])
+    for key in ("flutter", "divergence"):
+        assert len(mine[key]) == len(theirs[key])
+        for a, b in zip(mine[key], theirs[key]):
+            assert a["pk_check"]["status"] == b["pk_check"]["status"] and a["pk_check"]["note"] == b["pk_check"]["note"]
+            close([a["pk_check"][k] for k in ("q", "omega", "q_diff_pct")], [b["pk_check"][k] for k in ("q", "omega", "q_diff_pct")])
+    lines = [line for line in done.stderr.splitlines() if not line.startswith("note: the fit")]
+    assert mine["warnings"] == lines and len(lines) == 3
+    assert [str(w.message) for w in record] == [line.removeprefix("warning: ") for line in lines]
+    # Without the checks: no point's check, no sweep check, none of their warnings.
+    quiet = asero.flutter(asero.Model.load(path), velocity=300.0, q_max=3e5, pk_check=False)
+    assert "pk_sweep_check" not in quiet and all("pk_check" not in p for p in quiet["flutter"])
+    assert quiet["warnings"] == [] and len(quiet["flutter"]) == len(mine["flutter"])
+
+
+def test_closed_loop_points_are_not_checked(cli, fixtures):
+    """A closed loop's points have `pk_check` None (the p-k method here is open loop) and no
+    sweep check, as the CLI writes `null` and no `pk_sweep_check`."""
+    path = fixtures / "typical-section-ase.ron"
+    theirs = cli("flutter", path, "--gains=0.001,0", "--density", 1.225, "--v-max", 400, "--json")
+    mine = asero.flutter(asero.Model.load(path), gains=[[0.001, 0.0]], density=1.225, v_max=400.0)
+    assert len(mine["flutter"]) == len(theirs["flutter"]) == 1
+    assert mine["flutter"][0]["pk_check"] is None and theirs["flutter"][0]["pk_check"] is None
+    assert "pk_sweep_check" not in mine and "pk_sweep_check" not in theirs

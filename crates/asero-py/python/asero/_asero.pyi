@@ -26,6 +26,8 @@ class ReduceError(AseroError): ...
 class FlutterError(AseroError): ...
 class StudyError(AseroError): ...
 class ImportOp4Error(AseroError): ...
+class AseroWarning(UserWarning):
+    """A result that may be off (the CLI's stderr warnings); the result's `warnings` has every line."""
 
 class Model:
     """A validated aeroservoelastic model (docs/model-format.md)."""
@@ -150,6 +152,7 @@ def flutter(
     method: Literal["statespace", "pk", "k"] = "statespace",
     gains: Optional[npt.ArrayLike] = None,
     omega_max: Optional[float] = None,
+    pk_check: bool = True,
 ) -> dict[str, Any]: ...
 
 def study(
