@@ -265,8 +265,15 @@ fn bad_input_is_a_clear_error() {
         ),
         (vec!["ss", &model, "--q", "100", "--velocity", "0"], "velocity = 0"),
         (vec!["ss", &model, "--q", "-1", "--velocity", "10"], "q = -1"),
-        (vec!["flutter", &model, "--velocity", "100", "--q-max", "0"], "empty or reversed"),
-        (vec!["flutter", &model, "--density", "1.2", "--v-max", "100", "--v-min", "200"], "empty or reversed"),
+        // A reversed range names the flags that set its ends (a default's too).
+        (
+            vec!["flutter", &model, "--velocity", "100", "--q-max", "0"],
+            "empty or reversed range 0 .. 0 (--q-min (default 0) is not below --q-max 0)",
+        ),
+        (
+            vec!["flutter", &model, "--density", "1.2", "--v-max", "100", "--v-min", "200"],
+            "empty or reversed range 200 .. 100 (--v-min 200 is not below --v-max 100)",
+        ),
         (vec!["flutter", &model, "--density", "1.2", "--v-max", "300", "--gains", "NaN,0"], "not finite"),
         (vec!["ss", &model, "--fit", &not_a_fit, "--q", "1", "--velocity", "1"], "two-mode-example.ron"),
         (vec!["ss", &model, "--fit", other_fit, "--q", "1", "--velocity", "1"], "does not match"),
