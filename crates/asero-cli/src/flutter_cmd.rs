@@ -665,6 +665,13 @@ impl FlutterReport {
 /// lead-in, which the locus does not record, between two `q` or two fractions of the gains).
 fn forced_line(f: &asero_flutter::ForcedStep, speed_unit: &str, q_unit: &str) -> String {
     let where_ = match f.leg {
+        // A q sweep: the speed is fixed.
+        ForcedLeg::Sweep if f.from.velocity == f.to.velocity => format!(
+            "at V = {}{speed_unit}, between q = {} and {}{q_unit}",
+            sig(f.from.velocity),
+            sig(f.from.q),
+            sig(f.to.q)
+        ),
         ForcedLeg::Sweep => format!(
             "between V = {} and {}{speed_unit} (q = {} to {}{q_unit})",
             sig(f.from.velocity),
@@ -1122,6 +1129,9 @@ mod tests {
         let at = |from, to, leg| forced_line(&ForcedStep { from, to, leg }, " ft/s", " lbf/ft^2");
         let sweep = at(point(10.0, 100.0), point(12.1, 110.0), ForcedLeg::Sweep);
         assert!(sweep.starts_with("forced step: between V = 100 and 110 ft/s (q = 10 to 12.1 lbf/ft^2): "), "{sweep}");
+        // A q sweep's speed once (it printed `between V = 100 and 100`).
+        let q_sweep = at(point(3.7, 100.0), point(3.77, 100.0), ForcedLeg::Sweep);
+        assert!(q_sweep.starts_with("forced step: at V = 100 ft/s, between q = 3.7 and 3.77 lbf/ft^2: "), "{q_sweep}");
         let q = at(point(0.0, 100.0), point(5.0, 100.0), ForcedLeg::PressureLeadIn);
         assert!(
             q.contains("lead-in from q = 0 at V = 100 ft/s (not in the locus), between q = 0 and 5 lbf/ft^2:"),

@@ -278,8 +278,13 @@ pub struct PkSweepCheck {
 pub struct PkOnly {
     /// `flutter` or `divergence`.
     pub kind: CrossingKind,
-    /// The p-k branch.
+    /// The p-k branch; a divergence is named by the mode of its static deformation
+    /// (`asero_flutter::divergence_mode`), as the state space's divergence points are.
     pub branch: String,
+    /// Divergence: the p-k branch's name, where the point is named by its deformation's
+    /// mode and that differs; absent otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tracked_branch: Option<String>,
     /// `destabilizing` (onset) or `stabilizing` (end).
     pub direction: Direction,
     /// Dynamic pressure.
@@ -292,9 +297,21 @@ pub struct PkOnly {
     pub k: f64,
     /// The state-space root nearest the p-k one at the same flight condition (`[Re, Im]`,
     /// 1/s and rad/s; nearest to `iω`, or to 0 for divergence): how near the state space
-    /// comes to this crossing. `null` where its eigen-solve failed.
+    /// comes to this crossing. `null` where its eigen-solve failed. For divergence, roots
+    /// exactly at 0 are left out: a free rigid-body mode's, at `p = 0` at every `q`.
     pub state_space_root: Option<[f64; 2]>,
+    /// Divergence: the state space's own root is at `p ≈ 0` there too (within
+    /// [`AT_ZERO`] of the lowest structural frequency), so the crossing is likely the
+    /// state space's, which its search did not resolve (text and warnings only).
+    #[serde(skip)]
+    at_zero: bool,
 }
+
+/// A state-space root within this fraction of the lowest structural frequency of `p = 0`
+/// at a p-k divergence the search did not report is that divergence unresolved, not a
+/// missing one: the 2-DOF section at 100, q to 1e6, has its real root at -1.0e-12 1/s
+/// where the p-k divergence of h is (q = 4), inside nine forced steps.
+const AT_ZERO: f64 = 1e-6;
 
 impl PkSweepCheck {
     /// The printed lines (after the points' checks), none when everything matched.
@@ -347,7 +364,13 @@ impl PkSweepCheck {
                     u.name(),
                     u.text(speed_unit, q_unit),
                     u.nearest_words(),
-                    likely_cause("crossing's", u.k, k_range, aero_states)
+                    if u.at_zero {
+                        "the state space's search stepped over it: its own root is at p = 0 there (see its forced \
+                         steps; a narrower range around it resolves it)"
+                            .to_string()
+                    } else {
+                        likely_cause("crossing's", u.k, k_range, aero_states)
+                    }
                 )
             })
             .collect();
@@ -556,7 +579,7 @@ pub fn sweep_check(
         let target = num_complex::Complex64::new(0.0, omega);
         let z = all
             .into_iter()
-            .filter(|z| z.im >= 0.0)
+            .filter(|z| z.im >= 0.0 && (omega > 0.0 || *z != num_complex::Complex64::ZERO))
             .min_by(|a, b| (a - target).norm().total_cmp(&(b - target).norm()))?;
         Some([z.re, z.im])
     };
@@ -572,15 +595,26 @@ pub fn sweep_check(
     let unmatched = all
         .iter()
         .filter(|c| !matched(c.0, c.2, c.3, c.4, c.6))
-        .map(|(kind, branch, direction, q, velocity, density, omega, k)| PkOnly {
-            kind: *kind,
-            branch: branch.clone(),
-            direction: *direction,
-            q: *q,
-            velocity: *velocity,
-            omega: *omega,
-            k: *k,
-            state_space_root: nearest(*q, *velocity, *density, *omega),
+        .map(|(kind, branch, direction, q, velocity, density, omega, k)| {
+            let root = nearest(*q, *velocity, *density, *omega);
+            let named = match kind {
+                CrossingKind::Divergence => asero_flutter::divergence_mode(model, *q, *velocity).map(|m| m.name),
+                CrossingKind::Flutter => None,
+            };
+            let tracked_branch = named.as_ref().filter(|name| *name != branch).map(|_| branch.clone());
+            PkOnly {
+                kind: *kind,
+                branch: named.unwrap_or_else(|| branch.clone()),
+                tracked_branch,
+                direction: *direction,
+                q: *q,
+                velocity: *velocity,
+                omega: *omega,
+                k: *k,
+                state_space_root: root,
+                at_zero: *kind == CrossingKind::Divergence
+                    && root.is_some_and(|[re, im]| re.hypot(im) <= AT_ZERO * omega_low),
+            }
         })
         .collect();
     PkSweepCheck {

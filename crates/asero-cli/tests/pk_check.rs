@@ -197,6 +197,66 @@ fn a_pk_crossing_the_state_space_misses_is_reported() {
     assert!(text.contains("p-k crossings over the range that the state space does not have (2 of"), "{text}");
 }
 
+/// The study runs the sweep check on its full model's open loop, as `asero flutter` does:
+/// the same fighter wing hump at 300 m/s to 3e5 Pa, whose crossings are the p-k method's
+/// own (`--method pk` run alone; the p-k method does not depend on the study's fit, so
+/// they agree to the refinements' 1e-9), in the JSON, the text (under the full model's
+/// line) and a warning; `--no-pk-check` leaves it out.
+#[test]
+fn the_study_runs_the_sweep_check_on_its_full_model() {
+    let model = fixture("fighter-wing.ron");
+    let range = ["--velocity", "300", "--q-max", "3e5"];
+    let study = [&["study", model.as_str()], &range[..], &["--eliminate-up-to", "1", "--repetitions", "1"]].concat();
+    let (out, err) = asero(&[&study[..], &["--json"]].concat());
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let (pk, _) = asero(&[&["flutter", model.as_str(), "--method", "pk", "--json"], &range[..]].concat());
+    let pk: serde_json::Value = serde_json::from_str(&pk).unwrap();
+    let hump: Vec<&serde_json::Value> =
+        pk["flutter"].as_array().unwrap().iter().filter(|f| f["branch"] == "elastic_2").collect();
+    let unmatched = v["pk_sweep_check"]["unmatched"].as_array().unwrap();
+    assert_eq!((unmatched.len(), hump.len()), (2, 2), "{unmatched:?}");
+    for (u, p) in unmatched.iter().zip(&hump) {
+        assert_eq!((&u["branch"], &u["direction"]), (&p["branch"], &p["direction"]));
+        assert!(rel(u["q"].as_f64().unwrap(), p["q"].as_f64().unwrap()) < 1e-9, "{u} vs {p}");
+    }
+    assert_eq!(err.lines().filter(|l| l.contains("that the state-space search does not")).count(), 2, "{err}");
+    let (text, _) = asero(&study);
+    let full = text.lines().position(|l| l.starts_with("full model, open loop:")).expect("the full model's line");
+    let sweep = text.lines().position(|l| l.starts_with("  p-k crossings over the range")).expect("the sweep check");
+    assert!(sweep > full && text.contains("    flutter onset of branch elastic_2: q = 247351 Pa"), "{text}");
+    let (off, _) = asero(&[&study[..], &["--json", "--no-pk-check"]].concat());
+    assert!(!off.contains("pk_sweep_check"));
+}
+
+/// A p-k divergence that the state space's search stepped over is blamed on the search, not
+/// on the fit: the 2-DOF section at 100, q to 1e6, has p-k's divergence of h at q = 4
+/// inside the state space's forced steps, where its own real root is at about -1e-12 1/s
+/// (far within `AT_ZERO`, 1e-6 of the lowest natural frequency that `asero check` gives).
+#[test]
+fn a_divergence_the_search_stepped_over_says_so() {
+    let section = fixture("typical-section-2dof.ron");
+    let (out, err) = asero(&["flutter", section.as_str(), "--velocity", "100", "--q-max", "1e6", "--json"]);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let unmatched = v["pk_sweep_check"]["unmatched"].as_array().unwrap();
+    let u = unmatched.iter().find(|u| u["kind"] == "divergence" && u["branch"] == "h").expect("p-k's divergence of h");
+    let q = u["q"].as_f64().unwrap();
+    let forced = v["forced"].as_array().unwrap();
+    assert!(
+        forced.iter().any(|f| f["from"]["q"].as_f64().unwrap() <= q && q <= f["to"]["q"].as_f64().unwrap()),
+        "no forced step around q = {q}: {forced:?}"
+    );
+    let (check, _) = asero(&["check", section.as_str(), "--json"]);
+    let check: serde_json::Value = serde_json::from_str(&check).unwrap();
+    let omega_low = check["natural_frequencies"][0]["omega"].as_f64().unwrap();
+    let [re, im] = [0, 1].map(|i| u["state_space_root"][i].as_f64().unwrap());
+    assert!(re.hypot(im) <= 1e-6 * omega_low, "{u}");
+    let line = err.lines().find(|l| l.contains("has a divergence of branch h at q = 4")).expect("its warning");
+    assert!(
+        line.contains("likely cause: the state space's search stepped over it") && !line.contains("lags"),
+        "{line}"
+    );
+}
+
 /// helper-47's cases of the p-k sweep check, each against the report's own lists:
 /// - a point check that finds a crossing of the other direction is flagged, and that p-k
 ///   crossing is listed as one the state space does not have (the 2-DOF section at 10, q

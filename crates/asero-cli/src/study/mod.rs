@@ -719,14 +719,35 @@ fn full_pk_check(inp: &Inputs, full: &Flutter) -> Result<Option<PkCheckReport>> 
     Ok(Some(check))
 }
 
+/// The p-k sweep check of the full model's open loop (docs/flutter-format.md, "The p-k
+/// sweep check"): the p-k method over the whole sweep and its crossings that the full
+/// model's state-space search does not have, with their warnings on stderr. The search,
+/// its points' checks and the comparison are `asero flutter`'s on the full model, so a
+/// hump the state space passes stable (which would make the full model's `q_f`, the
+/// reference of every error, the wrong crossing) is reported here too.
+fn full_sweep_check(inp: &Inputs) -> Result<crate::pk_check::PkSweepCheck> {
+    let r = flutter_search(&inp.asm, inp.sweep, &LocusSettings::default())?;
+    let mut report = crate::flutter_cmd::FlutterReport::statespace(&r, &inp.model, false);
+    report.add_pk_checks(&inp.model, false)?;
+    report.add_pk_sweep_check(&inp.model, &inp.asm);
+    let check = report.pk_sweep_check.expect("the sweep check was just added");
+    let [velocity, _, pressure] = crate::vgf_table::unit_names(&inp.model);
+    let (speed, q) = (crate::numbers::unit_suffix(velocity), crate::numbers::unit_suffix(pressure));
+    for w in check.warnings(&speed, &q, crate::pk_check::k_range(&inp.model), inp.quality.aero_states) {
+        crate::terminal::errln(&w)?;
+    }
+    Ok(check)
+}
+
 /// The report of the study.
 fn report(
     inp: Inputs,
     cases: &Cases,
     timing: Timing,
-    pk_check: Option<Option<PkCheckReport>>,
+    pk_check: Option<(Option<PkCheckReport>, crate::pk_check::PkSweepCheck)>,
     table4: table4::Outcome,
 ) -> StudyReport {
+    let (pk_check, pk_sweep_check) = pk_check.map_or((None, None), |(p, s)| (Some(p), Some(s)));
     let closed = inp.gains.is_some();
     let full = &cases.full;
     let reductions = cases
@@ -753,6 +774,7 @@ fn report(
         eliminate_up_to: inp.n_max,
         full: full.report(None, closed),
         pk_check,
+        pk_sweep_check,
         fit: inp.quality,
         reductions,
         timing,
@@ -802,7 +824,8 @@ fn build(args: &StudyArgs) -> Result<(StudyReport, Vec<PathBuf>)> {
         plotted.extend(table4_plot::write(&inputs.model.name, t, &args.plots)?);
     }
     let timing = timing(&inputs, &cases.full, args.repetitions)?;
-    let pk_check = if args.no_pk_check { None } else { Some(full_pk_check(&inputs, &cases.full)?) };
+    let pk_check =
+        if args.no_pk_check { None } else { Some((full_pk_check(&inputs, &cases.full)?, full_sweep_check(&inputs)?)) };
     let report = report(inputs, &cases, timing, pk_check, table4);
     let inside = report.unstable_at_start.iter().filter(|u| u.within_table()).count();
     if inside > 0 {

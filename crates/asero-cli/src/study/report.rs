@@ -273,6 +273,11 @@ pub struct StudyReport {
     /// (`null` without one; absent with `--no-pk-check`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub pk_check: Option<Option<PkCheckReport>>,
+    /// The p-k method over the whole sweep of the full model's open loop: its crossings
+    /// that the state-space search does not have (docs/flutter-format.md, "The p-k sweep
+    /// check"; absent with `--no-pk-check`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pk_sweep_check: Option<crate::pk_check::PkSweepCheck>,
     /// The (regular) fit's quality.
     pub fit: FitQuality,
     /// Table 1: every `N` and method, in that order.
@@ -334,6 +339,13 @@ impl StudyReport {
             let [speed, pressure] = [u.velocity, u.pressure].map(|name| format!(" {name}"));
             writeln!(s, "  p-k check (tabulated Q(ik), p-k relative to state space): {}", c.text(&speed, &pressure))
                 .unwrap();
+        }
+        if let Some(c) = &self.pk_sweep_check {
+            let u = Quantities::of(self.units);
+            let [speed, pressure] = [u.velocity, u.pressure].map(|name| format!(" {name}"));
+            for line in c.text(&speed, &pressure).lines() {
+                writeln!(s, "  {line}").unwrap();
+            }
         }
         if let Some(c) = self.full.closed_loop {
             writeln!(s, "full model, closed loop: {}", self.point(c)).unwrap();
