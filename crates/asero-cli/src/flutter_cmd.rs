@@ -469,13 +469,13 @@ impl FlutterReport {
         for line in self.forced.iter().flatten().map(|f| forced_line(f, &speed_unit, &q_unit)) {
             writeln!(s, "{line}").unwrap();
         }
-        self.status_lines(&mut s, &q_unit);
+        self.status_lines(&mut s, &speed_unit, &q_unit);
         s
     }
 
     /// The closing lines: the status with its counters, and what stopped or did not
     /// converge.
-    fn status_lines(&self, s: &mut String, q_unit: &str) {
+    fn status_lines(&self, s: &mut String, speed_unit: &str, q_unit: &str) {
         match &self.diagnostics {
             Counters::StateSpace(st) => {
                 writeln!(
@@ -498,7 +498,7 @@ impl FlutterReport {
                 }
             }
             counters => {
-                if let Some(line) = self.budget_warning(q_unit) {
+                if let Some(line) = self.budget_warning(speed_unit, q_unit) {
                     writeln!(s, "{line}").unwrap();
                 }
                 // The counters behind the status (a `flagged` status says which points to look at).
@@ -825,12 +825,19 @@ impl FlutterReport {
 
     /// The line of a p-k sweep that spent its budget of [`PK_MAX_SOLVES`] eigen-solves
     /// (`--method pk`; `q_unit` as the text's): where it stopped.
-    pub fn budget_warning(&self, q_unit: &str) -> Option<String> {
+    pub fn budget_warning(&self, speed_unit: &str, q_unit: &str) -> Option<String> {
         let Counters::Pk(PkDiagnostics { stopped_at_q: Some(q), eigen_solves, .. }) = &self.diagnostics else {
             return None;
         };
+        // A speed sweep says where in speed too.
+        let speed = match self.sweep {
+            Sweep::Velocity { density, .. } if density > 0.0 => {
+                format!(" (V = {}{speed_unit})", sig((2.0 * q / density).sqrt()))
+            }
+            _ => String::new(),
+        };
         Some(format!(
-            "warning: the p-k sweep stopped at q = {}{q_unit} after {eigen_solves} eigen-solves (its budget: \
+            "warning: the p-k sweep stopped at q = {}{q_unit}{speed} after {eigen_solves} eigen-solves (its budget: \
              {PK_MAX_SOLVES}): crossings above it are not known",
             sig(*q)
         ))

@@ -197,8 +197,8 @@ pub fn statespace_report(
 /// tracked branch (stderr).
 pub fn pk_warnings(model: &asero_model::Model, r: &asero_flutter::pk::PkResult) -> Vec<String> {
     let report = flutter_cmd::FlutterReport::pk(r, model);
-    let q_unit = numbers::unit_suffix(report.units[2]);
-    report.budget_warning(&q_unit).into_iter().chain(report.json_warnings()).collect()
+    let (speed_unit, q_unit) = (numbers::unit_suffix(report.units[0]), numbers::unit_suffix(report.units[2]));
+    report.budget_warning(&speed_unit, &q_unit).into_iter().chain(report.json_warnings()).collect()
 }
 
 /// The budget of `asero flutter --method pk`'s sweep in eigen-solves (never a hang; the

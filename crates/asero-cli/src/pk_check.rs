@@ -271,6 +271,9 @@ pub struct PkSweepCheck {
     pub unmatched: Vec<PkOnly>,
     /// Why the sweep could not be done (`null` when it was).
     pub error: Option<String>,
+    /// A speed sweep's density (text only: where a stopped sweep got to, in speed too).
+    #[serde(skip)]
+    density: Option<f64>,
 }
 
 /// A p-k crossing the state space does not have.
@@ -330,15 +333,41 @@ impl PkSweepCheck {
                 s.push_str(&format!("  {}: {}; {}\n", u.name(), u.text(speed_unit, q_unit), u.nearest_words()));
             }
         }
-        if let Some(q) = self.stopped_at_q {
+        if self.stopped_at_q.is_some() {
             s.push_str(&format!(
-                "p-k sweep over the range: stopped at q = {}{q_unit} after {} eigen-solves (its budget: {SWEEP_CHECK_MAX_SOLVES}): crossings above \
+                "p-k sweep over the range: stopped at {} after {} eigen-solves (its budget: {SWEEP_CHECK_MAX_SOLVES}): crossings above \
                  it not compared\n",
-                sig(q),
+                self.stop_words(speed_unit, q_unit),
                 self.eigen_solves
+            ));
+        } else if self.unmatched.is_empty() && self.status != Status::Converged {
+            // Everything matched, but the reference itself is not clean: say so once.
+            let why = match self.status {
+                Status::Flagged => "its tracking was ambiguous in places",
+                _ => "its k iteration did not converge in places",
+            };
+            let agree = match self.crossings {
+                0 => "it has no crossings".to_string(),
+                1 => "its one crossing is the state space's".to_string(),
+                n => format!("its {n} crossings are all the state space's"),
+            };
+            s.push_str(&format!(
+                "p-k sweep over the range: {agree}; it is {} ({} eigen-solves): {why} (`--method pk` says where)\n",
+                self.status, self.eigen_solves
             ));
         }
         s
+    }
+
+    /// Where a stopped sweep got to: `q = …` and, for a speed sweep, `(V = …)`.
+    fn stop_words(&self, speed_unit: &str, q_unit: &str) -> String {
+        let q = self.stopped_at_q.unwrap_or(f64::NAN);
+        match self.density {
+            Some(rho) if rho > 0.0 => {
+                format!("q = {}{q_unit} (V = {}{speed_unit})", sig(q), sig((2.0 * q / rho).sqrt()))
+            }
+            _ => format!("q = {}{q_unit}", sig(q)),
+        }
     }
 
     /// The stderr warnings: each unmatched crossing, with its likely cause, and a stopped
@@ -374,11 +403,11 @@ impl PkSweepCheck {
                 )
             })
             .collect();
-        if let Some(q) = self.stopped_at_q {
+        if self.stopped_at_q.is_some() {
             out.push(format!(
-                "warning: p-k sweep over the range stopped at q = {}{q_unit} after {} eigen-solves (its budget: {SWEEP_CHECK_MAX_SOLVES}): \
+                "warning: p-k sweep over the range stopped at {} after {} eigen-solves (its budget: {SWEEP_CHECK_MAX_SOLVES}): \
                  crossings only the p-k method finds above it are not looked for; `--method pk` runs it to the end",
-                sig(q),
+                self.stop_words(speed_unit, q_unit),
                 self.eigen_solves
             ));
         }
@@ -536,6 +565,7 @@ pub fn sweep_check(
                 crossings: 0,
                 unmatched: Vec::new(),
                 error: Some(e.to_string()),
+                density: None,
             };
         }
     };
@@ -621,6 +651,10 @@ pub fn sweep_check(
         status: r.status,
         eigen_solves: r.diagnostics.eigen_solves,
         stopped_at_q: r.diagnostics.stopped_at_q,
+        density: match sweep {
+            Sweep::Velocity { density, .. } => Some(density),
+            Sweep::DynamicPressure { .. } => None,
+        },
         crossings: all.len(),
         unmatched,
         error: None,
@@ -644,6 +678,41 @@ pub fn check(model: &Model, sweep: Sweep, crossing: Crossing) -> PkCheckReport {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A sweep check that stopped at its budget says where in `q` and, for a speed sweep,
+    /// in `V = √(2q/ρ)` too (it gave only `q`); a sweep whose crossings all matched but whose
+    /// tracking was ambiguous says so once (it printed nothing); a clean one prints nothing.
+    #[test]
+    fn a_stopped_or_flagged_sweep_says_so() {
+        let sweep = |status, stopped_at_q, density| PkSweepCheck {
+            status,
+            eigen_solves: 5000,
+            stopped_at_q,
+            crossings: 2,
+            unmatched: Vec::new(),
+            error: None,
+            density,
+        };
+        let stopped = sweep(Status::NotConverged, Some(2e5), Some(1.25));
+        let text = stopped.text(" m/s", " Pa");
+        assert!(text.contains("stopped at q = 200000 Pa (V = 565.685 m/s) after 5000 eigen-solves"), "{text}");
+        let warning = &stopped.warnings(" m/s", " Pa", (0.01, 1.0), 4)[0];
+        assert!(warning.contains("stopped at q = 200000 Pa (V = 565.685 m/s) after"), "{warning}");
+        let q_sweep = sweep(Status::NotConverged, Some(2e5), None).text(" m/s", " Pa");
+        assert!(q_sweep.contains("stopped at q = 200000 Pa after"), "{q_sweep}");
+        let flagged = sweep(Status::Flagged, None, Some(1.25)).text(" m/s", " Pa");
+        assert_eq!(
+            flagged,
+            "p-k sweep over the range: its 2 crossings are all the state space's; it is flagged (5000 eigen-solves): \
+             its tracking was ambiguous in places (`--method pk` says where)\n"
+        );
+        let unconverged = sweep(Status::NotConverged, None, None).text(" m/s", " Pa");
+        assert!(
+            unconverged.contains("it is not_converged (5000 eigen-solves): its k iteration did not converge"),
+            "{unconverged}"
+        );
+        assert_eq!(sweep(Status::Converged, None, Some(1.25)).text(" m/s", " Pa"), "");
+    }
 
     /// The units given follow the speed and the pressure (a flutter point and a real root),
     /// and nothing is added where none is given (model units: the table's header says so).
