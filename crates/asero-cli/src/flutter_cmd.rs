@@ -810,15 +810,18 @@ fn divergence_name(d: &DivergencePoint) -> String {
 }
 
 impl FlutterReport {
-    /// The warnings written to stderr beside `--json`, whose stdout is the JSON alone: the
-    /// roots unstable at the start (stderr with the text too) and the p-k real roots no
-    /// branch follows (in the text's own lines otherwise). The JSON holds both
-    /// (`unstable_at_start`, `untracked`); these make sure a script's user sees them.
+    /// The warnings written to stderr beside `--json`, whose stdout is the JSON alone: a
+    /// p-k budget spent and the p-k real roots no branch follows (in the text's own lines
+    /// otherwise), the roots unstable at the start (stderr with the text too). The JSON
+    /// holds them all (`diagnostics.stopped_at_q`, `untracked`, `unstable_at_start`);
+    /// these make sure a script's user sees them.
     pub fn json_warnings(&self) -> Vec<String> {
         let [velocity_unit, _, pressure_unit] = self.units;
         let (speed_unit, q_unit) = (unit_suffix(velocity_unit), unit_suffix(pressure_unit));
-        unstable_warning(&self.unstable_at_start, "the system", self.method)
+        // The text has the budget's line among its status lines (stdout); --json has it here.
+        self.budget_warning(&speed_unit, &q_unit)
             .into_iter()
+            .chain(unstable_warning(&self.unstable_at_start, "the system", self.method))
             .chain(self.untracked.iter().flatten().map(|u| untracked_line(u, &speed_unit, &q_unit)))
             .collect()
     }

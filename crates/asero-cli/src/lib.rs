@@ -196,9 +196,25 @@ pub fn statespace_report(
 /// budget spent (the text's line), roots unstable at the start and real roots on no
 /// tracked branch (stderr).
 pub fn pk_warnings(model: &asero_model::Model, r: &asero_flutter::pk::PkResult) -> Vec<String> {
-    let report = flutter_cmd::FlutterReport::pk(r, model);
-    let (speed_unit, q_unit) = (numbers::unit_suffix(report.units[0]), numbers::unit_suffix(report.units[2]));
-    report.budget_warning(&speed_unit, &q_unit).into_iter().chain(report.json_warnings()).collect()
+    flutter_cmd::FlutterReport::pk(r, model).json_warnings()
+}
+
+/// `keyword`'s value checked against the range the CLI's flag of that quantity takes
+/// (crates/asero-cli/src/limits.rs): `velocity`, `v_min`, `v_max` (speeds), `q_min`, `q_max`
+/// (dynamic pressures), `density`, `gains` (each gain); the value, or the message that
+/// states the range and why. For the Python module, whose keywords are the flags'.
+///
+/// # Panics
+/// On another keyword (a caller's bug).
+pub fn check_range(keyword: &str, value: f64) -> std::result::Result<f64, String> {
+    let range = match keyword {
+        "velocity" | "v_min" | "v_max" => limits::VELOCITY,
+        "q_min" | "q_max" => limits::DYNAMIC_PRESSURE,
+        "density" => limits::DENSITY,
+        "gains" => limits::GAIN,
+        other => panic!("check_range: no range for the keyword {other}"),
+    };
+    range.check(value)
 }
 
 /// The budget of `asero flutter --method pk`'s sweep in eigen-solves (never a hang; the

@@ -308,6 +308,10 @@ pub struct PkOnly {
     /// state space's, which its search did not resolve (text and warnings only).
     #[serde(skip)]
     at_zero: bool,
+    /// A point's check found this crossing with the other direction (and is flagged
+    /// `other_direction`, with its own warning): listed, not warned about again.
+    #[serde(skip)]
+    other_direction: bool,
 }
 
 /// A state-space root within this fraction of the lowest structural frequency of `p = 0`
@@ -381,11 +385,16 @@ impl PkSweepCheck {
         }
         let tracking = match self.status {
             Status::Flagged => " (the p-k sweep's tracking was ambiguous in places: `--method pk` says where)",
+            Status::NotConverged if self.stopped_at_q.is_none() => {
+                " (the p-k sweep's k iteration did not converge in places: `--method pk` says where)"
+            }
             _ => "",
         };
         let mut out: Vec<String> = self
             .unmatched
             .iter()
+            // A crossing a point check found in the other direction is that check's warning.
+            .filter(|u| !u.other_direction)
             .map(|u| {
                 format!(
                     "warning: the p-k method on the tabulated Q(ik) has a {} at {} that the state-space search does \
@@ -394,8 +403,8 @@ impl PkSweepCheck {
                     u.text(speed_unit, q_unit),
                     u.nearest_words(),
                     if u.at_zero {
-                        "the state space's search stepped over it: its own root is at p = 0 there (see its forced \
-                         steps; a narrower range around it resolves it)"
+                        "the state space's search stepped over it: its own root is at p = 0 there (a narrower \
+                         range around it resolves it)"
                             .to_string()
                     } else {
                         likely_cause("crossing's", u.k, k_range, aero_states)
@@ -622,9 +631,12 @@ pub fn sweep_check(
         .iter()
         .map(|d| (CrossingKind::Divergence, d.branch.clone(), d.direction, d.q, d.velocity, d.density, 0.0, 0.0));
     let all: Vec<_> = flutter.chain(divergence).collect();
+    // A crossing at q = 0 (the start of a sweep from 0, where the p-k method's k = ωb/V
+    // is all but 0 at very high speed) is not compared, as the point checks do not check
+    // one (`zero_pressure`).
     let unmatched = all
         .iter()
-        .filter(|c| !matched(c.0, c.2, c.3, c.4, c.6))
+        .filter(|c| c.3 > 0.0 && !matched(c.0, c.2, c.3, c.4, c.6))
         .map(|(kind, branch, direction, q, velocity, density, omega, k)| {
             let root = nearest(*q, *velocity, *density, *omega);
             let named = match kind {
@@ -644,6 +656,9 @@ pub fn sweep_check(
                 state_space_root: root,
                 at_zero: *kind == CrossingKind::Divergence
                     && root.is_some_and(|[re, im]| re.hypot(im) <= AT_ZERO * omega_low),
+                other_direction: checked
+                    .iter()
+                    .any(|&(c, d)| d != *direction && (q - c).abs() <= SAME_CROSSING * c.abs().max(q.abs())),
             }
         })
         .collect();

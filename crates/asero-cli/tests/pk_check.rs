@@ -22,6 +22,13 @@ fn flutter(extra: &[&str]) -> (String, String) {
     asero(&[&["flutter", model.as_str()], &SWEEP[..], extra].concat())
 }
 
+/// `x` to six significant digits, as the warnings print it (`sig`: `627.66`, `1.5e6`).
+fn asero_cli_sig(x: f64) -> String {
+    let text = format!("{x:.5e}");
+    let parsed: f64 = text.parse().unwrap();
+    format!("{parsed}")
+}
+
 fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs()
 }
@@ -280,6 +287,19 @@ fn the_sweep_check_judges_direction_beyond_range_and_the_start() {
         "{unmatched:?}"
     );
     assert!(err.contains("the p-k crossing there is of the other direction"), "{err}");
+    // ... and that point check's warning is the only one of it: the sweep check lists the
+    // crossing, it does not warn of it again (it did, blaming too few lags).
+    let printed = format!("q = {}", asero_cli_sig(q_pk));
+    assert!(
+        !err.lines().any(|l| l.contains("that the state-space search does not") && l.contains(&printed)),
+        "{printed}: {err}"
+    );
+    // A p-k onset at q = 0 (the 2-DOF section at 1e8, q to 1e12: k = ωb/V all but 0) is not
+    // compared, as the point checks do not check one (`zero_pressure`).
+    let (out, _) = asero(&["flutter", section.as_str(), "--velocity", "1e8", "--q-max", "1e12", "--json", "--quiet"]);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let unmatched = v["pk_sweep_check"]["unmatched"].as_array().unwrap();
+    assert!(unmatched.iter().all(|u| u["q"].as_f64().unwrap() > 0.0), "{unmatched:?}");
     let goland = fixture("goland.ron");
     for range in [
         &["--density", "0.002378", "--v-max", "2000", "--omega-max", "100"][..],

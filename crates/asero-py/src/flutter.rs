@@ -32,6 +32,36 @@ fn sweep(
             Some("q_min".into()),
         ));
     }
+    // The CLI's ranges of these flags (limits.rs), each error naming its keyword.
+    let given = [("velocity", velocity), ("q_max", q_max), ("q_min", q_min), ("density", density)];
+    for (keyword, value) in given.into_iter().chain([("v_max", v_max), ("v_min", v_min)]) {
+        if let Some(v) = value {
+            asero_cli::check_range(keyword, v)
+                .map_err(|e| error::<FlutterError>(py, &format!("{keyword}: {e}"), None, Some(keyword.into())))?;
+        }
+    }
+    // A reversed range, named by the keywords that set its ends (as the CLI names its flags).
+    let reversed = |lo: &str, lo_v: f64, given: bool, hi: &str, hi_v: f64| {
+        let lo_text = if given { format!("{lo}={lo_v}") } else { format!("{lo} (default {lo_v})") };
+        let field = if given { lo } else { hi };
+        error::<FlutterError>(
+            py,
+            &format!("sweep range: empty or reversed: {lo_text} is not below {hi}={hi_v}"),
+            None,
+            Some(field.into()),
+        )
+    };
+    if let (Some(_), Some(q_max)) = (velocity, q_max) {
+        let q_lo = q_min.unwrap_or(0.0);
+        if q_lo.partial_cmp(&q_max) != Some(std::cmp::Ordering::Less) {
+            return Err(reversed("q_min", q_lo, q_min.is_some(), "q_max", q_max));
+        }
+    }
+    if let (Some(v_lo), Some(v_max)) = (v_min, v_max) {
+        if v_lo.partial_cmp(&v_max) != Some(std::cmp::Ordering::Less) {
+            return Err(reversed("v_min", v_lo, true, "v_max", v_max));
+        }
+    }
     let s = match (velocity, q_max, density, v_max) {
         (Some(velocity), Some(q_max), None, None) => {
             Sweep::DynamicPressure { velocity, q_min: q_min.unwrap_or(0.0), q_max }
@@ -148,6 +178,7 @@ pub fn flutter<'py>(
     };
     let out = PyDict::new(py);
     out.set_item("method", method)?;
+    out.set_item("sweep", convert::json(py, &s)?)?;
     match method {
         "statespace" => {
             let omega_max = match omega_max {
@@ -177,6 +208,11 @@ pub fn flutter<'py>(
                     let open = asm.assemble(s.flight(s.bounds().0).map_err(|e| from::<FlutterError>(py, &e, None))?);
                     let open = open.map_err(|e| from::<FlutterError>(py, &e, None))?;
                     let (shape, data) = convert::array(py, g, 2, "gains")?;
+                    for &x in &data {
+                        asero_cli::check_range("gains", x).map_err(|e| {
+                            error::<FlutterError>(py, &format!("gains: {e}"), None, Some("gains".into()))
+                        })?;
+                    }
                     if shape != [open.inputs.len(), open.outputs.len()] {
                         return Err(error::<FlutterError>(
                             py,

@@ -161,8 +161,19 @@ def test_bad_sweeps(ase):
            field="gains")
     for w in [math.nan, 0.0, -1.0, 1e9]:
         raises(asero.FlutterError, lambda: asero.flutter(ase, density=1.2, v_max=50.0, omega_max=w), field="omega_max")
-    raises(asero.FlutterError, lambda: asero.flutter(ase, density=1.2, v_max=10.0, v_min=20.0))
-    raises(asero.FlutterError, lambda: asero.flutter(ase, density=1.0, v_max=1e308), match="overflow")
+    # A reversed range names the keywords that set its ends, as the CLI names its flags.
+    raises(asero.FlutterError, lambda: asero.flutter(ase, density=1.2, v_max=10.0, v_min=20.0), field="v_min",
+           match=r"v_min=20 is not below v_max=10")
+    raises(asero.FlutterError, lambda: asero.flutter(ase, velocity=50.0, q_max=0.0), field="q_max",
+           match=r"q_min \(default 0\) is not below q_max=0")
+    # The CLI's ranges of its flags (limits.rs), each error naming its keyword: 1e308 had
+    # reached the solver (an overflow), gains of 1e7 to 1e20 a flutter point at q = 0.
+    raises(asero.FlutterError, lambda: asero.flutter(ase, density=1.0, v_max=1e308), field="v_max",
+           match=r"velocity = 1e308 is outside \[1e-6, 1e8\]")
+    raises(asero.FlutterError, lambda: asero.flutter(ase, velocity=50.0, q_max=1e308), field="q_max")
+    raises(asero.FlutterError, lambda: asero.flutter(ase, density=2e6, v_max=50.0), field="density")
+    raises(asero.FlutterError, lambda: asero.flutter(ase, density=1.2, v_max=50.0, gains=[[1e7, 0.0]]),
+           field="gains", match=r"gain = 1e7 is outside")
 
 
 def test_bad_study_counts(fixtures):

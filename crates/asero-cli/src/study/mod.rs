@@ -55,7 +55,7 @@ const DEFAULT_LABEL: &str = "fighter wing (embedded default: fixtures/planform/f
 /// regular fit.
 #[derive(clap::Args, Clone, Debug)]
 #[command(
-    after_help = "Without MODEL the default model is studied: the fighter-like wing on a roll sting built from fixtures/planform/fighter-wing.ron (docs/planform-format.md; the same as fixtures/fighter-wing.ron), with its default gains unless --gains is given; without a range its sweep is --density 1.225 with V from 22.5 to 450 (m/s). HA145B: asero study fixtures/ha145b.ron --density 1.1468e-7 --v-min 1000 --v-max 20000. Each model's first destabilizing flutter point in the range is compared with the full model's. --constraints special adds the special-constraint half of the study: for each N a fit with special constraints for the N eliminated modes, reduced by the three methods (Table 1's special block, the seed's Figs. 5-8; errors against the full model with the same fit), the ratio of special to regular reduction errors, and Table 2 (the full model's flutter with the special fit of the largest N against the regular fit). Table 4 compares the reduced models' gust responses (continuous-turbulence sigma, 1-cos peaks) with the full model's at 0.8 x its open-loop flutter speed (omitted for a model without a gust column). Output: docs/study-format.md."
+    after_help = "Without MODEL the default model is studied: the fighter-like wing on a roll sting built from fixtures/planform/fighter-wing.ron (docs/planform-format.md; the same as fixtures/fighter-wing.ron), with its default gains unless --gains is given; without a range its sweep is --density 1.225 with V from 22.5 to 450 (m/s). HA145B: asero study fixtures/ha145b.ron --density 1.1468e-7 --v-min 1000 --v-max 20000. Each model's first destabilizing flutter point in the range is compared with the full model's. --constraints special adds the special-constraint half of the study: for each N a fit with special constraints for the N eliminated modes, reduced by the three methods (Table 1's special block, the seed's Figs. 5-8; errors against the full model with the same fit), the ratio of special to regular reduction errors, and Table 2 (the full model's flutter with the special fit of the largest N against the regular fit). Table 4 compares the reduced models' gust responses (continuous-turbulence sigma, 1-cos peaks) with the full model's at 0.8 x its open-loop flutter speed (omitted for a model without a gust column). The fits use the seed's regular constraints (data match at k_max), not the other commands' default, whose rigid-body columns also match Im Q at the lowest tabulated k: the full model's flutter point can differ from `asero flutter`'s by that. Output: docs/study-format.md."
 )]
 pub struct StudyArgs {
     /// The model file (default: the fighter wing of asero-wing, with its gains).
@@ -87,9 +87,11 @@ pub struct StudyArgs {
     /// errors against it.
     #[command(flatten)]
     pub plots: PlotArgs,
-    /// Skip the p-k check of the full model's open-loop flutter point (by default it is
+    /// Skip the p-k checks of the full model (by default its open-loop flutter point is
     /// checked by the p-k method on the tabulated Q(ik) near it, reported as `pk_check`,
-    /// and a difference above 0.5 % is warned about with its likely cause).
+    /// and a difference above 0.5 % is warned about with its likely cause; and the p-k
+    /// method runs over the whole sweep, its crossings the full model's state space does not
+    /// have reported as `pk_sweep_check` and warned about).
     #[arg(long)]
     pub no_pk_check: bool,
 }

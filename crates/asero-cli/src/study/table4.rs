@@ -61,14 +61,14 @@ fn flight(inp: &Inputs, cases: &Cases) -> Result<(FlightCondition, String)> {
             f * f * pt.q,
             format!(
                 "{} x the full model's open-loop flutter q at the sweep's speed, i.e. {f} x its flutter equivalent airspeed (well below flutter; closed loop at the same q)",
-                f * f
+                crate::numbers::sig(f * f)
             ),
         ),
         (Sweep::DynamicPressure { q_max, .. }, None) => (
             f * f * q_max,
             format!(
                 "{} x the top q of the sweep at its speed (the full model has no open-loop flutter point in the range; closed loop at the same q)",
-                f * f
+                crate::numbers::sig(f * f)
             ),
         ),
     };
