@@ -192,9 +192,9 @@ pub fn statespace_report(
     Ok((serde_json::to_value(&report).map_err(|e| e.to_string())?, warnings))
 }
 
-/// The warnings of `asero flutter --method pk` for the p-k solution `r` of `model`: a
-/// budget spent (the text's line), roots unstable at the start and real roots on no
-/// tracked branch (stderr).
+/// The warnings `asero flutter --method pk --json` writes to stderr for the p-k solution
+/// `r` of `model`: a budget spent, real roots on no tracked branch, roots unstable at the
+/// start.
 pub fn pk_warnings(model: &asero_model::Model, r: &asero_flutter::pk::PkResult) -> Vec<String> {
     flutter_cmd::FlutterReport::pk(r, model).json_warnings()
 }
@@ -217,7 +217,7 @@ pub fn check_range(keyword: &str, value: f64) -> std::result::Result<f64, String
     range.check(value)
 }
 
-/// The budget of `asero flutter --method pk`'s sweep in eigen-solves (never a hang; the
+/// The budget of `asero flutter --method pk`'s sweep in eigen-solves (the run ends; the
 /// Python module's `method="pk"` has it too).
 pub const PK_MAX_SOLVES: usize = flutter_cmd::PK_MAX_SOLVES;
 

@@ -321,7 +321,9 @@ pub struct PkOnly {
 const AT_ZERO: f64 = 1e-6;
 
 impl PkSweepCheck {
-    /// The printed lines (after the points' checks), none when everything matched.
+    /// The printed lines (after the points' checks): the unmatched crossings, a stop at the
+    /// budget, or one line for a sweep whose crossings all matched but that did not end
+    /// `converged`; none when everything matched and it did.
     pub fn text(&self, speed_unit: &str, q_unit: &str) -> String {
         let mut s = String::new();
         if let Some(e) = &self.error {

@@ -266,7 +266,7 @@ pub fn flutter<'py>(
             ));
         }
         "pk" => {
-            // The CLI's budget: never a hang (a stop is `not_converged`, with a warning).
+            // The CLI's budget: the run ends (a stop is `not_converged`, with a warning).
             let settings = asero_flutter::pk::PkSettings {
                 max_eigen_solves: Some(asero_cli::PK_MAX_SOLVES),
                 ..Default::default()
