@@ -252,30 +252,25 @@ impl SweepArgs {
     /// below `--q-max`), before a density or a flight condition is known: several models
     /// or conditions report a reversed range once, as the command's error.
     pub fn check_order(&self) -> Result<()> {
-        // The sweep's own message, then the flags that set the range's ends.
-        let named = |e: asero_flutter::SearchError, lo: &str, given: bool, start: f64, hi: &str, end: f64| {
+        // The sweep's own message; a reversed range's with the flags that set its ends.
+        let named = |e: asero_flutter::SearchError, [lo, hi]: [&str; 2], given: bool, start: f64, end: f64| {
+            if start.partial_cmp(&end) == Some(std::cmp::Ordering::Less) {
+                return anyhow::Error::from(e);
+            }
             let start = if given { format!("{lo} {}", sig(start)) } else { format!("{lo} (default {})", sig(start)) };
             anyhow::anyhow!("{e} ({start} is not below {hi} {})", sig(end))
         };
         if let Some(v_max) = self.v_max {
             let v_min = self.v_start(v_max);
-            if v_min.partial_cmp(&v_max) != Some(std::cmp::Ordering::Less) {
-                let e = Sweep::Velocity { density: 1.0, v_min, v_max }.validate().expect_err("a reversed range");
-                return Err(named(e, "--v-min", self.v_min.is_some(), v_min, "--v-max", v_max));
-            }
+            Sweep::Velocity { density: 1.0, v_min, v_max }
+                .validate()
+                .map_err(|e| named(e, ["--v-min", "--v-max"], self.v_min.is_some(), v_min, v_max))?;
         }
         if let (Some(velocity), Some(q_max)) = (self.velocity, self.q_max) {
             let q_min = self.q_start();
-            if q_min.partial_cmp(&q_max) != Some(std::cmp::Ordering::Less) {
-                let e = Sweep::DynamicPressure { velocity, q_min, q_max }.validate().expect_err("a reversed range");
-                return Err(named(e, "--q-min", self.q_min.is_some(), q_min, "--q-max", q_max));
-            }
-        }
-        if let Some(v_max) = self.v_max {
-            Sweep::Velocity { density: 1.0, v_min: self.v_start(v_max), v_max }.validate()?;
-        }
-        if let (Some(velocity), Some(q_max)) = (self.velocity, self.q_max) {
-            Sweep::DynamicPressure { velocity, q_min: self.q_start(), q_max }.validate()?;
+            Sweep::DynamicPressure { velocity, q_min, q_max }
+                .validate()
+                .map_err(|e| named(e, ["--q-min", "--q-max"], self.q_min.is_some(), q_min, q_max))?;
         }
         Ok(())
     }

@@ -102,7 +102,7 @@ pub enum MethodArg {
 pub fn search(asm: &Assembler, sweep: Sweep, gains: Option<&[f64]>, settings: &LocusSettings) -> Result<FlutterSearch> {
     // Progress in per-mille of the sweep range (stderr, terminal only; see `progress`).
     let reporter = crate::progress::Reporter::new("flutter sweep", 1000);
-    let name = swept_name(&sweep);
+    let name = crate::labels::swept_symbol(&sweep);
     let mut report = |p: SweepProgress| {
         reporter.tick(
             (p.fraction * 1000.0).round() as u64,
@@ -118,14 +118,6 @@ pub fn search(asm: &Assembler, sweep: Sweep, gains: Option<&[f64]>, settings: &L
     };
     reporter.finish("")?;
     Ok(result?)
-}
-
-/// The swept parameter's symbol in progress lines: `V` or `q`.
-fn swept_name(sweep: &Sweep) -> &'static str {
-    match sweep {
-        Sweep::Velocity { .. } => "V",
-        Sweep::DynamicPressure { .. } => "q",
-    }
 }
 
 /// The counters behind a method's status.
@@ -950,7 +942,7 @@ fn frequency_domain(args: &FlutterArgs) -> Result<(FlutterReport, Vec<PathBuf>)>
         MethodArg::Pk => {
             // Progress in per-mille of the swept range (stderr, terminal or ASERO_PROGRESS=plain).
             let reporter = crate::progress::Reporter::new("p-k sweep", 1000);
-            let ((lo, hi), name) = (sweep.bounds(), swept_name(&sweep));
+            let ((lo, hi), name) = (sweep.bounds(), crate::labels::swept_symbol(&sweep));
             let tick = |fraction: f64| {
                 reporter
                     .tick((fraction * 1000.0).round() as u64, &format!("at {name} = {:.6e}", lo + fraction * (hi - lo)))

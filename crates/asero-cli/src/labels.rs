@@ -39,6 +39,14 @@ pub fn name_or_index(token: &str, names: &[String]) -> Result<usize, Unresolved>
     if i < names.len() { Ok(i) } else { Err(Unresolved::OutOfRange(i)) }
 }
 
+/// The swept parameter's symbol: `V` for a speed sweep, `q` for a dynamic-pressure sweep.
+pub fn swept_symbol(s: &Sweep) -> &'static str {
+    match s {
+        Sweep::Velocity { .. } => "V",
+        Sweep::DynamicPressure { .. } => "q",
+    }
+}
+
 /// A swept range in words (`V from 0.5 to 4 at density 1`, `… at density 1.1468e-7`), for
 /// titles and reports.
 pub fn sweep_text(s: &Sweep) -> String {

@@ -81,10 +81,7 @@ pub fn flutter_statespace(
     if r.locus.points.is_empty() {
         bail!("--plot: the sweep has no points to plot");
     }
-    let what = match r.locus.sweep {
-        Sweep::Velocity { .. } => "V",
-        Sweep::DynamicPressure { .. } => "q",
-    };
+    let what = crate::labels::swept_symbol(&r.locus.sweep);
     let mut panel =
         Panel::new(crate::labels::sweep_text(&r.locus.sweep), "Re λ (1/s)", "Im λ (rad/s)", Content::Lines(locus));
     panel.direction = asero_plot::Direction::Arrows(format!("start; direction of increasing {what}"));

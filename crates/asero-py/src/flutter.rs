@@ -33,8 +33,15 @@ fn sweep(
         ));
     }
     // The CLI's ranges of these flags (limits.rs), each error naming its keyword.
-    let given = [("velocity", velocity), ("q_max", q_max), ("q_min", q_min), ("density", density)];
-    for (keyword, value) in given.into_iter().chain([("v_max", v_max), ("v_min", v_min)]) {
+    let given = [
+        ("velocity", velocity),
+        ("q_max", q_max),
+        ("q_min", q_min),
+        ("density", density),
+        ("v_max", v_max),
+        ("v_min", v_min),
+    ];
+    for (keyword, value) in given {
         if let Some(v) = value {
             asero_cli::check_range(keyword, v)
                 .map_err(|e| error::<FlutterError>(py, &format!("{keyword}: {e}"), None, Some(keyword.into())))?;
