@@ -7,8 +7,8 @@
 use crate::acquire::{gains_for, prepare};
 use crate::args::{FitSource, PlotArgs, SweepArgs};
 use crate::conditions::sea_level_density;
-use crate::numbers::sig;
 use crate::numbers::{MODEL_UNITS, unit_suffix};
+use crate::numbers::{sig, sig_range};
 use crate::pk_check::PkCheckReport;
 use crate::table::{Align, Table};
 use crate::vgf_table::unit_names;
@@ -183,11 +183,10 @@ fn name_divergence(model: &Model, points: &mut [Checked<DivergencePoint>]) {
 fn untracked_at(u: &asero_flutter::pk::UntrackedRoot, q_unit: &str) -> String {
     match u.within {
         None => format!("at q = {}{q_unit}", sig(u.q)),
-        Some([a, b]) => format!(
-            "between q = {} and {}{q_unit} (not refined: the determinant is not finite inside the step)",
-            sig(a),
-            sig(b)
-        ),
+        Some([a, b]) => {
+            let (a, b) = sig_range(a, b);
+            format!("between q = {a} and {b}{q_unit} (not refined: the determinant is not finite inside the step)")
+        }
     }
 }
 
@@ -656,34 +655,28 @@ impl FlutterReport {
 /// The text line of one forced step: where it was (on the sweep between two speeds; on a
 /// lead-in, which the locus does not record, between two `q` or two fractions of the gains).
 fn forced_line(f: &asero_flutter::ForcedStep, speed_unit: &str, q_unit: &str) -> String {
+    let (q0, q1) = sig_range(f.from.q, f.to.q);
     let where_ = match f.leg {
         // A q sweep: the speed is fixed.
-        ForcedLeg::Sweep if f.from.velocity == f.to.velocity => format!(
-            "at V = {}{speed_unit}, between q = {} and {}{q_unit}",
-            sig(f.from.velocity),
-            sig(f.from.q),
-            sig(f.to.q)
-        ),
-        ForcedLeg::Sweep => format!(
-            "between V = {} and {}{speed_unit} (q = {} to {}{q_unit})",
-            sig(f.from.velocity),
-            sig(f.to.velocity),
-            sig(f.from.q),
-            sig(f.to.q)
-        ),
+        ForcedLeg::Sweep if f.from.velocity == f.to.velocity => {
+            format!("at V = {}{speed_unit}, between q = {q0} and {q1}{q_unit}", sig(f.from.velocity))
+        }
+        ForcedLeg::Sweep => {
+            let (v0, v1) = sig_range(f.from.velocity, f.to.velocity);
+            format!("between V = {v0} and {v1}{speed_unit} (q = {q0} to {q1}{q_unit})")
+        }
         ForcedLeg::PressureLeadIn => format!(
-            "on the lead-in from q = 0 at V = {}{speed_unit} (not in the locus), between q = {} and {}{q_unit}",
-            sig(f.from.velocity),
-            sig(f.from.q),
-            sig(f.to.q)
+            "on the lead-in from q = 0 at V = {}{speed_unit} (not in the locus), between q = {q0} and {q1}{q_unit}",
+            sig(f.from.velocity)
         ),
-        ForcedLeg::GainLeadIn { from, to } => format!(
-            "on the lead-in of the gains at q = 0, V = {}{speed_unit} (not in the locus), between {} and {} of \
-             their values",
-            sig(f.from.velocity),
-            sig(from),
-            sig(to)
-        ),
+        ForcedLeg::GainLeadIn { from, to } => {
+            let (g0, g1) = sig_range(from, to);
+            format!(
+                "on the lead-in of the gains at q = 0, V = {}{speed_unit} (not in the locus), between {g0} and {g1} \
+                 of their values",
+                sig(f.from.velocity)
+            )
+        }
     };
     format!(
         "forced step: {where_}: the roots did not match unambiguously at the smallest step; a branch may have \
@@ -709,10 +702,14 @@ fn ambiguous_line(a: &AmbiguousStep, speed_unit: &str, q_unit: &str) -> String {
     let speeds = if a.velocity_from == a.velocity_to {
         format!("at V = {}{speed_unit}", sig(a.velocity_from))
     } else {
-        format!("between V = {} and {}{speed_unit}", sig(a.velocity_from), sig(a.velocity_to))
+        let (v0, v1) = sig_range(a.velocity_from, a.velocity_to);
+        format!("between V = {v0} and {v1}{speed_unit}")
     };
-    let q = |q: f64| if q.is_finite() { sig(q) } else { "none".into() };
-    let pressures = if a.q_from.is_finite() || a.q_to.is_finite() {
+    let pressures = if a.q_from.is_finite() && a.q_to.is_finite() {
+        let (q0, q1) = sig_range(a.q_from, a.q_to);
+        format!(" (q = {q0} to {q1}{q_unit})")
+    } else if a.q_from.is_finite() || a.q_to.is_finite() {
+        let q = |q: f64| if q.is_finite() { sig(q) } else { "none".into() };
         format!(" (q = {} to {}{q_unit})", q(a.q_from), q(a.q_to))
     } else {
         String::new()

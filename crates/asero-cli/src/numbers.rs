@@ -33,6 +33,21 @@ pub fn sig_digits(x: f64, digits: usize) -> String {
     asero_model::field::significant(x, digits)
 }
 
+/// The two ends of a range, `a` and `b`, each with [`SIGNIFICANT`] digits, or with as many
+/// more (up to 17) as they need to read differently when they differ: a step of 10⁻⁷ of
+/// its ends printed as `between q = 9.92918 and 9.92918` (HA145B's forced steps at 3000 in/s,
+/// helper-48).
+pub fn sig_range(a: f64, b: f64) -> (String, String) {
+    let mut digits = SIGNIFICANT;
+    loop {
+        let (x, y) = (sig_digits(a, digits), sig_digits(b, digits));
+        if x != y || a == b || digits >= 17 {
+            return (x, y);
+        }
+        digits += 1;
+    }
+}
+
 /// The unit symbols of a model's quantities, from its `units` field; each is
 /// `model units` when the model does not state its unit system.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -97,6 +112,18 @@ pub fn sweep(s: &Sweep, units: Option<Units>) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Ends that differ read differently, with the fewest digits from six that do it; equal
+    /// ends, and ends that differ at six digits, are `sig`'s.
+    #[test]
+    fn a_range_s_ends_read_apart() {
+        assert_eq!(sig_range(9.929181234, 9.929182345), ("9.929181".into(), "9.929182".into()));
+        assert_eq!(sig_range(1.0, 2.0), (sig(1.0), sig(2.0)));
+        assert_eq!(sig_range(3.5, 3.5), (sig(3.5), sig(3.5)));
+        let (a, b) = (1.0, 1.0 + f64::EPSILON);
+        let (x, y) = sig_range(a, b);
+        assert!(x != y && x.parse::<f64>().unwrap() == a && y.parse::<f64>().unwrap() == b, "{x} {y}");
+    }
 
     /// The text reads back to `x` within half a unit in the last of `digits` digits: the
     /// identity that defines rounding to significant digits.

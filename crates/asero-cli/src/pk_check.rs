@@ -729,6 +729,15 @@ mod tests {
             "{unconverged}"
         );
         assert_eq!(sweep(Status::Converged, None, Some(1.25)).text(" m/s", " Pa"), "");
+        // A sweep that could not be made (its lead-in spent the budget): one line, no
+        // crossings claimed.
+        let e = asero_flutter::pk::FlutterError::BudgetSpent { solves: 1_000_000, q: 1e-3, q_start: 2.5 };
+        let failed = PkSweepCheck { error: Some(e.to_string()), ..sweep(Status::NotConverged, None, Some(1.25)) };
+        let text = failed.text(" m/s", " Pa");
+        assert_eq!(text, format!("p-k sweep over the range: not done: {e}\n"));
+        let warnings = failed.warnings(" m/s", " Pa", (0.01, 1.0), 4);
+        assert_eq!(warnings.len(), 1, "{warnings:?}");
+        assert!(warnings[0].contains("not done: the p-k solution spent its budget") && warnings[0].contains("lead-in"));
     }
 
     /// The units given follow the speed and the pressure (a flutter point and a real root),

@@ -323,16 +323,21 @@ fn the_sweep_check_judges_direction_beyond_range_and_the_start() {
     assert!(!v["unstable_at_start"].as_array().unwrap().is_empty(), "{}", v["unstable_at_start"]);
 }
 
-/// The p-k sweep check is bounded by its budget of eigen-solves, the lead-in from q = 0
-/// included: the fighter wing at a density of 1e-300 (its free roll) made the p-k method
-/// spin in the lead-in without end, and `asero flutter` with it (helper-47). The state-space
-/// result stands; the check says it was not done, and why.
+/// The fighter wing at a density of 1e-300 (its free roll): the p-k method spun in the
+/// lead-in from q = 0 until its budget of eigen-solves stopped it (helper-47: the check said
+/// "not done"), because the Newton iteration's pivot search squared the roll row's entries,
+/// of the order of q, to 0. Now the check is done, in its two eigen-solves of the in-vacuo
+/// roots, and agrees: nothing crosses in vacuo. (The budget's stop and its text are tested in
+/// `asero-flutter`'s `pk_solvers.rs` and the `pk_check` unit tests.)
 #[test]
-fn the_sweep_check_ends_within_its_budget() {
+fn the_sweep_check_at_a_vanishing_density_is_done() {
     let model = fixture("fighter-wing.ron");
     let (out, err) = asero(&["flutter", model.as_str(), "--density", "1e-300", "--v-max", "1000", "--json"]);
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
-    let e = v["pk_sweep_check"]["error"].as_str().unwrap_or_else(|| panic!("{}", v["pk_sweep_check"]));
-    assert!(e.contains("spent its budget of eigen-solves") && e.contains("lead-in"), "{e}");
-    assert!(err.contains("p-k sweep over the range: not done"), "{err}");
+    let c = &v["pk_sweep_check"];
+    assert!(c["error"].is_null(), "{c}");
+    assert_eq!(c["status"], "converged", "{c}");
+    assert_eq!(c["unmatched"].as_array().map(Vec::len), Some(0), "{c}");
+    assert!(c["eigen_solves"].as_u64().unwrap() < 100, "{c}");
+    assert!(!err.contains("not done"), "{err}");
 }

@@ -1199,8 +1199,27 @@ impl NewtonWork {
 /// `x`) by Gaussian elimination with partial pivoting; `false` on a zero or non-finite
 /// pivot. Hand-written for the `(n_s + 1)²` bordered systems of the p-k Newton iteration
 /// (10–50 unknowns), where it needs no allocation and no set-up, unlike a general LU.
+///
+/// A row whose largest entry is below `2⁻⁴⁰⁰` or above `2⁴⁰⁰` (with `b`'s entry) is first
+/// scaled by a power of two, exactly, to about 1: the pivot search compares squared
+/// magnitudes, which underflow to 0 below about `10⁻¹⁶²` (a free mode's row of `T(p)` at a
+/// density of 10⁻²⁰⁰, where its root and every entry of its row are of the order of `q`,
+/// made every Newton step fail). Rows in between are left as they are (the same bits).
 fn lu_solve_in_place(a: &mut [Complex64], n: usize, b: &mut [Complex64]) -> bool {
     assert!(a.len() == n * n && b.len() == n, "lu_solve_in_place: shapes");
+    const SAFE: f64 = 2.5822498780869086e-121; // 2^-400
+    for r in 0..n {
+        let row = &mut a[r * n..(r + 1) * n];
+        let largest = row.iter().fold(0.0f64, |m, x| m.max(x.re.abs()).max(x.im.abs()));
+        if !largest.is_finite() {
+            return false;
+        }
+        if largest > 0.0 && !(SAFE..=1.0 / SAFE).contains(&largest) {
+            let scale = (-(largest.log2().round())).exp2();
+            row.iter_mut().for_each(|x| *x *= scale);
+            b[r] *= scale;
+        }
+    }
     for col in 0..n {
         let (mut piv, mut best) = (col, a[col * n + col].norm_sqr());
         for r in col + 1..n {
@@ -1695,6 +1714,17 @@ pub fn pk_flutter_with_progress(
         }
     }
     let mut flutter = kept;
+    // A branch whose root jumps at a point between two steps changes sign in both (stable
+    // at the point, unstable either side): the same exclusion twice, the 2-DOF section at
+    // 100, q to 1e6, listed "h's damping changes sign at q = 41725.3 by a jump" twice
+    // (helper-48). Each is kept once, the first.
+    let mut once: Vec<ExcludedCrossing> = Vec::with_capacity(excluded.len());
+    for e in excluded {
+        if !once.contains(&e) {
+            once.push(e);
+        }
+    }
+    let excluded = once;
     divergence.sort_by(|x: &DivergencePoint, y| x.q.total_cmp(&y.q));
     // Along either sweep q grows with the parameter.
     mark_restabilization(&mut flutter, |f| f.q);
@@ -1830,6 +1860,38 @@ fn untracked_real_roots(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Scaling an equation does not change the solution: a 3×3 system with one row
+    /// multiplied by 10⁻³⁰⁰ (whose squared entries underflow to 0) solves to the unscaled
+    /// system's solution, to the round-off of a well-conditioned 3×3 solve (the scaled
+    /// row's inputs carry one rounding each: 1e-14).
+    #[test]
+    fn a_tiny_row_solves_as_its_unscaled_equation() {
+        let c = |re: f64, im: f64| Complex64::new(re, im);
+        let a = [
+            c(4.0, 1.0),
+            c(1.0, 0.0),
+            c(0.5, -1.0),
+            c(1.0, 2.0),
+            c(3.0, 0.0),
+            c(-1.0, 0.5),
+            c(0.0, 1.0),
+            c(2.0, 1.0),
+            c(5.0, 0.0),
+        ];
+        let b = [c(1.0, 0.0), c(0.0, 1.0), c(2.0, -1.0)];
+        let (mut a1, mut b1) = (a, b);
+        assert!(lu_solve_in_place(&mut a1, 3, &mut b1));
+        for tiny in [1e-300, 1e300] {
+            let (mut a2, mut b2) = (a, b);
+            (3..6).for_each(|j| a2[j] *= tiny);
+            b2[1] *= tiny;
+            assert!(lu_solve_in_place(&mut a2, 3, &mut b2), "row scaled by {tiny}");
+            for (x, y) in b1.iter().zip(&b2) {
+                assert!((x - y).norm() <= 1e-14 * x.norm().max(1.0), "{x} vs {y} (row scaled by {tiny})");
+            }
+        }
+    }
 
     /// The identity behind [`untracked_real_roots`]: the real roots of `A(0)` in the right
     /// half plane number odd exactly when the zero-root determinant and `det M` differ in

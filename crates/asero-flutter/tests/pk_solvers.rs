@@ -131,3 +131,33 @@ fn a_budget_of_eigen_solves_stops_the_sweep_and_says_where() {
     assert!(!below.is_empty(), "stopped at q = {q_stop}, before every crossing");
     assert_eq!(cut.flutter.iter().collect::<Vec<_>>(), below);
 }
+
+/// At a density of 10⁻³⁰⁰ the aerodynamic forces are nothing, and the p-k roots are the
+/// in-vacuo roots. The fighter wing's free roll mode has a root and a whole row of `T(p)` of
+/// the order of `q`, about 10⁻²⁹⁶ here: the Newton iteration's pivot search squared them to
+/// 0 and failed at every step, and the robust tier then spent the 1,000,000-solve budget
+/// (4.5 minutes). The reference is the same sweep at 10⁻¹² kg/m³, which the iteration always
+/// solved: the aerodynamic terms there move the roots by about 10⁻¹² of their size, so the two
+/// agree to 1e-9 of the largest root.
+#[test]
+fn a_vanishing_density_gives_the_in_vacuo_roots_without_the_robust_tier() {
+    let model = Model::from_ron_str(include_str!("../../../fixtures/fighter-wing.ron")).unwrap();
+    let solve = |density: f64| {
+        let sweep = Sweep::Velocity { density, v_min: 100.0, v_max: 400.0 };
+        pk_flutter(&model, sweep, &PkSettings { max_eigen_solves: Some(1000), ..PkSettings::default() }).unwrap()
+    };
+    let (tiny, small) = (solve(1e-300), solve(1e-12));
+    for r in [&tiny, &small] {
+        assert_eq!(r.status, Status::Converged, "{:?}", r.diagnostics);
+        assert_eq!(r.diagnostics.robust_points, 0, "{:?}", r.diagnostics);
+        assert!(r.flutter.is_empty() && r.divergence.is_empty());
+    }
+    let largest = small.branches.iter().flat_map(|b| &b.points).map(|p| p.eigenvalue.norm()).fold(0.0, f64::max);
+    for (a, b) in tiny.branches.iter().zip(&small.branches) {
+        assert_eq!(a.label, b.label);
+        assert_eq!(a.points.len(), b.points.len(), "{}", a.label);
+        for (x, y) in a.points.iter().zip(&b.points) {
+            assert!((x.eigenvalue - y.eigenvalue).norm() <= 1e-9 * largest, "{} at V = {}", a.label, x.velocity);
+        }
+    }
+}

@@ -5,7 +5,7 @@
 
 use asero_aero::{Flap, GustColumn, Samples, TypicalSection, section_q};
 use asero_flutter::kmethod::{KSettings, k_method};
-use asero_flutter::pk::{PkPoint, PkSettings, PointStatus, pk_flutter};
+use asero_flutter::pk::{Exclusion, PkPoint, PkSettings, PointStatus, pk_flutter};
 use asero_flutter::{Direction, FlutterPoint, Status, Sweep};
 use asero_model::Model;
 use num_complex::Complex64;
@@ -356,4 +356,23 @@ fn a_jump_of_the_branch_is_not_a_crossing() {
     let twin = r.excluded.iter().find(|e| e.reason == Exclusion::OneRootTwoBranches && e.k > 0.0);
     let twin = twin.unwrap_or_else(|| panic!("{:?}", r.excluded));
     assert!(r.flutter.iter().any(|f| rel(f.q, twin.q) < 1e-9 && f.branch != twin.branch), "{:?}", r.flutter);
+}
+
+/// The 2-DOF section at 100, q to 1e6: branch h's root jumps at q ≈ 41,725 (stable there,
+/// unstable on both sides, inside ambiguous steps), a sign change in each of the two steps
+/// that meet there. It is one exclusion, listed once (it was listed twice, helper-48); no
+/// entry of the list repeats another.
+#[test]
+fn a_jump_between_two_steps_is_excluded_once() {
+    let model = Samples::typical_section_2dof();
+    let r =
+        pk_flutter(&model, Sweep::DynamicPressure { velocity: 100.0, q_min: 0.0, q_max: 1e6 }, &PkSettings::default())
+            .unwrap();
+    let jumps: Vec<_> =
+        r.excluded.iter().filter(|e| e.branch == "h" && matches!(e.reason, Exclusion::Jump { .. })).collect();
+    assert_eq!(jumps.len(), 1, "{:?}", r.excluded);
+    assert!((jumps[0].q / 41725.3 - 1.0).abs() < 1e-3, "{:?}", jumps[0]);
+    for (i, e) in r.excluded.iter().enumerate() {
+        assert!(!r.excluded[..i].contains(e), "{e:?} listed twice");
+    }
 }

@@ -42,6 +42,11 @@ pub fn json<'py>(py: Python<'py>, value: &impl serde::Serialize) -> PyResult<Bou
 /// A numeric argument as a C-order `float64` array of the given number of dimensions
 /// (`numpy.asarray(x, dtype=float64)`), every entry finite; errors name `what`.
 pub fn array(py: Python<'_>, x: &Bound<'_, PyAny>, ndim: usize, what: &str) -> PyResult<(Vec<usize>, Vec<f64>)> {
+    array_of(py, x, &[ndim], what)
+}
+
+/// [`array`] with any of the dimensions `ndims` (an error names them all).
+pub fn array_of(py: Python<'_>, x: &Bound<'_, PyAny>, ndims: &[usize], what: &str) -> PyResult<(Vec<usize>, Vec<f64>)> {
     let np = py.import("numpy")?;
     let kwargs = pyo3::types::PyDict::new(py);
     kwargs.set_item("dtype", np.getattr("float64")?)?;
@@ -51,10 +56,11 @@ pub fn array(py: Python<'_>, x: &Bound<'_, PyAny>, ndim: usize, what: &str) -> P
     let arr: PyReadonlyArrayDyn<'_, f64> = arr.extract()?;
     let view = arr.as_array();
     let shape = view.shape().to_vec();
-    if shape.len() != ndim {
+    if !ndims.contains(&shape.len()) {
+        let dims: Vec<String> = ndims.iter().map(|d| format!("{d}-D")).collect();
         return Err(error::<AseroError>(
             py,
-            &format!("{what}: expected a {ndim}-D array, got shape {shape:?}"),
+            &format!("{what}: expected a {} array, got shape {shape:?}", dims.join(" or ")),
             None,
             Some(what.into()),
         ));

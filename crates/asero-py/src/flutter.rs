@@ -214,25 +214,7 @@ pub fn flutter<'py>(
                 Some(g) => {
                     let open = asm.assemble(s.flight(s.bounds().0).map_err(|e| from::<FlutterError>(py, &e, None))?);
                     let open = open.map_err(|e| from::<FlutterError>(py, &e, None))?;
-                    let (shape, data) = convert::array(py, g, 2, "gains")?;
-                    for &x in &data {
-                        asero_cli::check_range("gains", x).map_err(|e| {
-                            error::<FlutterError>(py, &format!("gains: {e}"), None, Some("gains".into()))
-                        })?;
-                    }
-                    if shape != [open.inputs.len(), open.outputs.len()] {
-                        return Err(error::<FlutterError>(
-                            py,
-                            &format!(
-                                "gains: shape {shape:?}, expected [{}, {}] (control inputs, sensors)",
-                                open.inputs.len(),
-                                open.outputs.len()
-                            ),
-                            None,
-                            Some("gains".into()),
-                        ));
-                    }
-                    Some(open.gains_from_list(&data).map_err(|e| from::<FlutterError>(py, &e, None))?)
+                    Some(crate::system::gain_matrix::<FlutterError>(py, &open, g)?)
                 }
                 None => None,
             };

@@ -34,7 +34,7 @@ impl PyStateSpace {
         let open =
             py.detach(|| asm.assemble_with(flight, &input)).map_err(|e| from::<StateSpaceError>(py, &e, None))?;
         let gains = match gains {
-            Some(g) => Some(gain_matrix(py, &open, g)?),
+            Some(g) => Some(gain_matrix::<StateSpaceError>(py, &open, g)?),
             None => None,
         };
         let sys = close(py, open, gains.as_ref())?;
@@ -42,22 +42,35 @@ impl PyStateSpace {
     }
 }
 
-/// The gain matrix of an `(n_u, n_y)` array for `sys`.
-fn gain_matrix(py: Python<'_>, sys: &StateSpace, g: &Bound<'_, PyAny>) -> PyResult<faer::Mat<f64>> {
-    let (shape, data) = convert::array(py, g, 2, "gains")?;
+/// The gain matrix of `sys` from an `(n_u, n_y)` array, or a flat list of its `n_u n_y`
+/// entries row by row (as `asero ss --gains` and `asero.study` take it), each in the CLI's
+/// range (`asero_cli::check_range`, ±1e6); an error of type `E` names `gains`.
+pub(crate) fn gain_matrix<E: pyo3::PyTypeInfo>(
+    py: Python<'_>,
+    sys: &StateSpace,
+    g: &Bound<'_, PyAny>,
+) -> PyResult<faer::Mat<f64>> {
+    let (shape, data) = convert::array_of(py, g, &[1, 2], "gains")?;
     let want = [sys.inputs.len(), sys.outputs.len()];
-    if shape != want {
-        return Err(error::<StateSpaceError>(
+    if shape != want && shape != [want[0] * want[1]] {
+        return Err(error::<E>(
             py,
             &format!(
-                "gains: shape {shape:?}, but the system has {} control inputs and {} sensors: expected {want:?}",
-                want[0], want[1]
+                "gains: shape {shape:?}, but the system has {} control inputs and {} sensors: expected {want:?} \
+                 (or a flat list of {} entries, row by row)",
+                want[0],
+                want[1],
+                want[0] * want[1]
             ),
             None,
             Some("gains".into()),
         ));
     }
-    sys.gains_from_list(&data).map_err(|e| from::<StateSpaceError>(py, &e, None))
+    for (i, &x) in data.iter().enumerate() {
+        asero_cli::check_range("gains", x)
+            .map_err(|e| error::<E>(py, &format!("gains: entry {i} (row-major): {e}"), None, Some("gains".into())))?;
+    }
+    sys.gains_from_list(&data).map_err(|e| from::<E>(py, &e, None))
 }
 
 fn close(py: Python<'_>, sys: StateSpace, gains: Option<&faer::Mat<f64>>) -> PyResult<StateSpace> {

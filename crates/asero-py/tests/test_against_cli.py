@@ -284,3 +284,6 @@ def test_closed_loop_points_are_not_checked(cli, fixtures):
     assert len(mine["flutter"]) == len(theirs["flutter"]) == 1
     assert mine["flutter"][0]["pk_check"] is None and theirs["flutter"][0]["pk_check"] is None
     assert "pk_sweep_check" not in mine and "pk_sweep_check" not in theirs
+    # The gains as the CLI writes them, a flat list row by row: the same result.
+    flat = asero.flutter(asero.Model.load(path), gains=[0.001, 0.0], density=1.225, v_max=400.0)
+    assert flat["flutter"] == mine["flutter"]

@@ -127,7 +127,17 @@ def test_bad_flight_conditions_and_gains(ase):
     raises(asero.StateSpaceError, lambda: ase.state_space(q=1.0, velocity=5.0, gust_input="gale"), field="gust_input")
     raises(asero.StateSpaceError, lambda: ase.state_space(q=1.0, velocity=5.0, gains=[[1.0, 2.0, 3.0]]),
            field="gains")
-    raises(asero.AseroError, lambda: ase.state_space(q=1.0, velocity=5.0, gains=[1.0, 2.0]), field="gains")
+    # A flat list of n_u n_y entries, row by row, is the matrix (as `asero ss --gains` and
+    # `asero.study` take it); another count, or a 3-D array, is not.
+    flat = ase.state_space(q=1.0, velocity=5.0, gains=[0.5, -0.25])
+    np.testing.assert_array_equal(flat.A, ase.state_space(q=1.0, velocity=5.0, gains=[[0.5, -0.25]]).A)
+    raises(asero.StateSpaceError, lambda: ase.state_space(q=1.0, velocity=5.0, gains=[1.0, 2.0, 3.0]),
+           field="gains", match=r"or a flat list of 2 entries")
+    raises(asero.AseroError, lambda: ase.state_space(q=1.0, velocity=5.0, gains=[[[1.0, 2.0]]]), field="gains",
+           match=r"expected a 1-D or 2-D array")
+    # The CLI's range of a gain, ±1e6, here too (it had none: 1e300 reached the model).
+    raises(asero.StateSpaceError, lambda: ase.state_space(q=1.0, velocity=5.0, gains=[1e300, 0.0]), field="gains",
+           match=r"entry 0 \(row-major\): gain = 1e300 is outside")
     raises(asero.AseroError, lambda: ase.state_space(q=1.0, velocity=5.0, gains=[[math.nan, 0.0]]), field="gains")
     raises(asero.AseroError, lambda: ase.state_space(q=1.0, velocity=5.0, gains=[["a", "b"]]), field="gains")
     raises(asero.AseroError, lambda: ase.state_space(q=1.0, velocity=5.0, gains=np.empty((0, 0))), field="gains")
@@ -174,6 +184,8 @@ def test_bad_sweeps(ase):
     raises(asero.FlutterError, lambda: asero.flutter(ase, density=2e6, v_max=50.0), field="density")
     raises(asero.FlutterError, lambda: asero.flutter(ase, density=1.2, v_max=50.0, gains=[[1e7, 0.0]]),
            field="gains", match=r"gain = 1e7 is outside")
+    raises(asero.FlutterError, lambda: asero.flutter(ase, density=1.2, v_max=50.0, gains=[0.0]), field="gains",
+           match=r"shape \[1\]")
 
 
 def test_bad_study_counts(fixtures):
