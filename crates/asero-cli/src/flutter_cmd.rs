@@ -920,8 +920,8 @@ impl FlutterReport {
 /// ([`asero_flutter::pk::PkSettings::max_eigen_solves`]): never a hang. Sane ranges need
 /// 4 to about 1,000 (the samples), HA145B at 1,000 in/s to 100 psi, far above its envelope,
 /// 443,922 (45 s, and it ends); the fighter wing at a density of 1e-300 did not end
-/// (helper-47). At about 10,000 solves a second for these sizes, 1,000,000 is a minute or
-/// two.
+/// (helper-47; its cause, an underflow in the Newton iteration, is mended). At about 10,000
+/// solves a second for these sizes, 1,000,000 is a minute or two.
 pub const PK_MAX_SOLVES: usize = 1_000_000;
 
 /// A p-k or k run: its report (with the V-g-f table) and the figures written.
