@@ -255,45 +255,56 @@ pub fn obtain_fit_with_errors(src: &FitSource, model: &Model) -> Result<Obtained
     Ok(ObtainedFit { approximation: fit.approximation, errors: fit.report.errors, status: Some(fit.report.status) })
 }
 
-/// Tells on stderr how a fit that did not simply converge ended: a note for roots at the
-/// bounds of the root search (a usable fit: the least squares would move them further),
-/// a warning for a fit stopped on a limit.
+/// Tells on stderr how a fit that did not simply converge ended ([`fit_status_line`]).
 pub fn warn_status(name: &str, fit: &Fit) -> std::io::Result<()> {
-    let r = &fit.report;
+    match fit_status_line(name, &fit.report) {
+        Some(line) => crate::terminal::errln(&line),
+        None => Ok(()),
+    }
+}
+
+/// The line of a fit that did not simply converge: a note for roots at the bounds of the
+/// root search (a usable fit: the least squares would move them further), a warning for a
+/// fit stopped on a limit; `None` for a converged fit.
+pub fn fit_status_line(name: &str, r: &asero_rfa::FitReport) -> Option<String> {
     match r.status {
-        asero_rfa::Status::Converged => Ok(()),
+        asero_rfa::Status::Converged => None,
         asero_rfa::Status::AtBound => {
             let roots: Vec<String> = r.roots_at_bound.iter().map(|&m| crate::numbers::sig(r.roots[m])).collect();
-            crate::terminal::errln(&format!(
+            Some(format!(
                 "note: the fit of '{name}' has lag roots gamma = {} at a bound of the root search (10 % apart, or \
                  1e-3 k_max..10 k_max): status at_bound, normalized error {:.4e}; using it",
                 roots.join(", "),
                 r.errors.normalized_error
             ))
         }
-        _ => crate::terminal::errln(&format!(
+        _ => Some(format!(
             "warning: the fit of '{name}' stopped with status {} after {} iterations (normalized error {:.4e}); using it",
             r.status, r.iterations, r.errors.normalized_error
         )),
     }
 }
 
-/// Warns on stderr about control surfaces without actuators and gusts without filters,
-/// which the state-space model leaves out.
+/// Notes on stderr about what the state-space model leaves out ([`left_out_lines`]).
 pub fn warn_left_out(model: &Model) -> std::io::Result<()> {
-    for c in model.controls.iter().filter(|c| c.actuator.is_none()) {
-        crate::terminal::errln(&format!(
-            "note: control '{}' has no actuator: it is locked (delta = 0) in the state-space model",
-            c.name
-        ))?;
-    }
-    for g in model.gusts.iter().filter(|g| g.filter.is_none()) {
-        crate::terminal::errln(&format!(
-            "note: gust '{}' has no filter: it is not an input of the state-space model",
-            g.name
-        ))?;
+    for line in left_out_lines(model) {
+        crate::terminal::errln(&line)?;
     }
     Ok(())
+}
+
+/// The notes of control surfaces without actuators and gusts without filters, which the
+/// state-space model leaves out.
+pub fn left_out_lines(model: &Model) -> Vec<String> {
+    let controls = model.controls.iter().filter(|c| c.actuator.is_none()).map(|c| {
+        format!("note: control '{}' has no actuator: it is locked (delta = 0) in the state-space model", c.name)
+    });
+    let gusts = model
+        .gusts
+        .iter()
+        .filter(|g| g.filter.is_none())
+        .map(|g| format!("note: gust '{}' has no filter: it is not an input of the state-space model", g.name));
+    controls.chain(gusts).collect()
 }
 
 /// The model's Mach set that `--mach` picks (one value): that set, or without `--mach` the

@@ -192,6 +192,15 @@ pub fn statespace_report(
     Ok((serde_json::to_value(&report).map_err(|e| e.to_string())?, warnings))
 }
 
+/// The lines `asero flutter` writes to stderr before its search, as it fits and assembles
+/// `model`: the fit's status where it did not simply converge (`fit`: the report of a fit
+/// made now, `None` for one given), then what the state-space model leaves out (controls
+/// without actuators, gusts without filters). For the Python module's `warnings`.
+pub fn preparation_lines(model: &asero_model::Model, fit: Option<&asero_rfa::FitReport>) -> Vec<String> {
+    let fit = fit.and_then(|r| acquire::fit_status_line(&model.name, r));
+    fit.into_iter().chain(acquire::left_out_lines(model)).collect()
+}
+
 /// The warnings `asero flutter --method pk --json` writes to stderr for the p-k solution
 /// `r` of `model`: a budget spent, real roots on no tracked branch, roots unstable at the
 /// start.

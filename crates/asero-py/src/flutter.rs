@@ -200,15 +200,18 @@ pub fn flutter<'py>(
                 }
                 w => w,
             };
-            let approximation = match fit {
-                Some(a) => a,
+            let (approximation, fit_report) = match fit {
+                Some(a) => (a, None),
                 // The CLI's default fit (its constraints: ConstraintSet::for_model).
                 None => {
                     let settings =
                         FitSettings { constraints: ConstraintSet::for_model(&model), ..FitSettings::default() };
-                    crate::fit::run(py, &model, &settings)?.approximation
+                    let fit = crate::fit::run(py, &model, &settings)?;
+                    (fit.approximation, Some(fit.report))
                 }
             };
+            // The CLI's lines before its search: the fit's status, what the model leaves out.
+            let mut lines = asero_cli::preparation_lines(&model, fit_report.as_ref());
             let asm = Assembler::new(&model, &approximation).map_err(|e| from::<FlutterError>(py, &e, None))?;
             let gains = match gains {
                 Some(g) => {
@@ -238,7 +241,8 @@ pub fn flutter<'py>(
             if let Some(c) = report.get("pk_sweep_check") {
                 out.set_item("pk_sweep_check", convert::json(py, c)?)?;
             }
-            set_warnings(py, &out, &warnings)?;
+            lines.extend(warnings);
+            set_warnings(py, &out, &lines)?;
             out.set_item("beyond_range", convert::json(py, &r.beyond_range)?)?;
             out.set_item("through_infinity", convert::json(py, &r.through_infinity)?)?;
             out.set_item("unstable_at_start", convert::json(py, &r.unstable_at_start)?)?;

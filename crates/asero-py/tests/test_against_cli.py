@@ -247,8 +247,8 @@ def test_flutter_checks_as_the_cli(fixtures):
     """The state space's p-k checks as `asero flutter --json` has them: the fighter wing at
     300 m/s to 3e5 Pa, whose p-k elastic_2 hump the state space passes stable
     (docs/flutter-format.md, "The p-k sweep check"). Every point's `pk_check`, the sweep
-    check and the stderr lines (but the fit's note, which the CLI prints before it solves)
-    are the command's; the lines that warn are issued as AseroWarning, in that order."""
+    check and the stderr lines (the fit's note, which the CLI prints before it solves,
+    first) are the command's; the lines that warn are issued as AseroWarning, in that order."""
     path = fixtures / "fighter-wing.ron"
     args = [str(cli_path()), "--quiet", "flutter", str(path), "--velocity", "300", "--q-max", "3e5", "--json"]
     done = subprocess.run(args, capture_output=True, text=True, check=True)
@@ -266,13 +266,29 @@ def test_flutter_checks_as_the_cli(fixtures):
         for a, b in zip(mine[key], theirs[key]):
             assert a["pk_check"]["status"] == b["pk_check"]["status"] and a["pk_check"]["note"] == b["pk_check"]["note"]
             close([a["pk_check"][k] for k in ("q", "omega", "q_diff_pct")], [b["pk_check"][k] for k in ("q", "omega", "q_diff_pct")])
-    lines = [line for line in done.stderr.splitlines() if not line.startswith("note: the fit")]
-    assert mine["warnings"] == lines and len(lines) == 3
-    assert [str(w.message) for w in record] == [line.removeprefix("warning: ") for line in lines]
-    # Without the checks: no point's check, no sweep check, none of their warnings.
+    lines = done.stderr.splitlines()
+    assert mine["warnings"] == lines and len(lines) == 4 and lines[0].startswith("note: the fit of ")
+    warned = [line.removeprefix("warning: ") for line in lines if line.startswith("warning: ")]
+    assert [str(w.message) for w in record] == warned and len(warned) == 3
+    # Without the checks: no point's check, no sweep check, none of their warnings (the
+    # fit's note stays: the CLI prints it with --no-pk-check too).
     quiet = asero.flutter(asero.Model.load(path), velocity=300.0, q_max=3e5, pk_check=False)
     assert "pk_sweep_check" not in quiet and all("pk_check" not in p for p in quiet["flutter"])
-    assert quiet["warnings"] == [] and len(quiet["flutter"]) == len(mine["flutter"])
+    assert quiet["warnings"] == lines[:1] and len(quiet["flutter"]) == len(mine["flutter"])
+    # A fit given, as `--fit FILE`: the CLI reports no fit status, nor does this.
+    given = asero.flutter(asero.Model.load(path).fit(), velocity=300.0, q_max=3e5, pk_check=False)
+    assert given["warnings"] == []
+
+
+def test_flutter_lists_what_the_model_leaves_out_as_the_cli(fixtures):
+    """The Goland wing's gust has no filter: the CLI's note says the state space leaves it
+    out, after the fit's note (its lag roots at a bound), before the search's lines."""
+    path = fixtures / "goland.ron"
+    args = [str(cli_path()), "--quiet", "flutter", str(path), "--density", "0.002378", "--v-max", "700", "--json"]
+    done = subprocess.run(args, capture_output=True, text=True, check=True)
+    mine = asero.flutter(asero.Model.load(path), density=0.002378, v_max=700.0)
+    assert mine["warnings"] == done.stderr.splitlines()
+    assert mine["warnings"][1] == "note: gust 'gust' has no filter: it is not an input of the state-space model"
 
 
 def test_closed_loop_points_are_not_checked(cli, fixtures):
