@@ -28,7 +28,8 @@
 //! double-shift QR without accumulation (module `hqr`, EISPACK's `hqr`; 0.38–0.46× LAPACK's
 //! `dgeev` at 26–42 states, 0.41× at 100; from 180 states its shifts come from aggressive
 //! early deflation, module `aed`), with an iteration limit and faer as the fallback; faer
-//! beyond (its blocked multishift QR wins from about 300 states). nalgebra's real
+//! beyond (its blocked multishift QR wins from about 300 states; its shift counts and
+//! deflation windows from 150 states are ours, measured: `values_shift_count`). nalgebra's real
 //! Schur form (which accumulates the orthogonal factor; nalgebra 0.35's
 //! `complex_eigenvalues` *without* a limit never returns on some matrices, its issue #611)
 //! and the Householder reduction stay selectable by [`set_eigenvalue_solver`] for the
@@ -353,9 +354,8 @@ fn eigen_in_range(a: &Mat<f64>, vectors: Vectors) -> Result<Roots, EigenError> {
         return Ok(Roots { values: block_triangular_eigenvalues(a)?, right: None, left: None });
     }
     let (b, d) = balance(a);
-    let evd = b.eigen().map_err(|_| EigenError::NotConverged { n })?;
-    let values: Vec<c64> = (0..n).map(|i| evd.S()[i]).collect();
-    let u = evd.U();
+    let (values, u) = faer_evd(&b, true)?;
+    let u = u.expect("eigenvectors were asked for");
     // Back-transform v = D u and normalize.
     let mut v = Mat::<c64>::from_fn(n, n, |i, j| u[(i, j)] * d[i]);
     for j in 0..n {
@@ -500,7 +500,7 @@ pub const HQR_MAX_N: usize = 250;
 /// actuator: a pair of nearly equal real roots).
 fn balanced_eigenvalues(b: &Mat<f64>) -> Result<Vec<c64>, EigenError> {
     let n = b.nrows();
-    let faer_values = || b.eigenvalues().map_err(|_| EigenError::NotConverged { n });
+    let faer_values = || faer_evd(b, false).map(|(values, _)| values);
     if n > HQR_MAX_N {
         return faer_values();
     }
@@ -531,6 +531,107 @@ fn balanced_eigenvalues(b: &Mat<f64>) -> Result<Vec<c64>, EigenError> {
         }
     }
     Ok(values)
+}
+
+/// faer's multishift QR with its shift count and deflation window at 150 states and more
+/// set by measurement rather than by faer's table (which follows LAPACK's `iparmq`: 32
+/// shifts from 150 to 590 states, 64 beyond). On the benches' synthetic aeroelastic
+/// matrices, balanced, sequential, interleaved medians of 15 to 40 (2026-12-25, the Zen 5
+/// 2-vCPU machine; `benches/README.md`), eigenvalues alone: 12 shifts with a window of 16
+/// took 5.90 against 7.40 ms at 250 states, 7.90 against 9.61 at 300; 16 with 20 16.6
+/// against 18.9 ms at 416 (and, unbalanced, 24 with 28 44.7 against 69.1 ms at 600, 32 with
+/// 36 87.0 against 117 at 800). With eigenvectors (more of the work in matrix products, which more shifts
+/// feed better): 16 with 20 3.19 against 3.40 ms at 150, 5.25 against 5.85 at 200, 12.3
+/// against 13.0 at 300; 24 with 28 26.3 against 27.5 ms at 416 (16 with 20: 28.2). So
+/// `n/25` shifts for eigenvalues, `n/17` with vectors, even, within 12 (16) to 32, and a
+/// window four wider; faer's own below 150 states (the same bits there) and from 1000 (not
+/// measured).
+extern "C" fn values_shift_count(n: usize, nh: usize) -> usize {
+    match n {
+        150..1000 => (n / 25 / 2 * 2).clamp(12, 32),
+        _ => (faer_schur_defaults().recommended_shift_count)(n, nh),
+    }
+}
+
+/// The deflation window that goes with [`values_shift_count`].
+extern "C" fn values_deflation_window(n: usize, nh: usize) -> usize {
+    match n {
+        150..1000 => values_shift_count(n, nh) + 4,
+        _ => (faer_schur_defaults().recommended_deflation_window)(n, nh),
+    }
+}
+
+/// The shift count with eigenvectors ([`values_shift_count`]).
+extern "C" fn vectors_shift_count(n: usize, nh: usize) -> usize {
+    match n {
+        150..1000 => (n / 17 / 2 * 2).clamp(16, 32),
+        _ => (faer_schur_defaults().recommended_shift_count)(n, nh),
+    }
+}
+
+/// The deflation window that goes with [`vectors_shift_count`].
+extern "C" fn vectors_deflation_window(n: usize, nh: usize) -> usize {
+    match n {
+        150..1000 => vectors_shift_count(n, nh) + 4,
+        _ => (faer_schur_defaults().recommended_deflation_window)(n, nh),
+    }
+}
+
+fn faer_schur_defaults() -> faer::linalg::evd::SchurParams {
+    <faer::linalg::evd::SchurParams as faer::Auto<f64>>::auto()
+}
+
+/// faer's dense eigen-solve of `b` (already balanced), sequential, with the shift counts
+/// and deflation windows of [`values_shift_count`] and [`vectors_shift_count`]: the eigenvalues and, with `vectors`, the right eigenvectors
+/// (a complex pair's from its real and imaginary columns, as faer's `Mat::eigen` forms
+/// them; normalized by the caller).
+fn faer_evd(b: &Mat<f64>, vectors: bool) -> Result<(Vec<c64>, Option<Mat<c64>>), EigenError> {
+    use faer::dyn_stack::{MemBuffer, MemStack};
+    use faer::linalg::evd::{self, ComputeEigenvectors, EvdParams};
+    let n = b.nrows();
+    let mut params = <EvdParams as faer::Auto<f64>>::auto();
+    if vectors {
+        params.schur.recommended_shift_count = vectors_shift_count;
+        params.schur.recommended_deflation_window = vectors_deflation_window;
+    } else {
+        params.schur.recommended_shift_count = values_shift_count;
+        params.schur.recommended_deflation_window = values_deflation_window;
+    }
+    let params = faer::Spec::new(params);
+    let want = if vectors { ComputeEigenvectors::Yes } else { ComputeEigenvectors::No };
+    let par = faer::Par::Seq;
+    let mut buffer = MemBuffer::new(evd::evd_scratch::<f64>(n, ComputeEigenvectors::No, want, par, params));
+    let mut s_re = faer::diag::Diag::<f64>::zeros(n);
+    let mut s_im = faer::diag::Diag::<f64>::zeros(n);
+    let mut u_real = vectors.then(|| Mat::<f64>::zeros(n, n));
+    let u_out = u_real.as_mut().map(|u| u.as_mut());
+    evd::evd_real(b.as_ref(), s_re.as_mut(), s_im.as_mut(), None, u_out, par, MemStack::new(&mut buffer), params)
+        .map_err(|_| EigenError::NotConverged { n })?;
+    // With vectors, a complex pair is its first eigenvalue and its conjugate, with the
+    // real and imaginary parts of the first eigenvector in two columns (as faer's
+    // `Mat::eigen` reads them; its `Mat::eigenvalues` reads the pair as stored).
+    let (s_re, s_im) = (s_re.column_vector(), s_im.column_vector());
+    let mut values: Vec<c64> = (0..n).map(|j| c64::new(s_re[j], s_im[j])).collect();
+    let mut u = vectors.then(|| Mat::<c64>::zeros(n, n));
+    let mut j = 0;
+    while j < n {
+        let pair = s_im[j] != 0.0 && j + 1 < n;
+        if pair && vectors {
+            values[j + 1] = values[j].conj();
+        }
+        if let (Some(u), Some(ur)) = (u.as_mut(), u_real.as_ref()) {
+            for i in 0..n {
+                if pair {
+                    u[(i, j)] = c64::new(ur[(i, j)], ur[(i, j + 1)]);
+                    u[(i, j + 1)] = c64::new(ur[(i, j)], -ur[(i, j + 1)]);
+                } else {
+                    u[(i, j)] = c64::new(ur[(i, j)], 0.0);
+                }
+            }
+        }
+        j += if pair { 2 } else { 1 };
+    }
+    Ok((values, u))
 }
 
 /// The eigenvalues-only solver of small matrices (up to [`HQR_MAX_N`] states).

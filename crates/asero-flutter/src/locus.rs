@@ -357,12 +357,22 @@ fn finite_costs(mut cost: Vec<f64>) -> Vec<f64> {
     cost
 }
 
+/// `|z|` as `√(re² + im²)`, several times faster than `hypot` (`c64::norm`), which guards
+/// against overflow and underflow in the squares: it is used where they leave `f64`'s
+/// range. For the `n²` distances and correlations of the tracking: at 416 states `hypot`
+/// took 8.8 % of a flutter solve (`benches/README.md`). Within 1 ulp of `hypot`.
+#[inline]
+pub(crate) fn magnitude(z: c64) -> f64 {
+    let s = z.re * z.re + z.im * z.im;
+    if s > 1e-300 && s < 1e300 { s.sqrt() } else { z.norm() }
+}
+
 /// `|aᵢᴴ bⱼ|` for every pair of columns: one matrix product (`aᴴ b`, blocked and
 /// vectorized by faer) rather than `n²` scalar dot products, which cost a large model
 /// (416 states) more than its eigen-solves.
 fn correlations(a: &Mat<c64>, b: &Mat<c64>) -> Mat<f64> {
     let g = a.adjoint() * b;
-    Mat::from_fn(g.nrows(), g.ncols(), |i, j| g[(i, j)].norm())
+    Mat::from_fn(g.nrows(), g.ncols(), |i, j| magnitude(g[(i, j)]))
 }
 
 /// An ambiguous step decided by the eigenvectors: the permutation, the roots and the
@@ -403,7 +413,7 @@ impl<F: SystemFamily + ?Sized> Tracker<'_, F> {
         for i in 0..n {
             let scale = self.scale(prev[i]);
             for j in 0..n {
-                cost[i * n + j] = (predicted[i] - new[j]).norm() / scale;
+                cost[i * n + j] = magnitude(predicted[i] - new[j]) / scale;
             }
         }
         let (_, cols) =
@@ -469,7 +479,7 @@ impl<F: SystemFamily + ?Sized> Tracker<'_, F> {
         // Same matrix, another solver: each branch's value is matched to within round-off.
         let cost: Vec<f64> = (0..n)
             .flat_map(|i| (0..n).map(move |j| (i, j)))
-            .map(|(i, j)| (state.values[i] - roots.values[j]).norm())
+            .map(|(i, j)| magnitude(state.values[i] - roots.values[j]))
             .collect();
         let (_, cols) =
             lsap::solve(n, n, &finite_costs(cost), false).expect("a square finite cost matrix has an assignment");
@@ -503,7 +513,7 @@ impl<F: SystemFamily + ?Sized> Tracker<'_, F> {
             let scale = self.scale(state.values[i]);
             for j in 0..n {
                 cost[i * n + j] =
-                    (predicted[i] - roots.values[j]).norm() / scale + (1.0 - correlation[(i, j)].min(1.0));
+                    magnitude(predicted[i] - roots.values[j]) / scale + (1.0 - correlation[(i, j)].min(1.0));
             }
         }
         let (_, cols) =
@@ -515,9 +525,9 @@ impl<F: SystemFamily + ?Sized> Tracker<'_, F> {
                 return Ok(None);
             }
             let d1 = (predicted[i] - roots.values[j]).norm();
-            let same = |k: usize| (roots.values[k] - roots.values[j]).norm() <= 1e-7 * scale;
+            let same = |k: usize| magnitude(roots.values[k] - roots.values[j]) <= 1e-7 * scale;
             let competitors =
-                (0..n).filter(|&k| k != j && !same(k) && (predicted[i] - roots.values[k]).norm() < 2.0 * d1);
+                (0..n).filter(|&k| k != j && !same(k) && magnitude(predicted[i] - roots.values[k]) < 2.0 * d1);
             let mut has = false;
             for k in competitors {
                 has = true;
