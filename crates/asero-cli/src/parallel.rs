@@ -3,9 +3,11 @@
 //! files in one `asero flutter` call.
 //!
 //! The pool is built once, by [`init`], with the global `--jobs N` (default: rayon's, one
-//! thread per core; `--jobs 1` runs everything on one thread). Parallelism lives here, in
-//! the CLI: the numerical crates stay serial (faer is built without its rayon feature), and
-//! each item of work is independent, so its numbers are the same on any thread.
+//! thread per core; `--jobs 1` runs everything on one thread). Parallelism over whole
+//! items lives here, in the CLI; inside an item only `asero-flutter`'s state-space search
+//! uses the pool, to run two independent eigen-solves side by side (`rayon::join`, serial
+//! solves, only the solves a serial run makes used), and faer is built without its rayon
+//! feature: each item's numbers are the same on any thread and for any `--jobs`.
 //!
 //! **Determinism:** [`map`] returns its results in the order of its items, and each
 //! item's writes to stdout and stderr are captured ([`crate::terminal::capture`]) and

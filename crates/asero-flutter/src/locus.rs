@@ -20,6 +20,15 @@
 //! returning to it: their eigenvectors coalesce at the branch point, so no step would
 //! separate them, and either assignment describes the same pair.)
 //!
+//! **Two solves at once.** Where rayon's pool (the caller's, or the global one) has a thread
+//! to spare, a step at the largest step size also solves the point one full step beyond it
+//! (where the next step goes once this one is accepted at that size, as most are), and an
+//! ambiguous step solves its two points' eigenvectors together, each by `rayon::join`. A
+//! solve ahead is used only when the search reaches its point, and counted only then: the
+//! search, its diagnostics included, is the serial one bit for bit (each eigen-solve is
+//! serial). The 416-state search of `benches/README.md` takes about 0.85 of its serial time
+//! on two threads.
+//!
 //! **Flutter points** are sign changes of `Re λ` of a complex branch (`Im λ > 0`; the
 //! conjugate is not counted twice) from stable to unstable (onset) or back (end of a hump),
 //! unstable meaning `Re λ > START_TOLERANCE · max(|λ|, ω_ref)` as at the start of the sweep
@@ -357,6 +366,24 @@ fn finite_costs(mut cost: Vec<f64>) -> Vec<f64> {
     cost
 }
 
+/// `Z⁻¹A` of a point's system and its eigenvalues.
+type Solved = (Mat<f64>, Vec<c64>);
+
+/// `Z⁻¹A` of a system and its eigenvalues ([`Tracker::values`] without the count).
+fn system_values(sys: &StateSpace) -> Result<Solved, SearchError> {
+    let s = state_matrix(&sys.Z, &sys.A);
+    let values = eigen(&s, Vectors::None).map_err(SearchError::eigen(sys.flight))?.values;
+    Ok((s, values))
+}
+
+/// Whether a second eigen-solve made beside the one needed can run on another thread:
+/// rayon's pool (the caller's, or the global one of one thread per core) has more than one.
+/// With one (`asero --jobs 1`) nothing is solved ahead, which would be work thrown away
+/// whenever the step is not taken.
+fn threads_to_spare() -> bool {
+    rayon::current_num_threads() > 1
+}
+
 /// `|z|` as `√(re² + im²)`, several times faster than `hypot` (`c64::norm`), which guards
 /// against overflow and underflow in the squares: it is used where they leave `f64`'s
 /// range. For the `n²` distances and correlations of the tracking: at 416 states `hypot`
@@ -396,9 +423,7 @@ impl<F: SystemFamily + ?Sized> Tracker<'_, F> {
     /// `Z⁻¹A` of a system and its eigenvalues (no eigenvectors: the cheap solve).
     fn values(&mut self, sys: &StateSpace) -> Result<(Mat<f64>, Vec<c64>), SearchError> {
         self.eigen_solves += 1;
-        let s = state_matrix(&sys.Z, &sys.A);
-        let values = eigen(&s, Vectors::None).map_err(SearchError::eigen(sys.flight))?.values;
-        Ok((s, values))
+        system_values(sys)
     }
 
     fn scale(&self, lambda: c64) -> f64 {
@@ -471,10 +496,9 @@ impl<F: SystemFamily + ?Sized> Tracker<'_, F> {
         })
     }
 
-    /// Right eigenvectors of `state.matrix` in the branch order of `state.values`.
-    fn branch_vectors(&mut self, state: &State) -> Result<Mat<c64>, SearchError> {
-        self.eigen_solves += 1;
-        let roots = eigen(&state.matrix, Vectors::Right).map_err(SearchError::eigen(state.flight))?;
+    /// The right eigenvectors of `state.matrix` (`roots`, its solve with them) in the branch
+    /// order of `state.values`.
+    fn branch_vectors(&self, state: &State, roots: Roots) -> Mat<c64> {
         let n = state.values.len();
         // Same matrix, another solver: each branch's value is matched to within round-off.
         let cost: Vec<f64> = (0..n)
@@ -484,7 +508,7 @@ impl<F: SystemFamily + ?Sized> Tracker<'_, F> {
         let (_, cols) =
             lsap::solve(n, n, &finite_costs(cost), false).expect("a square finite cost matrix has an assignment");
         let v = roots.right.expect("requested");
-        Ok(Mat::from_fn(n, n, |r, c| v[(r, cols[c])]))
+        Mat::from_fn(n, n, |r, c| v[(r, cols[c])])
     }
 
     /// An ambiguous match, decided by eigenvector correlation where it can be: the
@@ -499,12 +523,22 @@ impl<F: SystemFamily + ?Sized> Tracker<'_, F> {
         new_matrix: &Mat<f64>,
         new_flight: FlightCondition,
     ) -> Result<Option<Resolved>, SearchError> {
-        if state.vectors.is_none() {
-            state.vectors = Some(self.branch_vectors(state)?);
-        }
+        // The previous point's eigenvectors (when it was solved for values alone) and the new
+        // point's: two independent solves, side by side where rayon has a thread to spare
+        // (`rayon::join` runs them one after the other where it has not).
+        let roots = if state.vectors.is_none() {
+            let (previous, roots) =
+                rayon::join(|| eigen(&state.matrix, Vectors::Right), || eigen(new_matrix, Vectors::Right));
+            self.eigen_solves += 1;
+            let previous = previous.map_err(SearchError::eigen(state.flight))?;
+            state.vectors = Some(self.branch_vectors(state, previous));
+            roots
+        } else {
+            eigen(new_matrix, Vectors::Right)
+        };
         let prev = state.vectors.as_ref().expect("just computed");
         self.eigen_solves += 1;
-        let roots = eigen(new_matrix, Vectors::Right).map_err(SearchError::eigen(new_flight))?;
+        let roots = roots.map_err(SearchError::eigen(new_flight))?;
         let nv = roots.right.as_ref().expect("requested");
         let n = predicted.len();
         let correlation = correlations(prev, nv);
@@ -810,6 +844,18 @@ fn advance<F: SystemFamily + ?Sized>(
         Leg::Sweep => range / settings.initial_steps as f64,
     };
     let mut accepted = 0;
+    // The point a step of `h` from `p` reaches (the last step lands on `end`).
+    let reach = |p: f64, h: f64| {
+        let step = h.min(end - p);
+        if end - p - step < 1e-12 * range { end } else { p + step }
+    };
+    // The eigenvalues of the point the next step reaches if this one is accepted with little
+    // movement (the step grown by half, to the cap at most), solved beside it where rayon has
+    // a thread to spare: most steps are (the 416-state sweep of `benches/README.md`: 31 of
+    // its 37 accepted, the coalescence of its modes 1 and 2 left by steps growing from a
+    // twentieth of the cap). Only a solve whose point is then reached is used and counted,
+    // so the search and its diagnostics are those of a serial run, bit for bit.
+    let mut ahead: Option<(f64, Result<Solved, SearchError>)> = None;
     while state.p < end {
         if accepted >= settings.max_points {
             if let Some(t) = truncated.as_mut() {
@@ -818,9 +864,27 @@ fn advance<F: SystemFamily + ?Sized>(
             break;
         }
         let step = h.min(end - state.p);
-        let p_new = if end - state.p - step < 1e-12 * range { end } else { state.p + step };
+        let p_new = reach(state.p, h);
         let (flight, sys) = path(p_new)?;
-        let (matrix, new_values) = tracker.values(&sys)?;
+        let solved = match ahead.take() {
+            Some((p, solved)) if p == p_new => solved,
+            _ => {
+                let p_ahead = reach(p_new, (step * 1.5).min(h_max));
+                let next = (matches!(leg, Leg::Sweep) && p_ahead > p_new && threads_to_spare())
+                    .then(|| path(p_ahead))
+                    .and_then(Result::ok);
+                match next {
+                    Some((_, next_sys)) => {
+                        let (solved, solved_ahead) = rayon::join(|| system_values(&sys), || system_values(&next_sys));
+                        ahead = Some((p_ahead, solved_ahead));
+                        solved
+                    }
+                    None => system_values(&sys),
+                }
+            }
+        };
+        tracker.eigen_solves += 1;
+        let (matrix, new_values) = solved?;
         let predicted: Vec<c64> = match slope {
             Some(sl) => state.values.iter().zip(sl.iter()).map(|(v, d)| v + d * (p_new - state.p)).collect(),
             None => state.values.clone(),
@@ -1068,6 +1132,30 @@ pub fn roots_at<F: SystemFamily + ?Sized>(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `magnitude` is `hypot` to 1 ulp of the result where the squares are in range (the
+    /// square root of a correctly rounded sum of two correctly rounded squares: within
+    /// 1.5 ulp, so 2 ulp of slack), and `hypot` itself where they are not.
+    #[test]
+    fn magnitude_is_hypot() {
+        let mut x = 0x9e3779b97f4a7c15u64;
+        let mut rnd = || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for e in -140..140 {
+            for _ in 0..20 {
+                let z = c64::new(rnd() * 10f64.powi(e), rnd() * 10f64.powi(e + (rnd() * 6.0) as i32));
+                let (m, h) = (magnitude(z), z.norm());
+                assert!((m - h).abs() <= 2.0 * f64::EPSILON * h, "{z}: {m} vs {h}");
+            }
+        }
+        for z in [c64::new(1e200, 3e199), c64::new(1e-200, -2e-201), c64::new(0.0, 0.0), c64::new(f64::MAX, 1.0)] {
+            assert_eq!(magnitude(z), z.norm(), "{z}");
+        }
+    }
     use asero_statespace::{Loop, Partition, StateSpaceError};
 
     /// `ξ̈ + (0.1 − q) ξ̇ + ξ = 0`: `Re λ = −(0.1 − q)/2`, flutter exactly at `q = 0.1`

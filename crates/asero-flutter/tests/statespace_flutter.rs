@@ -261,3 +261,24 @@ fn a_sweep_over_many_decades_finishes_and_says_where_it_is_coarse() {
     assert!(!r.status.is_converged(), "{:?}", r.status);
     assert!(r.diagnostics.forced_steps > 0, "a forced step reported: {:?}", r.diagnostics);
 }
+
+/// With threads to spare the search solves the point one full step ahead beside the one it
+/// needs (`locus::advance`) and both sides of an ambiguous step together; it uses a solve
+/// only where a serial run makes it, so the search is the serial one, bit for bit, its
+/// count of eigen-solves included. The Goland wing to 700 ft/s runs most of its steps at
+/// the cap, where the solve ahead is made, and has ambiguous steps where its modes 1 and 2
+/// meet; a pool of one thread makes no solve ahead.
+#[test]
+fn the_search_on_two_threads_is_the_serial_search() {
+    let model = Samples::goland_wing();
+    let fit = fit_model(&model, &FitSettings::default()).unwrap();
+    let asm = Assembler::new(&model, &fit.approximation).unwrap();
+    let sweep = Sweep::Velocity { density: 0.002378, v_min: 100.0, v_max: 700.0 };
+    let search = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        pool.install(|| flutter_search(&asm, sweep, &LocusSettings::default()).unwrap())
+    };
+    let (serial, parallel) = (search(1), search(2));
+    assert!(!serial.flutter.is_empty() && serial.locus.points.len() > 20, "{:?}", serial.diagnostics);
+    assert_eq!(serial, parallel);
+}
