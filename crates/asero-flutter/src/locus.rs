@@ -26,7 +26,7 @@
 //! ambiguous step solves its two points' eigenvectors together, each by `rayon::join`. A
 //! solve ahead is used only when the search reaches its point, and counted only then: the
 //! search, its diagnostics included, is the serial one bit for bit (each eigen-solve is
-//! serial). The 416-state search of `benches/README.md` takes about 0.85 of its serial time
+//! serial). The 416-state search of `benches/README.md` takes 0.83–0.95 of its serial time
 //! on two threads.
 //!
 //! **Flutter points** are sign changes of `Re λ` of a complex branch (`Im λ > 0`; the
