@@ -547,34 +547,28 @@ fn balanced_eigenvalues(b: &Mat<f64>) -> Result<Vec<c64>, EigenError> {
 /// window four wider; faer's own below 150 states (the same bits there) and from 1000 (not
 /// measured).
 extern "C" fn values_shift_count(n: usize, nh: usize) -> usize {
-    match n {
-        150..1000 => (n / 25 / 2 * 2).clamp(12, 32),
-        _ => (faer_schur_defaults().recommended_shift_count)(n, nh),
-    }
+    measured_shifts(n, 25, 12).unwrap_or_else(|| (faer_schur_defaults().recommended_shift_count)(n, nh))
 }
 
 /// The deflation window that goes with [`values_shift_count`].
 extern "C" fn values_deflation_window(n: usize, nh: usize) -> usize {
-    match n {
-        150..1000 => values_shift_count(n, nh) + 4,
-        _ => (faer_schur_defaults().recommended_deflation_window)(n, nh),
-    }
+    measured_shifts(n, 25, 12).map_or_else(|| (faer_schur_defaults().recommended_deflation_window)(n, nh), |s| s + 4)
 }
 
 /// The shift count with eigenvectors ([`values_shift_count`]).
 extern "C" fn vectors_shift_count(n: usize, nh: usize) -> usize {
-    match n {
-        150..1000 => (n / 17 / 2 * 2).clamp(16, 32),
-        _ => (faer_schur_defaults().recommended_shift_count)(n, nh),
-    }
+    measured_shifts(n, 17, 16).unwrap_or_else(|| (faer_schur_defaults().recommended_shift_count)(n, nh))
 }
 
 /// The deflation window that goes with [`vectors_shift_count`].
 extern "C" fn vectors_deflation_window(n: usize, nh: usize) -> usize {
-    match n {
-        150..1000 => vectors_shift_count(n, nh) + 4,
-        _ => (faer_schur_defaults().recommended_deflation_window)(n, nh),
-    }
+    measured_shifts(n, 17, 16).map_or_else(|| (faer_schur_defaults().recommended_deflation_window)(n, nh), |s| s + 4)
+}
+
+/// `n / per_shift` shifts, even, within `least` to 32, where they were measured (150 to
+/// 999 states); `None` elsewhere (faer's own).
+fn measured_shifts(n: usize, per_shift: usize, least: usize) -> Option<usize> {
+    (150..1000).contains(&n).then(|| (n / per_shift / 2 * 2).clamp(least, 32))
 }
 
 fn faer_schur_defaults() -> faer::linalg::evd::SchurParams {
@@ -734,6 +728,23 @@ pub fn system_roots(z: &Mat<f64>, a: &Mat<f64>, vectors: Vectors) -> Result<Root
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The measured shift counts (`values_shift_count`): those of the bench README's table
+    /// at its sizes, faer's own outside 150–999 states (below, the same bits as faer's
+    /// defaults: every validated model is smaller).
+    #[test]
+    fn the_shift_counts_are_the_measured_ones() {
+        let faer = faer_schur_defaults();
+        for (n, values, vectors) in [(150, 12, 16), (300, 12, 16), (416, 16, 24), (600, 24, 32), (800, 32, 32)] {
+            assert_eq!((values_shift_count(n, n), values_deflation_window(n, n)), (values, values + 4), "{n}");
+            assert_eq!((vectors_shift_count(n, n), vectors_deflation_window(n, n)), (vectors, vectors + 4), "{n}");
+        }
+        for n in [2, 42, 149, 1000, 5000] {
+            let own = ((faer.recommended_shift_count)(n, n), (faer.recommended_deflation_window)(n, n));
+            assert_eq!((values_shift_count(n, n), values_deflation_window(n, n)), own, "{n}");
+            assert_eq!((vectors_shift_count(n, n), vectors_deflation_window(n, n)), own, "{n}");
+        }
+    }
 
     /// Eigenvalues are homogeneous, `λ(sB) = s λ(B)`: at scales near the ends of the `f64`
     /// range (where the QR iterations would overflow or underflow without [`eigen`]'s
