@@ -594,13 +594,27 @@ fn faer_evd(b: &Mat<f64>, vectors: bool) -> Result<(Vec<c64>, Option<Mat<c64>>),
     let params = faer::Spec::new(params);
     let want = if vectors { ComputeEigenvectors::Yes } else { ComputeEigenvectors::No };
     let par = faer::Par::Seq;
-    let mut buffer = MemBuffer::new(evd::evd_scratch::<f64>(n, ComputeEigenvectors::No, want, par, params));
+    let req = evd::evd_scratch::<f64>(n, ComputeEigenvectors::No, want, par, params);
     let mut s_re = faer::diag::Diag::<f64>::zeros(n);
     let mut s_im = faer::diag::Diag::<f64>::zeros(n);
     let mut u_real = vectors.then(|| Mat::<f64>::zeros(n, n));
     let u_out = u_real.as_mut().map(|u| u.as_mut());
-    evd::evd_real(b.as_ref(), s_re.as_mut(), s_im.as_mut(), None, u_out, par, MemStack::new(&mut buffer), params)
-        .map_err(|_| EigenError::NotConverged { n })?;
+    let solve =
+        |stack: &mut MemStack| evd::evd_real(b.as_ref(), s_re.as_mut(), s_im.as_mut(), None, u_out, par, stack, params);
+    // The workspace is reused on each thread: a fresh one of several MB is new memory to the
+    // kernel at every solve (page faults, 3 % of a 416-state search). Beyond 64 MB, or if the
+    // thread's workspace is in use, a fresh one.
+    let need = req.unaligned_bytes_required();
+    let solved = EVD_SCRATCH.with(|w| match w.try_borrow_mut() {
+        Ok(mut w) if need <= 64 << 20 => {
+            if w.len() < need {
+                w.resize(need, std::mem::MaybeUninit::uninit());
+            }
+            solve(MemStack::new(&mut w[..need]))
+        }
+        _ => solve(MemStack::new(&mut MemBuffer::new(req))),
+    });
+    solved.map_err(|_| EigenError::NotConverged { n })?;
     // With vectors, a complex pair is its first eigenvalue and its conjugate, with the
     // real and imaginary parts of the first eigenvector in two columns (as faer's
     // `Mat::eigen` reads them; its `Mat::eigenvalues` reads the pair as stored).
@@ -649,6 +663,8 @@ pub enum SmallSolver {
 type HqrWork = (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>);
 
 thread_local! {
+    /// The workspace of faer's eigen-solve ([`faer_evd`]), reused between calls on a thread.
+    static EVD_SCRATCH: std::cell::RefCell<Vec<std::mem::MaybeUninit<u8>>> = const { std::cell::RefCell::new(Vec::new()) };
     static SOLVER: std::cell::Cell<SmallSolver> = const { std::cell::Cell::new(SmallSolver::Hqr) };
     /// The Hessenberg matrix and the eigenvalue buffers, reused between calls on a thread
     /// (a locus solves thousands of same-sized problems).
