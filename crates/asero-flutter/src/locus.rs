@@ -265,7 +265,10 @@ pub fn label_roots(sys: &StateSpace, roots: &Roots, real_tolerance: f64) -> Vec<
     (0..n)
         .map(|j| {
             let lambda = roots.values[j];
-            let mag = |i: usize| v[(i, j)].norm();
+            // Each entry's magnitude once (`hypot`: each was taken many times, 45 ms of a
+            // 416-state search's labelling).
+            let mags: Vec<f64> = (0..n).map(|i| v[(i, j)].norm()).collect();
+            let mag = |i: usize| mags[i];
             let total: f64 = (0..n).map(|i| mag(i).powi(2)).sum::<f64>().sqrt();
             let tiny = 1e-7 * total;
             let group_norm =
@@ -296,11 +299,11 @@ pub fn label_roots(sys: &StateSpace, roots: &Roots, real_tolerance: f64) -> Vec<
                     |m: &asero_statespace::ModeStates| (mag(m.displacement) * lambda.norm()).hypot(mag(m.velocity));
                 let unweighted = |m: &asero_statespace::ModeStates| mag(m.displacement).hypot(mag(m.velocity));
                 if present > tiny && !modes.is_empty() {
-                    let by_weight = modes.iter().map(weighted).fold(0.0, f64::max) > 0.0;
-                    let measure =
-                        |m: &asero_statespace::ModeStates| if by_weight { weighted(m) } else { unweighted(m) };
-                    let best = modes.iter().max_by(|a, b| measure(a).total_cmp(&measure(b))).unwrap();
-                    Origin::Mode(best.name.clone())
+                    let weights: Vec<f64> = modes.iter().map(weighted).collect();
+                    let by_weight = weights.iter().copied().fold(0.0, f64::max) > 0.0;
+                    let measures: Vec<f64> = if by_weight { weights } else { modes.iter().map(unweighted).collect() };
+                    let best = (0..modes.len()).max_by(|&a, &b| measures[a].total_cmp(&measures[b])).unwrap();
+                    Origin::Mode(modes[best].name.clone())
                 } else {
                     let a = blk(BlockKind::Aero);
                     let best = (0..a.len).max_by(|&x, &y| mag(a.start + x).total_cmp(&mag(a.start + y))).unwrap_or(0);
