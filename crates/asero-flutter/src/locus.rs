@@ -23,7 +23,8 @@
 //! **Two solves at once.** Where rayon's pool (the caller's, or the global one) has a thread
 //! to spare, a step at the largest step size also solves the point one full step beyond it
 //! (where the next step goes once this one is accepted at that size, as most are), and an
-//! ambiguous step solves its two points' eigenvectors together, each by `rayon::join`. A
+//! ambiguous step solves its two points' eigenvectors together, and an open loop's
+//! lead-in end is solved beside the labelling at `q = 0`, each by `rayon::join`. A
 //! solve ahead is used only when the search reaches its point, and counted only then: the
 //! search, its diagnostics included, is the serial one bit for bit (each eigen-solve is
 //! serial). The 416-state search of `benches/README.md` takes 0.83–0.95 of its serial time
@@ -637,8 +638,22 @@ pub fn flutter_search_with_progress<F: SystemFamily + ?Sized>(
     let f0 = FlightCondition::new(0.0, v0)?;
     let sys0 = family.system_with_gain_fraction(f0, 0.0).map_err(SearchError::system)?;
     let matrix0 = state_matrix(&sys0.Z, &sys0.A);
+    // The lead-in from q = 0 to the sweep's first point is one step where it goes well: an
+    // open loop's first point is solved beside the labelling's solve where rayon has a
+    // thread to spare (used, and counted, only if the lead-in takes that step).
+    let q_start = sweep.flight(lo)?.q;
+    let lead_in = (q_start > 0.0 && !family.has_feedback() && threads_to_spare())
+        .then(|| FlightCondition::new(q_start, v0).ok().and_then(|f| family.system(f).ok()))
+        .flatten();
     tracker.eigen_solves += 1;
-    let roots0 = eigen(&matrix0, Vectors::Right).map_err(SearchError::eigen(f0))?;
+    let (roots0, lead_in) = match &lead_in {
+        Some(sys) => {
+            let (roots0, solved) = rayon::join(|| eigen(&matrix0, Vectors::Right), || system_values(sys));
+            (roots0, Some((q_start, solved)))
+        }
+        None => (eigen(&matrix0, Vectors::Right), None),
+    };
+    let roots0 = roots0.map_err(SearchError::eigen(f0))?;
     let mut labels = label_roots(&sys0, &roots0, settings.real_tolerance);
     uniquify(&mut labels);
     let structural_max = roots0
@@ -656,18 +671,17 @@ pub fn flutter_search_with_progress<F: SystemFamily + ?Sized>(
     // Gains from zero to their value at q = 0 (closed loops are labelled by their open loop).
     if family.has_feedback() {
         let path = |t: f64| Ok((f0, family.system_with_gain_fraction(f0, t).map_err(SearchError::system)?));
-        advance(&mut tracker, &path, &mut state, &mut slope, 1.0, Leg::Gains, &mut sink, &mut None)?;
+        advance(&mut tracker, &path, &mut state, &mut slope, 1.0, Leg::Gains, &mut sink, &mut None, None)?;
         slope = None;
     }
     // From q = 0 to the start of the sweep (a q-sweep at the first speed).
-    let q_start = sweep.flight(lo)?.q;
     if q_start > 0.0 {
         state.p = 0.0;
         let path = |q: f64| {
             let f = FlightCondition::new(q, v0)?;
             Ok((f, family.system(f).map_err(SearchError::system)?))
         };
-        advance(&mut tracker, &path, &mut state, &mut slope, q_start, Leg::Pressure, &mut sink, &mut None)?;
+        advance(&mut tracker, &path, &mut state, &mut slope, q_start, Leg::Pressure, &mut sink, &mut None, lead_in)?;
     }
     // The sweep proper.
     state.p = lo;
@@ -701,7 +715,7 @@ pub fn flutter_search_with_progress<F: SystemFamily + ?Sized>(
         let f = sweep.flight(p)?;
         Ok((f, family.system(f).map_err(SearchError::system)?))
     };
-    advance(&mut tracker, &path, &mut state, &mut slope, hi, Leg::Sweep, &mut record, &mut truncated)?;
+    advance(&mut tracker, &path, &mut state, &mut slope, hi, Leg::Sweep, &mut record, &mut truncated, None)?;
     let truncated = truncated.unwrap_or(false);
 
     // Crossings.
@@ -823,6 +837,8 @@ pub fn flutter_search_with_progress<F: SystemFamily + ?Sized>(
 
 /// Advances `state` along `path` (parameter → flight condition and system) to `end`, calling `record` at each accepted
 /// point. `truncated` (when `Some`) receives whether `max_points` stopped the sweep.
+/// `ahead`: a point already solved beside another solve (its parameter and result), used
+/// if the leg's first step reaches it.
 #[allow(clippy::too_many_arguments)] // one leg of the sweep: the tracker's state and the leg's ends, passed apart
 fn advance<F: SystemFamily + ?Sized>(
     tracker: &mut Tracker<'_, F>,
@@ -833,6 +849,7 @@ fn advance<F: SystemFamily + ?Sized>(
     leg: Leg,
     record: &mut dyn FnMut(&State),
     truncated: &mut Option<bool>,
+    ahead: Option<(f64, Result<Solved, SearchError>)>,
 ) -> Result<(), SearchError> {
     let settings = tracker.settings;
     let start = state.p;
@@ -858,7 +875,7 @@ fn advance<F: SystemFamily + ?Sized>(
     // its 37 accepted, the coalescence of its modes 1 and 2 left by steps growing from a
     // twentieth of the cap). Only a solve whose point is then reached is used and counted,
     // so the search and its diagnostics are those of a serial run, bit for bit.
-    let mut ahead: Option<(f64, Result<Solved, SearchError>)> = None;
+    let mut ahead = ahead;
     while state.p < end {
         if accepted >= settings.max_points {
             if let Some(t) = truncated.as_mut() {

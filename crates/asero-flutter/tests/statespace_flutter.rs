@@ -262,12 +262,13 @@ fn a_sweep_over_many_decades_finishes_and_says_where_it_is_coarse() {
     assert!(r.diagnostics.forced_steps > 0, "a forced step reported: {:?}", r.diagnostics);
 }
 
-/// With threads to spare the search solves the point one full step ahead beside the one it
-/// needs (`locus::advance`) and both sides of an ambiguous step together; it uses a solve
-/// only where a serial run makes it, so the search is the serial one, bit for bit, its
-/// count of eigen-solves included. The Goland wing to 700 ft/s runs most of its steps at
-/// the cap, where the solve ahead is made, and has ambiguous steps where its modes 1 and 2
-/// meet; a pool of one thread makes no solve ahead.
+/// With threads to spare the search solves the point its next step reaches beside the one
+/// it needs (`locus::advance`), the lead-in's end beside the labelling at q = 0, and both
+/// sides of an ambiguous step together; it uses a solve only where a serial run makes it,
+/// so the search is the serial one, bit for bit, its count of eigen-solves included. The
+/// Goland wing from 100 to 700 ft/s has a lead-in (q = 11.9 at its start), solves ahead
+/// (checked with a temporary print: 9 at the cap) and an ambiguous step; a pool of one
+/// thread solves nothing ahead.
 #[test]
 fn the_search_on_two_threads_is_the_serial_search() {
     let model = Samples::goland_wing();
