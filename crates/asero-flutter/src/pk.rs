@@ -1215,7 +1215,8 @@ fn lu_solve_in_place(a: &mut [Complex64], n: usize, b: &mut [Complex64]) -> bool
             return false;
         }
         if largest > 0.0 && !(SAFE..=1.0 / SAFE).contains(&largest) {
-            let scale = (-(largest.log2().round())).exp2();
+            // At most 2^±1000, which a subnormal row's 2^1074 would overflow.
+            let scale = (-(largest.log2().round())).clamp(-1000.0, 1000.0).exp2();
             row.iter_mut().for_each(|x| *x *= scale);
             b[r] *= scale;
         }
@@ -1864,7 +1865,8 @@ mod tests {
     /// Scaling an equation does not change the solution: a 3×3 system with one row
     /// multiplied by 10⁻³⁰⁰ (whose squared entries underflow to 0) solves to the unscaled
     /// system's solution, to the round-off of a well-conditioned 3×3 solve (the scaled
-    /// row's inputs carry one rounding each: 1e-14).
+    /// row's inputs carry one rounding each: 1e-14; a subnormal row, 1e-310, keeps only
+    /// about 40 of its bits, so 1e-11 there).
     #[test]
     fn a_tiny_row_solves_as_its_unscaled_equation() {
         let c = |re: f64, im: f64| Complex64::new(re, im);
@@ -1882,13 +1884,14 @@ mod tests {
         let b = [c(1.0, 0.0), c(0.0, 1.0), c(2.0, -1.0)];
         let (mut a1, mut b1) = (a, b);
         assert!(lu_solve_in_place(&mut a1, 3, &mut b1));
-        for tiny in [1e-300, 1e300] {
+        for tiny in [1e-300, 1e300, 1e-310] {
             let (mut a2, mut b2) = (a, b);
             (3..6).for_each(|j| a2[j] *= tiny);
             b2[1] *= tiny;
             assert!(lu_solve_in_place(&mut a2, 3, &mut b2), "row scaled by {tiny}");
+            let tol = if tiny < 1e-307 { 1e-11 } else { 1e-14 };
             for (x, y) in b1.iter().zip(&b2) {
-                assert!((x - y).norm() <= 1e-14 * x.norm().max(1.0), "{x} vs {y} (row scaled by {tiny})");
+                assert!((x - y).norm() <= tol * x.norm().max(1.0), "{x} vs {y} (row scaled by {tiny})");
             }
         }
     }
