@@ -373,6 +373,10 @@ fn finite_costs(mut cost: Vec<f64>) -> Vec<f64> {
 /// `Z⁻¹A` of a point's system and its eigenvalues.
 type Solved = (Mat<f64>, Vec<c64>);
 
+/// A point solved ahead, beside another solve: its parameter, its flight condition and
+/// the solve's result.
+type Ahead = (f64, FlightCondition, Result<Solved, SearchError>);
+
 /// `Z⁻¹A` of a system and its eigenvalues ([`Tracker::values`] without the count).
 fn system_values(sys: &StateSpace) -> Result<Solved, SearchError> {
     let s = state_matrix(&sys.Z, &sys.A);
@@ -643,13 +647,13 @@ pub fn flutter_search_with_progress<F: SystemFamily + ?Sized>(
     // thread to spare (used, and counted, only if the lead-in takes that step).
     let q_start = sweep.flight(lo)?.q;
     let lead_in = (q_start > 0.0 && !family.has_feedback() && threads_to_spare())
-        .then(|| FlightCondition::new(q_start, v0).ok().and_then(|f| family.system(f).ok()))
+        .then(|| FlightCondition::new(q_start, v0).ok().and_then(|f| Some((f, family.system(f).ok()?))))
         .flatten();
     tracker.eigen_solves += 1;
     let (roots0, lead_in) = match &lead_in {
-        Some(sys) => {
+        Some((f, sys)) => {
             let (roots0, solved) = rayon::join(|| eigen(&matrix0, Vectors::Right), || system_values(sys));
-            (roots0, Some((q_start, solved)))
+            (roots0, Some((q_start, *f, solved)))
         }
         None => (eigen(&matrix0, Vectors::Right), None),
     };
@@ -837,8 +841,8 @@ pub fn flutter_search_with_progress<F: SystemFamily + ?Sized>(
 
 /// Advances `state` along `path` (parameter → flight condition and system) to `end`, calling `record` at each accepted
 /// point. `truncated` (when `Some`) receives whether `max_points` stopped the sweep.
-/// `ahead`: a point already solved beside another solve (its parameter and result), used
-/// if the leg's first step reaches it.
+/// `ahead`: a point already solved beside another solve, used if the leg's first step
+/// reaches it.
 #[allow(clippy::too_many_arguments)] // one leg of the sweep: the tracker's state and the leg's ends, passed apart
 fn advance<F: SystemFamily + ?Sized>(
     tracker: &mut Tracker<'_, F>,
@@ -849,7 +853,7 @@ fn advance<F: SystemFamily + ?Sized>(
     leg: Leg,
     record: &mut dyn FnMut(&State),
     truncated: &mut Option<bool>,
-    ahead: Option<(f64, Result<Solved, SearchError>)>,
+    ahead: Option<Ahead>,
 ) -> Result<(), SearchError> {
     let settings = tracker.settings;
     let start = state.p;
@@ -885,22 +889,25 @@ fn advance<F: SystemFamily + ?Sized>(
         }
         let step = h.min(end - state.p);
         let p_new = reach(state.p, h);
-        let (flight, sys) = path(p_new)?;
-        let solved = match ahead.take() {
-            Some((p, solved)) if p == p_new => solved,
+        // A point solved ahead comes with its flight condition: its system, assembled for
+        // that solve, is not assembled again.
+        let (flight, solved) = match ahead.take() {
+            Some((p, flight, solved)) if p == p_new => (flight, solved),
             _ => {
+                let (flight, sys) = path(p_new)?;
                 let p_ahead = reach(p_new, (step * 1.5).min(h_max));
                 let next = (matches!(leg, Leg::Sweep) && p_ahead > p_new && threads_to_spare())
                     .then(|| path(p_ahead))
                     .and_then(Result::ok);
-                match next {
-                    Some((_, next_sys)) => {
+                let solved = match next {
+                    Some((next_flight, next_sys)) => {
                         let (solved, solved_ahead) = rayon::join(|| system_values(&sys), || system_values(&next_sys));
-                        ahead = Some((p_ahead, solved_ahead));
+                        ahead = Some((p_ahead, next_flight, solved_ahead));
                         solved
                     }
                     None => system_values(&sys),
-                }
+                };
+                (flight, solved)
             }
         };
         tracker.eigen_solves += 1;
