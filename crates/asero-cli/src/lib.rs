@@ -12,8 +12,11 @@
 //! // The report of `asero study fixtures/goland.ron --density 0.002378 --v-min 100 --v-max 700`.
 //! let args: Vec<String> =
 //!     ["fixtures/goland.ron", "--density", "0.002378", "--v-min", "100", "--v-max", "700"].map(String::from).into();
-//! let report = asero_cli::study_report(&args, Some(1)).unwrap();
-//! println!("{}", report["full"]["open_loop"]["q"]);
+//! let run = asero_cli::study_report(&args, Some(1)).unwrap();
+//! println!("{}", run.report["full"]["open_loop"]["q"]);
+//! for line in &run.lines {
+//!     eprintln!("{line}"); // the notes and warnings the command would print
+//! }
 //! ```
 
 mod acquire;
@@ -236,12 +239,24 @@ pub fn k_warnings(model: &asero_model::Model, r: &asero_flutter::kmethod::KResul
     flutter_cmd::FlutterReport::k(r, model).json_warnings()
 }
 
+/// What [`study_report`] returns: the report of `asero study --json` and the lines the
+/// command writes to stderr for it, in its order (its notes and warnings).
+#[derive(Debug)]
+pub struct StudyRun {
+    /// The report (docs/study-format.md).
+    pub report: serde_json::Value,
+    /// The notes and warnings, `note: …` and `warning: …`, as the command prints them.
+    pub lines: Vec<String>,
+}
+
 /// The report of `asero study ARGS --json` as a JSON value (docs/study-format.md), without
-/// printing it: `args` are the arguments after `study`; notes and warnings go to stderr as
-/// the command writes them, progress reports never. The cases run on a pool of `jobs`
-/// threads (`None`: one per core; `Some(n)` within `--jobs`'s `1..=MAX_JOBS`, [`parse_jobs`])
-/// made for this call. An error is the command's message (argument errors in clap's words).
-pub fn study_report(args: &[String], jobs: Option<usize>) -> std::result::Result<serde_json::Value, String> {
+/// printing it: `args` are the arguments after `study`; the notes and warnings the command
+/// writes to stderr are returned with it instead ([`StudyRun::lines`]), progress reports are
+/// never made. The cases run on a pool of `jobs` threads (`None`: one per core; `Some(n)`
+/// within `--jobs`'s `1..=MAX_JOBS`, [`parse_jobs`]) made for this call. An error is the
+/// command's message (argument errors in clap's words); the lines written before it go to
+/// stderr.
+pub fn study_report(args: &[String], jobs: Option<usize>) -> std::result::Result<StudyRun, String> {
     if let Some(n) = jobs {
         limits::jobs(&n.to_string()).map_err(|e| format!("jobs: {e}"))?;
     }
@@ -252,7 +267,15 @@ pub fn study_report(args: &[String], jobs: Option<usize>) -> std::result::Result
         return Err("--json: the report is returned, not printed".into());
     }
     progress::init(true);
-    parallel::in_pool(jobs, || study::study_report(&study_args))
-        .and_then(|r| Ok(serde_json::to_value(r)?))
-        .map_err(|e| format!("{e:#}"))
+    let run = parallel::in_pool(jobs, || {
+        let (report, captured) = terminal::capture(|| study::study_report(&study_args));
+        match report {
+            Ok(report) => Ok(StudyRun { report: serde_json::to_value(report)?, lines: captured.stderr_lines() }),
+            Err(e) => {
+                captured.replay()?;
+                Err(e)
+            }
+        }
+    });
+    run.map_err(|e| format!("{e:#}"))
 }

@@ -65,6 +65,13 @@ impl Captured {
         }
     }
 
+    /// The lines captured for stderr, in order, without their newlines (the warnings and
+    /// notes of a study that the Python module returns instead of printing).
+    pub fn stderr_lines(&self) -> Vec<String> {
+        let err: Vec<u8> = self.writes.iter().filter(|(s, _)| *s == Stream::Err).flat_map(|(_, b)| b.clone()).collect();
+        String::from_utf8_lossy(&err).lines().map(str::to_string).collect()
+    }
+
     /// What was captured for stdout, as text (tests).
     #[cfg(test)]
     pub fn stdout_text(&self) -> String {
@@ -171,6 +178,8 @@ mod prefix_tests {
             super::errln("warning: one\nsecond line").unwrap();
             super::errln("note: two").unwrap();
         });
+        // The lines as written (a write of two lines is two), stdout's left out.
+        assert_eq!(c.stderr_lines(), ["warning: one", "second line", "note: two"]);
         c.prefix_stderr_lines("a.ron: ");
         let err: Vec<u8> =
             c.writes.iter().filter(|(s, _)| *s == super::Stream::Err).flat_map(|(_, b)| b.clone()).collect();

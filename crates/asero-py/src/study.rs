@@ -38,7 +38,8 @@ fn whole(py: Python<'_>, x: &Bound<'_, PyAny>, name: &str) -> PyResult<String> {
 /// (a flat list, row by row, for the closed loop), `lags` (the fit's), `repetitions` (Table
 /// 3's timing; `None`: the command's 200), `pk_check`, and `jobs` (threads for the cases;
 /// `None`: one per core).
-/// Notes and warnings go to stderr as the command writes them; errors raise
+/// The dict's `warnings` lists the notes and warnings the command writes to stderr, in its
+/// order (each `warning: ` line also issued as an `asero.AseroWarning`); errors raise
 /// `asero.StudyError` with the command's message.
 #[pyfunction]
 #[pyo3(signature = (model = None, *, density = None, v_max = None, v_min = None, velocity = None, q_max = None,
@@ -104,7 +105,14 @@ pub fn study<'py>(
     };
     let report = py.detach(|| asero_cli::study_report(&args, jobs));
     match report {
-        Ok(v) => crate::convert::json(py, &v),
+        Ok(run) => {
+            let out = crate::convert::json(py, &run.report)?;
+            // The command's notes and warnings, in its order, as `asero.flutter` lists its
+            // own (those that start `warning: ` are also issued as `AseroWarning`s).
+            out.cast::<pyo3::types::PyDict>()?.set_item("warnings", &run.lines)?;
+            crate::errors::warn_all(py, &run.lines)?;
+            Ok(out)
+        }
         // An argument the command refused (`--lags: why`): named as this function's
         // keyword, and no file's fault.
         Err(message) if message.starts_with("--") => {

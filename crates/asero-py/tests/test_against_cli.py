@@ -215,18 +215,34 @@ def _without_timing(report):
     return report
 
 
-def test_study_matches_cli(cli, fixtures):
-    # The Goland wing with special constraints (the study's two halves), 4 lags to keep it
-    # quick: the same command, so every figure but the measured times is equal.
+def test_study_matches_cli(fixtures):
+    """The Goland wing with special constraints (the study's two halves), 4 lags to keep it
+    quick: the same command, so every figure but the measured times is equal, and
+    `warnings` lists the command's stderr lines (the fits' notes, the gust left out, the p-k
+    check's warning, the cases unstable beyond the table), the warning also issued as an
+    AseroWarning."""
     args = dict(density=0.002378, v_min=100.0, v_max=700.0, eliminate_up_to=2, lags=4, repetitions=1)
     flags = ["--density", "0.002378", "--v-min", "100", "--v-max", "700", "--eliminate-up-to", "2", "--lags", "4",
              "--repetitions", "1"]
-    mine = asero.study(fixtures / "goland.ron", constraints="special", **args)
-    theirs = cli("study", fixtures / "goland.ron", *flags, "--constraints", "special", "--json")
+    path = fixtures / "goland.ron"
+    done = subprocess.run([str(cli_path()), "--quiet", "study", str(path), *flags, "--constraints", "special", "--json"],
+                          capture_output=True, text=True, check=True)
+    theirs = json.loads(done.stdout)
+    with pytest.warns(asero.AseroWarning) as record:
+        mine = asero.study(path, constraints="special", **args)
+    lines = done.stderr.splitlines()
+    assert mine.pop("warnings") == lines
+    assert any(line.startswith("note: ") for line in lines)
+    warned = [line.removeprefix("warning: ") for line in lines if line.startswith("warning: ")]
+    assert [str(w.message) for w in record] == warned and len(warned) == 1
     assert _without_timing(mine) == _without_timing(theirs)
     assert len(mine["special_reductions"]["per_eliminated"]) == 2
-    # One thread gives the same report (the cases are independent).
-    assert _without_timing(asero.study(fixtures / "goland.ron", constraints="special", jobs=1, **args)) == _without_timing(theirs)
+    # One thread gives the same report and lines (the cases are independent; their lines
+    # are kept in the cases' order).
+    with pytest.warns(asero.AseroWarning):
+        serial = asero.study(path, constraints="special", jobs=1, **args)
+    assert serial.pop("warnings") == lines
+    assert _without_timing(serial) == _without_timing(theirs)
 
 
 def test_study_errors_are_the_commands():

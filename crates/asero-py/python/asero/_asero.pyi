@@ -173,5 +173,6 @@ def study(
     jobs: Optional[int] = None,
 ) -> dict[str, Any]:
     """The report of `asero study --json` (docs/study-format.md) for a model file, or the
-    default fighter wing with `model=None`; errors raise `StudyError`."""
+    default fighter wing with `model=None`, with `warnings`: the command's stderr lines
+    (each `warning: ` line also issued as an `AseroWarning`); errors raise `StudyError`."""
     ...
