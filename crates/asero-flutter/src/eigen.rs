@@ -137,6 +137,13 @@ impl Roots {
 /// this function at 38 states), by faer beyond. A singular `M̄_s` gives non-finite
 /// entries, which [`eigen`] reports ([`EigenError::NonFinite`]).
 pub fn state_matrix(z: &Mat<f64>, a: &Mat<f64>) -> Mat<f64> {
+    solved_state_matrix(z, a).into_owned()
+}
+
+/// [`state_matrix`], borrowing `a` itself when `Z = I` (a reduced or user-built model
+/// with an identity `Z`, the benches' synthetic systems: no copy of `A`).
+fn solved_state_matrix<'a>(z: &Mat<f64>, a: &'a Mat<f64>) -> std::borrow::Cow<'a, Mat<f64>> {
+    use std::borrow::Cow;
     let n = z.nrows();
     assert!(z.ncols() == n && a.nrows() == n && a.ncols() == n, "state_matrix: shapes");
     // Rows that are not identity rows, found column by column (contiguous in faer).
@@ -148,11 +155,11 @@ pub fn state_matrix(z: &Mat<f64>, a: &Mat<f64>) -> Mat<f64> {
     }
     let others: Vec<usize> = (0..n).filter(|&i| other[i]).collect();
     if others.is_empty() {
-        return a.clone();
+        return Cow::Borrowed(a);
     }
     let coupled = (0..n).filter(|&j| !other[j]).any(|j| others.iter().any(|&i| z[(i, j)] != 0.0));
     if coupled {
-        return z.partial_piv_lu().solve(a);
+        return Cow::Owned(z.partial_piv_lu().solve(a));
     }
     // Z = [I 0; 0 Z_SS] up to a permutation: solve only the S rows.
     let m = others.len();
@@ -166,9 +173,9 @@ pub fn state_matrix(z: &Mat<f64>, a: &Mat<f64>) -> Mat<f64> {
                 out[(i, j)] = x[(r, j)];
             }
         }
-        return out;
+        return Cow::Owned(out);
     }
-    let mut lu: Vec<f64> = (0..m * m).map(|k| z[(others[k / m], others[k % m])]).collect();
+    let mut lu: Vec<f64> = others.iter().flat_map(|&i| others.iter().map(move |&j| z[(i, j)])).collect();
     let mut x: Vec<f64> = vec![0.0; m * n];
     for j in 0..n {
         let col = a.col(j);
@@ -183,7 +190,7 @@ pub fn state_matrix(z: &Mat<f64>, a: &Mat<f64>) -> Mat<f64> {
             col[i] = x[r * n + j];
         }
     }
-    out
+    Cow::Owned(out)
 }
 
 /// The largest `M̄_s` (rows) that [`state_matrix`] factors with its own unblocked
@@ -196,6 +203,19 @@ pub const SMALL_SOLVE_MAX_M: usize = 64;
 /// Gaussian elimination with partial pivoting (row exchanges applied to `x` as they are
 /// made), then back substitution; every inner loop runs along a row.
 fn small_lu_solve(lu: &mut [f64], m: usize, x: &mut [f64], k: usize) {
+    struct Op<'a>(&'a mut [f64], usize, &'a mut [f64], usize);
+    impl pulp::WithSimd for Op<'_> {
+        type Output = ();
+        #[inline(always)]
+        fn with_simd<S: pulp::Simd>(self, _: S) {
+            small_lu_solve_impl(self.0, self.1, self.2, self.3)
+        }
+    }
+    pulp::Arch::new().dispatch(Op(lu, m, x, k))
+}
+
+#[inline(always)]
+fn small_lu_solve_impl(lu: &mut [f64], m: usize, x: &mut [f64], k: usize) {
     assert!(lu.len() == m * m && x.len() == m * k, "small_lu_solve: shapes");
     for c in 0..m {
         let pivot = (c..m).max_by(|&i, &j| lu[i * m + c].abs().total_cmp(&lu[j * m + c].abs())).unwrap_or(c);
@@ -243,27 +263,81 @@ fn small_lu_solve(lu: &mut [f64], m: usize, x: &mut [f64], k: usize) {
 }
 
 /// LAPACK `gebal` scaling (job 'S'): returns the balanced matrix `D⁻¹ A D` and `diag(D)`
-/// (powers of two). Rows/columns with zero off-diagonal norm are left alone.
+/// (powers of two). Rows/columns with zero off-diagonal norm are left alone. The scaling
+/// is [`balancing`]'s.
+pub fn balance(a: &Mat<f64>) -> (Mat<f64>, Vec<f64>) {
+    let d = balancing(a);
+    (Mat::from_fn(a.nrows(), a.ncols(), |i, j| scaled_entry(a[(i, j)], d[j], 1.0 / d[i])), d)
+}
+
+/// `diag(D)` of LAPACK's `gebal` scaling (job 'S', Parlett & Reinsch's 1-norm sweeps):
+/// each index in turn, its column's and its row's off-diagonal 1-norms `c`, `r` of the
+/// scaled matrix are brought within a factor of two of each other by a power of two `f`,
+/// kept if `c + r` falls below 0.95 of its value; sweeps until none is kept.
 ///
 /// Bounded like LAPACK's (`dgebal` stops scaling where a factor or a norm would leave
 /// `[SFMIN, SFMAX]`): a row or column whose norm is not finite is left alone, and the
 /// factor of one step stays within `2^±`[`MAX_SCALE_EXPONENT`], so the loop ends on any
 /// input, infinities included (it did not before: an overflowing norm doubled for ever).
-pub fn balance(a: &Mat<f64>) -> (Mat<f64>, Vec<f64>) {
+///
+/// The scaled matrix is never formed during the sweeps: `|D⁻¹AD|ᵢⱼ = |aᵢⱼ| dⱼ / dᵢ`
+/// exactly (powers of two), and a sum of terms scaled by a common power of two is the
+/// scaled sum, so `c = dᵢ Σⱼ |aⱼᵢ| / dⱼ` runs down a column of `a` and `r = (1/dᵢ) Σⱼ
+/// |aᵢⱼ| dⱼ` along a row of its row-major copy (a workspace kept by the thread), each in
+/// eight interleaved partial sums. Before, each kept step scaled a row and a column of a
+/// copy of `a`, and each row sum walked a row of the column-major matrix in one serial
+/// chain of additions. Measured interleaved in one process (medians of 60, with the
+/// scaled matrix formed): 0.86–1.14 against 0.39–0.53 ms at 300 states (four sweeps, 283
+/// kept steps), 1.8–2.5 against 0.81–0.95 ms at 416, 53 against 29 µs at 100
+/// (`benches/README.md`). The partial sums add in another order than the serial sums did,
+/// so a sum may differ in its last bit and a comparison exactly at a threshold could go
+/// the other way; checked against the code before by a temporary assertion over the tests
+/// of `asero-flutter`, `asero-cli`, `asero-reduce`, `asero-response` and `cargo xtask
+/// validate`, `D` was the same to the bit on every matrix, and so was `D⁻¹AD` except where
+/// the code before had flushed entries to zero through an intermediate underflow (the
+/// fighter wing at density 1e-300; here they are exact, [`scaled_entry`]).
+fn balancing(a: &Mat<f64>) -> Vec<f64> {
+    let n = a.nrows();
+    assert!(a.ncols() == n, "balancing: shapes");
+    let mut d = vec![1.0; n];
+    let mut dinv = vec![1.0; n];
+    with_workspace(&BALANCE_ROWS, n * n, |rows| {
+        for j in 0..n {
+            for (i, &x) in column(a, j).iter().enumerate() {
+                rows[i * n + j] = x;
+            }
+        }
+        balancing_sweeps(a.as_ref(), rows, &mut d, &mut dinv);
+    });
+    d
+}
+
+/// [`balancing`]'s sweeps on `a` and its row-major copy `rows`, under `pulp`'s runtime
+/// dispatch (AVX2 where the machine has it: the same arithmetic in the same order).
+fn balancing_sweeps(a: faer::MatRef<'_, f64>, rows: &[f64], d: &mut [f64], dinv: &mut [f64]) {
+    struct Op<'a>(faer::MatRef<'a, f64>, &'a [f64], &'a mut [f64], &'a mut [f64]);
+    impl pulp::WithSimd for Op<'_> {
+        type Output = ();
+        #[inline(always)]
+        fn with_simd<S: pulp::Simd>(self, _: S) {
+            let Op(a, rows, d, dinv) = self;
+            sweeps_impl(a, rows, d, dinv)
+        }
+    }
+    pulp::Arch::new().dispatch(Op(a, rows, d, dinv))
+}
+
+#[inline(always)]
+fn sweeps_impl(a: faer::MatRef<'_, f64>, rows: &[f64], d: &mut [f64], dinv: &mut [f64]) {
     const RADIX: f64 = 2.0;
     let n = a.nrows();
-    let mut b = a.clone();
-    let mut d = vec![1.0; n];
     for _sweep in 0..100 {
         let mut converged = true;
         for i in 0..n {
-            let (mut c, mut r) = (0.0f64, 0.0f64);
-            for j in 0..n {
-                if j != i {
-                    c += b[(j, i)].abs();
-                    r += b[(i, j)].abs();
-                }
-            }
+            let col = a.col(i).try_as_col_major().expect("faer's columns are contiguous").as_slice();
+            let row = &rows[i * n..(i + 1) * n];
+            let c = d[i] * (abs_scaled_sum(&col[..i], &dinv[..i]) + abs_scaled_sum(&col[i + 1..], &dinv[i + 1..]));
+            let r = dinv[i] * (abs_scaled_sum(&row[..i], &d[..i]) + abs_scaled_sum(&row[i + 1..], &d[i + 1..]));
             let s = c + r;
             if c == 0.0 || r == 0.0 || !s.is_finite() {
                 continue;
@@ -286,19 +360,30 @@ pub fn balance(a: &Mat<f64>) -> (Mat<f64>, Vec<f64>) {
             if cc + rr < 0.95 * s && (d[i] * f).is_normal() {
                 converged = false;
                 d[i] *= f;
-                for j in 0..n {
-                    b[(i, j)] /= f;
-                }
-                for j in 0..n {
-                    b[(j, i)] *= f;
-                }
+                dinv[i] = 1.0 / d[i];
             }
         }
         if converged {
             break;
         }
     }
-    (b, d)
+}
+
+/// `Σⱼ |xⱼ| sⱼ` in eight interleaved partial sums (one serial chain of additions was the
+/// balancing's bottleneck).
+#[inline(always)]
+fn abs_scaled_sum(x: &[f64], s: &[f64]) -> f64 {
+    assert!(x.len() == s.len(), "abs_scaled_sum: shapes");
+    let (xc, sc) = (x.chunks_exact(8), s.chunks_exact(8));
+    let (xr, sr) = (xc.remainder(), sc.remainder());
+    let mut acc = [0.0f64; 8];
+    for (x, s) in xc.zip(sc) {
+        for k in 0..8 {
+            acc[k] += x[k].abs() * s[k];
+        }
+    }
+    let tail: f64 = xr.iter().zip(sr).map(|(x, s)| x.abs() * s).sum();
+    ((acc[0] + acc[4]) + (acc[2] + acc[6])) + ((acc[1] + acc[5]) + (acc[3] + acc[7])) + tail
 }
 
 /// The largest power of two by which one balancing step scales a row (LAPACK's bound is
@@ -313,14 +398,16 @@ pub const MAX_SCALE_EXPONENT: i32 = 511;
 /// [`EigenError::NotConverged`]; neither panics.
 pub fn eigen(a: &Mat<f64>, vectors: Vectors) -> Result<Roots, EigenError> {
     let n = a.nrows();
-    check_finite(a)?;
+    let anrm = max_abs(a);
+    if !anrm.is_finite() {
+        check_finite(a)?;
+    }
     // LAPACK `dgeev`'s guard: a matrix whose largest entry is outside [SMLNUM, BIGNUM]
     // is scaled into it (by a power of two here, so exactly, but for entries that the
     // scaling takes below the smallest normal number, which are then negligible against
     // the largest), solved, and its eigenvalues scaled back; eigenvectors do not change.
     // Without it the QR iterations overflow on entries near 1e308 (faer 0.24's multishift
     // QR then panics on an out-of-bounds index).
-    let anrm = (0..n).flat_map(|j| a.col(j).iter().map(|x| x.abs())).fold(0.0f64, f64::max);
     let exponent = if anrm > 0.0 { anrm.log2().ceil() as i32 } else { 0 };
     let shift = if exponent > SCALE_MAX_EXPONENT {
         SCALE_MAX_EXPONENT - exponent
@@ -343,6 +430,37 @@ pub fn eigen(a: &Mat<f64>, vectors: Vectors) -> Result<Roots, EigenError> {
     Ok(roots)
 }
 
+/// Column `j` of `a` as a slice (faer's columns are contiguous; its column iterator is
+/// not a slice's, and slower).
+fn column(a: &Mat<f64>, j: usize) -> &[f64] {
+    a.col(j).try_as_col_major().expect("faer's columns are contiguous").as_slice()
+}
+
+/// The largest `|aᵢⱼ|`, or NaN if an entry is not finite (`x · 0` is NaN exactly for an
+/// infinite or NaN `x`): one pass in four interleaved lanes, where the finite check and
+/// the maximum were two serial passes (0.10–0.12 against 0.07–0.08 ms at 300 states).
+fn max_abs(a: &Mat<f64>) -> f64 {
+    let (mut big, mut poison) = ([0.0f64; 4], [0.0f64; 4]);
+    for j in 0..a.ncols() {
+        let chunks = column(a, j).chunks_exact(4);
+        let tail = chunks.remainder();
+        for x in chunks {
+            for k in 0..4 {
+                big[k] = big[k].max(x[k].abs());
+                poison[k] += x[k] * 0.0;
+            }
+        }
+        for &x in tail {
+            big[0] = big[0].max(x.abs());
+            poison[0] += x * 0.0;
+        }
+    }
+    if poison.iter().any(|p| p.is_nan()) {
+        return f64::NAN;
+    }
+    big.iter().fold(0.0, |m, &x| m.max(x))
+}
+
 /// The binary exponent beyond which [`eigen`] scales the matrix (LAPACK's `BIGNUM =
 /// ε / √SAFMIN` ≈ 2^459; the same bound below, `SMLNUM` ≈ 2^−459).
 const SCALE_MAX_EXPONENT: i32 = 459;
@@ -353,8 +471,8 @@ fn eigen_in_range(a: &Mat<f64>, vectors: Vectors) -> Result<Roots, EigenError> {
     if vectors == Vectors::None {
         return Ok(Roots { values: block_triangular_eigenvalues(a)?, right: None, left: None });
     }
-    let (b, d) = balance(a);
-    let (values, u) = faer_evd(&b, true)?;
+    let d = balancing(a);
+    let (values, u) = with_balanced(a, &d, |b| faer_evd(b, true))?;
     let u = u.expect("eigenvectors were asked for");
     // Back-transform v = D u and normalize.
     let mut v = Mat::<c64>::from_fn(n, n, |i, j| u[(i, j)] * d[i]);
@@ -385,8 +503,7 @@ fn block_triangular_eigenvalues(a: &Mat<f64>) -> Result<Vec<c64>, EigenError> {
     let n = a.nrows();
     let blocks = strongly_connected_components(a);
     if blocks.len() == 1 {
-        let (b, _) = balance(a);
-        return balanced_eigenvalues(&b);
+        return balanced_eigenvalues(a, &balancing(a));
     }
     let mut values = Vec::with_capacity(n);
     for block in blocks {
@@ -398,8 +515,7 @@ fn block_triangular_eigenvalues(a: &Mat<f64>) -> Result<Vec<c64>, EigenError> {
             }
             m => {
                 let sub = Mat::from_fn(m, m, |r, c| a[(block[r], block[c])]);
-                let (b, _) = balance(&sub);
-                values.extend(balanced_eigenvalues(&b)?);
+                values.extend(balanced_eigenvalues(&sub, &balancing(&sub))?);
             }
         }
     }
@@ -489,7 +605,9 @@ fn strongly_connected_components(a: &Mat<f64>) -> Vec<Vec<usize>> {
 /// double steps.
 pub const HQR_MAX_N: usize = 250;
 
-/// Eigenvalues of an already balanced matrix: the hand-written QR iteration up to
+/// Eigenvalues of `D⁻¹ a D`, `d` the diagonal of [`balancing`]'s `D` (the scaled matrix is
+/// formed where each solver wants it: row-major in the QR's workspace, column-major in a
+/// workspace of the thread for faer's): the hand-written QR iteration up to
 /// [`HQR_MAX_N`] states (module `hqr`, with an iteration limit; faer when it does not
 /// converge within the limit), faer beyond.
 ///
@@ -498,22 +616,22 @@ pub const HQR_MAX_N: usize = 250;
 /// `Schur::complex_eigenvalues`, which returns `NaN` imaginary parts for a 2×2 block whose
 /// discriminant rounds to a tiny negative number (met on the typical section with an
 /// actuator: a pair of nearly equal real roots).
-fn balanced_eigenvalues(b: &Mat<f64>) -> Result<Vec<c64>, EigenError> {
-    let n = b.nrows();
-    let faer_values = || faer_evd(b, false).map(|(values, _)| values);
+fn balanced_eigenvalues(a: &Mat<f64>, d: &[f64]) -> Result<Vec<c64>, EigenError> {
+    let n = a.nrows();
+    let faer_values = || with_balanced(a, d, |b| faer_evd(b, false)).map(|(values, _)| values);
     if n > HQR_MAX_N {
         return faer_values();
     }
     match eigenvalue_solver() {
         solver @ (SmallSolver::Hqr | SmallSolver::HouseholderHqr) => {
-            if let Some(values) = hqr_eigenvalues(b, solver == SmallSolver::Hqr) {
+            if let Some(values) = hqr_eigenvalues(a, d, solver == SmallSolver::Hqr) {
                 return Ok(values);
             }
             return faer_values();
         }
         SmallSolver::NalgebraSchur => {}
     }
-    let m = nalgebra::DMatrix::from_fn(n, n, |i, j| b[(i, j)]);
+    let m = nalgebra::DMatrix::from_fn(n, n, |i, j| scaled_entry(a[(i, j)], d[j], 1.0 / d[i]));
     // 30 QR sweeps per eigenvalue is LAPACK's `dhseqr` budget (ITMAX = 30 · max(10, n)).
     let Some(schur) = nalgebra::linalg::Schur::try_new(m, f64::EPSILON, 30 * n.max(10)) else {
         return faer_values();
@@ -579,7 +697,7 @@ fn faer_schur_defaults() -> faer::linalg::evd::SchurParams {
 /// and deflation windows of [`values_shift_count`] and [`vectors_shift_count`]: the eigenvalues and, with `vectors`, the right eigenvectors
 /// (a complex pair's from its real and imaginary columns, as faer's `Mat::eigen` forms
 /// them; normalized by the caller).
-fn faer_evd(b: &Mat<f64>, vectors: bool) -> Result<(Vec<c64>, Option<Mat<c64>>), EigenError> {
+fn faer_evd(b: faer::MatRef<'_, f64>, vectors: bool) -> Result<(Vec<c64>, Option<Mat<c64>>), EigenError> {
     use faer::dyn_stack::{MemBuffer, MemStack};
     use faer::linalg::evd::{self, ComputeEigenvectors, EvdParams};
     let n = b.nrows();
@@ -599,8 +717,7 @@ fn faer_evd(b: &Mat<f64>, vectors: bool) -> Result<(Vec<c64>, Option<Mat<c64>>),
     let mut s_im = faer::diag::Diag::<f64>::zeros(n);
     let mut u_real = vectors.then(|| Mat::<f64>::zeros(n, n));
     let u_out = u_real.as_mut().map(|u| u.as_mut());
-    let solve =
-        |stack: &mut MemStack| evd::evd_real(b.as_ref(), s_re.as_mut(), s_im.as_mut(), None, u_out, par, stack, params);
+    let solve = |stack: &mut MemStack| evd::evd_real(b, s_re.as_mut(), s_im.as_mut(), None, u_out, par, stack, params);
     // The workspace is reused on each thread: a fresh one of several MB is new memory to the
     // kernel at every solve (page faults, 3 % of a 416-state search). Beyond 64 MB, or if the
     // thread's workspace is in use, a fresh one.
@@ -642,6 +759,56 @@ fn faer_evd(b: &Mat<f64>, vectors: bool) -> Result<(Vec<c64>, Option<Mat<c64>>),
     Ok((values, u))
 }
 
+/// `f(D⁻¹ a D)`, `d` the diagonal of `D` (powers of two: [`scaled_entry`]), the scaled
+/// matrix formed in a workspace of the thread ([`with_workspace`]).
+fn with_balanced<R>(a: &Mat<f64>, d: &[f64], f: impl FnOnce(faer::MatRef<'_, f64>) -> R) -> R {
+    let n = a.nrows();
+    assert!(a.ncols() == n && d.len() == n, "with_balanced: shapes");
+    let dinv: Vec<f64> = d.iter().map(|d| 1.0 / d).collect();
+    with_workspace(&BALANCED, n * n, |b| {
+        for (j, bj) in b.chunks_exact_mut(n.max(1)).enumerate().take(n) {
+            for ((x, &aij), &di) in bj.iter_mut().zip(column(a, j)).zip(&dinv) {
+                *x = scaled_entry(aij, d[j], di);
+            }
+        }
+        f(faer::MatRef::from_column_major_slice(b, n, n))
+    })
+}
+
+/// `x dⱼ / dᵢ` for powers of two `dⱼ` and `dᵢ = 1 / dinv_i`: one multiplication by the
+/// factor `dⱼ / dᵢ`, exact where the factor is a normal number (the result is then the
+/// correctly rounded `x dⱼ / dᵢ`); two, in the order that keeps the intermediate within
+/// range, where the factor itself is not.
+#[inline(always)]
+fn scaled_entry(x: f64, dj: f64, dinv_i: f64) -> f64 {
+    let factor = dj * dinv_i;
+    if factor.is_normal() {
+        return x * factor;
+    }
+    let t = x * dj;
+    if t.is_normal() { t * dinv_i } else { x * dinv_i * dj }
+}
+
+/// `f` on a workspace of `len` entries (contents unspecified) kept by the thread in
+/// `cell`: a fresh large buffer at every solve is new memory to the kernel, whose page
+/// faults cost about as much as filling it. A fresh one where the kept one is in use, or
+/// for more than 64 MB (not kept).
+fn with_workspace<R>(
+    cell: &'static std::thread::LocalKey<std::cell::RefCell<Vec<f64>>>,
+    len: usize,
+    f: impl FnOnce(&mut [f64]) -> R,
+) -> R {
+    cell.with(|w| match w.try_borrow_mut() {
+        Ok(mut w) if len <= (64 << 20) / 8 => {
+            if w.len() < len {
+                w.resize(len, 0.0);
+            }
+            f(&mut w[..len])
+        }
+        _ => f(&mut vec![0.0; len]),
+    })
+}
+
 /// The eigenvalues-only solver of small matrices (up to [`HQR_MAX_N`] states).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum SmallSolver {
@@ -665,6 +832,10 @@ type HqrWork = (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>);
 thread_local! {
     /// The workspace of faer's eigen-solve ([`faer_evd`]), reused between calls on a thread.
     static EVD_SCRATCH: std::cell::RefCell<Vec<std::mem::MaybeUninit<u8>>> = const { std::cell::RefCell::new(Vec::new()) };
+    /// [`balancing`]'s row-major copy of the matrix.
+    static BALANCE_ROWS: std::cell::RefCell<Vec<f64>> = const { std::cell::RefCell::new(Vec::new()) };
+    /// [`with_balanced`]'s scaled matrix.
+    static BALANCED: std::cell::RefCell<Vec<f64>> = const { std::cell::RefCell::new(Vec::new()) };
     static SOLVER: std::cell::Cell<SmallSolver> = const { std::cell::Cell::new(SmallSolver::Hqr) };
     /// The Hessenberg matrix and the eigenvalue buffers, reused between calls on a thread
     /// (a locus solves thousands of same-sized problems).
@@ -682,23 +853,24 @@ fn eigenvalue_solver() -> SmallSolver {
     SOLVER.with(|s| s.get())
 }
 
-/// Eigenvalues of the balanced `b` by module `hqr`; `None` when the QR iteration does not
+/// Eigenvalues of `D⁻¹ a D` (`d`: the diagonal of `D`) by module `hqr`; `None` when the QR iteration does not
 /// converge (the caller falls back to faer). With `elimination`, the Hessenberg form is
 /// made by Gaussian elimination, and made again by Householder reflections when the
 /// elimination's growth exceeds [`crate::hqr::MAX_ELIMINATION_GROWTH`].
-fn hqr_eigenvalues(b: &Mat<f64>, elimination: bool) -> Option<Vec<c64>> {
-    let n = b.nrows();
+fn hqr_eigenvalues(a: &Mat<f64>, d: &[f64], elimination: bool) -> Option<Vec<c64>> {
+    let n = a.nrows();
     WORK.with(|w| {
         let (h, v, wr, wi, work) = &mut *w.borrow_mut();
         h.resize(n * n, 0.0);
         v.resize(2 * n, 0.0);
         wr.resize(n, 0.0);
         wi.resize(n, 0.0);
+        // The scaled matrix, row-major ([`scaled_entry`]).
+        let dinv: Vec<f64> = d.iter().map(|d| 1.0 / d).collect();
         let copy = |h: &mut [f64]| {
             for j in 0..n {
-                let col = b.col(j);
-                for i in 0..n {
-                    h[i * n + j] = col[i];
+                for (i, (&x, &di)) in column(a, j).iter().zip(&dinv).enumerate() {
+                    h[i * n + j] = scaled_entry(x, d[j], di);
                 }
             }
         };
@@ -736,9 +908,10 @@ fn block_eigenvalues(a: f64, b: f64, c: f64, d: f64) -> [c64; 2] {
     }
 }
 
-/// The roots of `Z ẋ = A x`.
+/// The roots of `Z ẋ = A x` (where `Z = I`, of `A` itself: no copy, 0.47–0.57 ms at 300
+/// states before).
 pub fn system_roots(z: &Mat<f64>, a: &Mat<f64>, vectors: Vectors) -> Result<Roots, EigenError> {
-    eigen(&state_matrix(z, a), vectors)
+    eigen(&solved_state_matrix(z, a), vectors)
 }
 
 #[cfg(test)]
@@ -760,6 +933,90 @@ mod tests {
             assert_eq!((values_shift_count(n, n), values_deflation_window(n, n)), own, "{n}");
             assert_eq!((vectors_shift_count(n, n), vectors_deflation_window(n, n)), own, "{n}");
         }
+    }
+
+    /// Parlett & Reinsch's sweeps as written before [`balancing`] (each kept step scales a
+    /// row and a column of a copy; serial sums over the scaled matrix): the reference.
+    fn serial_balance(a: &Mat<f64>) -> Vec<f64> {
+        let n = a.nrows();
+        let mut b = a.clone();
+        let mut d = vec![1.0; n];
+        for _sweep in 0..100 {
+            let mut converged = true;
+            for i in 0..n {
+                let (mut c, mut r) = (0.0f64, 0.0f64);
+                for j in (0..n).filter(|&j| j != i) {
+                    c += b[(j, i)].abs();
+                    r += b[(i, j)].abs();
+                }
+                let s = c + r;
+                if c == 0.0 || r == 0.0 || !s.is_finite() {
+                    continue;
+                }
+                let (mut f, mut cc, mut rr, mut steps) = (1.0f64, c, r, 0);
+                while cc < rr / 2.0 && steps < MAX_SCALE_EXPONENT {
+                    (cc, rr, f, steps) = (cc * 2.0, rr / 2.0, f * 2.0, steps + 1);
+                }
+                while cc >= rr * 2.0 && steps > -MAX_SCALE_EXPONENT {
+                    (cc, rr, f, steps) = (cc / 2.0, rr * 2.0, f / 2.0, steps - 1);
+                }
+                if cc + rr < 0.95 * s && (d[i] * f).is_normal() {
+                    converged = false;
+                    d[i] *= f;
+                    for j in 0..n {
+                        b[(i, j)] /= f;
+                        b[(j, i)] *= f;
+                    }
+                }
+            }
+            if converged {
+                break;
+            }
+        }
+        d
+    }
+
+    /// Badly scaled matrices (`aᵢⱼ = rᵢⱼ 10^(sᵢ − sⱼ)`, `s` up to ±6, a third of the entries
+    /// zero), of sizes that leave each tail of the eight-lane sums: [`balancing`] gives the
+    /// reference's `D` (its sums add in another order, so a tie at a threshold could differ in
+    /// principle: none here), `D⁻¹AD` is exact, and balancing it again keeps no step (the
+    /// sweeps' fixed point).
+    #[test]
+    fn balancing_matches_the_serial_sweeps() {
+        let mut seed = 0x2545f4914f6cdd1du64;
+        let mut rnd = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for n in [1usize, 2, 7, 8, 9, 37, 100] {
+            let scale: Vec<f64> = (0..n).map(|_| 12.0 * rnd() - 6.0).collect();
+            let a = Mat::from_fn(n, n, |i, j| {
+                let x = rnd();
+                if x < 1.0 / 3.0 { 0.0 } else { (2.0 * x - 1.0) * 10f64.powf(scale[i] - scale[j]) }
+            });
+            let (b, d) = balance(&a);
+            assert_eq!(d, serial_balance(&a), "n = {n}");
+            assert!(d.iter().any(|&d| d != 1.0) || n < 3, "n = {n}: nothing to balance");
+            for i in 0..n {
+                for j in 0..n {
+                    assert_eq!(b[(i, j)], a[(i, j)] * d[j] / d[i], "n = {n}, ({i}, {j})");
+                }
+            }
+            assert!(balancing(&b).iter().all(|&d| d == 1.0), "n = {n}: a second balancing keeps a step");
+        }
+    }
+
+    /// `x dⱼ / dᵢ` where the factor `dⱼ / dᵢ` leaves `f64`'s range (2^1200): exact, through
+    /// the intermediate that stays within range; zero stays zero.
+    #[test]
+    fn scaled_entries_are_exact_beyond_the_factor_range() {
+        let p = |e: i32| 2f64.powi(e);
+        assert_eq!(scaled_entry(1.5 * p(-700), p(1000), p(200)), 1.5 * p(500));
+        assert_eq!(scaled_entry(1.5 * p(700), p(-1000), p(-200)), 1.5 * p(-500));
+        assert_eq!(scaled_entry(-3.0, p(4), p(-2)), -12.0);
+        assert_eq!(scaled_entry(0.0, p(1000), p(200)), 0.0);
     }
 
     /// Eigenvalues are homogeneous, `λ(sB) = s λ(B)`: at scales near the ends of the `f64`
