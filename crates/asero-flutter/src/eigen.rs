@@ -980,7 +980,7 @@ mod tests {
     /// zero), of sizes that leave each tail of the eight-lane sums: [`balancing`] gives the
     /// reference's `D` (its sums add in another order, so a tie at a threshold could differ in
     /// principle: none here), `D⁻¹AD` is exact, and balancing it again keeps no step (the
-    /// sweeps' fixed point).
+    /// sweeps' fixed point); `Z = I` and the empty matrix solve.
     #[test]
     fn balancing_matches_the_serial_sweeps() {
         let mut seed = 0x2545f4914f6cdd1du64;
@@ -990,7 +990,7 @@ mod tests {
             seed ^= seed << 17;
             (seed >> 11) as f64 / (1u64 << 53) as f64
         };
-        for n in [1usize, 2, 7, 8, 9, 37, 100] {
+        for n in [0usize, 1, 2, 7, 8, 9, 37, 100] {
             let scale: Vec<f64> = (0..n).map(|_| 12.0 * rnd() - 6.0).collect();
             let a = Mat::from_fn(n, n, |i, j| {
                 let x = rnd();
@@ -1005,6 +1005,8 @@ mod tests {
                 }
             }
             assert!(balancing(&b).iter().all(|&d| d == 1.0), "n = {n}: a second balancing keeps a step");
+            let z = Mat::identity(n, n);
+            assert_eq!(system_roots(&z, &a, Vectors::None).unwrap().values.len(), n, "n = {n}");
         }
     }
 
