@@ -68,15 +68,18 @@ impl Captured {
     /// The lines captured for stderr, in order, without their newlines (the warnings and
     /// notes of a study that the Python module returns instead of printing).
     pub fn stderr_lines(&self) -> Vec<String> {
-        let err: Vec<u8> = self.writes.iter().filter(|(s, _)| *s == Stream::Err).flat_map(|(_, b)| b.clone()).collect();
-        String::from_utf8_lossy(&err).lines().map(str::to_string).collect()
+        String::from_utf8_lossy(&self.bytes(Stream::Err)).lines().map(str::to_string).collect()
     }
 
     /// What was captured for stdout, as text (tests).
     #[cfg(test)]
     pub fn stdout_text(&self) -> String {
-        let out: Vec<u8> = self.writes.iter().filter(|(s, _)| *s == Stream::Out).flat_map(|(_, b)| b.clone()).collect();
-        String::from_utf8_lossy(&out).into_owned()
+        String::from_utf8_lossy(&self.bytes(Stream::Out)).into_owned()
+    }
+
+    /// The bytes captured for `stream`, in order.
+    fn bytes(&self, stream: Stream) -> Vec<u8> {
+        self.writes.iter().filter(|(s, _)| *s == stream).flat_map(|(_, b)| b.iter().copied()).collect()
     }
 }
 
@@ -181,9 +184,10 @@ mod prefix_tests {
         // The lines as written (a write of two lines is two), stdout's left out.
         assert_eq!(c.stderr_lines(), ["warning: one", "second line", "note: two"]);
         c.prefix_stderr_lines("a.ron: ");
-        let err: Vec<u8> =
-            c.writes.iter().filter(|(s, _)| *s == super::Stream::Err).flat_map(|(_, b)| b.clone()).collect();
-        assert_eq!(String::from_utf8(err).unwrap(), "a.ron: warning: one\na.ron: second line\na.ron: note: two\n");
+        assert_eq!(
+            String::from_utf8(c.bytes(super::Stream::Err)).unwrap(),
+            "a.ron: warning: one\na.ron: second line\na.ron: note: two\n"
+        );
         assert_eq!(c.stdout_text(), "table\n");
     }
 }

@@ -307,15 +307,15 @@ fn balancing(a: &Mat<f64>) -> Vec<f64> {
                 rows[i * n + j] = x;
             }
         }
-        balancing_sweeps(a.as_ref(), rows, &mut d, &mut dinv);
+        balancing_sweeps(a, rows, &mut d, &mut dinv);
     });
     d
 }
 
 /// [`balancing`]'s sweeps on `a` and its row-major copy `rows`, under `pulp`'s runtime
 /// dispatch (AVX2 where the machine has it: the same arithmetic in the same order).
-fn balancing_sweeps(a: faer::MatRef<'_, f64>, rows: &[f64], d: &mut [f64], dinv: &mut [f64]) {
-    struct Op<'a>(faer::MatRef<'a, f64>, &'a [f64], &'a mut [f64], &'a mut [f64]);
+fn balancing_sweeps(a: &Mat<f64>, rows: &[f64], d: &mut [f64], dinv: &mut [f64]) {
+    struct Op<'a>(&'a Mat<f64>, &'a [f64], &'a mut [f64], &'a mut [f64]);
     impl pulp::WithSimd for Op<'_> {
         type Output = ();
         #[inline(always)]
@@ -328,13 +328,13 @@ fn balancing_sweeps(a: faer::MatRef<'_, f64>, rows: &[f64], d: &mut [f64], dinv:
 }
 
 #[inline(always)]
-fn sweeps_impl(a: faer::MatRef<'_, f64>, rows: &[f64], d: &mut [f64], dinv: &mut [f64]) {
+fn sweeps_impl(a: &Mat<f64>, rows: &[f64], d: &mut [f64], dinv: &mut [f64]) {
     const RADIX: f64 = 2.0;
     let n = a.nrows();
     for _sweep in 0..100 {
         let mut converged = true;
         for i in 0..n {
-            let col = a.col(i).try_as_col_major().expect("faer's columns are contiguous").as_slice();
+            let col = column(a, i);
             let row = &rows[i * n..(i + 1) * n];
             let c = d[i] * (abs_scaled_sum(&col[..i], &dinv[..i]) + abs_scaled_sum(&col[i + 1..], &dinv[i + 1..]));
             let r = dinv[i] * (abs_scaled_sum(&row[..i], &d[..i]) + abs_scaled_sum(&row[i + 1..], &d[i + 1..]));
