@@ -107,20 +107,26 @@ impl Roots {
     /// backward-stable solver gives a small multiple of machine epsilon.
     ///
     /// Computed on request (it was computed with every eigen-solve with vectors before, and
-    /// read by no caller but the tests): the product `A V` is a complex `n³` product,
-    /// measured at 300 states as about a quarter of the solve with vectors (36.8 → 26.6–28.9
-    /// ms without it).
+    /// read by no caller but the tests): the product `A V` is an `n³` product (two real
+    /// ones, `A Re V` and `A Im V`), measured at 300 states, as one complex product, at about
+    /// a quarter of the solve with vectors (36.8 → 26.6–28.9 ms without it). Also
+    /// [`eigenvector`]'s acceptance test, on one vector.
     pub fn residual(&self, a: &Mat<f64>) -> Option<f64> {
         let v = self.right.as_ref()?;
         let n = a.nrows();
         assert!(a.ncols() == n && v.nrows() == n && v.ncols() == self.values.len(), "residual: shapes");
-        let ac = Mat::<c64>::from_fn(n, n, |i, j| c64::new(a[(i, j)], 0.0));
-        let av = &ac * v;
+        // `A V` as the real products `A Re V` and `A Im V` (no complex copy of `A`).
+        let k = v.ncols();
+        let av_re = a * Mat::<f64>::from_fn(n, k, |i, j| v[(i, j)].re);
+        let av_im = a * Mat::<f64>::from_fn(n, k, |i, j| v[(i, j)].im);
         let anorm = a.norm_l2().max(f64::MIN_POSITIVE);
-        let residual = (0..v.ncols())
+        let residual = (0..k)
             .map(|j| {
                 let vnorm = (0..n).map(|i| v[(i, j)].norm_sqr()).sum::<f64>().sqrt();
-                (0..n).map(|i| (av[(i, j)] - self.values[j] * v[(i, j)]).norm_sqr()).sum::<f64>().sqrt()
+                (0..n)
+                    .map(|i| (c64::new(av_re[(i, j)], av_im[(i, j)]) - self.values[j] * v[(i, j)]).norm_sqr())
+                    .sum::<f64>()
+                    .sqrt()
                     / (anorm * vnorm.max(f64::MIN_POSITIVE))
             })
             .fold(0.0, f64::max);
@@ -428,6 +434,52 @@ pub fn eigen(a: &Mat<f64>, vectors: Vectors) -> Result<Roots, EigenError> {
         return Err(EigenError::Overflow { n });
     }
     Ok(roots)
+}
+
+/// The unit right eigenvector of `a` for its eigenvalue `lambda` (as a solve of `a` gave
+/// it), by inverse iteration: one complex LU of `a − μI` and two solves from a fixed start
+/// vector (LAPACK's `dhsein` does the same on the Hessenberg form), `μ = λ`, or, where
+/// that LU is singular to the last bit (an eigenvalue that is an entry of a triangular
+/// block, exact), `λ` moved by `2⁻⁴⁰` of `max(|λ|, max |aᵢⱼ|)`. After two solves the
+/// eigenvector's share has grown over any other by `(gap / |λ − μ|)²`, where `gap` is the
+/// distance to the next eigenvalue: to round-off unless the two nearly coincide, as at a
+/// coalescence, where every solver's eigenvectors are ill-determined.
+///
+/// `None` where the residual `‖a x − λ x‖` ([`Roots::residual`]) exceeds `1e-8 ‖a‖_F` (a backward-stable pair
+/// has a few ulps of it; the `2⁻⁴⁰` shift adds `1e-12`): `lambda` no eigenvalue of `a`, or
+/// a non-finite result. Each costs `(8/3) n³` flops: at 416 states 4.6 ms, against 60 ms
+/// for all `n` vectors by [`eigen`].
+pub fn eigenvector(a: &Mat<f64>, lambda: c64) -> Option<Vec<c64>> {
+    let n = a.nrows();
+    assert_eq!(a.ncols(), n, "eigenvector: a square matrix");
+    if n == 0 || !(lambda.re.is_finite() && lambda.im.is_finite()) {
+        return None;
+    }
+    let size = lambda.norm().max(max_abs(a));
+    // A fixed start with no special direction: the iteration, and so its result, is the
+    // same on every thread and every run.
+    let start = Mat::<c64>::from_fn(n, 1, |r, _| {
+        let t = r as f64;
+        c64::new(1.0 + 0.5 * (t * 0.618_033_988_749_895).fract(), (t * std::f64::consts::SQRT_2).fract() - 0.5)
+    });
+    let unit = |mut x: Mat<c64>| {
+        let norm = x.norm_l2();
+        (norm.is_finite() && norm > 0.0).then(|| {
+            x *= faer::Scale(c64::new(1.0 / norm, 0.0));
+            x
+        })
+    };
+    for shift in [0.0, size * 2f64.powi(-40)] {
+        let mu = lambda + c64::new(shift, 0.0);
+        let shifted =
+            Mat::<c64>::from_fn(n, n, |r, c| c64::new(a[(r, c)], 0.0) - if r == c { mu } else { c64::new(0.0, 0.0) });
+        let lu = shifted.partial_piv_lu();
+        let Some(x) = unit(lu.solve(&start)).and_then(|x| unit(lu.solve(&x))) else { continue };
+        let pair = Roots { values: vec![lambda], right: Some(x), left: None };
+        let residual = pair.residual(a).expect("a vector");
+        return (residual <= 1e-8).then(|| pair.right.expect("a vector").col(0).iter().copied().collect());
+    }
+    None
 }
 
 /// Column `j` of `a` as a slice (faer's columns are contiguous; its column iterator is

@@ -3,14 +3,19 @@
 //!
 //! **Tracking.** Every one of the `n` roots is followed by continuity from `q = 0`, where
 //! it is labelled by its origin ([`label_roots`]). Between two parameter values the roots
-//! are matched by an optimal assignment (the Jonker–Volgenant solver of the `lsap` crate,
-//! SciPy's `linear_sum_assignment`) on the distance to the *predicted* root (secant
-//! extrapolation of each branch); a step needs only the eigenvalues (the cheap solve). A
+//! are matched by an optimal assignment on the distance to the *predicted* root (secant
+//! extrapolation of each branch): each root's nearest, where those are distinct and
+//! clearly nearest (then they are the optimum), otherwise the Jonker–Volgenant solver of
+//! the `lsap` crate (SciPy's `linear_sum_assignment`); a step needs only the eigenvalues
+//! (the cheap solve). A
 //! match is *ambiguous* when a branch's nearest competitor lies less than twice as far as
-//! its match; then the eigenvectors decide: both points' right eigenvectors are computed
-//! and the assignment is redone on `distance + (1 − |vᵢᴴ uⱼ|)`; it is accepted when each
-//! ambiguous branch's match correlates strongly (≥ 0.9) with its previous eigenvector and
-//! every competitor weakly (≤ 0.5). Otherwise — or when a root moved further than
+//! its match; then the eigenvectors decide: the right eigenvectors of the roots concerned
+//! (the ambiguous branches' matches and competitors) are computed at both points, by
+//! inverse iteration on the eigenvalues already found ([`crate::eigen::eigenvector`]:
+//! one complex LU each, a tenth of a solve for all `n` vectors at 416 states), and the
+//! assignment of those branches is redone on `distance + (1 − |vᵢᴴ uⱼ|)`; it is accepted
+//! when each ambiguous branch's match correlates strongly (≥ 0.9) with its previous
+//! eigenvector and every competitor weakly (≤ 0.5). Otherwise — or when a root moved further than
 //! [`LocusSettings::max_relative_change`] from its prediction — the step is halved; steps
 //! grow again when roots move little. A step forced at the minimum size is counted in the
 //! status. (Eigenvectors of nearly repeated roots, such as Roger's repeated lags, rotate
@@ -44,7 +49,7 @@
 //! as flutter: the rational fit extrapolates there (a poorly fitted high mode may look
 //! unstable at every speed).
 
-use crate::eigen::{Roots, Vectors, eigen, state_matrix};
+use crate::eigen::{Roots, Vectors, eigen, eigenvector, state_matrix};
 use crate::error::SearchError;
 use crate::root1d::{Solution, brent};
 use crate::sweep::Sweep;
@@ -54,6 +59,7 @@ use asero_statespace::{BlockKind, FlightCondition, StateSpace, SystemFamily};
 use faer::linalg::solvers::Solve;
 use faer::{Mat, c64};
 use serde::{Deserialize, Serialize};
+use std::collections::{BTreeMap, BTreeSet};
 
 /// Settings of the sweep, tracking and refinement.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -159,7 +165,9 @@ impl From<FlightCondition> for LocusPoint {
 /// [`SearchDiagnostics::status`], is [`FlutterSearch::status`].
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SearchDiagnostics {
-    /// Eigenvalue problems solved (sweep and refinement).
+    /// Dense eigenvalue problems solved (sweep and refinement; the eigenvectors an
+    /// ambiguous step takes by inverse iteration are not counted, a solve for all of them
+    /// where inverse iteration does not serve is).
     pub eigen_solves: usize,
     /// Steps accepted at the minimum step size although ambiguous.
     pub forced_steps: usize,
@@ -345,8 +353,8 @@ struct State {
     /// `Z⁻¹A` at this point (kept so that eigenvectors can be computed when a later step
     /// needs them, without assembling again).
     matrix: Mat<f64>,
-    /// Right eigenvectors in branch order, once computed.
-    vectors: Option<Mat<c64>>,
+    /// Unit right eigenvectors of some branches, once computed.
+    vectors: SomeVectors,
 }
 
 struct Tracker<'a, F: SystemFamily + ?Sized> {
@@ -368,6 +376,86 @@ fn finite_costs(mut cost: Vec<f64>) -> Vec<f64> {
         }
     }
     cost
+}
+
+/// How far below every other cost of its row a row's least cost must lie for the
+/// assignment to be taken from the row minima (`row_minima`): `1e-9` in the costs' units
+/// (distances relative to a root's scale, plus `1 − |vᵢᴴ uⱼ|` where the eigenvectors
+/// decide). That is far above the general solver's own round-off on such costs (`n` ulps
+/// of the largest potential it forms: `1e-13` at 416 states for costs up to `1e3`), so
+/// that where the margin holds both give the same assignment, and below any difference
+/// that decides a match (roots within `1e-7` of each other count as the same root).
+const ASSIGNMENT_MARGIN: f64 = 1e-9;
+
+/// The assignment of each row `i < n` to its nearest column, where that is the optimal
+/// assignment of the `n × n` costs `cost(i, j)`; `None` where it may not be. `key(i, j)`
+/// orders a row's columns as its costs do (the costs themselves, or the squared distances
+/// of which they are an increasing function).
+///
+/// Where each row's least cost lies in a column of its own, more than
+/// [`ASSIGNMENT_MARGIN`] below the row's other costs, those columns are the assignment:
+/// the sum of the row minima bounds every assignment's cost from below, and any other
+/// assignment takes some row's larger cost, so it is the unique optimum. That is the
+/// usual step of a sweep, where each root has moved a small fraction of its distance to
+/// the others. Keys outside `f64`'s normal range (`1e-300` to `1e300`: squares that
+/// underflow or overflow, non-finite costs) may not order their columns, so a row whose
+/// second-least key lies there is left to the general solver, as is a non-finite key.
+fn row_minima(n: usize, key: impl Fn(usize, usize) -> f64, cost: impl Fn(usize, usize) -> f64) -> Option<Vec<usize>> {
+    let mut taken = vec![false; n];
+    let mut cols = Vec::with_capacity(n);
+    for i in 0..n {
+        let (mut least, mut at, mut second, mut next) = (f64::INFINITY, n, f64::INFINITY, n);
+        for j in 0..n {
+            let k = key(i, j);
+            if k < least {
+                (second, next, least, at) = (least, at, k, j);
+            } else if k < second {
+                (second, next) = (k, j);
+            }
+        }
+        if at == n || taken[at] {
+            return None;
+        }
+        if next < n {
+            let normal = second > 1e-300 && second < 1e300;
+            if !(normal && cost(i, next) > cost(i, at) + ASSIGNMENT_MARGIN) {
+                return None;
+            }
+        }
+        taken[at] = true;
+        cols.push(at);
+    }
+    Some(cols)
+}
+
+/// The minimum-cost assignment of rows to columns of an `n × n` cost matrix (row-major):
+/// the column of each row. Non-finite costs count as `1e300` (`finite_costs`). From the
+/// row minima where they are the optimum (`row_minima`); otherwise by the `lsap` crate
+/// (Jonker–Volgenant, SciPy's `linear_sum_assignment`).
+fn assignment(n: usize, cost: Vec<f64>) -> Vec<usize> {
+    let cost = finite_costs(cost);
+    assert_eq!(cost.len(), n * n, "assignment: an n × n cost matrix");
+    let at = |i: usize, j: usize| cost[i * n + j];
+    row_minima(n, at, at)
+        .unwrap_or_else(|| lsap::solve(n, n, &cost, false).expect("a square finite cost matrix has an assignment").1)
+}
+
+/// [`assignment`] of the costs `|a_i − b_j| / scale_i` (`magnitude`), the distances of the
+/// tracking, without forming them where the row minima decide: those are found by the
+/// squared distances, and only each row's two nearest costs are formed. At 416 states the
+/// `n²` square roots and divisions of the whole matrix took 2.6 ms a step, longer than
+/// the rest of the step's tracking.
+fn nearest_assignment(a: &[c64], b: &[c64], scale: impl Fn(usize) -> f64) -> Vec<usize> {
+    let n = a.len();
+    assert_eq!(b.len(), n, "nearest_assignment: as many roots on each side");
+    let squared = |i: usize, j: usize| {
+        let d = a[i] - b[j];
+        d.re * d.re + d.im * d.im
+    };
+    let cost = |i: usize, j: usize| magnitude(a[i] - b[j]) / scale(i);
+    row_minima(n, squared, cost).unwrap_or_else(|| {
+        assignment(n, (0..n).flat_map(|i| (0..n).map(move |j| (i, j))).map(|(i, j)| cost(i, j)).collect())
+    })
 }
 
 /// `Z⁻¹A` of a point's system and its eigenvalues.
@@ -402,17 +490,81 @@ pub(crate) fn magnitude(z: c64) -> f64 {
     if s > 1e-300 && s < 1e300 { s.sqrt() } else { z.norm() }
 }
 
-/// `|aᵢᴴ bⱼ|` for every pair of columns: one matrix product (`aᴴ b`, blocked and
-/// vectorized by faer) rather than `n²` scalar dot products, which cost a large model
-/// (416 states) more than its eigen-solves.
-fn correlations(a: &Mat<c64>, b: &Mat<c64>) -> Mat<f64> {
-    let g = a.adjoint() * b;
-    Mat::from_fn(g.nrows(), g.ncols(), |i, j| magnitude(g[(i, j)]))
+/// `|aᴴ b|`: the correlation of two unit eigenvectors.
+fn correlation(a: &[c64], b: &[c64]) -> f64 {
+    magnitude(a.iter().zip(b).map(|(x, y)| x.conj() * y).sum())
 }
 
-/// An ambiguous step decided by the eigenvectors: the permutation, the roots and the
-/// eigenvectors in branch order.
-type Resolved = (Vec<usize>, Vec<c64>, Mat<c64>);
+/// Unit right eigenvectors of some of a point's roots, by index (a branch's, or a root's
+/// in the solver's order): those an ambiguous step needed, kept for the next one from the
+/// same point.
+type SomeVectors = BTreeMap<usize, Vec<c64>>;
+
+/// An ambiguous step decided by the eigenvectors: the roots in branch order, and the
+/// eigenvectors it computed, by branch.
+type Resolved = (Vec<c64>, SomeVectors);
+
+/// At most this many eigenvectors of one point by inverse iteration (`eigen::eigenvector`,
+/// one complex LU each) before all `n` are taken from one solve with eigenvectors instead:
+/// that solve cost 13 such LUs on the 416-state search's matrices (60 against 4.6 ms) and
+/// 8 to 15 on test matrices of 38 and 100 states, so 8 keeps inverse iteration no dearer
+/// where measured; an ambiguous step usually needs two to four.
+const INVERSE_ITERATIONS_MAX: usize = 8;
+
+/// The eigenvectors of `values[k]` for each `k` of `wanted` not yet in `known` (`values`
+/// the eigenvalues of `matrix`): by inverse iteration, side by side where rayon has
+/// threads, a root whose conjugate is also wanted taking the conjugate's vector (the matrix
+/// is real); or, for more than [`INVERSE_ITERATIONS_MAX`] or where an iteration fails its
+/// residual test, all of them from one solve with eigenvectors (counted in `solves`).
+fn add_vectors(
+    matrix: &Mat<f64>,
+    values: &[c64],
+    wanted: &[usize],
+    known: &mut SomeVectors,
+    solves: &mut usize,
+) -> Result<(), crate::eigen::EigenError> {
+    use rayon::prelude::*;
+    let missing: Vec<usize> = wanted.iter().copied().filter(|k| !known.contains_key(k)).collect();
+    // A root below the real axis whose exact conjugate is known or wanted too takes the
+    // conjugate's vector.
+    let partner: Vec<Option<usize>> = missing
+        .iter()
+        .map(|&k| {
+            let z = values[k];
+            (z.im < 0.0).then(|| missing.iter().chain(known.keys()).copied().find(|&m| values[m] == z.conj())).flatten()
+        })
+        .collect();
+    let direct: Vec<usize> = missing.iter().zip(&partner).filter(|(_, p)| p.is_none()).map(|(&k, _)| k).collect();
+    let found: Option<Vec<Vec<c64>>> = if direct.len() <= INVERSE_ITERATIONS_MAX {
+        direct.par_iter().map(|&k| eigenvector(matrix, values[k])).collect()
+    } else {
+        None
+    };
+    match found {
+        Some(found) => {
+            for (k, v) in direct.iter().copied().zip(found) {
+                known.insert(k, v);
+            }
+            for (&k, m) in missing.iter().zip(&partner) {
+                if let Some(m) = m {
+                    let v = known[m].iter().map(|x| x.conj()).collect();
+                    known.insert(k, v);
+                }
+            }
+        }
+        None => {
+            *solves += 1;
+            let roots = eigen(matrix, Vectors::Right)?;
+            // Same matrix, another solver: each value is matched to within round-off.
+            let cols = nearest_assignment(values, &roots.values, |_| 1.0);
+            let v = roots.right.expect("requested");
+            for k in missing {
+                known.insert(k, (0..v.nrows()).map(|r| v[(r, cols[k])]).collect());
+            }
+        }
+    }
+    Ok(())
+}
 
 /// The verdict on a match of roots between two points.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -442,15 +594,7 @@ impl<F: SystemFamily + ?Sized> Tracker<'_, F> {
     /// prediction. Returns the permutation (branch → new index) and the verdict.
     fn assign(&self, prev: &[c64], predicted: &[c64], new: &[c64]) -> (Vec<usize>, Match) {
         let n = predicted.len();
-        let mut cost = vec![0.0; n * n];
-        for i in 0..n {
-            let scale = self.scale(prev[i]);
-            for j in 0..n {
-                cost[i * n + j] = magnitude(predicted[i] - new[j]) / scale;
-            }
-        }
-        let (_, cols) =
-            lsap::solve(n, n, &finite_costs(cost), false).expect("a square finite cost matrix has an assignment");
+        let cols = nearest_assignment(predicted, new, |i| self.scale(prev[i]));
         let mut verdict = Match::Clear;
         for i in 0..n {
             let j = cols[i];
@@ -499,91 +643,119 @@ impl<F: SystemFamily + ?Sized> Tracker<'_, F> {
     ) -> impl Iterator<Item = usize> + 's {
         let d1 = (predicted - new[j]).norm();
         let any = d1 > 1e-6 * scale;
+        // `(2 d1)²` with room for the squares' rounding: a root whose squared distance
+        // exceeds it is no nearer than `2 d1` by `norm` either, and is passed over without
+        // the two `hypot`s (`n²` a step; at 416 states most of the assignment's time).
+        // Where the bound overflows, every root goes to the exact test.
+        let bound = 4.0 * d1 * d1 * (1.0 + 1e-12);
         (0..new.len()).filter(move |&k| {
-            any && k != j && (new[k] - new[j]).norm() > 1e-7 * scale && (predicted - new[k]).norm() < 2.0 * d1
+            let z = predicted - new[k];
+            any && k != j
+                && (z.re * z.re + z.im * z.im <= bound || !bound.is_finite())
+                && (new[k] - new[j]).norm() > 1e-7 * scale
+                && z.norm() < 2.0 * d1
         })
     }
 
-    /// The right eigenvectors of `state.matrix` (`roots`, its solve with them) in the branch
-    /// order of `state.values`.
-    fn branch_vectors(&self, state: &State, roots: Roots) -> Mat<c64> {
-        let n = state.values.len();
-        // Same matrix, another solver: each branch's value is matched to within round-off.
-        let cost: Vec<f64> = (0..n)
-            .flat_map(|i| (0..n).map(move |j| (i, j)))
-            .map(|(i, j)| magnitude(state.values[i] - roots.values[j]))
-            .collect();
-        let (_, cols) =
-            lsap::solve(n, n, &finite_costs(cost), false).expect("a square finite cost matrix has an assignment");
-        let v = roots.right.expect("requested");
-        Mat::from_fn(n, n, |r, c| v[(r, cols[c])])
+    /// The roots other than `new[j]`, the match of a branch predicted at `predicted`, that
+    /// lie less than twice as far from the prediction and are not numerically `new[j]`:
+    /// [`Tracker::competitors`] without its floor on the distance, the test of `resolve`.
+    fn near_roots(&self, predicted: c64, new: &[c64], j: usize, scale: f64) -> Vec<usize> {
+        let d1 = (predicted - new[j]).norm();
+        (0..new.len())
+            .filter(|&k| {
+                k != j && magnitude(new[k] - new[j]) > 1e-7 * scale && magnitude(predicted - new[k]) < 2.0 * d1
+            })
+            .collect()
     }
 
-    /// An ambiguous match, decided by eigenvector correlation where it can be: the
-    /// assignment on `distance + (1 − |vᵢᴴ uⱼ|)` is accepted when, for every branch with a
-    /// competitor by distance, its match correlates strongly (≥ 0.9) with the branch's
-    /// previous eigenvector and every competitor weakly (≤ 0.5). Returns the permutation and
-    /// the new vectors in branch order, or `None` (halve the step).
+    /// An ambiguous match, decided by eigenvector correlation where it can be. The roots
+    /// concerned are each branch's match and its competitors (roots less than twice as far
+    /// from its prediction), where it has any, and the branches matched to them; their
+    /// right eigenvectors at both points (`add_vectors`: by inverse iteration), and those
+    /// branches' assignment redone on `distance + (1 − |vᵢᴴ uⱼ|)`, the others keeping
+    /// theirs. Where the new assignment gives a branch a competitor outside the set, the
+    /// set grows and the assignment is redone. It is accepted when, for every branch with a
+    /// competitor, its match correlates strongly (≥ 0.9) with the branch's previous
+    /// eigenvector and every competitor weakly (≤ 0.5). Returns the roots in branch order
+    /// and the new eigenvectors by branch, or `None` (halve the step).
     fn resolve(
         &mut self,
         state: &mut State,
         predicted: &[c64],
+        perm: &[usize],
+        new: &[c64],
         new_matrix: &Mat<f64>,
         new_flight: FlightCondition,
     ) -> Result<Option<Resolved>, SearchError> {
-        // The previous point's eigenvectors (when it was solved for values alone) and the new
-        // point's: two independent solves, side by side where rayon has a thread to spare
-        // (`rayon::join` runs them one after the other where it has not).
-        let roots = if state.vectors.is_none() {
-            let (previous, roots) =
-                rayon::join(|| eigen(&state.matrix, Vectors::Right), || eigen(new_matrix, Vectors::Right));
-            self.eigen_solves += 1;
-            let previous = previous.map_err(SearchError::eigen(state.flight))?;
-            state.vectors = Some(self.branch_vectors(state, previous));
-            roots
-        } else {
-            eigen(new_matrix, Vectors::Right)
-        };
-        let prev = state.vectors.as_ref().expect("just computed");
-        self.eigen_solves += 1;
-        let roots = roots.map_err(SearchError::eigen(new_flight))?;
-        let nv = roots.right.as_ref().expect("requested");
         let n = predicted.len();
-        let correlation = correlations(prev, nv);
-        let mut cost = vec![0.0; n * n];
+        let mut owner = vec![0; n];
+        for (i, &j) in perm.iter().enumerate() {
+            owner[j] = i;
+        }
+        let scales: Vec<f64> = state.values.iter().map(|&v| self.scale(v)).collect();
+        let mut roots = BTreeSet::new();
         for i in 0..n {
-            let scale = self.scale(state.values[i]);
-            for j in 0..n {
-                cost[i * n + j] =
-                    magnitude(predicted[i] - roots.values[j]) / scale + (1.0 - correlation[(i, j)].min(1.0));
+            let near = self.near_roots(predicted[i], new, perm[i], scales[i]);
+            if !near.is_empty() {
+                roots.insert(perm[i]);
+                roots.extend(near);
             }
         }
-        let (_, cols) =
-            lsap::solve(n, n, &finite_costs(cost), false).expect("a square finite cost matrix has an assignment");
-        for i in 0..n {
-            let j = cols[i];
-            let scale = self.scale(state.values[i]);
-            if (predicted[i] - roots.values[j]).norm() > self.settings.max_relative_change * scale {
-                return Ok(None);
-            }
-            let d1 = (predicted[i] - roots.values[j]).norm();
-            let same = |k: usize| magnitude(roots.values[k] - roots.values[j]) <= 1e-7 * scale;
-            let competitors =
-                (0..n).filter(|&k| k != j && !same(k) && magnitude(predicted[i] - roots.values[k]) < 2.0 * d1);
-            let mut has = false;
-            for k in competitors {
-                has = true;
-                if correlation[(i, k)] > 0.5 {
-                    return Ok(None);
+        let mut new_vectors = SomeVectors::new();
+        let (mut rows, mut cols);
+        loop {
+            let columns: Vec<usize> = roots.iter().copied().collect();
+            rows = columns.iter().map(|&j| owner[j]).collect::<Vec<usize>>();
+            // Both points' eigenvectors: independent, side by side where rayon has a thread to spare.
+            let mut solves = (0, 0);
+            let (previous, latest) = rayon::join(
+                || add_vectors(&state.matrix, &state.values, &rows, &mut state.vectors, &mut solves.0),
+                || add_vectors(new_matrix, new, &columns, &mut new_vectors, &mut solves.1),
+            );
+            self.eigen_solves += solves.0 + solves.1;
+            previous.map_err(SearchError::eigen(state.flight))?;
+            latest.map_err(SearchError::eigen(new_flight))?;
+            let m = rows.len();
+            let mut cost = vec![0.0; m * m];
+            for (a, &i) in rows.iter().enumerate() {
+                for (b, &j) in columns.iter().enumerate() {
+                    let c = correlation(&state.vectors[&i], &new_vectors[&j]);
+                    cost[a * m + b] = magnitude(predicted[i] - new[j]) / scales[i] + (1.0 - c.min(1.0));
                 }
             }
-            if has && d1 > 1e-6 * scale && correlation[(i, j)] < 0.9 {
+            cols = perm.to_vec();
+            for (a, b) in assignment(m, cost).into_iter().enumerate() {
+                cols[rows[a]] = columns[b];
+            }
+            let outside: Vec<usize> = rows
+                .iter()
+                .flat_map(|&i| self.near_roots(predicted[i], new, cols[i], scales[i]))
+                .filter(|k| !roots.contains(k))
+                .collect();
+            if outside.is_empty() {
+                break;
+            }
+            roots.extend(outside);
+        }
+        for &i in &rows {
+            let j = cols[i];
+            let d1 = (predicted[i] - new[j]).norm();
+            if d1 > self.settings.max_relative_change * scales[i] {
+                return Ok(None);
+            }
+            let near = self.near_roots(predicted[i], new, j, scales[i]);
+            let previous = &state.vectors[&i];
+            if near.iter().any(|k| correlation(previous, &new_vectors[k]) > 0.5) {
+                return Ok(None);
+            }
+            if !near.is_empty() && d1 > 1e-6 * scales[i] && correlation(previous, &new_vectors[&j]) < 0.9 {
                 return Ok(None);
             }
         }
-        let values = cols.iter().map(|&j| roots.values[j]).collect();
-        let vectors = Mat::from_fn(n, n, |r, c| nv[(r, cols[c])]);
-        Ok(Some((cols, values, vectors)))
+        let values = cols.iter().map(|&j| new[j]).collect();
+        let vectors = rows.iter().map(|&i| (i, new_vectors[&cols[i]].clone())).collect();
+        Ok(Some((values, vectors)))
     }
 }
 
@@ -668,8 +840,10 @@ pub fn flutter_search_with_progress<F: SystemFamily + ?Sized>(
         .map(|(v, _)| v.norm())
         .fold(0.0, f64::max);
     tracker.omega_ref = (structural_max / 100.0).max(1e-6);
-    let mut state =
-        State { p: 0.0, flight: f0, values: roots0.values.clone(), matrix: matrix0, vectors: roots0.right.clone() };
+    // The labelling's eigenvectors, for a first ambiguous step from `q = 0`.
+    let v = roots0.right.as_ref().expect("requested");
+    let vectors = (0..v.ncols()).map(|c| (c, (0..v.nrows()).map(|r| v[(r, c)]).collect())).collect();
+    let mut state = State { p: 0.0, flight: f0, values: roots0.values.clone(), matrix: matrix0, vectors };
     let mut slope: Option<Vec<c64>> = None;
     let mut sink = |_: &State| {};
     // Gains from zero to their value at q = 0 (closed loops are labelled by their open loop).
@@ -917,13 +1091,14 @@ fn advance<F: SystemFamily + ?Sized>(
             None => state.values.clone(),
         };
         let (perm, verdict) = tracker.assign(&state.values, &predicted, &new_values);
+        let in_order = || perm.iter().map(|&j| new_values[j]).collect::<Vec<_>>();
         let (ok, values, vectors) = match verdict {
-            Match::Clear => (true, perm.iter().map(|&j| new_values[j]).collect::<Vec<_>>(), None),
-            Match::Ambiguous => match tracker.resolve(state, &predicted, &matrix, flight)? {
-                Some((_, values, vectors)) => (true, values, Some(vectors)),
-                None => (false, perm.iter().map(|&j| new_values[j]).collect(), None),
+            Match::Clear => (true, in_order(), SomeVectors::new()),
+            Match::Ambiguous => match tracker.resolve(state, &predicted, &perm, &new_values, &matrix, flight)? {
+                Some((values, vectors)) => (true, values, vectors),
+                None => (false, in_order(), SomeVectors::new()),
             },
-            Match::TooFar => (false, perm.iter().map(|&j| new_values[j]).collect(), None),
+            Match::TooFar => (false, in_order(), SomeVectors::new()),
         };
         if !ok && step > h_min {
             h = step / 2.0;
@@ -999,11 +1174,17 @@ fn refine<F: SystemFamily + ?Sized>(
     let p0 = left.0 + (right.0 - left.0) * (-la.re) / (lb.re - la.re);
     let s0 = matrix_at(p0)?;
     tracker.eigen_solves += 1;
-    let roots = eigen(&s0, Vectors::Right).map_err(SearchError::eigen(sweep.flight(p0)?))?;
-    let j0 = pick(&roots.values, interpolate(p0));
+    let values = eigen(&s0, Vectors::None).map_err(SearchError::eigen(sweep.flight(p0)?))?.values;
+    let j0 = pick(&values, interpolate(p0));
     let n = s0.nrows();
-    let mut lambda = roots.values[j0];
-    let mut v: Vec<c64> = (0..n).map(|r| roots.right.as_ref().expect("requested")[(r, j0)]).collect();
+    let mut lambda = values[j0];
+    // The start's eigenvector by inverse iteration (one complex LU, where a solve for every
+    // eigenvector cost twice the eigenvalues' at 416 states), or from that solve where
+    // inverse iteration fails its residual test.
+    let mut start = SomeVectors::new();
+    add_vectors(&s0, &values, &[j0], &mut start, &mut tracker.eigen_solves)
+        .map_err(SearchError::eigen(sweep.flight(p0)?))?;
+    let mut v = start.remove(&j0).expect("added");
     let c = v.clone();
     let mut p = p0;
     let mut s = s0;
@@ -1159,19 +1340,142 @@ pub fn roots_at<F: SystemFamily + ?Sized>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use asero_statespace::{Loop, Partition, StateSpaceError};
+
+    /// A uniform number in `[-0.5, 0.5)` (xorshift; the tests' only randomness).
+    fn uniform(mut x: u64) -> impl FnMut() -> f64 {
+        move || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        }
+    }
+
+    /// The total cost of an assignment.
+    fn total(n: usize, cost: &[f64], cols: &[usize]) -> f64 {
+        (0..n).map(|i| cost[i * n + cols[i]]).sum()
+    }
+
+    /// `add_vectors`: a few roots by inverse iteration (no solve counted), a root below the
+    /// axis taking its conjugate's vector conjugated (the matrix is real), more than
+    /// [`INVERSE_ITERATIONS_MAX`] from one solve with eigenvectors (counted); both give
+    /// each root's eigenvector (`|xᴴ v| = 1` to `1e-8` on this matrix of well separated
+    /// roots, first-order error `n ε ‖A‖ / gap`), and known vectors are kept.
+    #[test]
+    fn add_vectors_by_inverse_iteration_or_one_solve() {
+        let mut rnd = uniform(0x5851f42d4c957f2d);
+        let n = 20;
+        let a = Mat::from_fn(n, n, |_, _| rnd());
+        let values = eigen(&a, Vectors::None).expect("finite").values;
+        let pair = (0..n).find(|&k| values[k].im > 0.0).expect("a complex pair");
+        let below = (0..n).find(|&k| values[k] == values[pair].conj()).expect("its conjugate, exact");
+        let other = (0..n).find(|&k| k != pair && k != below).expect("a third root");
+        let (mut few, mut solves) = (SomeVectors::new(), 0);
+        add_vectors(&a, &values, &[below, pair, other], &mut few, &mut solves).expect("vectors");
+        assert_eq!((few.len(), solves), (3, 0));
+        assert!(few[&below].iter().zip(&few[&pair]).all(|(x, y)| *x == y.conj()));
+        let mut all = few.clone();
+        all.remove(&other);
+        let wanted: Vec<usize> = (0..n).collect();
+        add_vectors(&a, &values, &wanted, &mut all, &mut solves).expect("vectors");
+        assert_eq!((all.len(), solves), (n, 1));
+        assert_eq!(all[&pair], few[&pair], "a known vector is kept");
+        for k in 0..n {
+            let x = eigenvector(&a, values[k]).expect("an eigenvalue");
+            assert!(correlation(&x, &all[&k]) >= 1.0 - 1e-8, "root {k}: {}", correlation(&x, &all[&k]));
+        }
+    }
+
+    /// Where the row minima give the assignment, it is the general solver's (the optimum,
+    /// unique where the margin holds), checked on matrices where they mostly do (a
+    /// permutation's costs well below the rest) and where they mostly do not (uniform
+    /// costs, near ties, non-finite entries); and `assignment` is the optimum either way.
+    #[test]
+    fn row_minima_are_the_optimal_assignment_where_taken() {
+        let mut rnd = uniform(0x2545f4914f6cdd1d);
+        let (mut taken, mut left) = (0, 0);
+        for case in 0..600 {
+            let n = 1 + case % 40;
+            let perm: Vec<usize> = {
+                let mut p: Vec<usize> = (0..n).collect();
+                for i in (1..n).rev() {
+                    p.swap(i, ((rnd() + 0.5) * (i + 1) as f64) as usize % (i + 1));
+                }
+                p
+            };
+            let mut cost: Vec<f64> = (0..n * n).map(|_| rnd() + 0.5).collect();
+            match case % 4 {
+                // A permutation nearest in every row.
+                0 | 1 => (0..n).for_each(|i| cost[i * n + perm[i]] *= 1e-3),
+                // A near tie in some row: within the margin of the least.
+                2 => {
+                    (0..n).for_each(|i| cost[i * n + perm[i]] *= 1e-3);
+                    if n > 1 {
+                        cost[(perm[0] + 1) % n] = cost[perm[0]] + 1e-12;
+                    }
+                }
+                // Uniform costs, with a non-finite entry.
+                _ => cost[n * n / 2] = [f64::NAN, f64::INFINITY, 1e308][case % 3],
+            }
+            let finite = finite_costs(cost.clone());
+            let solver = lsap::solve(n, n, &finite, false).expect("an assignment").1;
+            let at = |i: usize, j: usize| finite[i * n + j];
+            match row_minima(n, at, at) {
+                Some(cols) => {
+                    taken += 1;
+                    assert_eq!(cols, solver, "case {case}: the row minima and the solver differ");
+                }
+                None => left += 1,
+            }
+            let cols = assignment(n, cost);
+            assert_eq!(total(n, &finite, &cols), total(n, &finite, &solver), "case {case}");
+        }
+        // Both branches were exercised (else the test checks nothing of the fast path).
+        assert!(taken > 200 && left > 100, "{taken} taken, {left} left to the solver");
+    }
+
+    /// `nearest_assignment` is the assignment of the whole matrix of `magnitude(aᵢ − bⱼ) /
+    /// scaleᵢ`, on roots a small move from a permutation of each other, with roots
+    /// repeated (ties), near the ends of `f64`'s range (squares that overflow or
+    /// underflow), and non-finite.
+    #[test]
+    fn nearest_assignment_is_that_of_the_distances() {
+        let mut rnd = uniform(0x9e3779b97f4a7c15);
+        for case in 0..400 {
+            let n = 1 + case % 30;
+            let size = [1.0, 1e160, 1e-160, 1e-300, 1.0][case % 5];
+            let b: Vec<c64> = (0..n).map(|_| c64::new(rnd(), rnd() * 10.0) * size).collect();
+            let mut a: Vec<c64> =
+                (0..n).map(|i| b[(i * 7 + case) % n] + c64::new(rnd(), rnd()) * 1e-3 * size).collect();
+            let mut b = b;
+            if case % 7 == 3 && n > 2 {
+                b[1] = b[0];
+            }
+            if case % 11 == 5 {
+                a[n / 2] = c64::new(f64::NAN, 0.0);
+            }
+            let scale = |i: usize| 0.5 + (i % 3) as f64;
+            let cost: Vec<f64> = (0..n)
+                .flat_map(|i| (0..n).map(move |j| (i, j)))
+                .map(|(i, j)| magnitude(a[i] - b[j]) / scale(i))
+                .collect();
+            let solver = lsap::solve(n, n, &finite_costs(cost.clone()), false).expect("an assignment").1;
+            let cols = nearest_assignment(&a, &b, scale);
+            let finite = finite_costs(cost);
+            assert_eq!(total(n, &finite, &cols), total(n, &finite, &solver), "case {case}");
+            if row_minima(n, |i, j| finite[i * n + j], |i, j| finite[i * n + j]).is_some() {
+                assert_eq!(cols, solver, "case {case}");
+            }
+        }
+    }
 
     /// `magnitude` is `hypot` to 1 ulp of the result where the squares are in range (the
     /// square root of a correctly rounded sum of two correctly rounded squares: within
     /// 1.5 ulp, so 2 ulp of slack), and `hypot` itself where they are not.
     #[test]
     fn magnitude_is_hypot() {
-        let mut x = 0x9e3779b97f4a7c15u64;
-        let mut rnd = || {
-            x ^= x << 13;
-            x ^= x >> 7;
-            x ^= x << 17;
-            (x >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
+        let mut rnd = uniform(0x9e3779b97f4a7c15);
         for e in -140..140 {
             for _ in 0..20 {
                 let z = c64::new(rnd() * 10f64.powi(e), rnd() * 10f64.powi(e + (rnd() * 6.0) as i32));
@@ -1183,7 +1487,6 @@ mod tests {
             assert_eq!(magnitude(z), z.norm(), "{z}");
         }
     }
-    use asero_statespace::{Loop, Partition, StateSpaceError};
 
     /// `ξ̈ + (0.1 − q) ξ̇ + ξ = 0`: `Re λ = −(0.1 − q)/2`, flutter exactly at `q = 0.1`
     /// with `ω = √(1 − (0.1 − q)²/4) = 1`.

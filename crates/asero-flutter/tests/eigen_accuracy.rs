@@ -176,3 +176,68 @@ fn eigenvalues_alone_up_to_hqr_max_n_agree_with_the_full_solve() {
         assert!(worst < 1.0, "{n} states: an eigenvalue differs by more than its bound ({worst})");
     }
 }
+
+/// Inverse iteration (`eigenvector`, the tracking's eigenvectors of an ambiguous step's
+/// roots) gives the full solve's eigenvectors: on the reference matrices and the benches'
+/// synthetic systems of 38 and 100 states, for every eigenvalue the full solve found,
+/// the residual `‖A x − λ x‖` is within `1e-12 ‖A‖_F` (a backward-stable pair: a few ulps
+/// of `‖A‖`, times `n`), and for each eigenvalue separated from the others by more than
+/// `1e-6 ‖A‖_F` the vector is the solver's to `|xᴴ v| ≥ 1 − 1e-8` (first-order error
+/// `n ε ‖A‖ / gap`, below `1e-8` at such gaps, squared in the correlation's defect).
+#[test]
+fn inverse_iteration_gives_the_full_solves_eigenvectors() {
+    use asero_flutter::eigen::eigenvector;
+    let mut matrices: Vec<(String, Mat<f64>)> = cases().into_iter().map(|(name, a, _)| (name, a)).collect();
+    for n in [38, 100] {
+        matrices.push((format!("synthetic {n}"), common::synthetic(n).1));
+    }
+    let mut compared = 0;
+    for (name, a) in &matrices {
+        let r = eigen(a, Vectors::Right).expect("finite matrix");
+        let v = r.right.as_ref().unwrap();
+        let n = a.nrows();
+        let frobenius = a.norm_l2();
+        for (i, &lambda) in r.values.iter().enumerate() {
+            let x = eigenvector(a, lambda).unwrap_or_else(|| panic!("{name}: no vector for {lambda}"));
+            let residual = (0..n)
+                .map(|row| {
+                    let ax: c64 = (0..n).map(|c| x[c] * a[(row, c)]).sum();
+                    (ax - lambda * x[row]).norm_sqr()
+                })
+                .sum::<f64>()
+                .sqrt();
+            assert!(residual <= 1e-12 * frobenius, "{name}, {lambda}: residual {residual:e}");
+            let gap = r
+                .values
+                .iter()
+                .enumerate()
+                .filter(|&(k, _)| k != i)
+                .map(|(_, &z)| (z - lambda).norm())
+                .fold(f64::INFINITY, f64::min);
+            if gap > 1e-6 * frobenius {
+                let dot: c64 = (0..n).map(|k| x[k].conj() * v[(k, i)]).sum();
+                assert!(dot.norm() >= 1.0 - 1e-8, "{name}, {lambda}: |xᴴv| = {}", dot.norm());
+                compared += 1;
+            }
+        }
+    }
+    // Not an empty test: most of the roots are that well separated (86 of the 194).
+    let total: usize = matrices.iter().map(|(_, a)| a.nrows()).sum();
+    assert!(3 * compared >= total, "only {compared} of {total} vectors compared");
+}
+
+/// Where `A − λI` is singular to the last bit (an eigenvalue that is a diagonal entry of
+/// a triangular matrix), the shifted iteration still gives the vector; a value that is no
+/// eigenvalue, a non-finite one and the empty matrix give none.
+#[test]
+fn inverse_iteration_at_an_exact_eigenvalue_and_refusals() {
+    use asero_flutter::eigen::eigenvector;
+    let a = Mat::from_fn(3, 3, |i, j| [[2.0, 1.0, 0.0], [0.0, 3.0, 1.0], [0.0, 0.0, 5.0]][i][j]);
+    let x = eigenvector(&a, c64::new(3.0, 0.0)).expect("an eigenvalue");
+    // The exact eigenvector of 3: (1, 1, 0)/√2.
+    let dot = (x[0] + x[1]).norm() / 2f64.sqrt();
+    assert!((dot - 1.0).abs() < 1e-12 && x[2].norm() < 1e-12, "{x:?}");
+    assert!(eigenvector(&a, c64::new(4.0, 0.0)).is_none());
+    assert!(eigenvector(&a, c64::new(f64::NAN, 0.0)).is_none());
+    assert!(eigenvector(&Mat::<f64>::zeros(0, 0), c64::new(1.0, 0.0)).is_none());
+}
