@@ -877,7 +877,8 @@ pub enum SmallSolver {
 }
 
 /// The per-thread buffers of [`hqr_eigenvalues`]: the Hessenberg matrix (row-major), the
-/// Householder vector with its product row, the real and imaginary parts, and the
+/// Householder vector with its product row (or the blocked elimination's panel), the real
+/// and imaginary parts, and the
 /// workspace of the aggressive early deflation (module `aed`).
 type HqrWork = (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>);
 
@@ -907,7 +908,8 @@ fn eigenvalue_solver() -> SmallSolver {
 
 /// Eigenvalues of `D⁻¹ a D` (`d`: the diagonal of `D`) by module `hqr`; `None` when the QR iteration does not
 /// converge (the caller falls back to faer). With `elimination`, the Hessenberg form is
-/// made by Gaussian elimination, and made again by Householder reflections when the
+/// made by Gaussian elimination (by panels from
+/// [`crate::hqr::BLOCKED_ELIMINATION_MIN_N`] rows), and made again by Householder reflections when the
 /// elimination's growth exceeds [`crate::hqr::MAX_ELIMINATION_GROWTH`].
 fn hqr_eigenvalues(a: &Mat<f64>, d: &[f64], elimination: bool) -> Option<Vec<c64>> {
     let n = a.nrows();
@@ -927,7 +929,11 @@ fn hqr_eigenvalues(a: &Mat<f64>, d: &[f64], elimination: bool) -> Option<Vec<c64
             }
         };
         copy(h);
-        let growth = if elimination { crate::hqr::elimination_hessenberg(h, n, v) } else { f64::INFINITY };
+        let growth = match elimination {
+            true if n >= crate::hqr::BLOCKED_ELIMINATION_MIN_N => crate::hqr::blocked_elimination_hessenberg(h, n, v),
+            true => crate::hqr::elimination_hessenberg(h, n, v),
+            false => f64::INFINITY,
+        };
         if growth > crate::hqr::MAX_ELIMINATION_GROWTH {
             if elimination {
                 copy(h);

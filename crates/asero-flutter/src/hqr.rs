@@ -25,7 +25,9 @@
 //! column updates touch three adjacent entries of a row), and AVX2 where the CPU has it
 //! (the kernels run under `pulp`'s runtime dispatch, which compiles them a second time
 //! with those instructions; the arithmetic is the same, element by element, so the results
-//! are identical with and without). The caller balances first ([`crate::eigen::balance`]).
+//! are identical with and without). From [`BLOCKED_ELIMINATION_MIN_N`] rows the elimination
+//! runs by panels, most of its arithmetic in faer's matrix products
+//! ([`blocked_elimination_hessenberg`]). The caller balances first ([`crate::eigen::balance`]).
 
 /// Most QR iterations for one eigenvalue (or pair) before giving up: EISPACK's 30, with
 /// exceptional shifts at 10 and 20; the caller falls back to faer.
@@ -191,7 +193,203 @@ fn elimination_impl(a: &mut [f64], n: usize, y: &mut [f64]) -> f64 {
             column_operation(group, m, ym);
         }
     }
-    // (`f64::max` skips NaN: a reduction that overflowed is reported as infinite growth.)
+    growth(a, n, max_in)
+}
+
+/// Panel width of [`blocked_elimination_hessenberg`]: measured on dense random matrices
+/// (2026-12-25, the Zen 5 2-vCPU machine, best of five), panels of 8, 16, 32 and 64 columns
+/// against the unblocked reduction: 128, 136, 154, 186 against 190 µs at 100 rows; 2.50,
+/// 2.50, 2.59, 2.89 against 4.17 ms at 300; 6.5, 6.4, 6.6, 7.2 against 11.0 ms at 416.
+/// Wider panels lose on the per-step work that grows with the panel (`L̃⁻¹` on the
+/// pivot column, the rows between the panel's start and the step in the product).
+pub(crate) const ELIMINATION_PANEL: usize = 8;
+
+/// The smallest matrix reduced by [`blocked_elimination_hessenberg`] rather than
+/// [`elimination_hessenberg`]: `system_roots` on the benches' synthetic state matrices,
+/// the two interleaved in one process (medians of 15), took the same time from 28 to 42
+/// states (ratios 0.996 to 1.009: the matrix fits the L1 cache), 0.97 at 64, 0.94 at 100,
+/// 0.92 at 150. So the seed's sizes keep the unblocked reduction, bit for bit.
+pub(crate) const BLOCKED_ELIMINATION_MIN_N: usize = 64;
+
+/// [`elimination_hessenberg`] by panels of [`ELIMINATION_PANEL`] columns, the bulk of the
+/// arithmetic in two matrix products per panel (faer's): the same similarity `L⁻¹ P A Pᵀ L`
+/// with the same pivots (to round-off), the Hessenberg matrix the same to round-off,
+/// reading the trailing matrix once per column instead of reading and writing it.
+///
+/// Within a panel (steps `m = p … p+nb−1`) the matrix is `L̃⁻¹ B L̃`, `B` the matrix at the
+/// panel's start (rows and columns permuted as the pivots come) and `L̃ = I + V Eᵀ` the
+/// panel's multipliers `V` (column `j` below row `p+j`) with `E = [e_p … e_{p+nb−1}]`. So
+/// the column that step `m` pivots in, column `m−1`, is `L̃⁻¹ (B e_{m−1} + B v_{m−1−p})`
+/// (`B L̃` adds `B vⱼ` to column `p+j` alone): one product of `B`'s trailing columns with the
+/// last multipliers per step (`Y = B V`, rows `p…n` as the steps need them, rows above `p`
+/// by one matrix product at the panel's end), and the triangular `L̃⁻¹` on one column.
+/// At the panel's end `L̃⁻¹ (B + Y Eᵀ)` on the columns from `p+nb−1`: its rows `p+j` are
+/// `W = T⁻¹ Eᵀ C` (`T = I + EᵀV`, unit lower triangular: a forward substitution), the rows
+/// below `C − V W` (the second matrix product). (The scheme of LAPACK's `dlahr2`/`dgehrd`
+/// for Householder reflections, Quintana-Ortí & van de Geijn, "Improving the performance
+/// of reduction to Hessenberg form", ACM TOMS 32, 2006, applied to Gauss transforms.)
+/// `work` is resized as needed (`3 · n · ELIMINATION_PANEL + n` entries).
+pub(crate) fn blocked_elimination_hessenberg(a: &mut [f64], n: usize, work: &mut Vec<f64>) -> f64 {
+    struct Op<'a>(&'a mut [f64], usize, &'a mut Vec<f64>);
+    impl pulp::WithSimd for Op<'_> {
+        type Output = f64;
+        #[inline(always)]
+        fn with_simd<S: pulp::Simd>(self, _: S) -> f64 {
+            blocked_elimination_impl(self.0, self.1, self.2, ELIMINATION_PANEL)
+        }
+    }
+    pulp::Arch::new().dispatch(Op(a, n, work))
+}
+
+#[inline(always)]
+fn blocked_elimination_impl(a: &mut [f64], n: usize, work: &mut Vec<f64>, panel: usize) -> f64 {
+    use faer::{MatMut, MatRef};
+    assert!(a.len() == n * n && panel >= 1, "blocked_elimination_hessenberg: shapes");
+    let max_in = a.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let s = panel;
+    work.resize(3 * n * s + n, 0.0);
+    let (v, rest) = work.split_at_mut(n * s);
+    let (y, rest) = rest.split_at_mut(n * s);
+    let (w, col) = rest.split_at_mut(n * s);
+    let mut p = 1;
+    while p + 1 < n {
+        let nb = s.min(n - 1 - p);
+        v[..nb * n].fill(0.0);
+        for j in 0..nb {
+            let m = p + j;
+            let c = m - 1;
+            // The current column c, rows p…n: L̃⁻¹ (B e_c + B v_(j−1)).
+            for r in p..n {
+                col[r] = a[r * n + c];
+            }
+            if j > 0 {
+                for r in p..n {
+                    col[r] += y[(j - 1) * n + r];
+                }
+                for i in 0..j {
+                    let mi = p + i;
+                    let x = col[mi];
+                    if x != 0.0 {
+                        for r in mi + 1..n {
+                            col[r] -= v[i * n + r] * x;
+                        }
+                    }
+                }
+            }
+            let (mut pivot, mut x) = (m, 0.0f64);
+            for (r, &cr) in col.iter().enumerate().take(n).skip(m) {
+                if cr.abs() > x.abs() {
+                    x = cr;
+                    pivot = r;
+                }
+            }
+            if x != 0.0 && pivot != m {
+                // P B P: rows (B's columns from m; the panel's multipliers and products)
+                // and columns (every row) pivot and m exchanged.
+                col.swap(pivot, m);
+                for k in m..n {
+                    a.swap(pivot * n + k, m * n + k);
+                }
+                for i in 0..n {
+                    a.swap(i * n + pivot, i * n + m);
+                }
+                for k in 0..j {
+                    v.swap(k * n + pivot, k * n + m);
+                    y.swap(k * n + pivot, k * n + m);
+                }
+            }
+            let mut any = false;
+            if x != 0.0 {
+                for r in m + 1..n {
+                    let yr = col[r] / x;
+                    v[j * n + r] = yr;
+                    col[r] = 0.0;
+                    any |= yr != 0.0;
+                }
+            }
+            // Column c is final from row p (rows above take their part of Y below).
+            for r in p..n {
+                a[r * n + c] = col[r];
+            }
+            // Y[p…n, j] = B[p…n, m+1…n] v_j, four rows at a time as `dot4` sums them.
+            let vj = &mut col[m + 1..n];
+            for (r, x) in vj.iter_mut().enumerate() {
+                *x = v[j * n + m + 1 + r];
+            }
+            let vj = &col[m + 1..n];
+            let mut r = p;
+            while r < n {
+                if !any {
+                    y[j * n + r] = 0.0;
+                    r += 1;
+                    continue;
+                }
+                if r + 4 <= n {
+                    let row = |k: usize| &a[(r + k) * n + m + 1..(r + k + 1) * n];
+                    let t = dot4([row(0), row(1), row(2), row(3)], vj);
+                    for (k, tk) in t.into_iter().enumerate() {
+                        y[j * n + r + k] = tk;
+                    }
+                    r += 4;
+                } else {
+                    y[j * n + r] = dot(&a[r * n + m + 1..(r + 1) * n], vj);
+                    r += 1;
+                }
+            }
+        }
+        let t0 = p + nb - 1;
+        // Rows above p: columns p…p+nb−1 take B[0…p, p+1…n] V[p+1…n, ·].
+        if p > 0 {
+            let top = &mut w[..p * nb];
+            let lhs = MatRef::from_row_major_slice_with_stride(&a[p + 1..], p, n - p - 1, n);
+            let rhs = MatRef::from_column_major_slice_with_stride(&v[p + 1..], n - p - 1, nb, n);
+            let dst = MatMut::from_row_major_slice_mut(top, p, nb);
+            faer::linalg::matmul::matmul(dst, faer::Accum::Replace, lhs, rhs, 1.0, faer::Par::Seq);
+            for i in 0..p {
+                for k in 0..nb {
+                    a[i * n + p + k] += w[i * nb + k];
+                }
+            }
+        }
+        // Column t0 (the next panel's first pivot column) from row p: B + Y e_(nb−1).
+        for r in p..n {
+            a[r * n + t0] += y[(nb - 1) * n + r];
+        }
+        // The panel's rows on the columns from t0: W = T⁻¹ Eᵀ C (forward substitution).
+        let width = n - t0;
+        for j in 0..nb {
+            let mj = p + j;
+            let (done, wj) = w.split_at_mut(j * width);
+            let wj = &mut wj[..width];
+            wj.copy_from_slice(&a[mj * n + t0..(mj + 1) * n]);
+            for i in 0..j {
+                let l = v[i * n + mj];
+                if l != 0.0 {
+                    for (x, wi) in wj.iter_mut().zip(&done[i * width..(i + 1) * width]) {
+                        *x -= l * wi;
+                    }
+                }
+            }
+            a[mj * n + t0..(mj + 1) * n].copy_from_slice(wj);
+        }
+        // The rows below the panel: C − V W.
+        let below = n - (p + nb);
+        if below > 0 {
+            let lhs = MatRef::from_column_major_slice_with_stride(&v[p + nb..], below, nb, n);
+            let rhs = MatRef::from_row_major_slice(&w[..nb * width], nb, width);
+            let dst =
+                MatMut::from_row_major_slice_mut(&mut a[(p + nb) * n..], below, n).submatrix_mut(0, t0, below, width);
+            faer::linalg::matmul::matmul(dst, faer::Accum::Add, lhs, rhs, -1.0, faer::Par::Seq);
+        }
+        p += nb;
+    }
+    growth(a, n, max_in)
+}
+
+/// `max |h_ij| / max_in` over the Hessenberg matrix `a` (1 for a zero matrix; infinite if
+/// an entry is not finite: `f64::max` skips NaN, so a reduction that overflowed is
+/// reported as infinite growth).
+fn growth(a: &[f64], n: usize, max_in: f64) -> f64 {
     let (mut max_out, mut finite) = (0.0f64, true);
     for i in 0..n {
         for x in &a[i * n + i.saturating_sub(1)..(i + 1) * n] {
@@ -779,6 +977,57 @@ mod tests {
         }
     }
 
+    /// The blocked reduction is the unblocked one rearranged: the same pivots, so the same
+    /// Hessenberg matrix and growth to round-off, whatever the panel width (1: a step per
+    /// panel; 5 and 8 leave a partial last panel), also where a column has nothing to
+    /// eliminate (zero columns: no multipliers, no exchange) and on a state matrix's
+    /// pattern (`[0 I; K C]`: the first pivots come from the lower half).
+    #[test]
+    fn blocked_elimination_is_the_unblocked_one() {
+        let mut cases: Vec<(usize, Vec<f64>)> =
+            [(3, 1), (17, 2), (38, 3), (130, 4)].iter().map(|&(n, s)| (n, dense(n, s))).collect();
+        let n = 40;
+        let mut zeros = dense(n, 5);
+        for i in 0..n {
+            zeros[i * n] = 0.0;
+            zeros[i * n + 7] = 0.0;
+        }
+        cases.push((n, zeros));
+        let half = 24;
+        let kc = dense(half, 6);
+        let mut state = vec![0.0; 4 * half * half];
+        for i in 0..half {
+            state[i * 2 * half + half + i] = 1.0;
+            state[(half + i) * 2 * half..(half + i + 1) * 2 * half]
+                .copy_from_slice(&[&kc[i * half..(i + 1) * half], &kc[i * half..(i + 1) * half]].concat());
+        }
+        cases.push((2 * half, state));
+        for (n, a) in cases {
+            let mut h0 = a.clone();
+            let g0 = elimination_hessenberg(&mut h0, n, &mut vec![0.0; n]);
+            let scale = h0.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            for panel in [1, 5, 8, 32] {
+                let mut h = a.clone();
+                let g = blocked_elimination_impl(&mut h, n, &mut Vec::new(), panel);
+                for i in 2..n {
+                    for j in 0..i - 1 {
+                        assert_eq!(h[i * n + j], 0.0, "n = {n}, panel {panel}: entry ({i}, {j}) below the subdiagonal");
+                    }
+                }
+                let d = h.iter().zip(&h0).fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+                // Each is within about n ε g ‖H‖ of the exact similarity (sums of up to n
+                // terms, g the growth: 5 to 17 here), so they differ by up to twice that
+                // (measured: 0.1 to 0.9 of one n ε g ‖H‖).
+                let tol = 2.0 * n as f64 * f64::EPSILON * g0 * scale;
+                assert!(
+                    d <= tol,
+                    "n = {n}, panel {panel}: the Hessenberg matrices differ by {d:e} (largest entry {scale:e})"
+                );
+                assert!((g - g0).abs() <= 1e-12 * g0, "n = {n}, panel {panel}: growth {g} against {g0}");
+            }
+        }
+    }
+
     /// Large growth falls back to Householder: `eigen` on `ones + diag` (growth n − 1 > 4
     /// under elimination) still gives the symmetric solver's eigenvalues to round-off.
     #[test]
@@ -815,6 +1064,12 @@ mod tests {
         let (mut h1, mut h2) = (a.clone(), a);
         hessenberg(&mut h1, n, &mut v1);
         householder_impl(&mut h2, n, &mut v2);
+        assert_eq!(h1, h2);
+        let n = 70;
+        let a = dense(n, 8);
+        let (mut h1, mut h2) = (a.clone(), a);
+        let g1 = blocked_elimination_hessenberg(&mut h1, n, &mut v1);
+        assert_eq!(g1, blocked_elimination_impl(&mut h2, n, &mut v2, ELIMINATION_PANEL));
         assert_eq!(h1, h2);
     }
 }
