@@ -413,8 +413,9 @@ fn growth(a: &[f64], n: usize, max_in: f64) -> f64 {
 /// matrices, balanced, 3 to 64 states: the size limit of this path then): 99.8 % under
 /// 1.5, the largest 2.85, so the fallback is for matrices like the tests' `ones + diag`
 /// (growth `n − 1`). The suite's reductions from 64 states (2026-12-25, by panels): ten,
-/// growth 1.0 to 1.12 on the state matrices, 7.0 and 54 on the integer-pattern test
-/// matrices of 100 and 150 rows (which take the fallback).
+/// growth 1.0 to 1.12 on the state matrices, 7.0 on a random sparse one of 100 rows (the
+/// balancing test) and 54 on an integer pattern of 150 (the scaling test), which take the
+/// fallback.
 pub(crate) const MAX_ELIMINATION_GROWTH: f64 = 4.0;
 
 /// `row[m] += Σ_(j>m) row[j] y[j]` ([`dot`]'s sums) for up to four rows together (the
