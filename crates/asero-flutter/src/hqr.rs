@@ -317,13 +317,12 @@ fn blocked_elimination_impl(a: &mut [f64], n: usize, work: &mut Vec<f64>, panel:
                 *x = v[j * n + m + 1 + r];
             }
             let vj = &col[m + 1..n];
+            if !any {
+                y[j * n + p..(j + 1) * n].fill(0.0);
+                continue;
+            }
             let mut r = p;
             while r < n {
-                if !any {
-                    y[j * n + r] = 0.0;
-                    r += 1;
-                    continue;
-                }
                 if r + 4 <= n {
                     let row = |k: usize| &a[(r + k) * n + m + 1..(r + k + 1) * n];
                     let t = dot4([row(0), row(1), row(2), row(3)], vj);
@@ -338,17 +337,15 @@ fn blocked_elimination_impl(a: &mut [f64], n: usize, work: &mut Vec<f64>, panel:
             }
         }
         let t0 = p + nb - 1;
-        // Rows above p: columns p…p+nb−1 take B[0…p, p+1…n] V[p+1…n, ·].
-        if p > 0 {
-            let top = &mut w[..p * nb];
-            let lhs = MatRef::from_row_major_slice_with_stride(&a[p + 1..], p, n - p - 1, n);
-            let rhs = MatRef::from_column_major_slice_with_stride(&v[p + 1..], n - p - 1, nb, n);
-            let dst = MatMut::from_row_major_slice_mut(top, p, nb);
-            faer::linalg::matmul::matmul(dst, faer::Accum::Replace, lhs, rhs, 1.0, faer::Par::Seq);
-            for i in 0..p {
-                for k in 0..nb {
-                    a[i * n + p + k] += w[i * nb + k];
-                }
+        // Rows above p (p ≥ 1): columns p…p+nb−1 take B[0…p, p+1…n] V[p+1…n, ·].
+        let top = &mut w[..p * nb];
+        let lhs = MatRef::from_row_major_slice_with_stride(&a[p + 1..], p, n - p - 1, n);
+        let rhs = MatRef::from_column_major_slice_with_stride(&v[p + 1..], n - p - 1, nb, n);
+        let dst = MatMut::from_row_major_slice_mut(top, p, nb);
+        faer::linalg::matmul::matmul(dst, faer::Accum::Replace, lhs, rhs, 1.0, faer::Par::Seq);
+        for i in 0..p {
+            for k in 0..nb {
+                a[i * n + p + k] += w[i * nb + k];
             }
         }
         // Column t0 (the next panel's first pivot column) from row p: B + Y e_(nb−1).
