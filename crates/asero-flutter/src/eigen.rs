@@ -1041,13 +1041,9 @@ mod tests {
     /// sweeps' fixed point); `Z = I` and the empty matrix solve.
     #[test]
     fn balancing_matches_the_serial_sweeps() {
-        let mut seed = 0x2545f4914f6cdd1du64;
-        let mut rnd = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        // Uniform in [0, 1) (the shift by ½ is exact on these multiples of 2⁻⁵³).
+        let mut next = crate::uniform(0x2545f4914f6cdd1d);
+        let mut rnd = move || next() + 0.5;
         for n in [0usize, 1, 2, 7, 8, 9, 37, 100] {
             let scale: Vec<f64> = (0..n).map(|_| 12.0 * rnd() - 6.0).collect();
             let a = Mat::from_fn(n, n, |i, j| {

@@ -934,6 +934,15 @@ mod tests {
         (a, reference)
     }
 
+    /// Every entry of the row-major `h` below its subdiagonal is exactly zero.
+    fn assert_hessenberg(h: &[f64], n: usize, case: &str) {
+        for i in 2..n {
+            for j in 0..i - 1 {
+                assert_eq!(h[i * n + j], 0.0, "{case}: entry ({i}, {j}) below the subdiagonal");
+            }
+        }
+    }
+
     /// Both reductions are similarities to Hessenberg form: zeros below the subdiagonal,
     /// the trace kept, and the same eigenvalues (each the other's independent check: the
     /// transformations have nothing in common), to round-off of these well-conditioned
@@ -956,11 +965,7 @@ mod tests {
                 } else {
                     hessenberg(&mut h, n, &mut v);
                 }
-                for i in 2..n {
-                    for j in 0..i - 1 {
-                        assert_eq!(h[i * n + j], 0.0, "entry ({i}, {j}) below the subdiagonal");
-                    }
-                }
+                assert_hessenberg(&h, n, &format!("n = {n}"));
                 let htrace: f64 = (0..n).map(|i| h[i * n + i]).sum();
                 // The trace is a sum of n terms: round-off of n ε ‖A‖.
                 assert!((htrace - trace).abs() <= 1e-13 * norm, "trace {htrace} against {trace}");
@@ -1011,11 +1016,7 @@ mod tests {
             for panel in [1, 5, 8, 32] {
                 let mut h = a.clone();
                 let g = blocked_elimination_impl(&mut h, n, &mut Vec::new(), panel);
-                for i in 2..n {
-                    for j in 0..i - 1 {
-                        assert_eq!(h[i * n + j], 0.0, "n = {n}, panel {panel}: entry ({i}, {j}) below the subdiagonal");
-                    }
-                }
+                assert_hessenberg(&h, n, &format!("n = {n}, panel {panel}"));
                 let d = h.iter().zip(&h0).fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
                 // Each is within about n ε g ‖H‖ of the exact similarity (sums of up to n
                 // terms, g the growth: 5 to 17 here), so they differ by up to twice that

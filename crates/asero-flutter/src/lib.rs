@@ -97,3 +97,15 @@ pub use pk_check::{
 pub use static_mode::{MIN_SHARE, StaticMode, divergence_mode};
 pub use sweep::Sweep;
 pub use types::{Direction, DivergencePoint, FlutterPoint, START_TOLERANCE, UnstableRoot};
+
+/// A uniform number in `[-0.5, 0.5)` at each call (xorshift64 from `seed`, which must not
+/// be zero): the unit tests' reproducible randomness.
+#[cfg(test)]
+pub(crate) fn uniform(mut seed: u64) -> impl FnMut() -> f64 {
+    move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+    }
+}

@@ -1340,17 +1340,8 @@ pub fn roots_at<F: SystemFamily + ?Sized>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::uniform;
     use asero_statespace::{Loop, Partition, StateSpaceError};
-
-    /// A uniform number in `[-0.5, 0.5)` (xorshift; the tests' only randomness).
-    fn uniform(mut x: u64) -> impl FnMut() -> f64 {
-        move || {
-            x ^= x << 13;
-            x ^= x >> 7;
-            x ^= x << 17;
-            (x >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        }
-    }
 
     /// The total cost of an assignment.
     fn total(n: usize, cost: &[f64], cols: &[usize]) -> f64 {
